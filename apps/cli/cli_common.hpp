@@ -1,0 +1,37 @@
+// Shared pieces of the roughride command line: verb registration and the
+// small parsers every verb uses (speeds, --set overrides, JSON printing).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace roughride::cli {
+
+// Each verb group lives in its own verb_*.cpp and registers its subcommands.
+void register_model_verbs(CLI::App& app);     // models, model show, model check, modes
+void register_simulate_verb(CLI::App& app);   // simulate
+void register_road_verbs(CLI::App& app);      // road generate | analyze | filter
+void register_spectral_verbs(CLI::App& app);  // spectral, frf
+void register_signal_verbs(CLI::App& app);    // signal, vibration, compare
+void register_impact_verb(CLI::App& app);     // impact
+
+// "90" (km/h), "90kmh", "25m/s" -> m/s. Throws InputError naming `option`.
+double parse_speed(const std::string& text, const std::string& option = "--speed");
+// Comma-separated list of speeds, each as parse_speed.
+std::vector<double> parse_speed_list(const std::string& text, const std::string& option = "--speed");
+// "NAME=VALUE" strings -> (name, value). Throws InputError on a malformed one.
+std::vector<std::pair<std::string, double>> parse_set_options(const std::vector<std::string>& sets);
+// "A:B" -> (A, B) with A < B. Throws InputError naming `option`.
+std::pair<double, double> parse_range(const std::string& text, const std::string& option);
+// Splits "a,b,c" (empty parts dropped).
+std::vector<std::string> split_list(const std::string& text, char sep = ',');
+// Duration such as "8h", "30min", "90s", "3600" (seconds) -> s.
+double parse_duration(const std::string& text, const std::string& option);
+
+// Prints exactly one JSON object on stdout.
+void print_json(const nlohmann::json& j);
+
+}  // namespace roughride::cli

@@ -1,0 +1,6 @@
+// Placeholder: filled in by its issue.
+#include "cli_common.hpp"
+
+namespace roughride::cli {
+void register_spectral_verbs(CLI::App& app) { (void)app; }
+}  // namespace roughride::cli

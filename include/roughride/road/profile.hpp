@@ -1,0 +1,52 @@
+// A road profile: elevation against distance on one or two wheel tracks,
+// sampled at a uniform interval. Every loader and generator produces this;
+// every solver reads it through sample_track().
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace roughride {
+
+struct RoadProfile {
+  std::string source;                       // file name or generator spec, for messages
+  double x0 = 0.0;                          // m, distance of the first sample
+  double dx = 0.0;                          // m, uniform sample interval (> 0)
+  std::vector<std::string> track_names;     // {"z"} for one track, {"left", "right"} for two
+  std::vector<std::vector<double>> tracks;  // m, elevations; every track has samples() values
+
+  std::size_t samples() const { return tracks.empty() ? 0 : tracks.front().size(); }
+  // Distance covered by the samples, m.
+  double length() const { return samples() < 2 ? 0.0 : double(samples() - 1) * dx; }
+  // Index of a named track, or -1.
+  int track_index(const std::string& name) const {
+    for (std::size_t i = 0; i < track_names.size(); ++i)
+      if (track_names[i] == name) return int(i);
+    return -1;
+  }
+};
+
+struct RoadPoint {
+  double elevation;  // m
+  double slope;      // dz/ds, m/m
+};
+
+// Elevation and slope at distance s (m, from the first sample) on one track.
+// Linear interpolation between samples (the profile's slope is constant over
+// each interval, as the IRI algorithm assumes); the profile extends flat beyond
+// both ends. Inline: this is the solvers' hot path.
+inline RoadPoint sample_track(const RoadProfile& road, int track, double s) {
+  const std::vector<double>& z = road.tracks[std::size_t(track)];
+  const std::size_t n = z.size();
+  if (n == 0) return {0.0, 0.0};
+  if (s <= 0.0 || n == 1) return {z.front(), 0.0};
+  const double u = s / road.dx;
+  const std::size_t i = std::size_t(u);
+  if (i >= n - 1) return {z.back(), 0.0};
+  const double slope = (z[i + 1] - z[i]) / road.dx;
+  return {z[i] + (u - double(i)) * (z[i + 1] - z[i]), slope};
+}
+
+}  // namespace roughride

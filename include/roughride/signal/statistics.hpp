@@ -1,0 +1,46 @@
+// Descriptive statistics of a signal or profile (roads.md §5: mean, Ra, Rq,
+// variance, RMS, skewness, kurtosis, min, max, range). RunningStatistics
+// accumulates them in one pass without storing the samples, so long roads
+// and long simulations stream.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+namespace roughride {
+
+struct Statistics {
+  std::size_t count = 0;
+  double mean = 0;      // arithmetic mean
+  double ra = 0;        // mean |x - mean|
+  double rq = 0;        // root-mean-square deviation about the mean (population)
+  double variance = 0;  // rq^2
+  double std = 0;       // same as rq
+  double rms = 0;       // root mean square of the raw values
+  double skewness = 0;  // third standardised moment
+  double kurtosis = 0;  // fourth standardised moment (3 for a Gaussian)
+  double min = 0;
+  double max = 0;
+  double range = 0;     // max - min
+};
+
+// Single-pass accumulator. Ra cannot be had in one pass without the samples:
+// result() reports the Gaussian value sqrt(2/pi)·Rq for it. Use
+// compute_statistics() (two passes) where Ra must be exact.
+class RunningStatistics {
+ public:
+  void add(double x);
+  Statistics result() const;
+  std::size_t count() const { return n_; }
+
+ private:
+  std::size_t n_ = 0;
+  double mean_ = 0, m2_ = 0, m3_ = 0, m4_ = 0;  // central moments (Welford/Pébay)
+  double sum_sq_ = 0;
+  double min_ = 0, max_ = 0;
+};
+
+// Two passes: exact Ra, numerically stable moments.
+Statistics compute_statistics(std::span<const double> x);
+
+}  // namespace roughride
