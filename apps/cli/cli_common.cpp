@@ -98,3 +98,39 @@ double parse_duration(const std::string& text, const std::string& option) {
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 }  // namespace roughride::cli
+
+namespace roughride::cli {
+
+RoadLoadOptions RoadCliOptions::load_options() const {
+  RoadLoadOptions o;
+  o.length = length;
+  o.dx = dx;
+  o.seed = seed;
+  o.tracks = tracks;
+  o.coherence = coherence;
+  o.track_width = track_width;
+  o.units = units;
+  o.strict = strict;
+  o.add_features = add;
+  return o;
+}
+
+void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
+  auto* opt = cmd->add_option("--road", o.road,
+                              "Road: a profile file (.csv, .erd, .crg, plain text) or a generator spec such as "
+                              "iso8608:C (see `roughride road generate --help`)");
+  if (required) opt->required();
+  cmd->add_option("--length", o.length, "Length of a generated road, m (default 1000)");
+  cmd->add_option("--dx", o.dx, "Sample interval of a generated road, m")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Random seed of a generated road")->capture_default_str();
+  cmd->add_option("--tracks", o.tracks, "Tracks of a generated road (1 or 2)")->capture_default_str();
+  cmd->add_option("--coherence", o.coherence,
+                  "Two-track coherence of a generated road: none|full|piecewise:n1=N|parametric:class=C")
+      ->capture_default_str();
+  cmd->add_option("--track-width", o.track_width, "Distance between the two wheel tracks, m")->capture_default_str();
+  cmd->add_option("--units", o.units, "Elevation units of a profile file without unit information: m|mm");
+  cmd->add_flag("--strict", o.strict, "Refuse irregularly spaced profiles instead of resampling them");
+  cmd->add_option("--add", o.add, "Add a feature to the road, e.g. bump:at=50,height=0.08,length=3.7 (repeatable)");
+}
+
+}  // namespace roughride::cli

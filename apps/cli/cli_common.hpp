@@ -35,3 +35,23 @@ double parse_duration(const std::string& text, const std::string& option);
 void print_json(const nlohmann::json& j);
 
 }  // namespace roughride::cli
+
+#include "roughride/road/load.hpp"
+
+namespace roughride::cli {
+
+// The options every verb that takes a ROAD shares (simulate, impact).
+struct RoadCliOptions {
+  std::string road;
+  double length = 0, dx = 0.05, track_width = 1.8;
+  std::uint64_t seed = 1;
+  int tracks = 1;
+  std::string coherence = "none", units;
+  bool strict = false;
+  std::vector<std::string> add;
+
+  RoadLoadOptions load_options() const;
+};
+void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required = true);
+
+}  // namespace roughride::cli

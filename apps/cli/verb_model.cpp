@@ -1,6 +1,129 @@
-// Placeholder: filled in by its issue.
+// models, model show, model check, modes.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
 #include "cli_common.hpp"
+#include "roughride/error.hpp"
+#include "roughride/model/builtin.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/solve/modal.hpp"
 
 namespace roughride::cli {
-void register_model_verbs(CLI::App& app) { (void)app; }
+namespace {
+
+struct ModelArgs {
+  std::string model;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+void add_model_args(CLI::App* cmd, ModelArgs& a) {
+  cmd->add_option("MODEL", a.model, "Built-in model name (see `roughride models`) or a model file (YAML)")->required();
+  cmd->add_option("--set", a.sets, "Override a model parameter: NAME=VALUE (repeatable)");
+}
+
+void warn_ignored(const std::vector<std::string>& ignored) {
+  for (const auto& what : ignored)
+    if (what.rfind("friction", 0) == 0)
+      std::cerr << "roughride: warning: linearisation ignores " << what << "\n";
+}
+
+}  // namespace
+
+void register_model_verbs(CLI::App& app) {
+  {
+    auto json = std::make_shared<bool>(false);
+    auto* cmd = app.add_subcommand("models", "List the built-in models");
+    cmd->add_flag("--json", *json, "Print one JSON object");
+    cmd->callback([json] {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& f : builtin_model_files()) {
+        const Model m = compile_model(parse_model(f.text, "builtin:" + f.name));
+        list.push_back({{"name", f.name}, {"dof", m.dof()}, {"description", m.description}});
+      }
+      if (*json) {
+        print_json({{"models", list}});
+        return;
+      }
+      std::cout << fmt::format("{:<22} {:>4}  {}\n", "name", "dof", "description");
+      for (const auto& e : list) {
+        std::string d = e["description"].get<std::string>();
+        if (const auto cut = d.find(". "); cut != std::string::npos) d = d.substr(0, cut + 1);
+        for (char& ch : d)
+          if (ch == '\n') ch = ' ';
+        std::cout << fmt::format("{:<22} {:>4}  {}\n", e["name"].get<std::string>(), e["dof"].get<int>(), d);
+      }
+    });
+  }
+
+  auto* model = app.add_subcommand("model", "Inspect a model: show its file, check it");
+  model->require_subcommand(1);
+  {
+    auto a = std::make_shared<ModelArgs>();
+    auto* cmd = model->add_subcommand("show", "Print the model file with every parameter and expression resolved");
+    add_model_args(cmd, *a);
+    cmd->callback([a] {
+      const ModelDescription d = load_model_description(a->model, parse_set_options(a->sets));
+      std::cout << d.resolved_yaml;
+    });
+  }
+  {
+    auto a = std::make_shared<ModelArgs>();
+    auto* cmd = model->add_subcommand("check", "Compile a model: DOF count, total mass, static tyre loads");
+    add_model_args(cmd, *a);
+    cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->callback([a] {
+      const Model m = load_model(a->model, parse_set_options(a->sets));
+      nlohmann::json loads = nlohmann::json::object();
+      double sum = 0;
+      for (std::size_t i = 0; i < m.tires.size(); ++i) {
+        loads[m.tire_names[i]] = m.static_state.tire_load[Eigen::Index(i)];
+        sum += m.static_state.tire_load[Eigen::Index(i)];
+      }
+      if (a->json) {
+        print_json({{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass}, {"static_tire_loads", loads},
+                    {"coordinates", m.dof_names}, {"channels", [&] {
+                       std::vector<std::string> c;
+                       for (const auto& ch : m.channels) c.push_back(ch.name);
+                       return c;
+                     }()}});
+        return;
+      }
+      std::cout << fmt::format("model       {}\ndof         {} ({})\ntotal mass  {:.1f} kg (weight {:.0f} N)\n", m.name,
+                               m.dof(), fmt::join(m.dof_names, ", "), m.total_mass, m.total_mass * m.gravity);
+      std::cout << "static tyre loads:\n";
+      for (std::size_t i = 0; i < m.tires.size(); ++i)
+        std::cout << fmt::format("  {:<16} {:>10.1f} N\n", m.tire_names[i], m.static_state.tire_load[Eigen::Index(i)]);
+      std::cout << fmt::format("  {:<16} {:>10.1f} N\nchannels: ", "sum", sum);
+      for (const auto& ch : m.channels) std::cout << ch.name << " ";
+      std::cout << "\nok\n";
+    });
+  }
+  {
+    auto a = std::make_shared<ModelArgs>();
+    auto* cmd = app.add_subcommand("modes", "Natural frequencies, damping ratios and mode shapes about static equilibrium");
+    add_model_args(cmd, *a);
+    cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->callback([a] {
+      const Model m = load_model(a->model, parse_set_options(a->sets));
+      const ModalResult r = modal_analysis(m);
+      warn_ignored(r.ignored);
+      if (a->json) {
+        nlohmann::json modes = nlohmann::json::array();
+        for (const Mode& mode : r.modes)
+          modes.push_back({{"index", mode.index}, {"undamped_hz", mode.undamped_hz}, {"damped_hz", mode.damped_hz},
+                           {"damping_ratio", mode.damping_ratio}, {"dominant", mode.dominant}});
+        print_json({{"model", m.name}, {"dof", m.dof()}, {"modes", modes}});
+        return;
+      }
+      std::cout << fmt::format("{:>5} {:>12} {:>10} {:>9}  {}\n", "mode", "undamped Hz", "damped Hz", "damping", "dominant");
+      for (const Mode& mode : r.modes)
+        std::cout << fmt::format("{:>5} {:>12.4f} {:>10.4f} {:>9.4f}  {}\n", mode.index, mode.undamped_hz, mode.damped_hz,
+                                 mode.damping_ratio, mode.dominant);
+    });
+  }
+}
+
 }  // namespace roughride::cli

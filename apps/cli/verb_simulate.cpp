@@ -1,6 +1,137 @@
-// Placeholder: filled in by its issue.
+// simulate: time-domain response of a model over a road.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+
 #include "cli_common.hpp"
+#include "roughride/error.hpp"
+#include "roughride/io/atomic_file.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/road/load.hpp"
+#include "roughride/solve/simulate.hpp"
 
 namespace roughride::cli {
-void register_simulate_verb(CLI::App& app) { (void)app; }
+namespace {
+
+struct SimulateArgs {
+  std::string model, speed, solver = "dopri5", channels, output;
+  std::vector<std::string> sets;
+  RoadCliOptions road;
+  double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0;
+  bool json = false;
+};
+
+std::vector<int> select_channels(const Model& m, const std::string& list) {
+  std::vector<int> out;
+  for (const auto& name : split_list(list)) {
+    const int i = m.find_channel(name);
+    if (i < 0) {
+      std::string names;
+      for (const auto& ch : m.channels) names += (names.empty() ? "" : ", ") + ch.name;
+      throw InputError("", 0, "--channels", fmt::format("model '{}' has no channel '{}' (channels: {})", m.name, name, names));
+    }
+    out.push_back(i);
+  }
+  return out;
+}
+
+}  // namespace
+
+void register_simulate_verb(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  auto* cmd = app.add_subcommand("simulate", "Time-domain response of a vehicle model driven over a road");
+  cmd->add_option("MODEL", a->model, "Built-in model name or model file")->required();
+  cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
+  add_road_options(cmd, a->road);
+  cmd->add_option("--speed", a->speed, "Forward speed: km/h (90, 90kmh) or m/s (25m/s)")->required();
+  cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
+  cmd->add_option("--solver", a->solver, "dopri5 (adaptive Dormand-Prince 5(4)), rk4 (fixed step) or implicit (CVODE BDF)")
+      ->capture_default_str();
+  cmd->add_option("--rtol", a->rtol, "Relative tolerance (dopri5, implicit)")->capture_default_str();
+  cmd->add_option("--atol", a->atol, "Absolute tolerance (dopri5, implicit)")->capture_default_str();
+  cmd->add_option("--step", a->step, "Fixed step of rk4, s (default: 1/rate, at most one road sample interval)");
+  cmd->add_option("--duration", a->duration, "Simulated time, s (default: until the front axle reaches the end)");
+  cmd->add_option("--distance", a->distance, "Distance to travel, m (default: the profile length)");
+  cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
+  cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
+  cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->callback([a] {
+    const Model model = load_model(a->model, parse_set_options(a->sets));
+    const RoadProfile road = load_road(a->road.road, a->road.load_options());
+    SimulationOptions opt;
+    opt.solver = parse_solver(a->solver);
+    opt.speed = parse_speed(a->speed);
+    opt.rate = a->rate;
+    opt.rtol = a->rtol;
+    opt.atol = a->atol;
+    opt.step = a->step;
+    opt.duration = a->duration;
+    opt.distance = a->distance;
+    opt.channels = select_channels(model, a->channels);
+
+    std::optional<AtomicOutputFile> file;
+    fmt::memory_buffer buffer;
+    SampleSink sink;
+    if (!a->output.empty()) {
+      file.emplace(a->output);
+      std::vector<std::string> header{"t", "x"};
+      const auto& ids = opt.channels;
+      if (ids.empty())
+        for (const auto& ch : model.channels) header.push_back(ch.name);
+      else
+        for (int i : ids) header.push_back(model.channels[std::size_t(i)].name);
+      file->stream() << fmt::format("{}\n", fmt::join(header, ","));
+      sink = [&](double t, double x, std::span<const double> values) {
+        fmt::format_to(std::back_inserter(buffer), "{:.6f},{:.6f}", t, x);
+        for (double v : values) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", v);
+        buffer.push_back('\n');
+        if (buffer.size() > (1 << 20)) {
+          file->stream().write(buffer.data(), std::streamsize(buffer.size()));
+          buffer.clear();
+        }
+      };
+    }
+    const SimulationSummary s = simulate(model, &road, opt, sink);
+    if (file) {
+      file->stream().write(buffer.data(), std::streamsize(buffer.size()));
+      file->commit();
+    }
+    for (std::size_t i = 0; i < model.tires.size(); ++i)
+      if (s.tires[i].lift_off_events > 0)
+        std::cerr << fmt::format("roughride: warning: tyre '{}' lost contact {} time(s), {:.2f} % of the time\n",
+                                 model.tire_names[i], s.tires[i].lift_off_events, 100 * s.tires[i].lift_off_share);
+
+    nlohmann::json channels = nlohmann::json::object();
+    for (std::size_t k = 0; k < s.channels.size(); ++k) {
+      const Statistics& st = s.channel_stats[k];
+      channels[model.channels[std::size_t(s.channels[k])].name] = {
+          {"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max}};
+    }
+    if (a->json) {
+      nlohmann::json tires = nlohmann::json::object();
+      for (std::size_t i = 0; i < model.tires.size(); ++i)
+        tires[model.tire_names[i]] = {{"static_load", s.tires[i].static_load}, {"min_load", s.tires[i].min_load},
+                                      {"lift_off_share", s.tires[i].lift_off_share},
+                                      {"lift_off_events", s.tires[i].lift_off_events}};
+      print_json({{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
+                  {"samples", s.samples}, {"channels", channels}, {"tires", tires}, {"solver", solver_name(opt.solver)},
+                  {"steps", s.steps}, {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations}});
+      return;
+    }
+    std::cout << fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
+                             model.name, opt.speed * 3.6, road.source, s.duration * opt.speed, s.duration, s.samples,
+                             solver_name(opt.solver), s.steps);
+    std::cout << fmt::format("{:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "channel", "mean", "rms", "std", "min", "max");
+    for (std::size_t k = 0; k < s.channels.size(); ++k) {
+      const Statistics& st = s.channel_stats[k];
+      const Channel& ch = model.channels[std::size_t(s.channels[k])];
+      std::cout << fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean, st.rms,
+                               st.std, st.min, st.max, ch.unit);
+    }
+    if (file) std::cout << "wrote " << a->output << "\n";
+  });
+}
+
 }  // namespace roughride::cli

@@ -1,0 +1,145 @@
+// The parsed form of a model file: every expression evaluated, every name
+// still a name. compile_model() turns it into the immutable Model the solvers
+// use. Each item remembers where it came from (file, line, field) so compile
+// errors can point at the mistake.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace roughride {
+
+struct SourceRef {
+  std::string file;   // path, or "builtin:NAME"
+  int line = 0;       // 1-based; 0 unknown
+  std::string field;  // dotted path, e.g. "elements.susp1.to"
+};
+
+// Rigid-body degrees of freedom. Rotations are small angles about the body's
+// centre of gravity: roll about +x (right side down positive), pitch nose-up
+// positive (a point d ahead of the CG rises by d·pitch), yaw about +z.
+enum class Dof { x = 0, y = 1, z = 2, roll = 3, pitch = 4, yaw = 5 };
+const char* dof_name(Dof dof);
+
+struct BodyDesc {
+  std::string name;
+  double mass = 0;                            // kg
+  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // kg·m², about the CG: Ixx (roll), Iyy (pitch), Izz (yaw)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(); // m, CG in the vehicle frame
+  std::vector<Dof> dofs;                      // active DOFs, in file order
+  SourceRef where;
+};
+
+struct PointDesc {
+  std::string name;
+  std::string body;  // body name, or "ground"
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, vehicle frame
+  SourceRef where;
+};
+
+enum class ElementType {
+  spring,                // F = preload + k·d
+  damper,                // F = c·v
+  spring_damper,         // F = preload + k·d + c·v
+  series_spring_damper,  // spring k in series with damper c (internal massless state)
+  curve,                 // F = preload + f(d) + g(v), piecewise-linear tables
+  bump_stop,             // F = k·(|d| - gap) beyond the gap, on one side (+ c·v while engaged)
+  friction,              // Coulomb f regularised over a deflection band (models.md §4)
+  rotational,            // torsional spring/damper between two bodies' rotations about an axis
+};
+const char* element_type_name(ElementType type);
+
+// A force element. Deflection d = axis·(u_from − u_to) (extension positive),
+// measured from the design position in the file; F > 0 is tension (pulls the
+// two points together). Rotational elements use the rotation vectors of the
+// two bodies instead of point displacements (moment > 0 resists).
+struct ElementDesc {
+  std::string name;
+  ElementType type = ElementType::spring;
+  std::string from, to;  // points ("ground" allowed for `to`); bodies for rotational
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit vector (rotational: rotation axis)
+  double stiffness = 0;   // N/m (N·m/rad)
+  double damping = 0;     // N·s/m (N·m·s/rad)
+  double preload = 0;     // N, force at d = 0
+  double gap = 0;         // m, bump stop clearance
+  int side = -1;          // bump stop: -1 engages in compression (d < -gap), +1 in extension
+  double friction_force = 0;  // N
+  double band = 0;            // m, regularisation band dc
+  std::vector<std::pair<double, double>> force_deflection;  // (m, N), increasing d
+  std::vector<std::pair<double, double>> force_velocity;    // (m/s, N), increasing v
+  SourceRef where;
+};
+
+// A joint constrains the relative motion of two bodies at a point: equal
+// displacement along the listed components (x, y, z translations; roll,
+// pitch, yaw rotations). pin = translations + roll + yaw (hinge about y, in
+// the pitch plane), spherical = translations, rigid = all six.
+struct JointDesc {
+  std::string name;
+  std::string body1, body2;  // body2 may be "ground"
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
+  std::array<bool, 6> constrained{};                   // indexed by Dof
+  SourceRef where;
+};
+
+enum class TireKind { point };  // later: footprint, ring
+
+struct TireDesc {
+  std::string name;
+  TireKind kind = TireKind::point;
+  std::string point;  // the wheel point (on the wheel/axle body)
+  std::string track;  // "left", "right", or "" for the only/first track
+  double stiffness = 0;  // N/m, radial
+  double damping = 0;    // N·s/m
+  SourceRef where;
+};
+
+enum class ChannelQuantity {
+  displacement,      // point or body DOF, relative to static equilibrium (m or rad)
+  velocity,          // m/s or rad/s
+  acceleration,      // m/s² or rad/s²
+  deflection,        // element or tyre, dynamic (relative to static)
+  deflection_rate,   // element, m/s
+  force,             // element: total force (tension +); tyre: total contact force (≥ 0)
+  dynamic_force,     // element: force minus static; tyre: k·h + c·h' (= static − contact force)
+  total_tire_force,  // sum of all tyres' contact forces
+};
+const char* channel_quantity_name(ChannelQuantity q);
+
+struct ChannelDesc {
+  std::string name;
+  ChannelQuantity quantity = ChannelQuantity::acceleration;
+  std::string point, body, element, tire;  // exactly one target (none for total_tire_force)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // point channels
+  Dof dof = Dof::z;                                 // body channels
+  SourceRef where;
+};
+
+struct ModelDescription {
+  std::string name;
+  std::string description;
+  std::string file;  // where it was read from
+  double gravity = 9.81;  // m/s²
+  std::vector<std::pair<std::string, double>> parameters;  // resolved values, file order
+  std::vector<BodyDesc> bodies;
+  std::vector<PointDesc> points;
+  std::vector<ElementDesc> elements;
+  std::vector<JointDesc> joints;
+  std::vector<TireDesc> tires;
+  std::vector<ChannelDesc> channels;
+  std::string resolved_yaml;  // the file with parameters resolved (for `model show`)
+};
+
+// Parameter overrides from --set, applied before expressions are evaluated.
+using ParameterOverrides = std::vector<std::pair<std::string, double>>;
+
+// Parses YAML text. `file` is used in messages. Throws InputError.
+ModelDescription parse_model(const std::string& yaml_text, const std::string& file,
+                             const ParameterOverrides& overrides = {});
+// MODEL as the CLI takes it: a built-in name or a path to a file.
+ModelDescription load_model_description(const std::string& model, const ParameterOverrides& overrides = {});
+
+}  // namespace roughride

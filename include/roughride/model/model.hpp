@@ -1,0 +1,128 @@
+// The compiled model: immutable data that every solver reads.
+//
+// Coordinates. The full coordinates q are the active DOFs of all bodies,
+// small displacements from the design position written in the model file.
+// Joints are linear constraints G·q = 0, eliminated once here: q = N·z, where
+// z are the independent coordinates (a subset of q chosen so that joints
+// remove translations of later bodies first). All matrices below are in z.
+//
+// Kinematics are linear (small displacements about the design position): a
+// point's displacement, an element's deflection and a tyre's vertical
+// displacement are each a row vector times z, stored contiguously.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "roughride/model/description.hpp"
+
+namespace roughride {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+enum class ForceLaw : std::uint8_t {
+  linear,     // preload + k·d + c·v (springs, dampers, rotational elements)
+  series,     // k in series with c: F = k·(d − s), s' = F / c
+  curve,      // preload + f(d) + g(v), piecewise linear, linear extrapolation
+  bump_stop,  // k·(d ∓ gap) + c·v beyond the gap on its side, 0 inside
+  friction,   // f·clamp((d − d_static)/band, −1, 1)
+};
+
+struct ForceElement {
+  ForceLaw law = ForceLaw::linear;
+  double stiffness = 0, damping = 0, preload = 0;  // N/m, N·s/m, N
+  double gap = 0;                                  // m
+  int side = -1;                                   // bump stop side
+  double friction_force = 0, band = 0;             // N, m
+  int curve_d_begin = 0, curve_d_count = 0;        // into Model::curve_x / curve_f
+  int curve_v_begin = 0, curve_v_count = 0;
+  int internal_state = -1;                         // series: index into the internal states
+  double reference_deflection = 0;                 // friction: deflection at static equilibrium, m
+};
+
+struct Tire {
+  TireKind kind = TireKind::point;
+  double stiffness = 0;  // N/m
+  double damping = 0;    // N·s/m
+  double offset = 0;     // m behind the front-most tyre (sets its input delay)
+  std::string track;     // "left", "right" or "" (the only/first track)
+};
+
+enum class ChannelSource : std::uint8_t { kinematic, element, tire, total_tire };
+
+struct Channel {
+  std::string name;
+  ChannelQuantity quantity = ChannelQuantity::acceleration;
+  ChannelSource source = ChannelSource::kinematic;
+  int index = -1;  // kinematic: row of Model::kinematic_rows; element/tire: its index
+  std::string unit;
+};
+
+// Static equilibrium under gravity on a road of given elevation under each tyre.
+struct StaticState {
+  Eigen::VectorXd z;                   // independent coordinates
+  Eigen::VectorXd internal;            // series-element internal states
+  Eigen::VectorXd element_deflection;  // m (rad)
+  Eigen::VectorXd element_force;       // N (N·m)
+  Eigen::VectorXd tire_deflection;     // m: wheel minus road (negative = compressed)
+  Eigen::VectorXd tire_load;           // N, contact force (≥ 0)
+  Eigen::VectorXd road_elevation;      // m, under each tyre
+};
+
+struct Model {
+  std::string name;
+  std::string description;
+  std::string source;  // file it came from
+  double gravity = 9.81;
+  std::vector<std::pair<std::string, double>> parameters;
+
+  // Bodies and full coordinates.
+  std::vector<std::string> body_names;
+  std::vector<double> body_mass;                // kg
+  std::vector<std::string> full_dof_names;      // "body.dof"
+  Eigen::VectorXd full_inertia;                 // kg or kg·m² per full coordinate (the diagonal mass matrix)
+  Eigen::MatrixXd coordinate_map;               // N: q = N·z (full × independent)
+  std::vector<std::string> dof_names;           // names of the independent coordinates
+  double total_mass = 0;                        // kg
+
+  // Dynamics in independent coordinates.
+  Eigen::MatrixXd mass;          // Nᵀ·M·N, kg
+  Eigen::MatrixXd mass_inverse;  // its inverse (dense: models are small)
+  Eigen::VectorXd gravity_force; // Nᵀ·Q_gravity, N
+
+  // Force elements (structure of arrays: one row per element).
+  std::vector<std::string> element_names;
+  std::vector<ElementType> element_types;
+  std::vector<ForceElement> elements;
+  RowMatrix element_rows;  // deflection d = row·z
+  std::vector<double> curve_x, curve_f;
+  int internal_states = 0;
+
+  // Tyres.
+  std::vector<std::string> tire_names;
+  std::vector<Tire> tires;
+  RowMatrix tire_rows;  // wheel-point vertical displacement = row·z
+
+  // Output channels.
+  std::vector<Channel> channels;
+  RowMatrix kinematic_rows;  // for kinematic channels: value = row·(z − z_static) (or its derivatives)
+
+  // Equilibrium on a flat road at zero elevation.
+  StaticState static_state;
+
+  int dof() const { return int(mass.rows()); }
+  int state_size() const { return 2 * dof() + internal_states + 1; }  // z, z', internal, travelled distance
+  int find_channel(const std::string& name) const;
+  int find_tire(const std::string& name) const;
+  int find_element(const std::string& name) const;
+};
+
+// Compiles a description. Throws InputError (with file, line, field) for
+// undefined names, singular mass matrices and unsupported bodies.
+Model compile_model(const ModelDescription& description);
+// MODEL as the CLI takes it (built-in name or file), parsed and compiled.
+Model load_model(const std::string& model, const ParameterOverrides& overrides = {});
+
+}  // namespace roughride

@@ -1,0 +1,33 @@
+// Modal analysis about static equilibrium: undamped natural frequencies from
+// the generalised eigenproblem K·φ = ω²·M·φ, damped frequencies and damping
+// ratios from the eigenvalues of the state matrix, each mode labelled by the
+// full coordinate holding most of its kinetic energy.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "roughride/model/model.hpp"
+
+namespace roughride {
+
+struct Mode {
+  int index = 0;             // 1-based, in order of undamped frequency
+  double undamped_hz = 0;    // Hz
+  double damped_hz = 0;      // Hz; 0 for an overdamped mode
+  double damping_ratio = 0;  // −Re(λ)/|λ| of the matched state-matrix eigenvalue
+  std::string dominant;      // e.g. "tractor.pitch"
+  Eigen::VectorXd shape;     // mass-normalised, in full coordinates
+};
+
+struct ModalResult {
+  std::vector<Mode> modes;
+  std::vector<std::string> ignored;  // nonlinear effects left out of the linearisation
+};
+
+// Series spring-dampers enter the undamped problem as their springs (damper
+// locked) and the damped problem exactly, through their internal states.
+ModalResult modal_analysis(const Model& model);
+
+}  // namespace roughride

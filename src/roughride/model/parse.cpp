@@ -1,0 +1,563 @@
+// Model files: YAML -> ModelDescription.
+//
+// Every numeric field is either a number or an arithmetic expression of the
+// parameters (muparser). Parameters may refer to one another in any order;
+// --set overrides replace a parameter's value before anything that depends on
+// it is evaluated. Unknown keys are errors (a typo must not silently become a
+// default), and every message names the file, line and field.
+#include <yaml-cpp/yaml.h>
+
+#include <muParser.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "roughride/error.hpp"
+#include "roughride/model/builtin.hpp"
+#include "roughride/model/description.hpp"
+
+namespace roughride {
+
+const char* dof_name(Dof dof) {
+  static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  return names[int(dof)];
+}
+
+const char* element_type_name(ElementType type) {
+  switch (type) {
+    case ElementType::spring: return "spring";
+    case ElementType::damper: return "damper";
+    case ElementType::spring_damper: return "spring_damper";
+    case ElementType::series_spring_damper: return "series_spring_damper";
+    case ElementType::curve: return "curve";
+    case ElementType::bump_stop: return "bump_stop";
+    case ElementType::friction: return "friction";
+    case ElementType::rotational: return "rotational";
+  }
+  return "?";
+}
+
+const char* channel_quantity_name(ChannelQuantity q) {
+  switch (q) {
+    case ChannelQuantity::displacement: return "displacement";
+    case ChannelQuantity::velocity: return "velocity";
+    case ChannelQuantity::acceleration: return "acceleration";
+    case ChannelQuantity::deflection: return "deflection";
+    case ChannelQuantity::deflection_rate: return "deflection_rate";
+    case ChannelQuantity::force: return "force";
+    case ChannelQuantity::dynamic_force: return "dynamic_force";
+    case ChannelQuantity::total_tire_force: return "total_tire_force";
+  }
+  return "?";
+}
+
+namespace {
+
+class Parser {
+ public:
+  Parser(std::string file, const ParameterOverrides& overrides) : file_(std::move(file)), overrides_(overrides) {}
+
+  ModelDescription parse(const std::string& text) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw InputError(file_, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    }
+    if (!root.IsMap()) throw InputError(file_, 1, "", "a model file must be a YAML mapping");
+    check_keys(root, "", {"name", "description", "gravity", "parameters", "bodies", "points", "elements",
+                          "joints", "tires", "channels"});
+    ModelDescription m;
+    m.file = file_;
+    m.name = text_field(root, "name", "", true);
+    m.description = text_field(root, "description", "", false);
+    resolve_parameters(root["parameters"], m);
+    if (root["gravity"]) m.gravity = number(root["gravity"], "gravity");
+
+    const YAML::Node bodies = required_map(root, "bodies", "");
+    for (auto it = bodies.begin(); it != bodies.end(); ++it) m.bodies.push_back(parse_body(it->first, it->second));
+    if (m.bodies.empty()) throw InputError(file_, line(bodies), "bodies", "a model needs at least one body");
+    if (root["points"])
+      for (auto it = root["points"].begin(); it != root["points"].end(); ++it)
+        m.points.push_back(parse_point(it->first, it->second, m));
+    if (root["elements"])
+      for (auto it = root["elements"].begin(); it != root["elements"].end(); ++it)
+        m.elements.push_back(parse_element(it->first, it->second));
+    if (root["joints"])
+      for (auto it = root["joints"].begin(); it != root["joints"].end(); ++it)
+        m.joints.push_back(parse_joint(it->first, it->second, m));
+    if (root["tires"])
+      for (auto it = root["tires"].begin(); it != root["tires"].end(); ++it)
+        m.tires.push_back(parse_tire(it->first, it->second));
+    if (root["channels"])
+      for (auto it = root["channels"].begin(); it != root["channels"].end(); ++it)
+        m.channels.push_back(parse_channel(it->first, it->second));
+    for (const char* section : {"points", "elements", "joints", "tires", "channels"})
+      if (root[section] && !root[section].IsMap())
+        throw InputError(file_, line(root[section]), section, "must be a mapping of names to entries");
+
+    YAML::Emitter out;
+    out << root;
+    m.resolved_yaml = std::string(out.c_str()) + "\n";
+    return m;
+  }
+
+ private:
+  std::string file_;
+  const ParameterOverrides& overrides_;
+  std::map<std::string, double> params_;
+
+  int line(const YAML::Node& n) const { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+  SourceRef ref(const YAML::Node& n, const std::string& field) const { return {file_, line(n), field}; }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& field, const std::string& msg) const {
+    throw InputError(file_, line(n), field, msg);
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || key == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(it->first, path.empty() ? key : path + "." + key, fmt::format("unknown key '{}' (allowed: {})", key, list));
+      }
+    }
+  }
+
+  YAML::Node required_map(const YAML::Node& parent, const char* key, const std::string& path) {
+    const std::string field = path.empty() ? key : path + "." + key;
+    if (!parent[key]) fail(parent, field, "missing required field");
+    YAML::Node n = parent[key];
+    if (!n.IsMap()) fail(n, field, "must be a mapping");
+    return n;
+  }
+
+  std::string text_field(const YAML::Node& parent, const char* key, const std::string& path, bool required) {
+    const std::string field = path.empty() ? key : path + "." + key;
+    if (!parent[key]) {
+      if (required) fail(parent, field, "missing required field");
+      return "";
+    }
+    if (!parent[key].IsScalar()) fail(parent[key], field, "must be a text value");
+    return parent[key].as<std::string>();
+  }
+
+  static bool parse_plain_number(const std::string& s, double& v) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    while (end && *end == ' ') ++end;
+    return end && *end == '\0';
+  }
+
+  // Evaluates an expression with the resolved parameters. Throws mu::Parser::exception_type.
+  double evaluate(const std::string& expr) const {
+    mu::Parser p;
+    for (const auto& [name, value] : params_) p.DefineConst(name, value);
+    p.SetExpr(expr);
+    return p.Eval();
+  }
+
+  // A numeric field. Replaces an expression by its value in the tree, so the
+  // emitted YAML shows resolved numbers.
+  double number(YAML::Node n, const std::string& field) {
+    if (!n.IsScalar()) fail(n, field, "must be a number or an expression");
+    const std::string s = n.Scalar();
+    double v = 0;
+    if (!parse_plain_number(s, v)) {
+      try {
+        v = evaluate(s);
+      } catch (const mu::Parser::exception_type& e) {
+        fail(n, field, fmt::format("cannot evaluate '{}': {}", s, e.GetMsg()));
+      }
+      n = v;
+    }
+    if (!std::isfinite(v)) fail(n, field, fmt::format("'{}' is not a finite number", s));
+    return v;
+  }
+
+  double optional_number(const YAML::Node& parent, const char* key, const std::string& path, double fallback) {
+    if (!parent[key]) return fallback;
+    return number(parent[key], path + "." + key);
+  }
+  double required_number(const YAML::Node& parent, const char* key, const std::string& path) {
+    if (!parent[key]) fail(parent, path + "." + key, "missing required field");
+    return number(parent[key], path + "." + key);
+  }
+
+  Eigen::Vector3d vector3(const YAML::Node& n, const std::string& field) {
+    if (!n.IsSequence() || n.size() != 3) fail(n, field, "must be a list of three numbers [x, y, z]");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = number(n[i], fmt::format("{}[{}]", field, i));
+    return v;
+  }
+
+  // "x", "-z", or [ax, ay, az]; returned normalised.
+  Eigen::Vector3d axis(const YAML::Node& n, const std::string& field) {
+    Eigen::Vector3d a;
+    if (n.IsScalar()) {
+      std::string s = n.Scalar();
+      double sign = 1;
+      if (!s.empty() && (s[0] == '-' || s[0] == '+')) {
+        sign = s[0] == '-' ? -1 : 1;
+        s = s.substr(1);
+      }
+      if (s == "x" || s == "roll") a = Eigen::Vector3d::UnitX();
+      else if (s == "y") a = Eigen::Vector3d::UnitY();
+      else if (s == "z" || s == "yaw") a = Eigen::Vector3d::UnitZ();
+      else if (s == "pitch") a = -Eigen::Vector3d::UnitY();  // nose-up pitch is a rotation about −y
+      else fail(n, field, fmt::format("unknown axis '{}' (use x, y, z, roll, pitch, yaw or [ax, ay, az])", n.Scalar()));
+      a *= sign;
+    } else {
+      a = vector3(n, field);
+    }
+    if (a.norm() < 1e-12) fail(n, field, "axis must not be the zero vector");
+    return a.normalized();
+  }
+
+  Dof dof(const YAML::Node& n, const std::string& field) {
+    if (n.IsScalar()) {
+      const std::string s = n.Scalar();
+      for (int i = 0; i < 6; ++i)
+        if (s == dof_name(Dof(i))) return Dof(i);
+    }
+    fail(n, field, "must be one of x, y, z, roll, pitch, yaw");
+  }
+
+  std::vector<std::pair<double, double>> table(const YAML::Node& n, const std::string& field) {
+    if (!n.IsSequence() || n.size() < 2) fail(n, field, "must be a list of at least two [x, F] pairs");
+    std::vector<std::pair<double, double>> t;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string f = fmt::format("{}[{}]", field, i);
+      if (!n[i].IsSequence() || n[i].size() != 2) fail(n[i], f, "must be a pair [x, F]");
+      t.emplace_back(number(n[i][0], f + "[0]"), number(n[i][1], f + "[1]"));
+      if (i > 0 && !(t[i].first > t[i - 1].first)) fail(n[i], f, "abscissae must increase strictly");
+    }
+    return t;
+  }
+
+  void resolve_parameters(YAML::Node params, ModelDescription& m) {
+    std::set<std::string> overridden;
+    for (const auto& [name, value] : overrides_) {
+      if (!params || !params[name])
+        throw InputError(file_, 0, "--set " + name, fmt::format("model '{}' has no parameter '{}'", m.name, name));
+      params_[name] = value;
+      overridden.insert(name);
+    }
+    if (!params) return;
+    if (!params.IsMap()) fail(params, "parameters", "must be a mapping of names to numbers or expressions");
+    // Evaluate in dependency order: sweep until nothing new resolves.
+    std::vector<std::pair<std::string, YAML::Node>> pending;
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const std::string name = it->first.as<std::string>();
+      if (!overridden.count(name)) pending.emplace_back(name, it->second);
+    }
+    while (!pending.empty()) {
+      std::vector<std::pair<std::string, YAML::Node>> still;
+      for (auto& [name, node] : pending) {
+        if (!node.IsScalar()) fail(node, "parameters." + name, "must be a number or an expression");
+        double v = 0;
+        if (parse_plain_number(node.Scalar(), v)) {
+          params_[name] = v;
+          continue;
+        }
+        try {
+          params_[name] = evaluate(node.Scalar());
+        } catch (const mu::Parser::exception_type&) {
+          still.emplace_back(name, node);
+        }
+      }
+      if (still.size() == pending.size()) {
+        auto& [name, node] = still.front();
+        std::string why;
+        try {
+          evaluate(node.Scalar());
+        } catch (const mu::Parser::exception_type& e) {
+          why = e.GetMsg();
+        }
+        fail(node, "parameters." + name,
+             fmt::format("cannot evaluate '{}' ({}; an undefined name or a cycle)", node.Scalar(), why));
+      }
+      pending = std::move(still);
+    }
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const std::string name = it->first.as<std::string>();
+      const double v = params_.at(name);
+      if (!std::isfinite(v)) fail(it->second, "parameters." + name, "is not a finite number");
+      it->second = v;
+      m.parameters.emplace_back(name, v);
+    }
+  }
+
+  BodyDesc parse_body(const YAML::Node& key, const YAML::Node& n) {
+    BodyDesc b;
+    b.name = key.as<std::string>();
+    const std::string path = "bodies." + b.name;
+    b.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"mass", "inertia", "position", "dofs"});
+    b.mass = required_number(n, "mass", path);
+    if (!(b.mass > 0)) fail(n["mass"], path + ".mass", fmt::format("mass must be positive (got {})", b.mass));
+    if (n["position"]) b.position = vector3(n["position"], path + ".position");
+    if (n["inertia"]) {
+      const YAML::Node in = n["inertia"];
+      if (in.IsMap()) {
+        check_keys(in, path + ".inertia", {"roll", "pitch", "yaw"});
+        b.inertia = {optional_number(in, "roll", path + ".inertia", 0), optional_number(in, "pitch", path + ".inertia", 0),
+                     optional_number(in, "yaw", path + ".inertia", 0)};
+      } else {
+        b.inertia = vector3(in, path + ".inertia");
+      }
+      for (int i = 0; i < 3; ++i)
+        if (b.inertia[i] < 0) fail(in, path + ".inertia", "inertia must not be negative");
+    }
+    if (!n["dofs"]) fail(n, path + ".dofs", "missing required field (the active DOFs, e.g. [z, pitch])");
+    const YAML::Node d = n["dofs"];
+    if (!d.IsSequence() || d.size() == 0) fail(d, path + ".dofs", "must be a non-empty list of x, y, z, roll, pitch, yaw");
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Dof dd = dof(d[i], fmt::format("{}.dofs[{}]", path, i));
+      for (Dof prev : b.dofs)
+        if (prev == dd) fail(d[i], path + ".dofs", fmt::format("DOF '{}' listed twice", dof_name(dd)));
+      if (int(dd) >= 3 && b.inertia[int(dd) - 3] <= 0)
+        fail(d[i], path + ".inertia",
+             fmt::format("body '{}' has the rotational DOF '{}' but no positive inertia about it (singular mass matrix)",
+                         b.name, dof_name(dd)));
+      b.dofs.push_back(dd);
+    }
+    return b;
+  }
+
+  PointDesc parse_point(const YAML::Node& key, const YAML::Node& n, const ModelDescription& m) {
+    PointDesc p;
+    p.name = key.as<std::string>();
+    const std::string path = "points." + p.name;
+    p.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"body", "position", "offset"});
+    p.body = text_field(n, "body", path, true);
+    if (n["position"] && n["offset"]) fail(n, path, "give either position or offset, not both");
+    if (n["position"]) {
+      p.position = vector3(n["position"], path + ".position");
+    } else if (n["offset"]) {
+      const BodyDesc* body = nullptr;
+      for (const auto& b : m.bodies)
+        if (b.name == p.body) body = &b;
+      if (!body) fail(n["body"], path + ".body", fmt::format("undefined body '{}'", p.body));
+      p.position = body->position + vector3(n["offset"], path + ".offset");
+    } else {
+      fail(n, path + ".position", "missing required field (position, or offset from the body's CG)");
+    }
+    return p;
+  }
+
+  ElementDesc parse_element(const YAML::Node& key, const YAML::Node& n) {
+    ElementDesc e;
+    e.name = key.as<std::string>();
+    const std::string path = "elements." + e.name;
+    e.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"type", "from", "to", "axis", "stiffness", "damping", "preload", "gap", "side", "force",
+                         "band", "force_deflection", "force_velocity"});
+    const std::string type = text_field(n, "type", path, true);
+    static const std::map<std::string, ElementType> types = {
+        {"spring", ElementType::spring},
+        {"damper", ElementType::damper},
+        {"spring_damper", ElementType::spring_damper},
+        {"series_spring_damper", ElementType::series_spring_damper},
+        {"curve", ElementType::curve},
+        {"bump_stop", ElementType::bump_stop},
+        {"friction", ElementType::friction},
+        {"rotational", ElementType::rotational}};
+    const auto t = types.find(type);
+    if (t == types.end())
+      fail(n["type"], path + ".type",
+           fmt::format("unknown element type '{}' (spring, damper, spring_damper, series_spring_damper, curve, "
+                       "bump_stop, friction, rotational)", type));
+    e.type = t->second;
+    e.from = text_field(n, "from", path, true);
+    e.to = text_field(n, "to", path, true);
+    if (n["axis"]) e.axis = axis(n["axis"], path + ".axis");
+    const auto need = [&](const char* k) { return required_number(n, k, path); };
+    const auto opt = [&](const char* k, double d) { return optional_number(n, k, path, d); };
+    switch (e.type) {
+      case ElementType::spring: e.stiffness = need("stiffness"); e.preload = opt("preload", 0); break;
+      case ElementType::damper: e.damping = need("damping"); break;
+      case ElementType::spring_damper:
+      case ElementType::rotational:
+        e.stiffness = opt("stiffness", 0);
+        e.damping = opt("damping", 0);
+        e.preload = opt("preload", 0);
+        if (!n["stiffness"] && !n["damping"]) fail(n, path + ".stiffness", "missing required field (stiffness and/or damping)");
+        break;
+      case ElementType::series_spring_damper:
+        e.stiffness = need("stiffness");
+        e.damping = need("damping");
+        if (!(e.stiffness > 0 && e.damping > 0))
+          fail(n, path + ".damping", "a series spring-damper needs positive stiffness and damping");
+        break;
+      case ElementType::curve:
+        if (n["force_deflection"]) e.force_deflection = table(n["force_deflection"], path + ".force_deflection");
+        if (n["force_velocity"]) e.force_velocity = table(n["force_velocity"], path + ".force_velocity");
+        if (e.force_deflection.empty() && e.force_velocity.empty())
+          fail(n, path + ".force_deflection", "a curve element needs force_deflection and/or force_velocity");
+        e.preload = opt("preload", 0);
+        break;
+      case ElementType::bump_stop: {
+        e.stiffness = need("stiffness");
+        e.gap = need("gap");
+        e.damping = opt("damping", 0);
+        if (e.gap < 0) fail(n["gap"], path + ".gap", "gap must not be negative");
+        const std::string side = n["side"] ? text_field(n, "side", path, false) : "compression";
+        if (side == "compression") e.side = -1;
+        else if (side == "extension") e.side = +1;
+        else fail(n["side"], path + ".side", "must be compression or extension");
+        break;
+      }
+      case ElementType::friction:
+        e.friction_force = need("force");
+        e.band = need("band");
+        if (!(e.band > 0)) fail(n["band"], path + ".band", "band must be positive");
+        if (e.friction_force < 0) fail(n["force"], path + ".force", "friction force must not be negative");
+        break;
+    }
+    if (e.stiffness < 0) fail(n["stiffness"], path + ".stiffness", "stiffness must not be negative");
+    if (e.damping < 0) fail(n["damping"], path + ".damping", "damping must not be negative");
+    return e;
+  }
+
+  JointDesc parse_joint(const YAML::Node& key, const YAML::Node& n, const ModelDescription& m) {
+    JointDesc j;
+    j.name = key.as<std::string>();
+    const std::string path = "joints." + j.name;
+    j.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"type", "bodies", "at", "position", "constrain"});
+    const std::string type = text_field(n, "type", path, true);
+    std::array<bool, 6> c{};
+    if (type == "pin") c = {true, true, true, true, false, true};
+    else if (type == "spherical") c = {true, true, true, false, false, false};
+    else if (type == "rigid") c = {true, true, true, true, true, true};
+    else if (type == "custom") c = {};
+    else fail(n["type"], path + ".type", fmt::format("unknown joint type '{}' (pin, spherical, rigid, custom)", type));
+    if (n["constrain"]) {
+      c = {};
+      const YAML::Node l = n["constrain"];
+      if (!l.IsSequence()) fail(l, path + ".constrain", "must be a list of x, y, z, roll, pitch, yaw");
+      for (std::size_t i = 0; i < l.size(); ++i) c[int(dof(l[i], fmt::format("{}.constrain[{}]", path, i)))] = true;
+    } else if (type == "custom") {
+      fail(n, path + ".constrain", "a custom joint needs the list of constrained components");
+    }
+    j.constrained = c;
+    if (!n["bodies"] || !n["bodies"].IsSequence() || n["bodies"].size() != 2)
+      fail(n["bodies"] ? n["bodies"] : n, path + ".bodies", "must be a list of two bodies [a, b] (b may be ground)");
+    j.body1 = n["bodies"][0].as<std::string>();
+    j.body2 = n["bodies"][1].as<std::string>();
+    if (n["at"] && n["position"]) fail(n, path, "give either at (a point) or position, not both");
+    if (n["position"]) {
+      j.position = vector3(n["position"], path + ".position");
+    } else if (n["at"]) {
+      const std::string pname = n["at"].as<std::string>();
+      const PointDesc* p = nullptr;
+      for (const auto& pt : m.points)
+        if (pt.name == pname) p = &pt;
+      if (!p) fail(n["at"], path + ".at", fmt::format("undefined point '{}'", pname));
+      j.position = p->position;
+    } else {
+      fail(n, path + ".at", "missing required field (at: a point, or position: [x, y, z])");
+    }
+    return j;
+  }
+
+  TireDesc parse_tire(const YAML::Node& key, const YAML::Node& n) {
+    TireDesc t;
+    t.name = key.as<std::string>();
+    const std::string path = "tires." + t.name;
+    t.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"model", "point", "track", "stiffness", "damping"});
+    const std::string model = n["model"] ? text_field(n, "model", path, false) : "point";
+    if (model != "point") fail(n["model"], path + ".model", fmt::format("unknown tyre model '{}' (point)", model));
+    t.point = text_field(n, "point", path, true);
+    t.track = text_field(n, "track", path, false);
+    if (!t.track.empty() && t.track != "left" && t.track != "right")
+      fail(n["track"], path + ".track", "must be left or right (omit it for the only track)");
+    t.stiffness = required_number(n, "stiffness", path);
+    t.damping = optional_number(n, "damping", path, 0);
+    if (!(t.stiffness > 0)) fail(n["stiffness"], path + ".stiffness", "tyre stiffness must be positive");
+    if (t.damping < 0) fail(n["damping"], path + ".damping", "tyre damping must not be negative");
+    return t;
+  }
+
+  ChannelDesc parse_channel(const YAML::Node& key, const YAML::Node& n) {
+    ChannelDesc c;
+    c.name = key.as<std::string>();
+    const std::string path = "channels." + c.name;
+    c.where = ref(key, path);
+    if (!n.IsMap()) fail(n, path, "must be a mapping");
+    check_keys(n, path, {"quantity", "point", "body", "element", "tire", "axis", "dof"});
+    const std::string q = text_field(n, "quantity", path, true);
+    bool found = false;
+    for (int i = 0; i <= int(ChannelQuantity::total_tire_force); ++i)
+      if (q == channel_quantity_name(ChannelQuantity(i))) {
+        c.quantity = ChannelQuantity(i);
+        found = true;
+      }
+    if (!found)
+      fail(n["quantity"], path + ".quantity",
+           fmt::format("unknown quantity '{}' (displacement, velocity, acceleration, deflection, deflection_rate, "
+                       "force, dynamic_force, total_tire_force)", q));
+    int targets = 0;
+    for (const char* k : {"point", "body", "element", "tire"}) targets += n[k] ? 1 : 0;
+    if (c.quantity == ChannelQuantity::total_tire_force) {
+      if (targets != 0) fail(n, path, "total_tire_force takes no point, body, element or tire");
+      return c;
+    }
+    if (targets != 1) fail(n, path, "needs exactly one of point, body, element, tire");
+    c.point = text_field(n, "point", path, false);
+    c.body = text_field(n, "body", path, false);
+    c.element = text_field(n, "element", path, false);
+    c.tire = text_field(n, "tire", path, false);
+    if (n["axis"]) c.axis = axis(n["axis"], path + ".axis");
+    if (n["dof"]) c.dof = dof(n["dof"], path + ".dof");
+    const bool kinematic = c.quantity == ChannelQuantity::displacement || c.quantity == ChannelQuantity::velocity ||
+                           c.quantity == ChannelQuantity::acceleration;
+    if (kinematic && c.point.empty() && c.body.empty())
+      fail(n, path + ".quantity", fmt::format("'{}' applies to a point or a body", q));
+    if (!kinematic && (!c.point.empty() || !c.body.empty()))
+      fail(n, path + ".quantity", fmt::format("'{}' applies to an element or a tire", q));
+    if (c.quantity == ChannelQuantity::deflection_rate && c.element.empty())
+      fail(n, path + ".quantity", "deflection_rate applies to an element");
+    if (!c.body.empty() && !n["dof"]) fail(n, path + ".dof", "missing required field for a body channel");
+    return c;
+  }
+};
+
+}  // namespace
+
+ModelDescription parse_model(const std::string& yaml_text, const std::string& file, const ParameterOverrides& overrides) {
+  return Parser(file, overrides).parse(yaml_text);
+}
+
+ModelDescription load_model_description(const std::string& model, const ParameterOverrides& overrides) {
+  if (const BuiltinModelFile* builtin = find_builtin_model(model))
+    return parse_model(builtin->text, "builtin:" + builtin->name, overrides);
+  std::ifstream in(model);
+  if (!in) {
+    std::string names;
+    for (const auto& f : builtin_model_files()) names += (names.empty() ? "" : ", ") + f.name;
+    throw InputError(model, 0, "", fmt::format("no such model file, and no built-in model of that name (built-in: {})", names));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_model(ss.str(), model, overrides);
+}
+
+}  // namespace roughride

@@ -1,0 +1,93 @@
+#include "roughride/solve/modal.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <algorithm>
+#include <complex>
+
+#include "roughride/error.hpp"
+#include "roughride/solve/linearize.hpp"
+
+namespace roughride {
+
+ModalResult modal_analysis(const Model& model) {
+  const LinearModel lin = linearize(model);
+  const int n = model.dof();
+  ModalResult result;
+  result.ignored = lin.ignored;
+
+  Eigen::MatrixXd k = lin.stiffness;
+  for (std::size_t i = 0; i < model.elements.size(); ++i)
+    if (model.elements[i].law == ForceLaw::series)
+      k += model.elements[i].stiffness * model.element_rows.row(Eigen::Index(i)).transpose() *
+           model.element_rows.row(Eigen::Index(i));
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> undamped(k, model.mass);
+  if (undamped.info() != Eigen::Success) throw NumericalError("the undamped eigenproblem did not converge");
+
+  Eigen::EigenSolver<Eigen::MatrixXd> damped(lin.a);
+  if (damped.info() != Eigen::Success) throw NumericalError("the state-matrix eigenproblem did not converge");
+  const Eigen::VectorXcd lambda = damped.eigenvalues();
+  const Eigen::MatrixXcd vectors = damped.eigenvectors();
+  std::vector<bool> used(std::size_t(lambda.size()), false);
+  const Eigen::MatrixXcd mass_c = model.mass.cast<std::complex<double>>();
+
+  // Mode shapes and labels from the undamped problem.
+  std::vector<Eigen::VectorXd> phis;
+  for (int i = 0; i < n; ++i) {
+    Mode m;
+    m.index = i + 1;
+    m.undamped_hz = std::sqrt(std::max(undamped.eigenvalues()[i], 0.0)) / (2 * M_PI);
+    phis.push_back(undamped.eigenvectors().col(i));
+    m.shape = model.coordinate_map * phis.back();
+    Eigen::Index dom;
+    (model.full_inertia.array() * m.shape.array().square()).maxCoeff(&dom);
+    m.dominant = model.full_dof_names[std::size_t(dom)];
+    result.modes.push_back(std::move(m));
+  }
+
+  // Pair each undamped mode with an oscillatory state-matrix eigenvalue: the
+  // mass-weighted modal assurance criterion (MAC) of the shapes, discounted by
+  // the distance between |λ| and ω, matched greedily best-first over all
+  // pairs. Heavy, non-proportional damping rotates the damped shapes, so a
+  // mode-by-mode choice would steal partners.
+  struct Candidate { double score; int mode; Eigen::Index eig; };
+  std::vector<Candidate> candidates;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXcd phic = phis[std::size_t(i)].cast<std::complex<double>>();
+    const double w = 2 * M_PI * result.modes[std::size_t(i)].undamped_hz;
+    for (Eigen::Index kk = 0; kk < lambda.size(); ++kk) {
+      if (lambda[kk].imag() <= 1e-9 * std::abs(lambda[kk])) continue;
+      const Eigen::VectorXcd v = vectors.col(kk).head(n);
+      const double num = std::norm(phic.dot(mass_c * v));
+      const double den = std::real(phic.dot(mass_c * phic)) * std::real(v.dot(mass_c * v));
+      const double mac = den > 0 ? num / den : 0;
+      if (mac < 0.3) continue;
+      const double ratio = w > 0 ? std::abs(std::log(std::abs(lambda[kk]) / w)) : 0.0;
+      candidates.push_back({mac * std::exp(-2.0 * ratio), i, kk});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::vector<bool> mode_done(std::size_t(n), false);
+  for (const Candidate& c : candidates) {
+    if (mode_done[std::size_t(c.mode)] || used[std::size_t(c.eig)]) continue;
+    mode_done[std::size_t(c.mode)] = true;
+    used[std::size_t(c.eig)] = true;
+    const std::complex<double> l = lambda[c.eig];
+    result.modes[std::size_t(c.mode)].damped_hz = l.imag() / (2 * M_PI);
+    result.modes[std::size_t(c.mode)].damping_ratio = -l.real() / std::abs(l);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (mode_done[std::size_t(i)]) continue;
+    // Overdamped: no oscillatory eigenvalue of this shape. Report the modal
+    // (proportional-damping) estimate, at least 1.
+    const Eigen::VectorXd& phi = phis[std::size_t(i)];
+    const double w = 2 * M_PI * result.modes[std::size_t(i)].undamped_hz;
+    const double zeta = w > 0 ? phi.dot(lin.damping * phi) / (2 * w * phi.dot(model.mass * phi)) : 1.0;
+    result.modes[std::size_t(i)].damped_hz = 0;
+    result.modes[std::size_t(i)].damping_ratio = std::max(zeta, 1.0);
+  }
+  return result;
+}
+
+}  // namespace roughride

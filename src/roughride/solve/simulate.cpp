@@ -1,0 +1,314 @@
+#include "roughride/solve/simulate.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "dopri5.hpp"
+#include "roughride/error.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/static.hpp"
+
+namespace roughride {
+
+SolverKind parse_solver(const std::string& name) {
+  if (name == "dopri5" || name == "ode45") return SolverKind::dopri5;
+  if (name == "rk4") return SolverKind::rk4;
+  if (name == "implicit" || name == "bdf" || name == "cvode") return SolverKind::implicit;
+  throw InputError("", 0, "--solver", fmt::format("unknown solver '{}' (dopri5, rk4, implicit)", name));
+}
+
+const char* solver_name(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::dopri5: return "dopri5";
+    case SolverKind::rk4: return "rk4";
+    case SolverKind::implicit: return "implicit";
+  }
+  return "?";
+}
+
+namespace {
+
+// Evaluates the reported channels at an output instant and feeds the sink
+// and the running statistics (MuJoCo's engine_sensor).
+class Recorder {
+ public:
+  Recorder(const Model& model, const RoadContact& contact, const RoadProfile* road, const SimulationOptions& opt,
+           const StaticState& st, const SampleSink& sink, SimulationSummary& summary)
+      : model_(model), contact_(contact), road_(road), opt_(opt), st_(st), sink_(sink), summary_(summary), ws_(model),
+        dydt_(model.state_size()) {
+    for (int c : summary_.channels) (void)c;
+    values_.resize(summary_.channels.size());
+    stats_.resize(summary_.channels.size());
+    in_lift_off_.assign(model.tires.size(), false);
+    lift_samples_.assign(model.tires.size(), 0);
+    summary_.tires.resize(model.tires.size());
+    for (std::size_t i = 0; i < model.tires.size(); ++i) {
+      summary_.tires[i].static_load = st.tire_load[Eigen::Index(i)];
+      summary_.tires[i].min_load = st.tire_load[Eigen::Index(i)];
+    }
+  }
+
+  void record(double t, const double* y) {
+    compute_derivative(model_, contact_, opt_.speed, y, ws_, dydt_.data());
+    const int n = model_.dof();
+    Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n);
+    const double distance = y[2 * n + model_.internal_states];
+    for (std::size_t k = 0; k < summary_.channels.size(); ++k) {
+      const Channel& ch = model_.channels[std::size_t(summary_.channels[k])];
+      double v = 0;
+      const Eigen::Index i = ch.index;
+      switch (ch.source) {
+        case ChannelSource::kinematic: {
+          const auto row = model_.kinematic_rows.row(i);
+          if (ch.quantity == ChannelQuantity::displacement) v = row.dot(z - st_.z);
+          else if (ch.quantity == ChannelQuantity::velocity) v = row.dot(zd);
+          else v = row.dot(ws_.acceleration);
+          break;
+        }
+        case ChannelSource::element:
+          if (ch.quantity == ChannelQuantity::deflection) v = ws_.element_deflection[i] - st_.element_deflection[i];
+          else if (ch.quantity == ChannelQuantity::deflection_rate) v = ws_.element_rate[i];
+          else if (ch.quantity == ChannelQuantity::force) v = ws_.element_force[i];
+          else v = ws_.element_force[i] - st_.element_force[i];
+          break;
+        case ChannelSource::tire:
+          if (ch.quantity == ChannelQuantity::deflection) v = ws_.tire_deflection[i] - st_.tire_deflection[i];
+          else if (ch.quantity == ChannelQuantity::force) v = ws_.tire_load[i];
+          else v = st_.tire_load[i] - ws_.tire_load[i];  // = k·h + c·h' while in contact
+          break;
+        case ChannelSource::total_tire:
+          v = ws_.tire_load.sum();
+          break;
+      }
+      if (!std::isfinite(v))
+        throw NumericalError(fmt::format("channel '{}' is not finite at t = {:.6g} s: the integration diverged", ch.name, t));
+      values_[k] = v;
+      stats_[k].add(v);
+    }
+    for (std::size_t i = 0; i < model_.tires.size(); ++i) {
+      const double load = ws_.tire_load[Eigen::Index(i)];
+      TireContactSummary& s = summary_.tires[i];
+      s.min_load = std::min(s.min_load, load);
+      const bool lifted = load <= 0.0;
+      if (lifted) ++lift_samples_[i];
+      if (lifted && !in_lift_off_[i]) ++s.lift_off_events;
+      in_lift_off_[i] = lifted;
+    }
+    ++samples_;
+    if (sink_) sink_(t, (road_ ? road_->x0 : 0.0) + distance, values_);
+  }
+
+  void finish() {
+    summary_.samples = samples_;
+    for (auto& s : stats_) summary_.channel_stats.push_back(s.result());
+    for (std::size_t i = 0; i < model_.tires.size(); ++i)
+      summary_.tires[i].lift_off_share = samples_ ? double(lift_samples_[i]) / double(samples_) : 0.0;
+  }
+
+ private:
+  const Model& model_;
+  const RoadContact& contact_;
+  const RoadProfile* road_;
+  const SimulationOptions& opt_;
+  const StaticState& st_;
+  const SampleSink& sink_;
+  SimulationSummary& summary_;
+  Workspace ws_;
+  Eigen::VectorXd dydt_;
+  std::vector<double> values_;
+  std::vector<RunningStatistics> stats_;
+  std::vector<bool> in_lift_off_;
+  std::vector<std::size_t> lift_samples_;
+  std::size_t samples_ = 0;
+};
+
+void check_state(const Eigen::VectorXd& y, int n, double t) {
+  if (!y.allFinite() || y.head(n).cwiseAbs().maxCoeff() > 1e3)
+    throw NumericalError(fmt::format(
+        "the integration diverged at t = {:.6g} s (displacements beyond 1 km or not finite); the model may be unstable "
+        "or too stiff for the step size", t));
+}
+
+struct CvodeData {
+  const Model* model;
+  const RoadContact* contact;
+  double speed;
+  Workspace* ws;
+  std::string last_error;
+};
+
+int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* d = static_cast<CvodeData*>(user);
+  compute_derivative(*d->model, *d->contact, d->speed, N_VGetArrayPointer(y), *d->ws, N_VGetArrayPointer(ydot));
+  return 0;
+}
+
+void cvode_error(int code, const char* module, const char* function, char* msg, void* user) {
+  static_cast<CvodeData*>(user)->last_error = fmt::format("{} in {}: {}", module, function, msg);
+}
+
+// RAII for the SUNDIALS objects of one run.
+struct CvodeRun {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix a = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* mem = nullptr;
+  ~CvodeRun() {
+    if (mem) CVodeFree(&mem);
+    if (ls) SUNLinSolFree(ls);
+    if (a) SUNMatDestroy(a);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+void check_cvode(int flag, const char* what, const CvodeData& data) {
+  if (flag < 0)
+    throw NumericalError(fmt::format("implicit solver failed ({}: {}){}", what, CVodeGetReturnFlagName(flag),
+                                     data.last_error.empty() ? "" : ": " + data.last_error));
+}
+
+}  // namespace
+
+SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
+                           const SampleSink& sink) {
+  if (!(opt.speed > 0)) throw InputError("", 0, "--speed", "speed must be positive");
+  if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
+  if (!(opt.rtol > 0) || !(opt.atol > 0)) throw InputError("", 0, "--rtol", "tolerances must be positive");
+  if (road && (road->samples() == 0 || !(road->dx > 0))) throw InputError(road->source, 0, "", "the road profile is empty");
+
+  SimulationSummary summary;
+  summary.channels = opt.channels;
+  if (summary.channels.empty())
+    for (std::size_t i = 0; i < model.channels.size(); ++i) summary.channels.push_back(int(i));
+
+  const RoadContact contact = make_road_contact(model, road);
+  Eigen::VectorXd road0 = Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
+  if (road)
+    for (std::size_t i = 0; i < model.tires.size(); ++i)
+      road0[Eigen::Index(i)] = sample_track(*road, contact.tire_track[i], -model.tires[i].offset).elevation;
+  summary.initial_static = solve_static(model, road0);
+  const StaticState& st = summary.initial_static;
+
+  const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
+  const double duration = opt.duration > 0 ? opt.duration : travel / opt.speed;
+  if (!(duration > 0)) throw InputError("", 0, "--duration", "nothing to simulate: give a road or a duration");
+  summary.duration = duration;
+
+  const int n = model.dof();
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(model.state_size());
+  y0.head(n) = st.z;
+  if (opt.initial_offset.size() == n) y0.head(n) += opt.initial_offset;
+  y0.segment(2 * n, model.internal_states) = st.internal;
+
+  const double road_step = road ? road->dx / opt.speed : duration / 10.0;
+  const double max_step = opt.max_step > 0 ? opt.max_step : std::min(road_step, duration / 10.0);
+  const std::size_t samples = std::size_t(std::floor(duration * opt.rate + 1e-9)) + 1;
+  const auto output_time = [&](std::size_t k) { return std::min(double(k) / opt.rate, duration); };
+
+  Recorder recorder(model, contact, road, opt, st, sink, summary);
+  Workspace ws(model);
+  auto rhs = [&](double, const double* y, double* dydt) { compute_derivative(model, contact, opt.speed, y, ws, dydt); };
+  Eigen::VectorXd out(model.state_size());
+  recorder.record(0.0, y0.data());
+
+  switch (opt.solver) {
+    case SolverKind::dopri5: {
+      detail::Dopri5 integrator(model.state_size(), opt.rtol, opt.atol, max_step);
+      integrator.start(rhs, 0.0, y0, duration);
+      const double h_fixed = opt.step > 0 ? opt.step : max_step;
+      for (std::size_t k = 1; k < samples; ++k) {
+        const double tk = output_time(k);
+        while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
+          if (opt.fixed_step) {
+            integrator.fixed_step(rhs, std::min(h_fixed, duration - integrator.t()));
+          } else if (!integrator.step(rhs)) {
+            throw NumericalError(fmt::format(
+                "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
+                "(try --solver implicit)", integrator.t()));
+          }
+          check_state(integrator.y(), n, integrator.t());
+        }
+        integrator.interpolate(tk, out.data());
+        recorder.record(tk, out.data());
+      }
+      summary.steps = std::size_t(integrator.steps());
+      summary.rejected_steps = std::size_t(integrator.rejected());
+      summary.rhs_evaluations = std::size_t(integrator.evaluations());
+      break;
+    }
+    case SolverKind::rk4: {
+      double h = opt.step;
+      if (!(h > 0)) {
+        const double interval = 1.0 / opt.rate;
+        h = interval / std::ceil(interval / road_step - 1e-9);
+      }
+      detail::Rk4 integrator(model.state_size());
+      integrator.start(rhs, 0.0, y0);
+      long j = 0;
+      for (std::size_t k = 1; k < samples; ++k) {
+        const double tk = output_time(k);
+        while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
+          ++j;
+          const double t_next = std::min(double(j) * h, duration);
+          integrator.step(rhs, t_next - integrator.t());
+          check_state(integrator.y(), n, integrator.t());
+        }
+        integrator.interpolate(tk, out.data());
+        recorder.record(tk, out.data());
+      }
+      summary.steps = std::size_t(integrator.steps());
+      summary.rhs_evaluations = std::size_t(integrator.evaluations());
+      break;
+    }
+    case SolverKind::implicit: {
+      CvodeData data{&model, &contact, opt.speed, &ws, {}};
+      CvodeRun run;
+      if (SUNContext_Create(nullptr, &run.ctx) != 0) throw NumericalError("cannot create a SUNDIALS context");
+      const sunindextype size = model.state_size();
+      run.y = N_VNew_Serial(size, run.ctx);
+      std::copy(y0.data(), y0.data() + size, N_VGetArrayPointer(run.y));
+      run.mem = CVodeCreate(CV_BDF, run.ctx);
+      if (!run.mem) throw NumericalError("cannot create the CVODE solver");
+      CVodeSetErrHandlerFn(run.mem, cvode_error, &data);
+      check_cvode(CVodeInit(run.mem, cvode_rhs, 0.0, run.y), "CVodeInit", data);
+      check_cvode(CVodeSStolerances(run.mem, opt.rtol, opt.atol), "CVodeSStolerances", data);
+      check_cvode(CVodeSetUserData(run.mem, &data), "CVodeSetUserData", data);
+      run.a = SUNDenseMatrix(size, size, run.ctx);
+      run.ls = SUNLinSol_Dense(run.y, run.a, run.ctx);
+      check_cvode(CVodeSetLinearSolver(run.mem, run.ls, run.a), "CVodeSetLinearSolver", data);
+      check_cvode(CVodeSetMaxStep(run.mem, max_step), "CVodeSetMaxStep", data);
+      check_cvode(CVodeSetStopTime(run.mem, duration), "CVodeSetStopTime", data);
+      check_cvode(CVodeSetMaxNumSteps(run.mem, 100000000L), "CVodeSetMaxNumSteps", data);
+      for (std::size_t k = 1; k < samples; ++k) {
+        const double tk = output_time(k);
+        sunrealtype t_reached = 0;
+        check_cvode(CVode(run.mem, tk, run.y, &t_reached, CV_NORMAL), "CVode", data);
+        Eigen::Map<const Eigen::VectorXd> yk(N_VGetArrayPointer(run.y), size);
+        check_state(yk, n, tk);
+        recorder.record(tk, yk.data());
+      }
+      long steps = 0, evals = 0, fails = 0;
+      CVodeGetNumSteps(run.mem, &steps);
+      CVodeGetNumRhsEvals(run.mem, &evals);
+      CVodeGetNumErrTestFails(run.mem, &fails);
+      summary.steps = std::size_t(steps);
+      summary.rhs_evaluations = std::size_t(evals);
+      summary.rejected_steps = std::size_t(fails);
+      break;
+    }
+  }
+  recorder.finish();
+  return summary;
+}
+
+}  // namespace roughride

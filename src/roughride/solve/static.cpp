@@ -1,0 +1,121 @@
+#include "roughride/solve/static.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "roughride/error.hpp"
+#include "roughride/solve/forces.hpp"
+
+namespace roughride {
+namespace {
+
+// Static force and tangent of one element: dampers, series elements and
+// friction carry no static load.
+double static_force(const Model& model, const ForceElement& e, double d, double* tangent) {
+  *tangent = 0;
+  switch (e.law) {
+    case ForceLaw::linear:
+      *tangent = e.stiffness;
+      return e.preload + e.stiffness * d;
+    case ForceLaw::curve: {
+      double f = e.preload;
+      if (e.curve_d_count)
+        f += interpolate_table(&model.curve_x[e.curve_d_begin], &model.curve_f[e.curve_d_begin], e.curve_d_count, d, tangent);
+      if (e.curve_v_count)
+        f += interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, 0.0);
+      return f;
+    }
+    case ForceLaw::bump_stop: {
+      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
+      if (penetration <= 0) return 0.0;
+      *tangent = e.stiffness;
+      return e.side * e.stiffness * penetration;
+    }
+    case ForceLaw::series:
+    case ForceLaw::friction:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+struct Residual {
+  Eigen::VectorXd r;
+  Eigen::VectorXd d, f, h, load;
+};
+
+Residual residual(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road) {
+  Residual out;
+  out.d = model.element_rows * z;
+  out.f.resize(out.d.size());
+  for (Eigen::Index i = 0; i < out.d.size(); ++i) {
+    double t;
+    out.f[i] = static_force(model, model.elements[std::size_t(i)], out.d[i], &t);
+  }
+  out.h = model.tire_rows * z - road;
+  out.load.resize(out.h.size());
+  for (Eigen::Index i = 0; i < out.h.size(); ++i)
+    out.load[i] = std::max(0.0, -model.tires[std::size_t(i)].stiffness * out.h[i]);
+  out.r = model.gravity_force - model.element_rows.transpose() * out.f + model.tire_rows.transpose() * out.load;
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road) {
+  const Eigen::VectorXd d = model.element_rows * z;
+  Eigen::VectorXd kd(d.size());
+  for (Eigen::Index i = 0; i < d.size(); ++i) static_force(model, model.elements[std::size_t(i)], d[i], &kd[i]);
+  Eigen::MatrixXd k = model.element_rows.transpose() * kd.asDiagonal() * model.element_rows;
+  const Eigen::VectorXd h = model.tire_rows * z - (road.size() ? road : Eigen::VectorXd::Zero(model.tire_rows.rows()));
+  Eigen::VectorXd kt(h.size());
+  for (Eigen::Index i = 0; i < h.size(); ++i) kt[i] = h[i] <= 0 ? model.tires[std::size_t(i)].stiffness : 0.0;
+  k += model.tire_rows.transpose() * kt.asDiagonal() * model.tire_rows;
+  return k;
+}
+
+StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevation) {
+  const Eigen::VectorXd road =
+      road_elevation.size() ? road_elevation : Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(model.dof());
+  Residual res = residual(model, z, road);
+  const double scale = model.gravity_force.norm() + 1.0;
+  bool converged = false;
+  for (int iter = 0; iter < 100 && !converged; ++iter) {
+    const Eigen::MatrixXd k = tangent_stiffness(model, z, road);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(k);
+    if (!lu.isInvertible())
+      throw NumericalError("the tangent stiffness is singular (a body without support, or all its tyres off the ground)");
+    const Eigen::VectorXd step = lu.solve(res.r);
+    // Damped Newton: halve the step until the residual falls (piecewise
+    // force laws such as bump stops and tyre lift-off make plain Newton cycle).
+    double alpha = 1.0;
+    Residual trial = residual(model, z + step, road);
+    for (int k2 = 0; k2 < 40 && trial.r.norm() > res.r.norm() && trial.r.norm() > 1e-12 * scale; ++k2) {
+      alpha *= 0.5;
+      trial = residual(model, z + alpha * step, road);
+    }
+    z += alpha * step;
+    res = std::move(trial);
+    converged = res.r.norm() <= 1e-10 * scale && alpha * step.norm() <= 1e-12 * (1.0 + z.norm());
+    if (res.r.norm() <= 1e-13 * scale) converged = true;
+  }
+  if (!converged)
+    throw NumericalError(fmt::format("Newton iteration for static equilibrium did not converge (residual {:.3g} N)", res.r.norm()));
+  if (!z.allFinite()) throw NumericalError("static equilibrium is not finite");
+
+  StaticState s;
+  s.z = z;
+  s.internal = Eigen::VectorXd::Zero(model.internal_states);
+  for (std::size_t i = 0; i < model.elements.size(); ++i)
+    if (model.elements[i].internal_state >= 0) s.internal[model.elements[i].internal_state] = res.d[Eigen::Index(i)];
+  s.element_deflection = res.d;
+  s.element_force = res.f;
+  s.tire_deflection = res.h;
+  s.tire_load = res.load;
+  s.road_elevation = road;
+  return s;
+}
+
+}  // namespace roughride
