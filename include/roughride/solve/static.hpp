@@ -13,8 +13,10 @@ namespace roughride {
 // Throws NumericalError when no equilibrium exists (e.g. a rigid-body mode).
 StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevation = {});
 
-// Tangent stiffness at z (N/m) of elements and tyres in contact, friction
-// excluded. Used by the static solver, the modal analysis and linearisation.
-Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road_elevation);
+// Tangent stiffness at z (N/m) of the elements (friction excluded) and of
+// every tyre as if in contact. Newton with it converges to the same root when
+// a tyre is off the ground (the residual is exact), and a wheel that starts
+// above a dip in the road does not make the first iteration singular.
+Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z);
 
 }  // namespace roughride

@@ -387,7 +387,7 @@ class Compiler {
   // A coordinate with no stiffness behind it (all tyres touching, friction
   // ignored) would drift away: report the body instead of failing in Newton.
   void check_support() {
-    const Eigen::MatrixXd k = tangent_stiffness(m_, Eigen::VectorXd::Zero(m_.dof()), Eigen::VectorXd::Zero(Eigen::Index(m_.tires.size())));
+    const Eigen::MatrixXd k = tangent_stiffness(m_, Eigen::VectorXd::Zero(m_.dof()));
     // Mass-normalised so the threshold does not depend on units of rotation.
     const Eigen::MatrixXd l = m_.mass.llt().matrixL();
     const Eigen::MatrixXd linv = l.inverse();

@@ -63,14 +63,13 @@ Residual residual(const Model& model, const Eigen::VectorXd& z, const Eigen::Vec
 
 }  // namespace
 
-Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road) {
+Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z) {
   const Eigen::VectorXd d = model.element_rows * z;
   Eigen::VectorXd kd(d.size());
   for (Eigen::Index i = 0; i < d.size(); ++i) static_force(model, model.elements[std::size_t(i)], d[i], &kd[i]);
   Eigen::MatrixXd k = model.element_rows.transpose() * kd.asDiagonal() * model.element_rows;
-  const Eigen::VectorXd h = model.tire_rows * z - (road.size() ? road : Eigen::VectorXd::Zero(model.tire_rows.rows()));
-  Eigen::VectorXd kt(h.size());
-  for (Eigen::Index i = 0; i < h.size(); ++i) kt[i] = h[i] <= 0 ? model.tires[std::size_t(i)].stiffness : 0.0;
+  Eigen::VectorXd kt(model.tire_rows.rows());
+  for (Eigen::Index i = 0; i < kt.size(); ++i) kt[i] = model.tires[std::size_t(i)].stiffness;
   k += model.tire_rows.transpose() * kt.asDiagonal() * model.tire_rows;
   return k;
 }
@@ -83,7 +82,7 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
   const double scale = model.gravity_force.norm() + 1.0;
   bool converged = false;
   for (int iter = 0; iter < 100 && !converged; ++iter) {
-    const Eigen::MatrixXd k = tangent_stiffness(model, z, road);
+    const Eigen::MatrixXd k = tangent_stiffness(model, z);
     Eigen::FullPivLU<Eigen::MatrixXd> lu(k);
     if (!lu.isInvertible())
       throw NumericalError("the tangent stiffness is singular (a body without support, or all its tyres off the ground)");

@@ -1,0 +1,187 @@
+// Frequency-domain ride analysis of a linearised model on a random road
+// (issue 4; models.md §3, roads.md §1–4, human-vibration.md §1, §3):
+// transfer functions from every tyre's road input to every channel, the
+// road's input spectral matrix with wheelbase delays and track coherence,
+// output PSDs, their standard deviations, one-third-octave band r.m.s., ISO
+// 2631-1 weighted r.m.s. and the 1978 boundaries. Method and design choices:
+// docs/frequency-domain.md.
+//
+// Units: frequencies f in Hz, ω in rad/s, speeds in m/s, road displacement in
+// m; a channel's PSD in unit²/Hz (one-sided), its r.m.s. in its unit.
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "roughride/assess/weighting.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/road/generate.hpp"
+#include "roughride/road/psd.hpp"
+#include "roughride/solve/linearize.hpp"
+
+namespace roughride {
+
+// ---- Frequency grid ---------------------------------------------------------
+
+// `points` (≥ 2) log-spaced frequencies from f_min to f_max (Hz), both included.
+// Throws InputError unless 0 < f_min < f_max.
+std::vector<double> log_frequency_grid(double f_min, double f_max, int points);
+// ∫ y df over a grid of increasing f by the trapezoid rule in ln f
+// (∫ y·f d(ln f)): exact for power laws y ∝ f^-1, and on a log grid the same
+// relative resolution at every frequency.
+double integrate_log_trapezoid(std::span<const double> f, std::span<const double> y);
+
+// ---- Transfer functions -----------------------------------------------------
+
+// Evaluates the LinearModel's frequency responses in O(n²) per frequency
+// instead of the O(n³) LU of frequency_response(): A = Q·H·Qᵀ (orthogonal
+// Hessenberg reduction, once), then (jωI − H) is Hessenberg and solved by
+// Gaussian elimination with partial pivoting in O(n²). Unlike an eigenvector
+// basis this stays accurate for defective or nearly defective A.
+class FrequencyResponseEngine {
+ public:
+  explicit FrequencyResponseEngine(const LinearModel& lin);
+
+  int channels() const { return int(d_road_.rows()); }
+  int tyres() const { return int(d_road_.cols()); }
+
+  // H(channel, tyre) at ω (rad/s): channel per metre of road displacement at
+  // that tyre alone (as frequency_response()).
+  Eigen::MatrixXcd tyre_response(double omega) const;
+  // Channel responses to combined inputs: column k of `weights` (tyres × m)
+  // gives each tyre's complex road amplitude; out (channels × m) = H·weights.
+  void combined_response(double omega, const Eigen::MatrixXcd& weights, Eigen::MatrixXcd& out) const;
+
+ private:
+  Eigen::MatrixXd h_;                   // upper Hessenberg form of A
+  Eigen::MatrixXd qt_road_, qt_rate_;   // Qᵀ·B_road, Qᵀ·B_rate
+  Eigen::MatrixXd c_state_, c_rate_;    // channel rows on x and x', times Q
+  Eigen::MatrixXd d_road_, d_rate_;     // direct feed-through of r and r'
+  mutable Eigen::MatrixXcd work_, rhs_;  // scratch (not thread-safe; copy the engine per thread)
+};
+
+// ---- Road input --------------------------------------------------------------
+
+struct RoadInput {
+  RoadPsd psd;                // the road displacement PSD Gd(n)
+  // Coherence between the two tracks. A model's tyres on track "" or "left"
+  // read the first track, "right" the second; a one-track model ignores it.
+  // Parametric coherence takes its waviness from the PSD unless w was given.
+  CoherenceModel coherence;
+};
+
+// Each tyre's input delay offset/speed (s), behind the front-most tyre.
+std::vector<double> tyre_delays(const Model& model, double speed);
+
+// Input spectral matrix S_rr(f) (tyres × tyres, Hermitian, one-sided m²/Hz)
+// at time frequency f for a vehicle at `speed`: S_ik = G(f)·c_ik·e^(−jω(τi − τk)),
+// G(f) = Gd(f/v)/v, c_ik = 1 on the same track and √γ²(f/v) between tracks
+// (the coherence function taken real: no phase between the tracks at equal
+// distance, as roughride's road generator realises it).
+Eigen::MatrixXcd road_input_spectrum(const Model& model, const RoadInput& road, double speed, double f_hz);
+
+// ---- Spectral analysis ---------------------------------------------------------
+
+struct SpectralOptions {
+  double speed = 0;              // m/s (> 0)
+  double f_min = 0.1, f_max = 80.0;  // Hz, the band σ is integrated over
+  int points = 2000;             // log-spaced frequencies in the band
+  std::vector<int> channels;     // indices into Model::channels; empty = all
+  // Per Model::channels entry, the ISO 2631-1 weighting of an acceleration
+  // channel (nullopt: none). Empty = acceleration_weightings(model).
+  std::vector<std::optional<Weighting>> weightings;
+  // Channel compared with the ISO 2631 (1978) boundaries: index into
+  // Model::channels; -1 = automatic (seat_channel()), -2 = none.
+  int seat_channel = -1;
+  bool keep_psd = true;          // store each channel's PSD in the result
+};
+
+struct ThirdOctaveValue {
+  double nominal_hz = 0;  // preferred band name (0.5, 0.63, …, 80)
+  double center_hz = 0;   // exact centre 10^(k/10)
+  double rms = 0;         // unit; the part of the band inside [f_min, f_max]
+};
+
+struct ChannelSpectrum {
+  int channel = -1;  // index into Model::channels
+  std::string name, unit;
+  ChannelQuantity quantity = ChannelQuantity::displacement;
+  std::vector<double> psd;  // unit²/Hz at SpectralResult::frequency (if keep_psd)
+  double rms = 0;           // σ = √∫ PSD df over the band
+  std::vector<ThirdOctaveValue> third_octave;
+  std::optional<Weighting> weighting;  // acceleration channels
+  double aw = 0;            // ISO 2631-1 weighted r.m.s. √∫ |W|²·PSD df over the band
+};
+
+// One-third-octave r.m.s. of the seat against the ISO 2631 (1978)
+// fatigue-decreased proficiency boundary for 1 h and 8 h (bands 1–80 Hz
+// inside the analysis band).
+struct Boundary1978Comparison {
+  int channel = -1;
+  std::string name;
+  struct Band {
+    double nominal_hz = 0, rms = 0;   // m/s²
+    double limit_1h = 0, limit_8h = 0;  // m/s²
+  };
+  std::vector<Band> bands;
+  double ratio_1h = 0, ratio_8h = 0;  // max over bands of rms / limit
+  double worst_band_hz = 0;           // band of the largest ratio
+  bool exceeded_1h = false, exceeded_8h = false;
+};
+
+// Gaussian estimate of tyre lift-off: the dynamic tyre force (k·h + c·h')
+// exceeds the static load with probability ½·erfc(F_static / (σ·√2)).
+struct TyreLoadEstimate {
+  std::string name;
+  double static_load = 0;       // N
+  double dynamic_rms = 0;       // N, σ of k·h + c·h' over the band
+  double lift_off_probability = 0;
+};
+
+struct SpectralResult {
+  double speed = 0;                    // m/s
+  double f_min = 0, f_max = 0;         // Hz
+  std::vector<double> frequency;       // Hz, the grid
+  std::vector<ChannelSpectrum> channels;
+  std::optional<Boundary1978Comparison> iso2631_1978;
+  std::vector<TyreLoadEstimate> tyres;
+  std::vector<std::string> ignored;    // nonlinearities the linearisation left out
+};
+
+// Full analysis. Throws InputError for bad options (speed, band, channel).
+SpectralResult spectral_analysis(const Model& model, const RoadInput& road, const SpectralOptions& options);
+// The same with a linearisation and engine computed once (speed sweeps).
+SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, const FrequencyResponseEngine& engine,
+                                 const RoadInput& road, const SpectralOptions& options);
+
+// ISO 2631-1 weighting per channel: acceleration channels only; Wk for
+// vertical (z) translation, Wd for x/y, We for rotations. With the model
+// description the direction comes from the channel's axis or DOF; without it,
+// from the name (".ax"/".ay" → Wd) and unit ("rad…" → We), else Wk.
+std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model,
+                                                              const ModelDescription* description = nullptr);
+// The automatic seat channel: the first Wk-weighted channel whose name starts
+// with "seat", else the first Wk-weighted channel; -1 if none.
+int seat_channel(const Model& model, const std::vector<std::optional<Weighting>>& weightings);
+
+// Lateral distance (m) between the model's left and right tyres (mean over
+// tyre pairs), 0 for a one-track model.
+double model_track_width(const ModelDescription& description);
+
+// ---- Single frequency response function ------------------------------------------
+
+struct FrfCurve {
+  std::vector<double> frequency;              // Hz
+  std::vector<std::complex<double>> response; // channel unit per m of road
+};
+// Response of `channel` to a unit road displacement at tyre `tyre` alone; or,
+// with tyre = -1, to one road under every tyre with the delays offset/speed
+// (the wheelbase filter included; both tracks identical).
+FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, double f_min, double f_max,
+                     int points);
+
+}  // namespace roughride
