@@ -2,6 +2,7 @@
 // Implementation: src/roughride/signal/spectrum.cpp (KissFFT, double).
 #pragma once
 
+#include <complex>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -26,5 +27,37 @@ Spectrum periodogram(std::span<const double> x, double fs, std::size_t pad_to = 
 
 // Single-sided amplitude spectrum |X(f)|: a sine of amplitude A shows A.
 Spectrum amplitude_spectrum(std::span<const double> x, double fs);
+
+// ---- Additions (road-profile issue) -------------------------------------
+
+// What Welch removes from each segment before windowing. Profiles with a real
+// grade use `linear`: a straight line is not roughness, and leaks into every
+// low-frequency bin through the window.
+enum class Detrend { none, mean, linear };
+
+// Welch PSD as above with a chosen per-segment detrend.
+Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_length, Detrend detrend);
+
+// Magnitude-squared coherence |Pxy|² / (Pxx·Pyy) by Welch averaging (Hann,
+// 50 % overlap, mean removed per segment); x and y of equal length. Values in
+// [0, 1]; biased upwards by about 1/(number of segments) where the true
+// coherence is small.
+Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, double fs,
+                         std::size_t segment_length);
+
+// Forward real FFT, unnormalised: X[k] = Σ x[j]·exp(−2πi·jk/n), k = 0 .. n/2
+// (n/2 + 1 values). Any length; even lengths use the half-size complex trick.
+std::vector<std::complex<double>> rfft(std::span<const double> x);
+
+// Inverse of rfft for a real signal of even length n from its n/2 + 1
+// one-sided coefficients, normalised by 1/n (numpy.fft.irfft convention):
+// x[j] = (1/n)·[X0 + X_{n/2}(−1)^j + 2·Re Σ_{k=1}^{n/2−1} X_k·exp(2πi·jk/n)].
+// Imaginary parts of X0 and X_{n/2} are ignored. Throws std::invalid_argument
+// for odd n or a wrong coefficient count.
+std::vector<double> irfft(std::span<const std::complex<double>> half, std::size_t n);
+
+// Smallest even size >= n whose only prime factors are 2, 3 and 5 (fast for
+// KissFFT's mixed-radix butterflies).
+std::size_t fft_fast_size(std::size_t n);
 
 }  // namespace roughride

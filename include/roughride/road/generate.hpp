@@ -1,0 +1,94 @@
+// Synthetic road profiles (roads.md §3, §4): random roads from a PSD by the
+// sum of sinusoids (inverse FFT with random phases) or, for the off-road
+// rational PSD, by its shaping filter driven by white noise; two tracks with
+// an exactly realised coherence; deterministic features and simulation
+// lead-in/out. Implementation: src/roughride/road/generate.cpp, features.cpp.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "roughride/road/profile.hpp"
+#include "roughride/road/psd.hpp"
+
+namespace roughride {
+
+// Coherence γ²(n) between the left and right tracks (roads.md §3).
+struct CoherenceModel {
+  enum class Kind { none, full, piecewise, parametric } kind = Kind::none;
+  double n1 = 0.0;         // piecewise: transition spatial frequency, cycles/m
+  double omega_p = 3.0;    // parametric: Ωp, rad/m
+  double p = 1.3;          // parametric: exponent p
+  double a = 1.0;          // parametric: exponent of the track width
+  double w = 2.0;          // parametric: waviness (from the PSD unless given)
+  bool w_given = false;
+  double track_width = 1.8;  // m (parametric)
+
+  // γ² at spatial frequency n (cycles/m), in [0, 1].
+  double gamma2(double n) const;
+};
+
+// "none", "full", "piecewise:n1=0.08", "parametric:class=C[,a=1][,w=2]",
+// "parametric:omega_p=3.0,p=1.3". track_width in m. Throws InputError.
+CoherenceModel parse_coherence(const std::string& spec, double track_width);
+
+struct GenerateOptions {
+  double length = 1000.0;   // m
+  double dx = 0.05;         // m
+  int tracks = 1;           // 1 ("z") or 2 ("left", "right")
+  CoherenceModel coherence; // for two tracks
+  // Band in cycles/m; n_max <= 0 means the Nyquist frequency 1/(2·dx);
+  // n_min < 0 means the default: 0.011 (ISO 8608 band) for iso8608/powerlaw,
+  // the lowest frequency of the record for hac and tables.
+  double n_min = -1.0;
+  double n_max = 0.0;
+  std::uint64_t seed = 1;
+  // "fft" (sum of sinusoids) or "filter" (hac only: the shaping filter driven
+  // by white noise, exact discretisation; coherence none or full only).
+  std::string method = "fft";
+};
+
+// Random profile with the given PSD. Deterministic for a fixed seed on every
+// machine: std::mt19937_64 (its output sequence is fixed by the C++
+// standard) with our own uniform and normal transforms (the std
+// distributions are implementation-defined). Samples at x = 0, dx, …, length.
+RoadProfile generate_profile(const RoadPsd& psd, const GenerateOptions& options);
+
+// All-zero profile ("flat" road) of the given length, interval and track count.
+RoadProfile flat_profile(double length, double dx, int tracks);
+
+// ---- Deterministic features ---------------------------------------------
+// Spec strings (distances in m, heights in m; `track=left|right|z|both`,
+// default both):
+//   bump:at=50,height=0.08,length=3.7[,shape=cosine|trapezoid|circular][,ramp=R]
+//   pothole:at=..,depth=..,length=..[,shape=..]         (a negative bump)
+//   step:at=..,height=..                                 (elevation change)
+//   ramp:at=..,grade=..[,length=..]                      (grade change, m/m)
+//   markers:from=20,every=2,height=0.045,length=0.1[,count=N|to=X][,shape=..]
+//   leadin:length=30[,ramp=10]    flat approach + ramp to each track's start elevation
+//   leadout:length=30[,ramp=10]   ramp back to zero + flat run-out
+// `at`/`from` are profile distances (the x column). cosine is the
+// haversine h/2·(1 − cos 2πu/L); trapezoid ramps over `ramp` (default L/4);
+// circular is the circular segment of chord L and height h.
+struct RoadFeature {
+  std::string kind;
+  std::string spec;
+  double at = 0, height = 0, length = 0, grade = 0, every = 0, ramp = -1, to = -1;
+  long count = -1;
+  std::string shape = "cosine";
+  std::string track = "both";
+};
+RoadFeature parse_feature(const std::string& spec);
+// Adds the feature to the profile in place (leadin/leadout extend it and move x0).
+void apply_feature(RoadProfile& road, const RoadFeature& feature);
+// Distance (m) where the feature ends, for sizing a feature-only road.
+double feature_end(const RoadFeature& feature);
+
+// Simulation lead-in/out: prepends `flat` m of zero elevation and a `ramp` m
+// linear ramp to each track's first elevation; appends the mirror image at
+// the end. x0 moves back so the original samples keep their distances.
+void add_lead_in(RoadProfile& road, double flat, double ramp);
+void add_lead_out(RoadProfile& road, double flat, double ramp);
+
+}  // namespace roughride

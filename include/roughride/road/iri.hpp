@@ -1,0 +1,76 @@
+// International Roughness Index per ASTM E1926 (roads.md §5): the golden
+// quarter car (models.md §2) driven at 80 km/h over the profile, smoothed by a
+// 250 mm moving average where the sample interval is shorter, with the exact
+// discrete state transition over one sample interval.
+// Implementation: src/roughride/road/iri.cpp.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "roughride/road/profile.hpp"
+
+namespace roughride {
+
+// Golden car, per unit sprung mass (models.md §2).
+struct GoldenCar {
+  double kt = 653.0;  // tyre stiffness / ms, 1/s²
+  double ks = 63.3;   // suspension stiffness / ms, 1/s²
+  double cs = 6.0;    // suspension damping / ms, 1/s
+  double mu = 0.15;   // unsprung / sprung mass ratio, -
+};
+
+struct IriOptions {
+  double speed = 80.0 / 3.6;     // m/s, the reference speed
+  double base_length = 0.25;     // m, moving-average base (ASTM: 250 mm)
+  double init_length = 11.0;     // m, distance whose mean slope initialises both masses
+  GoldenCar car;
+};
+
+// IRI of one elevation series (m, uniform interval dx in m), in m/km (= mm/m).
+// Works on the samples in place. The moving average spans
+// k = max(1, round(base_length/dx)) samples, so it only acts when dx is
+// shorter than the base (ASTM E1926's integer rule). Throws InputError when
+// the series is shorter than k + 1 samples.
+double iri(std::span<const double> z, double dx, const IriOptions& options = {});
+
+// IRI of track `track` (index into road.tracks), m/km.
+double iri(const RoadProfile& road, int track, const IriOptions& options = {});
+
+// Half-car Roughness Index: the IRI of the point-by-point mean of the two
+// tracks, computed without forming the mean profile. m/km.
+double hri(const RoadProfile& road, const IriOptions& options = {});
+
+// Mean of the left and right IRI, m/km.
+double mri(const RoadProfile& road, const IriOptions& options = {});
+
+struct IriSegment {
+  double start_m = 0;  // m, distance of the segment start (profile coordinates: x0 + ...)
+  double end_m = 0;    // m
+  double iri = 0;      // m/km
+};
+
+// IRI per consecutive segment of `segment_length` m: one continuous run of
+// the golden car over the whole series (initialised once, as ASTM E1926
+// reports intervals), the rectified slope averaged per segment. The last
+// segment may be shorter; one shorter than a sample interval is dropped.
+std::vector<IriSegment> iri_segments(std::span<const double> z, double dx, double segment_length,
+                                     double x0 = 0.0, const IriOptions& options = {});
+std::vector<IriSegment> iri_segments(const RoadProfile& road, int track, double segment_length,
+                                     const IriOptions& options = {});
+// Segments of the HRI (mean of two tracks).
+std::vector<IriSegment> hri_segments(const RoadProfile& road, double segment_length,
+                                     const IriOptions& options = {});
+
+// Discrete golden-car model used by iri(): state [zs', zs_dot', zu', zu_dot']
+// (x-derivatives of the displacements, driven by the profile slope), with
+// state transition ST = exp(A·dx/v) and input vector PR over one interval of
+// constant slope. Exposed for tests and for the simulator's cross-checks.
+struct GoldenCarDiscrete {
+  double st[4][4];
+  double pr[4];
+};
+GoldenCarDiscrete golden_car_discrete(double dx, const IriOptions& options = {});
+
+}  // namespace roughride

@@ -1,0 +1,148 @@
+#include "roughride/road/analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "roughride/error.hpp"
+#include "roughride/road/psd.hpp"
+
+namespace roughride {
+
+Statistics profile_statistics(std::span<const double> z, bool detrend) {
+  if (!detrend || z.size() < 2) return compute_statistics(z);
+  // Residual about the least-squares line, formed on the fly in each pass so
+  // the samples are never copied (a 1000 km profile is 160 MB per track).
+  const std::size_t n = z.size();
+  double mean = 0;
+  for (double v : z) mean += v;
+  mean /= double(n);
+  const double c = 0.5 * double(n - 1);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = double(i) - c;
+    sxy += t * (z[i] - mean);
+    sxx += t * t;
+  }
+  const double slope = sxy / sxx;
+  auto residual = [&](std::size_t i) { return z[i] - mean - slope * (double(i) - c); };
+  RunningStatistics acc;
+  for (std::size_t i = 0; i < n; ++i) acc.add(residual(i));
+  Statistics s = acc.result();
+  double sum_abs = 0;
+  for (std::size_t i = 0; i < n; ++i) sum_abs += std::abs(residual(i) - s.mean);
+  s.ra = sum_abs / double(n);
+  return s;
+}
+
+Spectrum profile_psd(std::span<const double> z, double dx, std::size_t segment_samples, bool detrend) {
+  if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
+  if (segment_samples == 0) {
+    const double target = 256.0 / dx;
+    segment_samples = std::size_t(1) << std::max(3, int(std::lround(std::log2(std::max(8.0, target)))));
+  }
+  segment_samples = std::min(segment_samples, z.size());
+  return welch_psd(z, 1.0 / dx, segment_samples, detrend ? Detrend::linear : Detrend::mean);
+}
+
+Iso8608Fit classify_iso8608(const Spectrum& psd, double n_min, double n_max) {
+  if (psd.frequency.size() < 4) throw InputError("", 0, "psd", "PSD too short to classify");
+  const double df = psd.frequency[1] - psd.frequency[0];
+  const double nyquist = psd.frequency.back();
+  // Bins within a Hann main lobe of DC carry the removed mean/trend's leakage.
+  const double lo = std::max(n_min, 3.0 * df);
+  const double hi = std::min(n_max, 0.9 * nyquist);
+  const double n0 = 0.1;
+  std::vector<double> t, y;
+  Iso8608Fit fit;
+  fit.n_min = 0;
+  fit.n_max = 0;
+  for (int k = -40; k <= 40; ++k) {
+    const double fc = std::pow(2.0, double(k) / 3.0);
+    const double a = fc * std::pow(2.0, -1.0 / 6.0), b = fc * std::pow(2.0, 1.0 / 6.0);
+    if (a < lo || b > hi) continue;
+    double sum = 0;
+    std::size_t cnt = 0;
+    for (std::size_t i = 0; i < psd.frequency.size(); ++i)
+      if (psd.frequency[i] >= a && psd.frequency[i] < b) {
+        sum += psd.value[i];
+        ++cnt;
+      }
+    if (cnt == 0 || !(sum > 0)) continue;
+    // The band mean of a w = 2 law equals its value at the geometric centre.
+    t.push_back(std::log(fc / n0));
+    y.push_back(std::log(sum / double(cnt)));
+    if (fit.n_min == 0) fit.n_min = a;
+    fit.n_max = b;
+  }
+  if (t.size() < 2)
+    throw InputError("", 0, "psd",
+                     fmt::format("profile too short to fit an ISO 8608 class (needs two third-octave bands within {}..{} "
+                                 "cycles/m)",
+                                 lo, hi));
+  const double m = double(t.size());
+  double tm = 0, ym = 0, fixed = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    tm += t[i];
+    ym += y[i];
+    fixed += y[i] + 2.0 * t[i];
+  }
+  tm /= m;
+  ym /= m;
+  double stt = 0, sty = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    stt += (t[i] - tm) * (t[i] - tm);
+    sty += (t[i] - tm) * (y[i] - ym);
+  }
+  const double slope = sty / stt;
+  fit.gd_n0 = std::exp(fixed / m);
+  fit.cls = iso8608_class(fit.gd_n0);
+  fit.w_fitted = -slope;
+  fit.gd_n0_fitted = std::exp(ym - slope * tm);
+  fit.points = t.size();
+  return fit;
+}
+
+ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& options) {
+  ProfileAnalysis a;
+  a.samples = road.samples();
+  a.dx_m = road.dx;
+  a.x0_m = road.x0;
+  a.length_m = road.length();
+  for (std::size_t t = 0; t < road.tracks.size(); ++t) {
+    TrackAnalysis ta;
+    ta.name = t < road.track_names.size() ? road.track_names[t] : fmt::format("track{}", t + 1);
+    ta.iri = iri(road, int(t), options.iri);
+    ta.stats = profile_statistics(road.tracks[t], options.detrend);
+    try {
+      ta.iso8608 = classify_iso8608(profile_psd(road.tracks[t], road.dx, 0, options.detrend));
+      ta.iso8608_valid = true;
+    } catch (const InputError&) {
+      ta.iso8608_valid = false;  // too short: reported as null
+    }
+    a.tracks.push_back(ta);
+  }
+  a.has_pair = road.tracks.size() == 2;
+  if (a.has_pair) {
+    a.mri = 0.5 * (a.tracks[0].iri + a.tracks[1].iri);
+    a.hri = hri(road, options.iri);
+  }
+  if (options.segment_length > 0) {
+    std::vector<std::vector<IriSegment>> per;
+    for (std::size_t t = 0; t < road.tracks.size(); ++t)
+      per.push_back(iri_segments(road, int(t), options.segment_length, options.iri));
+    std::vector<IriSegment> h;
+    if (a.has_pair) h = hri_segments(road, options.segment_length, options.iri);
+    for (std::size_t s = 0; s < per[0].size(); ++s) {
+      ProfileAnalysis::Segment seg;
+      seg.start_m = per[0][s].start_m;
+      seg.end_m = per[0][s].end_m;
+      for (const auto& p : per) seg.iri.push_back(p[s].iri);
+      if (a.has_pair) seg.hri = h[s].iri;
+      a.segments.push_back(seg);
+    }
+  }
+  return a;
+}
+
+}  // namespace roughride

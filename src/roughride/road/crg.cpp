@@ -1,0 +1,330 @@
+// ASAM OpenCRG reader (roads.md §6): header sections, text or binary grid,
+// longitudinal profiles at given lateral offsets.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "roughride/error.hpp"
+#include "roughride/road/formats.hpp"
+#include "roughride/road/spec.hpp"
+
+namespace roughride {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+// Text before an inline comment ('!').
+std::string strip_comment(const std::string& s) {
+  const auto p = s.find('!');
+  return trim(p == std::string::npos ? s : s.substr(0, p));
+}
+
+enum class Role { section, u, phi, slope, bank, x, y, other };
+
+struct Channel {
+  Role role = Role::other;
+  double v = 0;       // section: lateral position (m) or index (1-based) before conversion
+  bool by_index = false;
+};
+
+struct Header {
+  double u_start = 0, u_end = std::numeric_limits<double>::quiet_NaN(), u_inc = 0.01;
+  double v_right = std::numeric_limits<double>::quiet_NaN(), v_left = std::numeric_limits<double>::quiet_NaN();
+  double v_inc = 0.01;
+  double phi_start = 0, phi_end = std::numeric_limits<double>::quiet_NaN();
+  double slope_start = 0, bank_start = 0, z_start = 0;
+  bool has_phi_end = false;
+  std::string format;  // e.g. LRFI
+  std::vector<Channel> channels;
+};
+
+double read_be(const unsigned char* p, bool dbl) {
+  if (dbl) {
+    std::uint64_t b = 0;
+    for (int i = 0; i < 8; ++i) b = (b << 8) | p[i];
+    double v;
+    std::memcpy(&v, &b, 8);
+    return v;
+  }
+  std::uint32_t b = 0;
+  for (int i = 0; i < 4; ++i) b = (b << 8) | p[i];
+  float v;
+  std::memcpy(&v, &b, 4);
+  return double(v);
+}
+
+// A text field of the CRG payload: a number, or NaN for "*missing*" and
+// anything else that is not numeric ("**unused**" is 0, as the C API reads it).
+double text_field(const std::string& f) {
+  const std::string t = trim(f);
+  if (t == "**unused**") return 0.0;
+  if (t.empty() || t.find_first_not_of("0123456789+-.eEdD") != std::string::npos)
+    return std::numeric_limits<double>::quiet_NaN();
+  std::string s = t;
+  for (char& c : s)
+    if (c == 'd' || c == 'D') c = 'e';
+  try {
+    return parse_number(s, "z");
+  } catch (const InputError&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
+RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  Header h;
+  std::string section;
+  std::size_t pos = 0;
+  int lineno = 0;
+  bool header_done = false;
+  while (pos < data.size()) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    std::string line = data.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.rfind("$$", 0) == 0) {
+      header_done = true;
+      break;
+    }
+    if (!line.empty() && line[0] == '$') {
+      const std::string kw = lower(strip_comment(line.substr(1)));
+      section = kw;  // "" closes the section
+      continue;
+    }
+    if (section == "ct" || section.empty()) continue;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '*') continue;
+    if (section == "road_crg") {
+      const auto eq = t.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string key = lower(trim(t.substr(0, eq)));
+      const std::string val = strip_comment(t.substr(eq + 1));
+      auto num = [&]() { return parse_number(val, key, path, lineno); };
+      if (key == "reference_line_start_u") h.u_start = num();
+      else if (key == "reference_line_end_u") h.u_end = num();
+      else if (key == "reference_line_increment") h.u_inc = num();
+      else if (key == "long_section_v_right") h.v_right = num();
+      else if (key == "long_section_v_left") h.v_left = num();
+      else if (key == "long_section_v_increment") h.v_inc = num();
+      else if (key == "reference_line_start_phi") h.phi_start = num();
+      else if (key == "reference_line_end_phi") { h.phi_end = num(); h.has_phi_end = true; }
+      else if (key == "reference_line_start_s") h.slope_start = num();
+      else if (key == "reference_line_start_b") h.bank_start = num();
+      else if (key == "reference_line_start_z") h.z_start = num();
+    } else if (section == "kd_definition") {
+      if (t.rfind("#:", 0) == 0) {
+        h.format = t.substr(2, 4);
+      } else if (t.rfind("D:", 0) == 0 || t.rfind("d:", 0) == 0) {
+        const std::string def = lower(strip_comment(t.substr(2)));
+        const auto comma = def.find(',');
+        const std::string what = trim(def.substr(0, comma));
+        Channel ch;
+        if (what.rfind("long section", 0) == 0) {
+          ch.role = Role::section;
+          std::string rest = trim(what.substr(12));
+          const auto eq = rest.find('=');
+          if (rest.rfind("at v", 0) == 0 && eq != std::string::npos) {
+            ch.v = parse_number(trim(rest.substr(eq + 1)), "long section", path, lineno);
+          } else {
+            ch.by_index = true;
+            ch.v = parse_number(rest, "long section", path, lineno);
+          }
+          const std::string unit = comma == std::string::npos ? "" : trim(def.substr(comma + 1));
+          if (unit != "m") throw InputError(path, lineno, "long section", fmt::format("unit '{}' (expected m)", unit));
+        } else if (what.rfind("reference line", 0) == 0) {
+          const std::string r = trim(what.substr(14));
+          ch.role = r == "u" ? Role::u : r == "phi" ? Role::phi : r == "slope" ? Role::slope
+                  : r == "banking" ? Role::bank : r == "x" ? Role::x : r == "y" ? Role::y : Role::other;
+        }
+        h.channels.push_back(ch);
+      }
+    }
+  }
+  if (!header_done) throw InputError(path, lineno, "$$$$", "no end of header ($$$$) found");
+  if (h.format.size() != 4) throw InputError(path, 0, "#:", "no data format (#:LRFI, #:KRBI, …) in $KD_Definition");
+  if (!(h.u_inc > 0)) throw InputError(path, 0, "REFERENCE_LINE_INCREMENT", "must be positive");
+  const bool is_long = h.format.find('L') != std::string::npos;
+  const bool is_double = h.format.find('D') != std::string::npos;
+  const bool is_text = h.format.find('F') != std::string::npos;
+  const std::size_t nch = h.channels.size();
+
+  // Lateral positions of the long sections.
+  std::vector<std::size_t> sec;  // channel indices of long sections
+  bool any_index = false, any_pos = false;
+  for (std::size_t c = 0; c < nch; ++c)
+    if (h.channels[c].role == Role::section) {
+      sec.push_back(c);
+      (h.channels[c].by_index ? any_index : any_pos) = true;
+    }
+  if (sec.size() < 2) throw InputError(path, 0, "D:long section", "at least two long sections are needed");
+  if (any_index && any_pos) throw InputError(path, 0, "D:long section", "mixes 'at v =' and indexed long sections");
+  std::vector<double> v(sec.size());
+  if (any_index) {
+    // Indexed sections: v = v_right + (N − 1)·v_increment; without
+    // LONG_SECTION_V_RIGHT the grid is centred on the reference line.
+    const double vr = std::isnan(h.v_right) ? -0.5 * double(sec.size() - 1) * h.v_inc : h.v_right;
+    for (std::size_t k = 0; k < sec.size(); ++k) v[k] = vr + (h.channels[sec[k]].v - 1.0) * h.v_inc;
+  } else {
+    for (std::size_t k = 0; k < sec.size(); ++k) v[k] = h.channels[sec[k]].v;
+  }
+  // Sort sections by v (right = smallest v).
+  std::vector<std::size_t> order(sec.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> vs;
+  std::vector<std::size_t> cs;
+  for (std::size_t k : order) {
+    vs.push_back(v[k]);
+    cs.push_back(sec[k]);
+  }
+  for (std::size_t k = 1; k < vs.size(); ++k)
+    if (!(vs[k] > vs[k - 1])) throw InputError(path, 0, "D:long section", "two long sections at the same v");
+
+  std::vector<double> offsets = options.lateral_offsets;
+  if (offsets.empty()) {
+    if (options.tracks == 2)
+      offsets = {0.5 * options.track_width, -0.5 * options.track_width};
+    else
+      offsets = {0.0};
+  }
+  if (offsets.size() > 2) throw InputError(path, 0, "offsets", "at most two lateral offsets (left, right)");
+  std::vector<std::size_t> lo_index;
+  std::vector<double> frac;
+  for (double off : offsets) {
+    if (off < vs.front() - 1e-9 || off > vs.back() + 1e-9)
+      throw InputError(path, 0, "offsets",
+                       fmt::format("lateral offset {} m is outside the grid {}..{} m", off, vs.front(), vs.back()));
+    std::size_t k = std::size_t(std::upper_bound(vs.begin(), vs.end(), off) - vs.begin());
+    k = std::clamp<std::size_t>(k, 1, vs.size() - 1) - 1;
+    lo_index.push_back(k);
+    frac.push_back(std::clamp((off - vs[k]) / (vs[k + 1] - vs[k]), 0.0, 1.0));
+  }
+
+  int ch_u = -1, ch_phi = -1, ch_slope = -1, ch_bank = -1;
+  for (std::size_t c = 0; c < nch; ++c) {
+    if (h.channels[c].role == Role::u) ch_u = int(c);
+    if (h.channels[c].role == Role::phi) ch_phi = int(c);
+    if (h.channels[c].role == Role::slope) ch_slope = int(c);
+    if (h.channels[c].role == Role::bank) ch_bank = int(c);
+    if (h.channels[c].role == Role::x || h.channels[c].role == Role::y)
+      throw InputError(path, 0, "D:reference line x", "reference lines given by x/y points are not supported");
+  }
+  if (ch_phi >= 0 || (h.has_phi_end && h.phi_end != h.phi_start))
+    std::cerr << fmt::format("roughride: warning: {}: curved reference line; profiles follow its length u\n", path);
+
+  RoadProfile road;
+  road.source = path;
+  road.track_names = offsets.size() == 1 ? std::vector<std::string>{"z"} : std::vector<std::string>{"left", "right"};
+  road.tracks.assign(offsets.size(), std::vector<double>());
+  std::vector<double> rec(nch);
+  std::vector<double> u_values;
+  double zref = h.z_start;
+  std::size_t nrec = 0;
+
+  auto value_at = [&](std::size_t k) {
+    // NaN cells take the nearest valid value in the same cross-section
+    // (OpenCRG's default "keep last" extrapolation).
+    const double z = rec[cs[k]];
+    if (!std::isnan(z)) return z;
+    for (std::size_t d = 1; d < cs.size(); ++d) {
+      if (k >= d && !std::isnan(rec[cs[k - d]])) return rec[cs[k - d]];
+      if (k + d < cs.size() && !std::isnan(rec[cs[k + d]])) return rec[cs[k + d]];
+    }
+    throw InputError(path, 0, "z", fmt::format("cross-section {} has no valid elevation", nrec + 1));
+  };
+  auto take_record = [&]() {
+    if (ch_u >= 0) {
+      const double u = rec[std::size_t(ch_u)];
+      if (!u_values.empty() && !(u > u_values.back()))
+        throw InputError(path, 0, "reference line u", fmt::format("u does not increase at record {}", nrec + 1));
+      u_values.push_back(u);
+    }
+    const double slope = ch_slope >= 0 ? rec[std::size_t(ch_slope)] : h.slope_start;
+    const double bank = ch_bank >= 0 ? rec[std::size_t(ch_bank)] : h.bank_start;
+    if (nrec > 0) zref += slope * h.u_inc;
+    for (std::size_t t = 0; t < offsets.size(); ++t) {
+      const double a = value_at(lo_index[t]), b = value_at(lo_index[t] + 1);
+      road.tracks[t].push_back(a + frac[t] * (b - a) + zref + bank * offsets[t]);
+    }
+    ++nrec;
+  };
+
+  if (is_text) {
+    const std::size_t width = is_double ? 20 : 10;
+    std::size_t k = 0;  // fields of the current record
+    while (pos < data.size()) {
+      std::size_t nl = data.find('\n', pos);
+      if (nl == std::string::npos) nl = data.size();
+      std::string line = data.substr(pos, nl - pos);
+      pos = nl + 1;
+      ++lineno;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (trim(line).empty()) continue;
+      for (std::size_t p = 0; p < line.size(); p += width) {
+        const std::string f = line.substr(p, width);
+        if (trim(f).empty() && p + width >= line.size()) break;
+        rec[k++] = text_field(f);
+        if (k == nch) {
+          take_record();
+          k = 0;
+          if (is_long) break;  // long records start on a new line
+        }
+      }
+    }
+    if (k != 0)
+      throw InputError(path, lineno, "",
+                       fmt::format("mismatched track lengths: the last record has {} of {} values", k, nch));
+  } else {
+    const std::size_t word = is_double ? 8 : 4;
+    std::size_t recsize = word * nch;
+    if (is_long && recsize % 80) recsize = (recsize / 80 + 1) * 80;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+    const std::size_t avail = (data.size() - std::min(pos, data.size())) / recsize;
+    if ((data.size() - std::min(pos, data.size())) % recsize != 0)
+      std::cerr << fmt::format("roughride: warning: {}: binary payload is not a whole number of records\n", path);
+    for (std::size_t r = 0; r < avail; ++r) {
+      for (std::size_t c = 0; c < nch; ++c) rec[c] = read_be(bytes + pos + r * recsize + c * word, is_double);
+      take_record();
+    }
+  }
+  if (nrec < 2) throw InputError(path, 0, "", fmt::format("a profile needs at least 2 records, found {}", nrec));
+  if (!u_values.empty()) {
+    road.x0 = u_values.front();
+    road.dx = (u_values.back() - u_values.front()) / double(nrec - 1);
+    for (std::size_t i = 1; i < u_values.size(); ++i)
+      if (std::abs((u_values[i] - u_values[i - 1]) - road.dx) > 0.03 * road.dx)
+        throw InputError(path, 0, "reference line u", "non-constant u spacing (OpenCRG allows 3 %)");
+  } else {
+    road.x0 = h.u_start;
+    road.dx = h.u_inc;
+    if (!std::isnan(h.u_end) && std::abs(h.u_start + double(nrec - 1) * h.u_inc - h.u_end) > 0.5 * h.u_inc)
+      throw InputError(path, 0, "REFERENCE_LINE_END_U",
+                       fmt::format("{} records at {} m do not reach u = {} m", nrec, h.u_inc, h.u_end));
+  }
+  return road;
+}
+
+}  // namespace roughride

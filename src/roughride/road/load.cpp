@@ -1,0 +1,106 @@
+#include "roughride/road/load.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "roughride/error.hpp"
+#include "roughride/road/formats.hpp"
+#include "roughride/road/generate.hpp"
+#include "roughride/road/psd.hpp"
+#include "roughride/road/spec.hpp"
+
+namespace roughride {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string extension(const std::string& path) {
+  return lower(std::filesystem::path(path).extension().string());
+}
+
+ProfileReadOptions read_options(const RoadLoadOptions& o) {
+  ProfileReadOptions r;
+  r.units = o.units;
+  r.strict = o.strict;
+  r.resample_dx = o.resample_dx;
+  r.lateral_offsets = o.lateral_offsets;
+  r.tracks = o.tracks;
+  r.track_width = o.track_width;
+  return r;
+}
+
+std::pair<double, double> parse_band(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw InputError("", 0, "band", fmt::format("'{}' is not NMIN:NMAX", text));
+  const double a = parse_number(text.substr(0, colon), "band");
+  const double b = parse_number(text.substr(colon + 1), "band");
+  if (!(a >= 0 && b > a)) throw InputError("", 0, "band", fmt::format("band '{}' needs 0 <= NMIN < NMAX", text));
+  return {a, b};
+}
+
+void apply_features(RoadProfile& road, const std::vector<RoadFeature>& features) {
+  // Lead-in/out last, so feature positions refer to the road's own distances.
+  for (const auto& f : features)
+    if (f.kind != "leadin" && f.kind != "leadout") apply_feature(road, f);
+  for (const auto& f : features)
+    if (f.kind == "leadin" || f.kind == "leadout") apply_feature(road, f);
+}
+
+}  // namespace
+
+RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& options) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "", "no such file");
+  const std::string ext = extension(path);
+  const ProfileReadOptions ro = read_options(options);
+  if (ext == ".erd") return read_erd_profile(path, ro);
+  if (ext == ".crg") return read_crg_profile(path, ro);
+  return read_csv_profile(path, ro);
+}
+
+RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
+  std::vector<RoadFeature> features;
+  for (const auto& f : options.add_features) features.push_back(parse_feature(f));
+
+  RoadProfile road;
+  if (std::filesystem::is_regular_file(spec)) {
+    road = read_profile_file(spec, options);
+  } else if (lower(spec) == "flat") {
+    double length = options.length;
+    if (!(length > 0)) {
+      // A feature-only road needs no 1000 m: cover the features and 20 m more.
+      double end = 0;
+      for (const auto& f : features) end = std::max(end, feature_end(f));
+      length = std::max(100.0, end + 20.0);
+    }
+    road = flat_profile(length, options.dx, options.tracks);
+  } else if (is_psd_spec(spec)) {
+    const RoadPsd psd = parse_psd_spec(spec);
+    GenerateOptions g;
+    g.length = options.length > 0 ? options.length : 1000.0;
+    g.dx = options.dx;
+    g.tracks = options.tracks;
+    g.seed = options.seed;
+    g.method = options.method.empty() ? "fft" : options.method;
+    if (options.tracks == 2) g.coherence = parse_coherence(options.coherence, options.track_width);
+    if (!options.band.empty()) std::tie(g.n_min, g.n_max) = parse_band(options.band);
+    road = generate_profile(psd, g);
+    road.source = spec;
+  } else {
+    const bool looks_like_file = spec.find('.') != std::string::npos || spec.find('/') != std::string::npos;
+    if (looks_like_file) throw InputError(spec, 0, "", "no such file");
+    throw InputError("", 0, "road",
+                     fmt::format("'{}' is neither a profile file nor a generator spec (iso8608:C, iso8608:Gd=…, "
+                                 "powerlaw:G0=…, hac:…, flat)",
+                                 spec));
+  }
+  apply_features(road, features);
+  return road;
+}
+
+}  // namespace roughride

@@ -1,0 +1,237 @@
+#include "roughride/signal/spectrum.hpp"
+
+#include <kissfft.hh>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "roughride/error.hpp"
+
+namespace roughride {
+namespace {
+
+using cpx = std::complex<double>;
+
+// Periodic Hann window (scipy's default for Welch): the segments tile
+// without a doubled end sample, so 50 % overlap sums to a constant.
+std::vector<double> hann(std::size_t n) {
+  std::vector<double> w(n);
+  for (std::size_t j = 0; j < n; ++j) w[j] = 0.5 - 0.5 * std::cos(2.0 * M_PI * double(j) / double(n));
+  return w;
+}
+
+void remove_trend(std::vector<double>& seg, Detrend detrend) {
+  const std::size_t n = seg.size();
+  if (detrend == Detrend::none || n == 0) return;
+  double mean = 0;
+  for (double v : seg) mean += v;
+  mean /= double(n);
+  if (detrend == Detrend::mean || n < 2) {
+    for (double& v : seg) v -= mean;
+    return;
+  }
+  // Least-squares line against the centred index (well conditioned).
+  const double c = 0.5 * double(n - 1);
+  double sxy = 0, sxx = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double t = double(j) - c;
+    sxy += t * (seg[j] - mean);
+    sxx += t * t;
+  }
+  const double slope = sxx > 0 ? sxy / sxx : 0.0;
+  for (std::size_t j = 0; j < n; ++j) seg[j] -= mean + slope * (double(j) - c);
+}
+
+// Index of the last bin that is doubled in a one-sided density: every bin but
+// DC and (for even lengths) Nyquist has a mirror image at negative frequency.
+bool is_mirrored(std::size_t k, std::size_t n) { return k > 0 && !(n % 2 == 0 && k == n / 2); }
+
+}  // namespace
+
+std::size_t fft_fast_size(std::size_t n) {
+  if (n < 2) return 2;
+  std::size_t best = 0;
+  // Enumerate 2^a·3^b·5^c >= n with a >= 1; at most a few hundred candidates.
+  for (std::size_t p5 = 1;; p5 *= 5) {
+    for (std::size_t p35 = p5;; p35 *= 3) {
+      std::size_t v = 2 * p35;
+      while (v < n) v *= 2;
+      if (best == 0 || v < best) best = v;
+      if (p35 * 2 >= n) break;
+    }
+    if (p5 * 2 >= n) break;
+  }
+  return best;
+}
+
+std::vector<cpx> rfft(std::span<const double> x) {
+  const std::size_t n = x.size();
+  if (n == 0) return {};
+  if (n == 1) return {cpx(x[0], 0.0)};
+  std::vector<cpx> out(n / 2 + 1);
+  if (n % 2 == 0) {
+    const std::size_t half = n / 2;
+    kissfft<double> fft(half, false);
+    std::vector<cpx> tmp(half);
+    fft.transform_real(x.data(), tmp.data());
+    out[0] = cpx(tmp[0].real(), 0.0);
+    out[half] = cpx(tmp[0].imag(), 0.0);
+    for (std::size_t k = 1; k < half; ++k) out[k] = tmp[k];
+  } else {
+    kissfft<double> fft(n, false);
+    std::vector<cpx> in(n), tmp(n);
+    for (std::size_t j = 0; j < n; ++j) in[j] = cpx(x[j], 0.0);
+    fft.transform(in.data(), tmp.data());
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = tmp[k];
+  }
+  return out;
+}
+
+std::vector<double> irfft(std::vector<cpx>&& half, std::size_t n) {
+  if (n == 0 || n % 2 != 0) throw std::invalid_argument("irfft: length must be even and positive");
+  const std::size_t m = n / 2;
+  if (half.size() != m + 1) throw std::invalid_argument("irfft: expected n/2 + 1 coefficients");
+  // Half-size complex inverse: z[j] = x[2j] + i·x[2j+1] has the spectrum
+  // Z[k] = E[k] + i·O[k] with E, O the spectra of the even and odd samples,
+  // recovered pairwise (k, m−k) from X. Done in place in `half`, so the peak
+  // memory is the coefficients plus the output.
+  half[0] = cpx(half[0].real(), 0.0);
+  half[m] = cpx(half[m].real(), 0.0);
+  for (std::size_t k = 0; k <= m / 2; ++k) {
+    const std::size_t k2 = m - k;
+    const cpx xa = half[k], xb = half[k2];
+    auto z_of = [m](cpx xk, cpx xmk, std::size_t kk) {
+      const cpx e = 0.5 * (xk + std::conj(xmk));
+      const cpx o = 0.5 * (xk - std::conj(xmk)) * std::polar(1.0, M_PI * double(kk) / double(m));
+      return e + cpx(0.0, 1.0) * o;
+    };
+    const cpx za = z_of(xa, xb, k);
+    const cpx zb = z_of(xb, xa, k2);
+    half[k] = za;
+    if (k2 < m) half[k2] = zb;
+  }
+  std::vector<double> out(n);
+  kissfft<double> fft(m, true);
+  // std::complex<double> is layout-compatible with double[2] (C++11
+  // [complex.numbers]), so the interleaved result is the real signal.
+  fft.transform(half.data(), reinterpret_cast<cpx*>(out.data()));
+  const double scale = 1.0 / double(m);
+  for (double& v : out) v *= scale;
+  return out;
+}
+
+std::vector<double> irfft(std::span<const cpx> half, std::size_t n) {
+  return irfft(std::vector<cpx>(half.begin(), half.end()), n);
+}
+
+Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_length) {
+  return welch_psd(x, fs, segment_length, Detrend::mean);
+}
+
+Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_length, Detrend detrend) {
+  Spectrum s;
+  const std::size_t n = x.size();
+  if (n < 2) return s;
+  if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  const std::size_t len = std::max<std::size_t>(2, std::min(segment_length, n));
+  const std::size_t step = std::max<std::size_t>(1, len / 2);
+  const std::vector<double> w = hann(len);
+  double u = 0;
+  for (double v : w) u += v * v;
+  const std::size_t bins = len / 2 + 1;
+  std::vector<double> acc(bins, 0.0);
+  std::vector<double> seg(len);
+  std::size_t count = 0;
+  for (std::size_t start = 0; start + len <= n; start += step) {
+    seg.assign(x.begin() + std::ptrdiff_t(start), x.begin() + std::ptrdiff_t(start + len));
+    remove_trend(seg, detrend);
+    for (std::size_t j = 0; j < len; ++j) seg[j] *= w[j];
+    const std::vector<cpx> spec = rfft(seg);
+    for (std::size_t k = 0; k < bins; ++k) acc[k] += std::norm(spec[k]);
+    ++count;
+  }
+  s.frequency.resize(bins);
+  s.value.resize(bins);
+  const double scale = 1.0 / (double(count) * fs * u);
+  for (std::size_t k = 0; k < bins; ++k) {
+    s.frequency[k] = double(k) * fs / double(len);
+    s.value[k] = acc[k] * scale * (is_mirrored(k, len) ? 2.0 : 1.0);
+  }
+  return s;
+}
+
+Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, double fs,
+                         std::size_t segment_length) {
+  if (x.size() != y.size()) throw InputError("", 0, "y", "coherence needs two signals of equal length");
+  Spectrum s;
+  const std::size_t n = x.size();
+  if (n < 2) return s;
+  if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  const std::size_t len = std::max<std::size_t>(2, std::min(segment_length, n));
+  const std::size_t step = std::max<std::size_t>(1, len / 2);
+  const std::vector<double> w = hann(len);
+  const std::size_t bins = len / 2 + 1;
+  std::vector<double> pxx(bins, 0.0), pyy(bins, 0.0);
+  std::vector<cpx> pxy(bins, cpx(0.0, 0.0));
+  std::vector<double> sx(len), sy(len);
+  for (std::size_t start = 0; start + len <= n; start += step) {
+    sx.assign(x.begin() + std::ptrdiff_t(start), x.begin() + std::ptrdiff_t(start + len));
+    sy.assign(y.begin() + std::ptrdiff_t(start), y.begin() + std::ptrdiff_t(start + len));
+    remove_trend(sx, Detrend::mean);
+    remove_trend(sy, Detrend::mean);
+    for (std::size_t j = 0; j < len; ++j) {
+      sx[j] *= w[j];
+      sy[j] *= w[j];
+    }
+    const std::vector<cpx> fx = rfft(sx), fy = rfft(sy);
+    for (std::size_t k = 0; k < bins; ++k) {
+      pxx[k] += std::norm(fx[k]);
+      pyy[k] += std::norm(fy[k]);
+      pxy[k] += fx[k] * std::conj(fy[k]);
+    }
+  }
+  s.frequency.resize(bins);
+  s.value.resize(bins);
+  for (std::size_t k = 0; k < bins; ++k) {
+    s.frequency[k] = double(k) * fs / double(len);
+    const double d = pxx[k] * pyy[k];
+    s.value[k] = d > 0 ? std::norm(pxy[k]) / d : 0.0;
+  }
+  return s;
+}
+
+Spectrum periodogram(std::span<const double> x, double fs, std::size_t pad_to) {
+  Spectrum s;
+  const std::size_t n = x.size();
+  if (n == 0) return s;
+  if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  const std::size_t m = std::max(n, pad_to);
+  std::vector<double> buf(m, 0.0);
+  std::copy(x.begin(), x.end(), buf.begin());
+  const std::vector<cpx> spec = rfft(buf);
+  s.frequency.resize(spec.size());
+  s.value.resize(spec.size());
+  const double scale = 1.0 / (fs * double(n));
+  for (std::size_t k = 0; k < spec.size(); ++k) {
+    s.frequency[k] = double(k) * fs / double(m);
+    s.value[k] = std::norm(spec[k]) * scale * (is_mirrored(k, m) ? 2.0 : 1.0);
+  }
+  return s;
+}
+
+Spectrum amplitude_spectrum(std::span<const double> x, double fs) {
+  Spectrum s;
+  const std::size_t n = x.size();
+  if (n == 0) return s;
+  if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  const std::vector<cpx> spec = rfft(x);
+  s.frequency.resize(spec.size());
+  s.value.resize(spec.size());
+  for (std::size_t k = 0; k < spec.size(); ++k) {
+    s.frequency[k] = double(k) * fs / double(n);
+    s.value[k] = std::abs(spec[k]) / double(n) * (is_mirrored(k, n) ? 2.0 : 1.0);
+  }
+  return s;
+}
+
+}  // namespace roughride
