@@ -1,0 +1,262 @@
+#include "roughride/assess/vibration.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "roughride/error.hpp"
+
+namespace roughride {
+namespace {
+
+constexpr double kEightHours = 8 * 3600.0;
+
+void check_rate(double fs) {
+  if (!(fs > 0) || !std::isfinite(fs))
+    throw InputError("", 0, "rate", fmt::format("sampling rate must be positive (got {})", fs));
+}
+
+double nan_to_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+double weighted_rms(std::span<const double> aw) {
+  if (aw.empty()) return 0.0;
+  long double s = 0;
+  for (double v : aw) s += (long double)v * v;
+  return double(std::sqrt(s / (long double)aw.size()));
+}
+
+double vibration_dose_value(std::span<const double> aw, double fs) {
+  check_rate(fs);
+  long double s = 0;
+  for (double v : aw) {
+    const long double v2 = (long double)v * v;
+    s += v2 * v2;
+  }
+  return double(std::pow(s / fs, 0.25L));
+}
+
+double motion_sickness_dose(std::span<const double> awf, double fs) {
+  check_rate(fs);
+  long double s = 0;
+  for (double v : awf) s += (long double)v * v;
+  return double(std::sqrt(s / fs));
+}
+
+std::vector<double> running_rms_linear(std::span<const double> aw, double fs, double tau_s) {
+  check_rate(fs);
+  if (!(tau_s > 0)) throw InputError("", 0, "tau", "integration time must be positive");
+  const std::size_t m = std::max<std::size_t>(1, std::size_t(std::lround(tau_s * fs)));
+  const double norm = 1.0 / double(m);  // (1/τ)·Σ a² dt with τ = m·dt
+  std::vector<double> out(aw.size());
+  // Sliding sum in long double: 3.6 M additions and subtractions leave no
+  // visible drift, where double would after hours of record.
+  long double sum = 0;
+  for (std::size_t i = 0; i < aw.size(); ++i) {
+    sum += (long double)aw[i] * aw[i];
+    if (i >= m) sum -= (long double)aw[i - m] * aw[i - m];
+    out[i] = std::sqrt(std::max(0.0, double(sum) * norm));
+  }
+  return out;
+}
+
+std::vector<double> running_rms_exponential(std::span<const double> aw, double fs, double tau_s) {
+  check_rate(fs);
+  if (!(tau_s > 0)) throw InputError("", 0, "tau", "integration time must be positive");
+  // Exact discretisation of dy/dt = (a² − y)/τ with a² held over each sample
+  // interval: unit DC gain, stable at any τ·fs.
+  const double alpha = std::exp(-1.0 / (tau_s * fs));
+  std::vector<double> out(aw.size());
+  double y = 0;
+  for (std::size_t i = 0; i < aw.size(); ++i) {
+    y = alpha * y + (1 - alpha) * aw[i] * aw[i];
+    out[i] = std::sqrt(y);
+  }
+  return out;
+}
+
+AxisVibration evaluate_weighted(std::span<const double> aw, double fs, double tau_s) {
+  check_rate(fs);
+  AxisVibration r;
+  if (aw.empty()) return r;
+  const double T = double(aw.size()) / fs;
+  r.aw = weighted_rms(aw);
+  r.vdv = vibration_dose_value(aw, fs);
+  const auto lin = running_rms_linear(aw, fs, tau_s);
+  const auto ex = running_rms_exponential(aw, fs, tau_s);
+  r.mtvv = *std::max_element(lin.begin(), lin.end());
+  r.mtvv_exponential = *std::max_element(ex.begin(), ex.end());
+  for (double v : aw) r.peak = std::max(r.peak, std::abs(v));
+  if (r.aw > 0) {
+    r.crest_factor = r.peak / r.aw;
+    r.mtvv_ratio = r.mtvv / r.aw;
+    r.vdv_ratio = r.vdv / (r.aw * std::pow(T, 0.25));
+  }
+  r.mtvv_flag = r.mtvv_ratio > 1.5;
+  r.vdv_flag = r.vdv_ratio > 1.75;
+  r.crest_flag = r.crest_factor > 9.0;
+  return r;
+}
+
+double daily_exposure_a8(double a, double exposure_s) { return a * std::sqrt(exposure_s / kEightHours); }
+
+double scale_vdv(double vdv, double record_s, double exposure_s) {
+  if (!(record_s > 0)) return vdv;
+  return vdv * std::pow(exposure_s / record_s, 0.25);
+}
+
+double vibration_total_value(std::span<const double> k, std::span<const double> a) {
+  double s = 0;
+  for (std::size_t i = 0; i < std::min(k.size(), a.size()); ++i) s += (k[i] * a[i]) * (k[i] * a[i]);
+  return std::sqrt(s);
+}
+
+EuDirectiveCheck eu_directive_check(double awx, double awy, double awz, double vdvx, double vdvy,
+                                    double vdvz, double record_s, double exposure_s) {
+  EuDirectiveCheck c;
+  const std::array<double, 3> a = {1.4 * nan_to_zero(awx), 1.4 * nan_to_zero(awy), nan_to_zero(awz)};
+  const std::array<double, 3> v = {1.4 * nan_to_zero(vdvx), 1.4 * nan_to_zero(vdvy), nan_to_zero(vdvz)};
+  static const std::array<const char*, 3> names = {"x", "y", "z"};
+  const std::size_t i = std::size_t(std::max_element(a.begin(), a.end()) - a.begin());
+  c.dominant_axis = names[i];
+  c.a8 = daily_exposure_a8(a[i], exposure_s);
+  c.vdv = scale_vdv(*std::max_element(v.begin(), v.end()), record_s, exposure_s);
+  c.action_exceeded = c.a8 > EuDirectiveCheck::kActionA8;
+  c.limit_exceeded = c.a8 > EuDirectiveCheck::kLimitA8;
+  c.vdv_action_exceeded = c.vdv > EuDirectiveCheck::kActionVdv;
+  c.vdv_limit_exceeded = c.vdv > EuDirectiveCheck::kLimitVdv;
+  return c;
+}
+
+std::vector<std::string> comfort_reactions(double av) {
+  struct Band {
+    double lo, hi;
+    const char* label;
+  };
+  static const std::array<Band, 6> bands = {{{-1.0, 0.315, "not uncomfortable"},
+                                             {0.315, 0.63, "a little uncomfortable"},
+                                             {0.5, 1.0, "fairly uncomfortable"},
+                                             {0.8, 1.6, "uncomfortable"},
+                                             {1.25, 2.5, "very uncomfortable"},
+                                             {2.0, INFINITY, "extremely uncomfortable"}}};
+  std::vector<std::string> out;
+  for (const auto& b : bands)
+    if (av >= b.lo && av < b.hi) out.emplace_back(b.label);
+  return out;
+}
+
+std::string comfort_label(double av) {
+  const auto r = comfort_reactions(av);
+  std::string s;
+  for (std::size_t i = 0; i < r.size(); ++i) s += (i ? " to " : "") + r[i];
+  return s;
+}
+
+WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const VibrationOptions& opt) {
+  check_rate(in.fs);
+  if (!(opt.exposure_s > 0)) throw InputError("", 0, "exposure", "exposure time must be positive");
+  struct Channel {
+    const char* name;
+    std::span<const double> data;
+    Weighting w;
+    double k_health, k_comfort;
+  };
+  // ISO 2631-1 seated, seat surface: health Wd, Wd, Wk with k = 1.4, 1.4, 1;
+  // comfort k = 1; rotational axes We with k = 0.63, 0.4, 0.2 m/rad (comfort only).
+  const std::array<Channel, 6> channels = {{{"x", in.x, Weighting::Wd, 1.4, 1.0},
+                                            {"y", in.y, Weighting::Wd, 1.4, 1.0},
+                                            {"z", in.z, opt.z_weighting, 1.0, 1.0},
+                                            {"rx", in.rx, Weighting::We, 0.0, 0.63},
+                                            {"ry", in.ry, Weighting::We, 0.0, 0.4},
+                                            {"rz", in.rz, Weighting::We, 0.0, 0.2}}};
+  std::size_t n = 0;
+  for (const auto& c : channels) {
+    if (c.data.empty()) continue;
+    if (n && c.data.size() != n)
+      throw InputError("", 0, c.name, "all channels must have the same number of samples");
+    n = c.data.size();
+  }
+  if (n == 0) throw InputError("", 0, "z", "no acceleration channel given");
+
+  WholeBodyVibration r;
+  r.duration_s = double(n) / in.fs;
+  r.exposure_s = opt.exposure_s;
+  if (in.fs < 250.0)
+    r.warnings.push_back(fmt::format(
+        "sampling rate {} Hz is below 250 Hz: the weightings' band up to 100 Hz is cut at {} Hz", in.fs,
+        in.fs / 2));
+  if (r.duration_s < 60.0)
+    r.warnings.push_back(fmt::format("record of {:.1f} s is short for a representative a_w (ISO 2631-1 asks for at least 108 s)",
+                                     r.duration_s));
+
+  // Weight the channels two at a time (one complex FFT carries two real
+  // signals); z is paired with its own Wf weighting for MSDV.
+  std::vector<std::span<const double>> sig;
+  std::vector<Weighting> wts;
+  std::vector<int> owner;  // channel index, or -1 for the Wf copy of z
+  for (std::size_t i = 0; i < channels.size(); ++i)
+    if (!channels[i].data.empty()) {
+      sig.push_back(channels[i].data);
+      wts.push_back(channels[i].w);
+      owner.push_back(int(i));
+    }
+  if (!in.z.empty()) {
+    sig.push_back(in.z);
+    wts.push_back(Weighting::Wf);
+    owner.push_back(-1);
+  }
+  std::vector<std::vector<double>> weighted(sig.size());
+  if (opt.method == WeightingMethod::fft) {
+    for (std::size_t i = 0; i < sig.size(); i += 2) {
+      std::vector<double> unused;
+      if (i + 1 < sig.size())
+        apply_weighting_pair(sig[i], wts[i], sig[i + 1], wts[i + 1], in.fs, weighted[i], weighted[i + 1],
+                             opt.remove_mean);
+      else
+        apply_weighting_pair(sig[i], wts[i], {}, wts[i], in.fs, weighted[i], unused, opt.remove_mean);
+    }
+  } else {
+    for (std::size_t i = 0; i < sig.size(); ++i)
+      weighted[i] = apply_weighting(sig[i], in.fs, wts[i], WeightingMethod::iir, opt.remove_mean);
+  }
+
+  std::array<double, 6> aw{}, vdv{};
+  std::array<bool, 6> present{};
+  std::vector<double> kh, kc, ah, ac;
+  for (std::size_t s = 0; s < sig.size(); ++s) {
+    if (owner[s] < 0) {
+      r.msdv_z = motion_sickness_dose(weighted[s], in.fs);
+      continue;
+    }
+    const auto& c = channels[std::size_t(owner[s])];
+    AxisVibration a = evaluate_weighted(weighted[s], in.fs, opt.tau_s);
+    a.axis = c.name;
+    a.weighting = c.w;
+    aw[std::size_t(owner[s])] = a.aw;
+    vdv[std::size_t(owner[s])] = a.vdv;
+    present[std::size_t(owner[s])] = true;
+    if (c.k_health > 0) {
+      kh.push_back(c.k_health);
+      ah.push_back(a.aw);
+    }
+    kc.push_back(c.k_comfort);
+    ac.push_back(a.aw);
+    r.axes.push_back(std::move(a));
+  }
+  r.av_health = vibration_total_value(kh, ah);
+  r.av_comfort = vibration_total_value(kc, ac);
+  r.eu = eu_directive_check(aw[0], aw[1], aw[2], vdv[0], vdv[1], vdv[2], r.duration_s, opt.exposure_s);
+  r.a8 = r.eu.a8;
+  r.health_aw = std::max({1.4 * aw[0], 1.4 * aw[1], aw[2]});
+  r.health_zone = r.health_aw < 0.45 ? "below" : (r.health_aw <= 0.9 ? "caution" : "above");
+  r.comfort_reactions = comfort_reactions(r.av_comfort);
+  r.comfort = comfort_label(r.av_comfort);
+  if (!present[2] && (present[0] || present[1]))
+    r.warnings.push_back("no z axis: a_v and A(8) from the horizontal axes only");
+  return r;
+}
+
+}  // namespace roughride

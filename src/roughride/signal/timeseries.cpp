@@ -1,0 +1,199 @@
+#include "roughride/signal/timeseries.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+#include "roughride/error.hpp"
+
+namespace roughride {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_fields(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  if (sep == ' ') {  // any run of blanks or tabs
+    std::istringstream is(line);
+    std::string f;
+    while (is >> f) out.push_back(f);
+    return out;
+  }
+  std::string cur;
+  for (char c : line) {
+    if (c == sep) {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+bool parse_double(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  const char* b = s.c_str();
+  char* e = nullptr;
+  errno = 0;
+  v = std::strtod(b, &e);
+  return e != b && *e == '\0' && errno != ERANGE;
+}
+
+std::string column_list(const CsvTable& t) {
+  std::string s;
+  for (std::size_t i = 0; i < t.names.size(); ++i) s += (i ? ", " : "") + t.names[i];
+  return s;
+}
+
+}  // namespace
+
+int CsvTable::find(const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return int(i);
+  char* end = nullptr;
+  const long k = std::strtol(name.c_str(), &end, 10);
+  if (!name.empty() && *end == '\0' && k >= 1 && std::size_t(k) <= names.size()) return int(k - 1);
+  return -1;
+}
+
+const std::vector<double>& CsvTable::column(const std::string& name) const {
+  const int i = find(name);
+  if (i < 0)
+    throw InputError(source, 0, name, fmt::format("no column '{}' (columns: {})", name, column_list(*this)));
+  return columns[std::size_t(i)];
+}
+
+CsvTable parse_csv_table(const std::string& text, const std::string& source) {
+  CsvTable t;
+  t.source = source;
+  std::istringstream in(text);
+  std::string raw;
+  int lineno = 0;
+  char sep = ',';
+  bool have_header = false;
+  while (std::getline(in, raw)) {
+    ++lineno;
+    const auto hash = raw.find('#');
+    const std::string line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
+    if (line.empty()) continue;
+    if (!have_header) {
+      sep = line.find(',') != std::string::npos   ? ','
+            : line.find(';') != std::string::npos ? ';'
+            : line.find('\t') != std::string::npos ? '\t'
+                                                   : ' ';
+      auto fields = split_fields(line, sep);
+      double dummy;
+      const bool numeric = std::all_of(fields.begin(), fields.end(),
+                                       [&](const std::string& f) { return parse_double(f, dummy); });
+      have_header = true;
+      t.columns.assign(fields.size(), {});
+      if (!numeric) {
+        for (auto& f : fields) {
+          if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+          t.names.push_back(f);
+        }
+        continue;
+      }
+      for (std::size_t i = 0; i < fields.size(); ++i) t.names.push_back(std::to_string(i + 1));
+    }
+    const auto fields = split_fields(line, sep);
+    if (fields.size() != t.names.size())
+      throw InputError(source, lineno, "",
+                       fmt::format("row has {} fields, the header has {}", fields.size(), t.names.size()));
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      double v;
+      if (!parse_double(fields[i], v))
+        throw InputError(source, lineno, t.names[i], fmt::format("'{}' is not a number", fields[i]));
+      t.columns[i].push_back(v);
+    }
+    t.lines.push_back(lineno);
+  }
+  if (t.names.empty()) throw InputError(source, 0, "", "no header and no data");
+  if (t.rows() == 0) throw InputError(source, 0, "", "no data rows");
+  return t;
+}
+
+CsvTable read_csv_table(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, 0, "", "cannot open file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_csv_table(ss.str(), path);
+}
+
+std::string time_column_name(const CsvTable& table) {
+  for (const char* n : {"t", "time"})
+    for (const auto& name : table.names)
+      if (name == n) return name;
+  return "";
+}
+
+Sampling table_sampling(const CsvTable& table, std::optional<double> rate) {
+  Sampling s;
+  const std::string tname = time_column_name(table);
+  if (rate) {
+    if (!(*rate > 0) || !std::isfinite(*rate))
+      throw InputError("", 0, "--rate", fmt::format("rate must be positive (got {})", *rate));
+    s.fs = *rate;
+    s.t0 = tname.empty() ? 0.0 : table.column(tname).front();
+    return s;
+  }
+  if (tname.empty())
+    throw InputError(table.source, 0, "t",
+                     fmt::format("no time column 't' (columns: {}); give the sampling rate with --rate HZ",
+                                 column_list(table)));
+  const auto& t = table.column(tname);
+  if (t.size() < 2) throw InputError(table.source, 0, tname, "need at least two samples");
+  const double mean_dt = (t.back() - t.front()) / double(t.size() - 1);
+  if (!(mean_dt > 0)) throw InputError(table.source, table.lines[1], tname, "time must increase");
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double dt = t[i] - t[i - 1];
+    if (!(dt > 0))
+      throw InputError(table.source, table.lines[i], tname, fmt::format("time does not increase ({} after {})", t[i], t[i - 1]));
+    if (std::abs(dt - mean_dt) > 0.01 * mean_dt)
+      throw InputError(table.source, table.lines[i], tname,
+                       fmt::format("sampling is not uniform (step {} s, mean {} s); give --rate HZ if the "
+                                   "times are only rounded, or resample first with "
+                                   "`roughride signal FILE --column C resample --to-rate HZ`",
+                                   dt, mean_dt));
+  }
+  s.fs = 1.0 / mean_dt;
+  s.t0 = t.front();
+  s.from_time_column = true;
+  return s;
+}
+
+void write_csv(std::ostream& out, const std::vector<std::string>& names,
+               const std::vector<std::span<const double>>& columns) {
+  if (names.size() != columns.size()) throw std::logic_error("write_csv: names and columns differ");
+  const std::size_t n = columns.empty() ? 0 : columns.front().size();
+  for (const auto& c : columns)
+    if (c.size() != n) throw std::logic_error("write_csv: columns of different length");
+  for (std::size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << names[i];
+  out << '\n';
+  std::string line;
+  for (std::size_t r = 0; r < n; ++r) {
+    line.clear();
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      if (i) line += ',';
+      line += fmt::format("{:.10g}", columns[i][r]);
+    }
+    line += '\n';
+    out << line;
+  }
+}
+
+}  // namespace roughride
