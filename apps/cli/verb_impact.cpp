@@ -1,6 +1,123 @@
-// Placeholder: filled in by its issue.
+// impact: the main job — what this road does to this vehicle, per segment.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
 #include "cli_common.hpp"
+#include "roughride/assess/impact.hpp"
+#include "roughride/error.hpp"
+#include "roughride/road/load.hpp"
 
 namespace roughride::cli {
-void register_impact_verb(CLI::App& app) { (void)app; }
+namespace {
+
+struct ImpactArgs {
+  std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y;
+  std::vector<std::string> sets;
+  RoadCliOptions road;
+  double segment = 100, rate = 1000, damage_exponent = 4;
+  bool json = false, quiet = false;
+};
+
+nlohmann::json figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
+  nlohmann::json iri = nlohmann::json::object();
+  for (std::size_t i = 0; i < tracks.size() && i < f.iri.size(); ++i) iri[tracks[i]] = f.iri[i];
+  nlohmann::json j = {{"start_m", f.start_m},
+                      {"end_m", f.end_m},
+                      {"duration_s", f.duration_s},
+                      {"iri", iri},
+                      {"seat", {{"aw", f.aw}, {"av", f.av}, {"vdv", f.vdv}, {"a8", f.a8}, {"av_comfort", f.av_comfort},
+                                {"comfort", f.comfort},
+                                {"eu_directive", {{"a8", f.a8}, {"action_exceeded", f.eu_action_exceeded},
+                                                  {"limit_exceeded", f.eu_limit_exceeded}}}}},
+                      {"safety", {{"dlc", f.dlc}, {"worst_tire", f.worst_tire}, {"lift_off_share", f.lift_off_share},
+                                  {"min_tire_load", f.min_tire_load}}},
+                      {"road_damage_factor", f.road_damage_factor},
+                      {"energy_per_km_J", f.energy_per_km}};
+  if (f.hri >= 0) j["hri"] = f.hri;
+  return j;
+}
+
+std::string eu_word(const ImpactFigures& f) {
+  return f.eu_limit_exceeded ? "LIMIT" : f.eu_action_exceeded ? "action" : "ok";
+}
+
+}  // namespace
+
+void register_impact_verb(CLI::App& app) {
+  auto a = std::make_shared<ImpactArgs>();
+  auto* cmd = app.add_subcommand(
+      "impact",
+      "The road-impact report: simulate a vehicle over a road, then per segment and in total the road's IRI, the seat "
+      "vibration (ISO 2631-1 a_w, VDV, A(8), EU 2002/44/EC verdict, comfort), the dynamic load coefficient and "
+      "lift-off (safety), the fourth-power road-damage factor and the energy dissipated per km");
+  cmd->add_option("MODEL", a->model, "Built-in model name or model file")->required();
+  cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
+  add_road_options(cmd, a->road);
+  cmd->add_option("--speed", a->speed, "Forward speed: km/h (80, 80kmh) or m/s (22m/s)")->required();
+  cmd->add_option("--segment", a->segment, "Segment length, m (0: the whole road as one segment)")->capture_default_str();
+  cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
+  cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
+  cmd->add_option("--solver", a->solver, "dopri5, rk4 or implicit")->capture_default_str();
+  cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
+  cmd->add_option("--seat-z", a->seat_z, "Seat vertical acceleration channel (default: seat.az, cg.az or body.az)");
+  cmd->add_option("--seat-x", a->seat_x, "Seat fore-aft acceleration channel (default: seat.ax if the model has it)");
+  cmd->add_option("--seat-y", a->seat_y, "Seat lateral acceleration channel (default: seat.ay if the model has it)");
+  cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->callback([a] {
+    const Model model = load_model(a->model, parse_set_options(a->sets));
+    const RoadProfile road = load_road(a->road.road, a->road.load_options());
+    SimulationOptions sim;
+    sim.speed = parse_speed(a->speed);
+    sim.rate = a->rate;
+    sim.solver = parse_solver(a->solver);
+    if (a->rate < 250) throw InputError("", 0, "--rate", "ISO 2631-1 weighting needs a rate of at least 250 Hz");
+    ImpactOptions opt;
+    opt.segment_length = a->segment;
+    opt.exposure_s = parse_duration(a->exposure, "--exposure");
+    opt.damage_exponent = a->damage_exponent;
+    opt.seat_z = a->seat_z;
+    opt.seat_x = a->seat_x;
+    opt.seat_y = a->seat_y;
+    if (!a->quiet && road.length() > 5000)
+      opt.progress = [](double share) { std::cerr << fmt::format("roughride: simulating… {:.0f} %\n", 100 * share); };
+    const ImpactReport r = assess_impact(model, road, sim, opt);
+
+    if (a->json) {
+      nlohmann::json segments = nlohmann::json::array();
+      for (const auto& f : r.segments) segments.push_back(figures_json(f, r.tracks));
+      nlohmann::json tires = nlohmann::json::object();
+      for (std::size_t i = 0; i < r.tire_names.size(); ++i)
+        tires[r.tire_names[i]] = {{"dlc", r.tire_dlc[i]}, {"lift_off_share", r.tire_lift_off_share[i]},
+                                  {"road_damage_factor", r.tire_damage_factor[i]}};
+      print_json({{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", a->segment},
+                  {"exposure_s", opt.exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
+                  {"total", figures_json(r.total, r.tracks)}, {"tires", tires}});
+      return;
+    }
+    std::cout << fmt::format("Road impact: {} at {:.0f} km/h over {} ({:.0f} m), exposure {:.1f} h, seat {}\n\n", r.model,
+                             r.speed * 3.6, r.road, r.total.end_m - r.total.start_m, opt.exposure_s / 3600,
+                             r.seat_channel);
+    std::string iri_head;
+    for (const auto& t : r.tracks) iri_head += fmt::format(" {:>8}", "IRI " + t);
+    std::cout << fmt::format("{:>15}{} {:>7} {:>7} {:>7} {:>6}  {:<30} {:>6} {:>7} {:>7} {:>8}\n", "segment m", iri_head,
+                             "a_w", "VDV", "A(8)", "EU", "comfort", "DLC", "lift %", "damage", "kJ/km");
+    auto row = [&](const ImpactFigures& f, const std::string& label) {
+      std::string iri_cols;
+      for (double v : f.iri) iri_cols += fmt::format(" {:>8.2f}", v);
+      std::cout << fmt::format("{:>15}{} {:>7.3f} {:>7.2f} {:>7.3f} {:>6}  {:<30} {:>6.3f} {:>7.2f} {:>7.3f} {:>8.1f}\n", label,
+                               iri_cols, f.aw, f.vdv, f.a8, eu_word(f), f.comfort, f.dlc, 100 * f.lift_off_share,
+                               f.road_damage_factor, f.energy_per_km / 1000);
+    };
+    for (const auto& f : r.segments) row(f, fmt::format("{:.0f}-{:.0f}", f.start_m, f.end_m));
+    row(r.total, "total");
+    std::cout << "\nIRI in m/km; a_w (Wk) in m/s²; VDV in m/s^1.75 over the segment; A(8) in m/s² for the exposure, EU "
+                 "2002/44/EC action 0.5 / limit 1.15;\nDLC = σ(tyre load)/static load of the worst tyre; lift % = share "
+                 "of time a tyre is off the road; damage = E[(P/P_static)^"
+              << a->damage_exponent << "] of the worst tyre; energy dissipated in dampers and tyres.\n";
+  });
+}
+
 }  // namespace roughride::cli

@@ -1,0 +1,60 @@
+// The road-impact report (`roughride impact`): simulate a vehicle over a
+// road, then judge the run per road segment and in total — road IRI, seat
+// vibration (ISO 2631-1 a_w, VDV, A(8), EU 2002/44/EC, comfort), safety (DLC,
+// lift-off), road damage (fourth-power law) and energy dissipated.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "roughride/assess/vibration.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/road/profile.hpp"
+#include "roughride/solve/simulate.hpp"
+
+namespace roughride {
+
+struct ImpactOptions {
+  double segment_length = 100;       // m; 0 = one segment over the whole road
+  double exposure_s = 8 * 3600.0;    // daily exposure for A(8), s
+  double damage_exponent = 4;        // road-damage power law
+  std::string seat_z, seat_x, seat_y;  // seat acceleration channels; "" = found by name (seat.az, seat.ax, …)
+  std::function<void(double fraction)> progress;  // called now and then with the share of the run done
+};
+
+struct ImpactFigures {
+  double start_m = 0, end_m = 0;        // m, front-axle position on the profile
+  std::vector<double> iri;              // m/km, per road track (profile's track order)
+  double hri = -1;                      // m/km, two-track roads only (−1 otherwise)
+  double aw = 0;                        // m/s², seat z (Wk)
+  double av = 0;                        // m/s², vibration total value (health) when x/y seat channels exist
+  double vdv = 0;                       // m/s^1.75, seat z over the segment's duration
+  double a8 = 0;                        // m/s², A(8) for the exposure at this vibration level
+  bool eu_action_exceeded = false, eu_limit_exceeded = false;
+  std::string comfort;                  // ISO 2631-1 comfort label of a_v (comfort)
+  double av_comfort = 0;                // m/s²
+  std::string worst_tire;               // tyre with the highest DLC
+  double dlc = 0;                       // its DLC (σ of load / static load)
+  double lift_off_share = 0;            // highest share of time in lift-off over the tyres
+  double min_tire_load = 0;             // N, lowest over the tyres
+  double road_damage_factor = 0;        // highest E[(P/P_static)^n] over the tyres
+  double energy_per_km = 0;             // J/km dissipated in dampers, friction and tyres
+  double duration_s = 0;
+};
+
+struct ImpactReport {
+  std::string model, road;
+  double speed = 0;  // m/s
+  std::vector<std::string> tracks;
+  std::vector<ImpactFigures> segments;
+  ImpactFigures total;
+  std::string seat_channel;
+  std::vector<std::string> tire_names;
+  std::vector<double> tire_dlc, tire_damage_factor, tire_lift_off_share;  // whole run, per tyre
+};
+
+ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,
+                           const ImpactOptions& options);
+
+}  // namespace roughride

@@ -1,0 +1,150 @@
+#include "roughride/assess/fatigue.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "roughride/error.hpp"
+
+namespace roughride {
+
+RainflowCounter::RainflowCounter(double hysteresis) : gate_(hysteresis) {
+  if (!(hysteresis >= 0) || !std::isfinite(hysteresis))
+    throw InputError("", 0, "hysteresis", "rainflow hysteresis must be >= 0");
+}
+
+void RainflowCounter::add(double x) {
+  if (finished_) throw NumericalError("RainflowCounter::add after finish");
+  if (!std::isfinite(x)) throw NumericalError("rainflow input is not finite");
+  if (!started_) {
+    // The first point of the history is a reversal (ASTM: the start S).
+    started_ = true;
+    candidate_ = x;
+    push_reversal(x);
+    return;
+  }
+  if (dir_ == 0) {
+    // Still on the first sample's level (or within the gate of it).
+    const double first = candidate_;
+    if (std::abs(x - first) > gate_) {
+      dir_ = x > first ? 1 : -1;
+      candidate_ = x;
+    }
+    return;
+  }
+  if (dir_ > 0) {
+    if (x >= candidate_) {
+      candidate_ = x;
+    } else if (candidate_ - x > gate_) {
+      push_reversal(candidate_);
+      dir_ = -1;
+      candidate_ = x;
+    }
+  } else {
+    if (x <= candidate_) {
+      candidate_ = x;
+    } else if (x - candidate_ > gate_) {
+      push_reversal(candidate_);
+      dir_ = 1;
+      candidate_ = x;
+    }
+  }
+}
+
+// ASTM E1049-85 §5.4.4, steps 2–5. The start point S is always stack_[0]:
+// it moves only when the half cycle that contains it is counted and its
+// first point dropped. X is the most recent range, Y the one before it.
+void RainflowCounter::push_reversal(double r) {
+  stack_.push_back(r);
+  while (stack_.size() >= 3) {
+    const std::size_t n = stack_.size();
+    const double a = stack_[n - 3], b = stack_[n - 2], c = stack_[n - 1];
+    const double x = std::abs(c - b), y = std::abs(b - a);
+    if (x < y) break;
+    if (n == 3) {
+      cycles_.push_back({y, 0.5 * (a + b), 0.5});
+      stack_.erase(stack_.begin());
+    } else {
+      cycles_.push_back({y, 0.5 * (a + b), 1.0});
+      stack_.erase(stack_.end() - 3, stack_.end() - 1);
+    }
+  }
+}
+
+void RainflowCounter::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (!started_) return;
+  // The last leg's extremum ends the history (it is the last sample when the
+  // gate is 0).
+  if (dir_ != 0) push_reversal(candidate_);
+  // Step 6: every range not yet counted is a half cycle.
+  for (std::size_t i = 1; i < stack_.size(); ++i) {
+    const double a = stack_[i - 1], b = stack_[i];
+    cycles_.push_back({std::abs(b - a), 0.5 * (a + b), 0.5});
+  }
+  stack_.clear();
+}
+
+std::vector<RainflowCycle> rainflow_count(std::span<const double> x, double hysteresis) {
+  RainflowCounter rc(hysteresis);
+  for (double v : x) rc.add(v);
+  rc.finish();
+  return rc.release_cycles();
+}
+
+namespace {
+void check_curve(const SNCurve& c) {
+  if (!(c.m > 0) || !std::isfinite(c.m)) throw InputError("", 0, "basquin_exponent", "S-N exponent m must be positive");
+  if (!(c.s_ref > 0) || !std::isfinite(c.s_ref)) throw InputError("", 0, "s_ref", "S-N reference range must be positive");
+  if (!(c.n_ref > 0) || !std::isfinite(c.n_ref)) throw InputError("", 0, "n_ref", "S-N reference cycles must be positive");
+}
+
+// Σ n_i·S_i^m.
+double pseudo(std::span<const RainflowCycle> cycles, double m) {
+  double s = 0;
+  for (const auto& c : cycles)
+    if (c.range > 0) s += c.count * std::pow(c.range, m);
+  return s;
+}
+}  // namespace
+
+double miner_damage(std::span<const RainflowCycle> cycles, const SNCurve& curve) {
+  check_curve(curve);
+  // (S/S_ref)^m summed as Σ S^m / S_ref^m: one pow per cycle.
+  return pseudo(cycles, curve.m) / (std::pow(curve.s_ref, curve.m) * curve.n_ref);
+}
+
+double damage_equivalent_range(std::span<const RainflowCycle> cycles, double m, double n_equivalent) {
+  if (!(m > 0)) throw InputError("", 0, "basquin_exponent", "S-N exponent m must be positive");
+  if (!(n_equivalent > 0)) throw InputError("", 0, "n_equivalent", "equivalent cycle count must be positive");
+  return std::pow(pseudo(cycles, m) / n_equivalent, 1.0 / m);
+}
+
+FatigueResult assess_fatigue(std::span<const double> x, const FatigueOptions& options) {
+  if (x.empty()) throw InputError("", 0, "signal", "fatigue signal is empty");
+  check_curve(options.curve);
+  if (!(options.n_equivalent >= 0)) throw InputError("", 0, "n_equivalent", "equivalent cycle count must be >= 0");
+  RainflowCounter rc(options.hysteresis);
+  const double m = options.curve.m;
+  FatigueResult r;
+  auto drain = [&] {
+    for (const auto& c : rc.cycles()) {
+      r.cycles += c.count;
+      r.max_range = std::max(r.max_range, c.range);
+      if (c.range > 0) r.pseudo_damage += c.count * std::pow(c.range, m);
+    }
+    rc.clear_cycles();
+  };
+  for (double v : x) {
+    rc.add(v);
+    if (rc.cycles().size() >= 256) drain();
+  }
+  rc.finish();
+  drain();
+  r.damage = r.pseudo_damage / (std::pow(options.curve.s_ref, m) * options.curve.n_ref);
+  r.n_equivalent = options.n_equivalent > 0 ? options.n_equivalent : r.cycles;
+  r.equivalent_range = r.n_equivalent > 0 ? std::pow(r.pseudo_damage / r.n_equivalent, 1.0 / m) : 0.0;
+  return r;
+}
+
+}  // namespace roughride

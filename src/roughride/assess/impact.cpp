@@ -1,0 +1,193 @@
+#include "roughride/assess/impact.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "roughride/assess/energy.hpp"
+#include "roughride/assess/road_damage.hpp"
+#include "roughride/assess/tire_loads.hpp"
+#include "roughride/error.hpp"
+#include "roughride/road/iri.hpp"
+#include "roughride/solve/forces.hpp"
+
+namespace roughride {
+namespace {
+
+int find_seat_channel(const Model& m, const std::string& requested, const char* axis) {
+  if (!requested.empty()) {
+    const int i = m.find_channel(requested);
+    if (i < 0) throw InputError("", 0, fmt::format("--seat-{}", axis), fmt::format("model '{}' has no channel '{}'", m.name, requested));
+    return i;
+  }
+  for (const std::string& name : {fmt::format("seat.a{}", axis), fmt::format("driver.a{}", axis), fmt::format("cab.a{}", axis),
+                                  fmt::format("cg.a{}", axis), fmt::format("body.a{}", axis)}) {
+    const int i = m.find_channel(name);
+    if (i >= 0 && m.channels[std::size_t(i)].quantity == ChannelQuantity::acceleration) return i;
+  }
+  return -1;
+}
+
+// Per-segment accumulators of the tyre and energy figures (streaming).
+struct SegmentAccumulators {
+  std::vector<TireLoadAccumulator> loads;
+  std::vector<RoadDamageAccumulator> damage;
+  DissipationAccumulator energy;
+  SegmentAccumulators(const std::vector<double>& static_loads, double dt, double exponent) : energy(dt) {
+    RoadDamageOptions ro;
+    ro.exponent = exponent;
+    for (double s : static_loads) {
+      loads.emplace_back(s, dt);
+      damage.emplace_back(s, ro);
+    }
+  }
+};
+
+}  // namespace
+
+ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,
+                           const ImpactOptions& options) {
+  ImpactReport report;
+  report.model = model.name;
+  report.road = road.source;
+  report.speed = simulation.speed;
+  report.tracks = road.track_names;
+  report.tire_names = model.tire_names;
+  if (model.tires.empty()) throw InputError(model.source, 0, "tires", "the impact report needs a model with tyres");
+
+  const int seat_z = find_seat_channel(model, options.seat_z, "z");
+  if (seat_z < 0)
+    throw InputError(model.source, 0, "channels",
+                     "no seat acceleration channel found (seat.az, cg.az or body.az); name one with --seat-z");
+  const int seat_x = find_seat_channel(model, options.seat_x, "x");
+  const int seat_y = find_seat_channel(model, options.seat_y, "y");
+  report.seat_channel = model.channels[std::size_t(seat_z)].name;
+
+  SimulationOptions opt = simulation;
+  opt.channels.clear();
+  for (int c : {seat_z, seat_x, seat_y})
+    if (c >= 0) opt.channels.push_back(c);
+
+  const double dt = 1.0 / opt.rate;
+  const double length = opt.distance > 0 ? opt.distance : road.length();
+  const double seg = options.segment_length > 0 ? options.segment_length : length;
+  const std::size_t nseg = std::max<std::size_t>(1, std::size_t(std::ceil(length / seg - 1e-9)));
+
+  // The static loads are known only after the run's static solve; the
+  // accumulators are created at the first sample.
+  std::vector<SegmentAccumulators> acc;
+  SegmentAccumulators* whole = nullptr;
+  std::vector<SegmentAccumulators> whole_storage;
+  std::vector<double> az, ax, ay;           // seat record (weighted once over the whole run)
+  std::vector<std::size_t> segment_begin;   // first sample of each segment
+  std::vector<double> power;
+  double next_progress = 0.1;
+  std::size_t current = 0;  // segment of the latest sample
+  const double total_time = opt.duration > 0 ? opt.duration : length / opt.speed;
+
+  simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
+    if (acc.empty()) {
+      std::vector<double> static_loads(ws.tire_load.data(), ws.tire_load.data() + ws.tire_load.size());
+      for (std::size_t k = 0; k < nseg; ++k) acc.emplace_back(static_loads, dt, options.damage_exponent);
+      whole_storage.emplace_back(static_loads, dt, options.damage_exponent);
+      whole = &whole_storage.front();
+      segment_begin.assign(nseg + 1, 0);
+    }
+    const std::size_t k = std::min(nseg - 1, std::size_t(std::max(0.0, x - road.x0) / seg));
+    for (; current < k; ++current) segment_begin[current + 1] = az.size();
+    std::size_t col = 0;
+    az.push_back(v[col++]);
+    if (seat_x >= 0) ax.push_back(v[col++]);
+    if (seat_y >= 0) ay.push_back(v[col++]);
+    double p = 0;
+    for (std::size_t e = 0; e < model.elements.size(); ++e) {
+      const Eigen::Index i = Eigen::Index(e);
+      p += element_dissipation(model, model.elements[e], ws.element_deflection[i], ws.element_rate[i], ws.element_force[i]);
+    }
+    for (std::size_t i = 0; i < model.tires.size(); ++i) {
+      const Eigen::Index ti = Eigen::Index(i);
+      const double load = ws.tire_load[ti];
+      if (load > 0) p += model.tires[i].damping * ws.tire_rate[ti] * ws.tire_rate[ti];
+      acc[k].loads[i].add(load);
+      acc[k].damage[i].add(load);
+      whole->loads[i].add(load);
+      whole->damage[i].add(load);
+    }
+    acc[k].energy.add_power(p);
+    whole->energy.add_power(p);
+    if (options.progress && t >= next_progress * total_time) {
+      options.progress(t / total_time);
+      next_progress += 0.1;
+    }
+  });
+
+  for (; current < nseg; ++current) segment_begin[current + 1] = az.size();
+
+  // Seat vibration: weight the whole record once, then evaluate slices.
+  const std::vector<double> wz = apply_weighting(az, opt.rate, Weighting::Wk);
+  const std::vector<double> wx = ax.empty() ? std::vector<double>{} : apply_weighting(ax, opt.rate, Weighting::Wd);
+  const std::vector<double> wy = ay.empty() ? std::vector<double>{} : apply_weighting(ay, opt.rate, Weighting::Wd);
+
+  auto fill = [&](ImpactFigures& f, std::size_t begin, std::size_t end, SegmentAccumulators& a) {
+    const std::size_t n = end > begin ? end - begin : 0;
+    f.duration_s = double(n) * dt;
+    if (n == 0) return;
+    auto slice = [&](const std::vector<double>& w) {
+      return w.empty() ? std::span<const double>{} : std::span<const double>(w.data() + begin, n);
+    };
+    f.aw = weighted_rms(slice(wz));
+    f.vdv = vibration_dose_value(slice(wz), opt.rate);
+    const double awx = wx.empty() ? 0.0 : weighted_rms(slice(wx));
+    const double awy = wy.empty() ? 0.0 : weighted_rms(slice(wy));
+    const double kh[3] = {1.4, 1.4, 1.0}, kc[3] = {1, 1, 1}, a3[3] = {awx, awy, f.aw};
+    f.av = vibration_total_value(kh, a3);
+    f.av_comfort = vibration_total_value(kc, a3);
+    const EuDirectiveCheck eu = eu_directive_check(awx, awy, f.aw, 0, 0, f.vdv, f.duration_s, options.exposure_s);
+    f.a8 = eu.a8;
+    f.eu_action_exceeded = eu.action_exceeded;
+    f.eu_limit_exceeded = eu.limit_exceeded;
+    f.comfort = comfort_label(f.av_comfort);
+    f.min_tire_load = 1e300;
+    for (std::size_t i = 0; i < model.tires.size(); ++i) {
+      const TireLoadResult l = a.loads[i].result();
+      const RoadDamageResult d = a.damage[i].result();
+      if (l.dlc >= f.dlc) f.dlc = l.dlc, f.worst_tire = model.tire_names[i];
+      f.lift_off_share = std::max(f.lift_off_share, l.liftoff_share);
+      f.min_tire_load = std::min(f.min_tire_load, l.min_load_N);
+      f.road_damage_factor = std::max(f.road_damage_factor, d.damage_factor);
+    }
+    f.energy_per_km = a.energy.result(opt.speed).energy_per_km_J;
+  };
+
+  // Road IRI per segment: one continuous golden-car run per track (ASTM E1926 intervals).
+  std::vector<std::vector<IriSegment>> track_iri;
+  for (std::size_t tr = 0; tr < road.tracks.size(); ++tr) track_iri.push_back(iri_segments(road, int(tr), seg));
+  const std::vector<IriSegment> two_track_hri = road.tracks.size() == 2 ? hri_segments(road, seg) : std::vector<IriSegment>{};
+
+  for (std::size_t k = 0; k < nseg; ++k) {
+    ImpactFigures f;
+    f.start_m = road.x0 + double(k) * seg;
+    f.end_m = road.x0 + std::min(length, double(k + 1) * seg);
+    fill(f, segment_begin[k], segment_begin[k + 1], acc[k]);
+    if (f.duration_s <= 0) continue;
+    for (std::size_t tr = 0; tr < road.tracks.size(); ++tr)
+      f.iri.push_back(k < track_iri[tr].size() ? track_iri[tr][k].iri : 0.0);
+    if (k < two_track_hri.size()) f.hri = two_track_hri[k].iri;
+    report.segments.push_back(std::move(f));
+  }
+  report.total.start_m = road.x0;
+  report.total.end_m = road.x0 + length;
+  fill(report.total, 0, az.size(), *whole);
+  for (std::size_t tr = 0; tr < road.tracks.size(); ++tr) report.total.iri.push_back(iri(road, int(tr)));
+  if (road.tracks.size() == 2) report.total.hri = hri(road);
+  for (std::size_t i = 0; i < model.tires.size(); ++i) {
+    const TireLoadResult l = whole->loads[i].result();
+    report.tire_dlc.push_back(l.dlc);
+    report.tire_lift_off_share.push_back(l.liftoff_share);
+    report.tire_damage_factor.push_back(whole->damage[i].result().damage_factor);
+  }
+  return report;
+}
+
+}  // namespace roughride

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "roughride/assess/energy.hpp"
+#include "roughride/error.hpp"
+
+using namespace roughride;
+
+TEST(Energy, LinearDamperMeanPowerIsHalfCOmegaASquared) {
+  // Displacement A·sin ωt, rate v = ωA·cos ωt, F = c·v: mean power ½·c·(ωA)².
+  const double c = 5000, A = 0.02, f = 1.7, w = 2 * M_PI * f;
+  const int per = 500, periods = 8;
+  const double dt = 1.0 / (f * per);
+  std::vector<double> v(std::size_t(per) * periods + 1), F(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = w * A * std::cos(w * dt * double(i));
+    F[i] = c * v[i];
+  }
+  const auto r = dissipation(F, v, dt, 25.0);
+  const double p = 0.5 * c * (w * A) * (w * A);
+  EXPECT_NEAR(r.mean_power_W, p, 1e-9 * p);  // trapezoid is exact for whole periods
+  EXPECT_NEAR(r.energy_J, p * periods / f, 1e-9 * p);
+  EXPECT_NEAR(r.duration_s, periods / f, 1e-12);
+  EXPECT_NEAR(r.peak_power_W, c * (w * A) * (w * A), 1e-9);
+  EXPECT_NEAR(r.distance_km, 25.0 * periods / f / 1000, 1e-12);
+  EXPECT_NEAR(r.energy_per_km_J, r.energy_J / r.distance_km, 1e-9);
+  // Same from the rate alone.
+  const auto q = linear_damper_dissipation(v, c, dt, 25.0);
+  EXPECT_NEAR(q.energy_J, r.energy_J, 1e-9 * r.energy_J);
+  EXPECT_NEAR(q.energy_per_km_J, r.energy_per_km_J, 1e-6);
+}
+
+TEST(Energy, TrapezoidMatchesAnalyticIntegralAndConvergesSecondOrder) {
+  // v = V·sin(ωt) over a non-whole number of periods:
+  // ∫0^T c·v² dt = c·V²·(T/2 − sin(2ωT)/(4ω)).
+  const double c = 1200, V = 0.3, w = 2 * M_PI * 2.3, T = 3.37;
+  const double exact = c * V * V * (T / 2 - std::sin(2 * w * T) / (4 * w));
+  double prev_err = 0;
+  for (int n : {2000, 4000}) {
+    const double dt = T / n;
+    std::vector<double> v(n + 1);
+    for (int i = 0; i <= n; ++i) v[i] = V * std::sin(w * dt * i);
+    const auto r = linear_damper_dissipation(v, c, dt);
+    const double err = r.energy_J - exact;
+    EXPECT_NEAR(r.energy_J, exact, 1e-5 * exact);
+    EXPECT_DOUBLE_EQ(r.energy_per_km_J, 0.0);  // no speed given
+    if (prev_err != 0) {
+      EXPECT_NEAR(prev_err / err, 4.0, 0.05);
+    }
+    prev_err = err;
+  }
+}
+
+TEST(Energy, CoulombFrictionDissipatesF0TimesMeanSpeed) {
+  // Friction F = F0·sign(v), v = V·sin: mean power F0·2V/π.
+  const double F0 = 2000, V = 0.1;
+  const int per = 4000, periods = 3;
+  const double dt = 1e-3;
+  std::vector<double> v(std::size_t(per) * periods + 1), F(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = V * std::sin(2 * M_PI * double(i) / per);
+    F[i] = v[i] > 0 ? F0 : (v[i] < 0 ? -F0 : 0.0);
+  }
+  const auto r = dissipation(F, v, dt);
+  EXPECT_NEAR(r.mean_power_W, F0 * 2 * V / M_PI, 1e-5 * F0 * V);
+}
+
+TEST(Energy, SpringForceStoresButDoesNotDissipate) {
+  // F = k·x, v = ẋ over whole periods: net work zero (the sign convention
+  // makes only the damping part count).
+  const double k = 1e5, A = 0.01, w = 2 * M_PI;
+  const int per = 1000;
+  const double dt = 1.0 / per;
+  std::vector<double> v(per * 2 + 1), F(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    F[i] = k * A * std::sin(w * dt * double(i));
+    v[i] = w * A * std::cos(w * dt * double(i));
+  }
+  const auto r = dissipation(F, v, dt);
+  EXPECT_NEAR(r.energy_J, 0.0, 1e-9);
+}
+
+TEST(Energy, BadInputThrows) {
+  const std::vector<double> a = {1, 2, 3}, b = {1, 2};
+  EXPECT_THROW(dissipation(a, b, 1e-3), InputError);
+  EXPECT_THROW(dissipation(a, a, 0.0), InputError);
+  EXPECT_THROW(dissipation(a, a, 1e-3, -1.0), InputError);
+  EXPECT_THROW(linear_damper_dissipation(std::vector<double>{1.0}, 1.0, 1e-3), InputError);
+  EXPECT_THROW(linear_damper_dissipation(a, -1.0, 1e-3), InputError);
+}
