@@ -44,24 +44,34 @@ double integrate_log_trapezoid(std::span<const double> f, std::span<const double
 // basis this stays accurate for defective or nearly defective A.
 class FrequencyResponseEngine {
  public:
+  // Outputs: the LinearModel's channels, in order.
   explicit FrequencyResponseEngine(const LinearModel& lin);
+  // Outputs: the channels, then the dynamic force k·h + c·h' of every tyre
+  // (h = wheel minus road), whether or not the model has such channels.
+  FrequencyResponseEngine(const LinearModel& lin, const Model& model);
 
-  int channels() const { return int(d_road_.rows()); }
-  int tyres() const { return int(d_road_.cols()); }
+  int channels() const { return channels_; }
+  int outputs() const { return outputs_; }
+  bool has_tyre_forces() const { return outputs_ > channels_; }
+  int tyres() const { return tyres_; }
 
-  // H(channel, tyre) at ω (rad/s): channel per metre of road displacement at
-  // that tyre alone (as frequency_response()).
+  // H(output, tyre) at ω (rad/s): output per metre of road displacement at
+  // that tyre alone (as frequency_response(), plus any tyre-force rows).
   Eigen::MatrixXcd tyre_response(double omega) const;
-  // Channel responses to combined inputs: column k of `weights` (tyres × m)
-  // gives each tyre's complex road amplitude; out (channels × m) = H·weights.
+  // Output responses to combined inputs: column k of `weights` (tyres × m)
+  // gives each tyre's complex road amplitude; out (outputs × m) = H·weights.
   void combined_response(double omega, const Eigen::MatrixXcd& weights, Eigen::MatrixXcd& out) const;
 
  private:
-  Eigen::MatrixXd h_;                   // upper Hessenberg form of A
-  Eigen::MatrixXd qt_road_, qt_rate_;   // Qᵀ·B_road, Qᵀ·B_rate
-  Eigen::MatrixXd c_state_, c_rate_;    // channel rows on x and x', times Q
-  Eigen::MatrixXd d_road_, d_rate_;     // direct feed-through of r and r'
-  mutable Eigen::MatrixXcd work_, rhs_;  // scratch (not thread-safe; copy the engine per thread)
+  void build(const LinearModel& lin, const std::vector<ChannelRow>& rows);
+  // Row-major dense arrays: the per-frequency loops are hand-written (see the
+  // .cpp), and contiguous rows keep them simple and fast.
+  int states_ = 0, tyres_ = 0, outputs_ = 0, channels_ = 0;
+  std::vector<double> h_;                  // states²: upper Hessenberg form of A
+  std::vector<double> b_road_, b_rate_;    // states × tyres: Qᵀ·B_road, Qᵀ·B_rate
+  std::vector<double> c_state_, c_rate_;   // outputs × states: output rows on x and x', times Q
+  std::vector<double> d_road_, d_rate_;    // outputs × tyres: direct feed-through of r and r'
+  mutable std::vector<std::complex<double>> work_, rhs_;  // scratch (not thread-safe: one engine per thread)
 };
 
 // ---- Road input --------------------------------------------------------------
@@ -154,7 +164,8 @@ struct SpectralResult {
 
 // Full analysis. Throws InputError for bad options (speed, band, channel).
 SpectralResult spectral_analysis(const Model& model, const RoadInput& road, const SpectralOptions& options);
-// The same with a linearisation and engine computed once (speed sweeps).
+// The same with a linearisation and engine computed once (speed sweeps);
+// `engine` must be FrequencyResponseEngine(lin, model) for the tyre estimates.
 SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, const FrequencyResponseEngine& engine,
                                  const RoadInput& road, const SpectralOptions& options);
 
@@ -183,5 +194,7 @@ struct FrfCurve {
 // (the wheelbase filter included; both tracks identical).
 FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, double f_min, double f_max,
                      int points);
+// The same at given frequencies (Hz, > 0).
+FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, std::span<const double> frequencies);
 
 }  // namespace roughride

@@ -56,7 +56,7 @@ void check_band(double f_min, double f_max, int points) {
 
 std::vector<double> log_frequency_grid(double f_min, double f_max, int points) {
   check_band(f_min, f_max, points);
-  std::vector<double> f(std::size_t(points));
+  std::vector<double> f(static_cast<std::size_t>(points));
   const double step = std::log(f_max / f_min) / double(points - 1);
   for (int i = 0; i < points; ++i) f[std::size_t(i)] = f_min * std::exp(step * double(i));
   f.back() = f_max;
@@ -73,76 +73,132 @@ double integrate_log_trapezoid(std::span<const double> f, std::span<const double
 
 // ---- Engine -------------------------------------------------------------------
 
-FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin) {
-  const Eigen::Index ns = lin.a.rows();
-  const Eigen::Index nc = Eigen::Index(lin.channels.size());
-  const Eigen::Index nt = lin.b_road.cols();
-  Eigen::MatrixXd q;
-  if (ns > 0) {
-    Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(lin.a);
-    h_ = hd.matrixH();
-    q = hd.matrixQ();
-  } else {
-    h_.resize(0, 0);
-    q.resize(0, 0);
+FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin) { build(lin, lin.channels); }
+
+FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin, const Model& model) {
+  std::vector<ChannelRow> rows = lin.channels;
+  const Eigen::Index ns = lin.a.rows(), nt = lin.b_road.cols(), n = lin.dof;
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    ChannelRow r{Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(nt),
+                 Eigen::RowVectorXd::Zero(nt)};
+    const Tire& tire = model.tires[std::size_t(t)];
+    r.state.head(n) = tire.stiffness * model.tire_rows.row(t);
+    r.state.segment(n, n) = tire.damping * model.tire_rows.row(t);
+    r.road[t] = -tire.stiffness;
+    r.road_rate[t] = -tire.damping;
+    rows.push_back(std::move(r));
   }
-  qt_road_ = q.transpose() * lin.b_road;
-  qt_rate_ = q.transpose() * lin.b_rate;
-  Eigen::MatrixXd cs(nc, ns), cr(nc, ns);
-  d_road_.resize(nc, nt);
-  d_rate_.resize(nc, nt);
-  for (Eigen::Index c = 0; c < nc; ++c) {
-    const ChannelRow& r = lin.channels[std::size_t(c)];
+  build(lin, rows);
+  channels_ = int(lin.channels.size());
+}
+
+void FrequencyResponseEngine::build(const LinearModel& lin, const std::vector<ChannelRow>& rows) {
+  const Eigen::Index ns = lin.a.rows();
+  const Eigen::Index no = Eigen::Index(rows.size());
+  const Eigen::Index nt = lin.b_road.cols();
+  states_ = int(ns);
+  tyres_ = int(nt);
+  outputs_ = int(no);
+  channels_ = int(lin.channels.size());
+  Eigen::MatrixXd q = Eigen::MatrixXd::Identity(ns, ns);
+  Eigen::MatrixXd h = lin.a;
+  if (ns > 2) {
+    Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(lin.a);
+    h = hd.matrixH();
+    q = hd.matrixQ();
+  }
+  Eigen::MatrixXd cs(no, ns), cr(no, ns), dr(no, nt), dd(no, nt);
+  for (Eigen::Index c = 0; c < no; ++c) {
+    const ChannelRow& r = rows[std::size_t(c)];
     cs.row(c) = r.state;
     cr.row(c) = r.state_rate;
-    d_road_.row(c) = r.road;
-    d_rate_.row(c) = r.road_rate;
+    dr.row(c) = r.road;
+    dd.row(c) = r.road_rate;
   }
-  c_state_ = cs * q;
-  c_rate_ = cr * q;
-  work_.resize(ns, ns);
+  const auto row_major = [](const Eigen::MatrixXd& m) {
+    std::vector<double> v(std::size_t(m.size()));
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), m.rows(), m.cols()) = m;
+    return v;
+  };
+  h_ = row_major(h);
+  b_road_ = row_major(q.transpose() * lin.b_road);
+  b_rate_ = row_major(q.transpose() * lin.b_rate);
+  c_state_ = row_major(cs * q);
+  c_rate_ = row_major(cr * q);
+  d_road_ = row_major(dr);
+  d_rate_ = row_major(dd);
+  work_.assign(std::size_t(ns * ns), cpx(0.0, 0.0));
 }
 
 void FrequencyResponseEngine::combined_response(double omega, const Eigen::MatrixXcd& weights,
                                                 Eigen::MatrixXcd& out) const {
-  const Eigen::Index n = h_.rows();
-  const Eigen::Index m = weights.cols();
-  const cpx jw(0.0, omega);
-  // Right-hand side Qᵀ(B_road + jω·B_rate)·weights.
-  rhs_.noalias() = qt_road_.cast<cpx>() * weights;
-  rhs_.noalias() += jw * (qt_rate_.cast<cpx>() * weights);
+  // Hand-written loops: at this size (tens of states) Eigen's dynamic-size
+  // temporaries cost more than the arithmetic, and Eigen has no Hessenberg
+  // solver. mul() is the plain complex product (std::complex's operator*
+  // adds NaN/Inf recovery that the values here never need).
+  const auto mul = [](cpx a, cpx b) {
+    return cpx(a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real());
+  };
+  const int n = states_, nt = tyres_, no = outputs_;
+  const int m = int(weights.cols());
+  if (weights.rows() != nt) throw InputError("", 0, "weights", "one weight row per tyre expected");
+  rhs_.assign(std::size_t(n * m), cpx(0.0, 0.0));
+  // Right-hand side Qᵀ(B_road + jω·B_rate)·weights, row-major n × m.
+  for (int i = 0; i < n; ++i) {
+    const double* br = &b_road_[std::size_t(i * nt)];
+    const double* bd = &b_rate_[std::size_t(i * nt)];
+    for (int t = 0; t < nt; ++t) {
+      const cpx coef(br[t], omega * bd[t]);
+      if (coef == cpx(0.0, 0.0)) continue;
+      for (int k = 0; k < m; ++k) rhs_[std::size_t(i * m + k)] += mul(coef, weights(t, k));
+    }
+  }
   // (jωI − H) is upper Hessenberg: eliminate the single subdiagonal entry of
-  // each column, swapping with the next row when that is the larger pivot.
-  // Hand-written because Eigen has no Hessenberg solver; it makes the
-  // per-frequency cost O(n²) instead of an LU's O(n³).
-  work_ = -h_.cast<cpx>();
-  work_.diagonal().array() += jw;
-  for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    if (std::norm(work_(k + 1, k)) > std::norm(work_(k, k))) {
-      for (Eigen::Index j = k; j < n; ++j) std::swap(work_(k, j), work_(k + 1, j));
-      rhs_.row(k).swap(rhs_.row(k + 1));
+  // each column, swapping with the next row when that is the larger pivot:
+  // O(n²) per frequency instead of an LU's O(n³).
+  cpx* w = work_.data();
+  for (int i = 0; i < n; ++i)
+    for (int j = std::max(0, i - 1); j < n; ++j) w[i * n + j] = cpx(-h_[std::size_t(i * n + j)], i == j ? omega : 0.0);
+  cpx* x = rhs_.data();
+  for (int k = 0; k + 1 < n; ++k) {
+    cpx* rk = w + k * n;
+    cpx* rk1 = w + (k + 1) * n;
+    if (std::norm(rk1[k]) > std::norm(rk[k])) {
+      std::swap_ranges(rk + k, rk + n, rk1 + k);
+      std::swap_ranges(x + k * m, x + (k + 1) * m, x + (k + 1) * m);
     }
-    const cpx pivot = work_(k, k);
-    if (pivot == cpx(0.0, 0.0))
+    if (rk[k] == cpx(0.0, 0.0))
       throw NumericalError(fmt::format("frequency response: jωI − A is singular at ω = {} rad/s", omega));
-    const cpx l = work_(k + 1, k) / pivot;
-    if (l != cpx(0.0, 0.0)) {
-      for (Eigen::Index j = k + 1; j < n; ++j) work_(k + 1, j) -= l * work_(k, j);
-      rhs_.row(k + 1) -= l * rhs_.row(k);
+    const cpx l = rk1[k] / rk[k];
+    if (l == cpx(0.0, 0.0)) continue;
+    for (int j = k + 1; j < n; ++j) rk1[j] -= mul(l, rk[j]);
+    for (int c = 0; c < m; ++c) x[(k + 1) * m + c] -= mul(l, x[k * m + c]);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const cpx* ri = w + i * n;
+    if (ri[i] == cpx(0.0, 0.0))
+      throw NumericalError(fmt::format("frequency response: jωI − A is singular at ω = {} rad/s", omega));
+    const cpx inv = 1.0 / ri[i];
+    for (int c = 0; c < m; ++c) {
+      cpx s = x[i * m + c];
+      for (int j = i + 1; j < n; ++j) s -= mul(ri[j], x[j * m + c]);
+      x[i * m + c] = mul(s, inv);
     }
   }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    if (work_(i, i) == cpx(0.0, 0.0))
-      throw NumericalError(fmt::format("frequency response: jωI − A is singular at ω = {} rad/s", omega));
-    for (Eigen::Index j = i + 1; j < n; ++j) rhs_.row(i) -= work_(i, j) * rhs_.row(j);
-    rhs_.row(i) /= work_(i, i);
+  // x = Qᵀ·state; the output rows already include Q.
+  out.resize(no, m);
+  for (int o = 0; o < no; ++o) {
+    const double* cs = &c_state_[std::size_t(o * n)];
+    const double* cr = &c_rate_[std::size_t(o * n)];
+    const double* dr = &d_road_[std::size_t(o * nt)];
+    const double* dd = &d_rate_[std::size_t(o * nt)];
+    for (int c = 0; c < m; ++c) {
+      cpx s(0.0, 0.0);
+      for (int i = 0; i < n; ++i) s += mul(cpx(cs[i], omega * cr[i]), x[i * m + c]);
+      for (int t = 0; t < nt; ++t) s += mul(cpx(dr[t], omega * dd[t]), weights(t, c));
+      out(o, c) = s;
+    }
   }
-  // rhs_ now holds w with x = Q·w; the channel rows already include Q.
-  out.noalias() = c_state_.cast<cpx>() * rhs_;
-  out.noalias() += jw * (c_rate_.cast<cpx>() * rhs_);
-  out.noalias() += d_road_.cast<cpx>() * weights;
-  out.noalias() += jw * (d_rate_.cast<cpx>() * weights);
-  (void)m;
 }
 
 Eigen::MatrixXcd FrequencyResponseEngine::tyre_response(double omega) const {
@@ -236,7 +292,7 @@ double model_track_width(const ModelDescription& d) {
 
 SpectralResult spectral_analysis(const Model& model, const RoadInput& road, const SpectralOptions& options) {
   const LinearModel lin = linearize(model);
-  const FrequencyResponseEngine engine(lin);
+  const FrequencyResponseEngine engine(lin, model);
   return spectral_analysis(model, lin, engine, road, options);
 }
 
@@ -279,41 +335,10 @@ SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, con
   const CoherenceModel coh = effective_coherence(road);
   const int sources = two ? 2 : 1;
 
-  // Dynamic tyre force k·h + c·h' of every tyre, from the state rows (not
-  // from the engine's channels: a model need not expose them).
-  const int n = lin.dof;
-  const Eigen::Index ns = lin.a.rows();
-
+  const bool tyre_rows = engine.has_tyre_forces();
   std::vector<std::vector<double>> psd(compute.size(), std::vector<double>(nf));
-  std::vector<std::vector<double>> tyre_psd(std::size_t(nt), std::vector<double>(nf));
+  std::vector<std::vector<double>> tyre_psd(tyre_rows ? std::size_t(nt) : 0, std::vector<double>(nf));
   Eigen::MatrixXcd weights(nt, sources), out;
-  // Tyre deflection h = T·z − r: rows on the state, evaluated with the
-  // tyre-deflection response obtained from the engine's combined input.
-  // The engine solves for the channels only, so the tyre forces use the
-  // frequency response of a second engine built on tyre-force rows.
-  LinearModel tyre_lin;
-  tyre_lin.a = lin.a;
-  tyre_lin.b_road = lin.b_road;
-  tyre_lin.b_rate = lin.b_rate;
-  for (int t = 0; t < nt; ++t) {
-    ChannelRow r{Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(nt),
-                 Eigen::RowVectorXd::Zero(nt)};
-    const double kt = model.tires[std::size_t(t)].stiffness, ct = model.tires[std::size_t(t)].damping;
-    r.state.head(n) = kt * model.tire_rows.row(t);
-    r.state.segment(n, n) = ct * model.tire_rows.row(t);
-    r.road[t] = -kt;
-    r.road_rate[t] = -ct;
-    tyre_lin.channels.push_back(std::move(r));
-  }
-  // Combining both into one engine call halves the work: stack the rows.
-  LinearModel all = tyre_lin;
-  all.channels.clear();
-  for (int c : compute) all.channels.push_back(lin.channels[std::size_t(c)]);
-  for (auto& r : tyre_lin.channels) all.channels.push_back(r);
-  const bool same_a = lin.a.rows() == ns;
-  (void)same_a;
-  const FrequencyResponseEngine stacked(all);
-  (void)engine;
 
   for (std::size_t i = 0; i < nf; ++i) {
     const double w = 2.0 * M_PI * f[i];
@@ -330,10 +355,10 @@ SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, con
         weights(t, 1) = std::sqrt(std::max(0.0, 1.0 - gamma * gamma)) * d;
       }
     }
-    stacked.combined_response(w, weights, out);
-    for (std::size_t c = 0; c < compute.size(); ++c) psd[c][i] = g * out.row(Eigen::Index(c)).squaredNorm();
-    for (int t = 0; t < nt; ++t)
-      tyre_psd[std::size_t(t)][i] = g * out.row(Eigen::Index(compute.size()) + t).squaredNorm();
+    engine.combined_response(w, weights, out);
+    for (std::size_t c = 0; c < compute.size(); ++c) psd[c][i] = g * out.row(compute[c]).squaredNorm();
+    if (tyre_rows)
+      for (int t = 0; t < nt; ++t) tyre_psd[std::size_t(t)][i] = g * out.row(nch + t).squaredNorm();
   }
 
   // Bands entirely inside [f_min, f_max].
@@ -406,7 +431,7 @@ SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, con
     if (!cmp.bands.empty()) res.iso2631_1978 = std::move(cmp);
   }
 
-  for (int t = 0; t < nt; ++t) {
+  for (int t = 0; t < (tyre_rows ? nt : 0); ++t) {
     TyreLoadEstimate e;
     e.name = model.tire_names[std::size_t(t)];
     e.static_load = model.static_state.tire_load.size() > t ? model.static_state.tire_load[t] : 0.0;
@@ -422,6 +447,11 @@ SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, con
 
 FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, double f_min, double f_max,
                      int points) {
+  const std::vector<double> f = log_frequency_grid(f_min, f_max, points);
+  return channel_frf(model, channel, tyre, speed, f);
+}
+
+FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, std::span<const double> frequencies) {
   const int nt = int(model.tires.size());
   if (channel < 0 || channel >= int(model.channels.size()))
     throw InputError("", 0, "--channel", fmt::format("channel index {} out of range", channel));
@@ -429,13 +459,14 @@ FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, do
   std::vector<double> tau;
   if (tyre < 0) tau = tyre_delays(model, speed);
   LinearModel lin = linearize(model);
-  ChannelRow row = lin.channels[std::size_t(channel)];
+  const ChannelRow row = lin.channels[std::size_t(channel)];
   lin.channels.assign(1, row);
   const FrequencyResponseEngine engine(lin);
   FrfCurve out;
-  out.frequency = log_frequency_grid(f_min, f_max, points);
+  out.frequency.assign(frequencies.begin(), frequencies.end());
   Eigen::MatrixXcd weights = Eigen::MatrixXcd::Zero(nt, 1), h;
   for (double fi : out.frequency) {
+    if (!(fi > 0) || !std::isfinite(fi)) throw InputError("", 0, "--band", "frequencies must be positive");
     const double w = 2.0 * M_PI * fi;
     if (tyre >= 0) weights(tyre, 0) = 1.0;
     else
