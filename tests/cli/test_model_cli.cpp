@@ -1,0 +1,154 @@
+// The model verbs through the real binary: exit status 2 and file:line for a
+// bad model file, and the JSON keys of interfaces.md.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int status = -1;
+  std::string out;  // stdout and stderr together unless split
+};
+
+// Runs the CLI with `args` (already shell-quoted where needed).
+RunResult run_cli(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(ROUGHRIDE_BIN) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int raw = pclose(p);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::filesystem::path temp_file(const std::string& stem, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /
+                                    ("roughride-model-cli-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path path = dir / (stem + ".yaml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+nlohmann::json parse_json(const RunResult& r) {
+  try {
+    return nlohmann::json::parse(r.out);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not one JSON object: " << e.what() << "\n" << r.out;
+    return nlohmann::json::object();
+  }
+}
+
+}  // namespace
+
+TEST(ModelCli, BadModelFileExitsTwoNamingFileAndLine) {
+  const auto path = temp_file("undefined-point", R"(name: bad
+bodies:
+  b: {mass: 10, dofs: [z]}
+points:
+  p: {body: b, position: [0, 0, 0]}
+elements:
+  s: {type: spring, from: p, to: hub, stiffness: 100}
+)");
+  for (const char* verb : {"model check", "modes", "model show"}) {
+    SCOPED_TRACE(verb);
+    const RunResult r = run_cli(std::string(verb) + " '" + path.string() + "'");
+    if (std::string(verb) == "model show") {
+      // show only parses; the undefined point is a compile-time error.
+      EXPECT_EQ(r.status, 0) << r.out;
+      continue;
+    }
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(path.string() + ":7: field 'elements.s.to': undefined point 'hub'"), std::string::npos) << r.out;
+  }
+}
+
+TEST(ModelCli, YamlSyntaxErrorExitsTwo) {
+  const auto path = temp_file("syntax", "name: bad\nbodies:\n  b: {mass: 10, dofs: [z}\n");
+  const RunResult r = run_cli("model show '" + path.string() + "'");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(path.string() + ":3: YAML syntax error"), std::string::npos) << r.out;
+}
+
+TEST(ModelCli, UnknownSetParameterExitsTwo) {
+  const RunResult r = run_cli("model check quarter-car --set no_such_parameter=3");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("no_such_parameter"), std::string::npos) << r.out;
+}
+
+TEST(ModelCli, MissingModelExitsTwo) {
+  const RunResult r = run_cli("model check /nonexistent-roughride-model.yaml");
+  EXPECT_EQ(r.status, 2) << r.out;
+}
+
+TEST(ModelCli, ModelsJsonListsTheBuiltins) {
+  const RunResult r = run_cli("models --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = parse_json(r);
+  ASSERT_TRUE(j.contains("models") && j["models"].is_array()) << r.out;
+  std::map<std::string, int> dof;
+  for (const auto& m : j["models"]) {
+    ASSERT_TRUE(m.contains("name") && m.contains("dof") && m.contains("description")) << m.dump();
+    dof[m["name"].get<std::string>()] = m["dof"].get<int>();
+  }
+  const std::map<std::string, int> expected = {
+      {"quarter-car", 2}, {"golden-car", 2}, {"truck-trailer-9dof", 9}, {"tatra-815", 9}, {"mini-baja", 7}};
+  for (const auto& [name, n] : expected) {
+    ASSERT_TRUE(dof.count(name)) << name << " missing from " << r.out;
+    EXPECT_EQ(dof[name], n) << name;
+  }
+}
+
+TEST(ModelCli, ModelCheckJsonKeys) {
+  const RunResult r = run_cli("model check tatra-815 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = parse_json(r);
+  for (const char* key : {"model", "dof", "total_mass", "static_tire_loads"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["model"], "tatra-815");
+  EXPECT_EQ(j["dof"], 9);
+  EXPECT_NEAR(j["total_mass"].get<double>(), 21500.0, 1e-6);
+  ASSERT_TRUE(j["static_tire_loads"].is_object());
+  EXPECT_EQ(j["static_tire_loads"].size(), 6u);
+  double sum = 0;
+  for (const auto& [name, load] : j["static_tire_loads"].items()) sum += load.get<double>();
+  EXPECT_NEAR(sum, 21500.0 * 9.81, 1e-6 * 21500.0 * 9.81);
+}
+
+TEST(ModelCli, ModesJsonKeysSortedByFrequency) {
+  const RunResult r = run_cli("modes mini-baja --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = parse_json(r);
+  for (const char* key : {"model", "dof", "modes"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["model"], "mini-baja");
+  EXPECT_EQ(j["dof"], 7);
+  ASSERT_EQ(j["modes"].size(), 7u);
+  double previous = 0;
+  for (const auto& mode : j["modes"]) {
+    for (const char* key : {"index", "undamped_hz", "damped_hz", "damping_ratio", "dominant"})
+      EXPECT_TRUE(mode.contains(key)) << key << " in " << mode.dump();
+    EXPECT_GE(mode["undamped_hz"].get<double>(), previous);
+    previous = mode["undamped_hz"].get<double>();
+  }
+}
+
+TEST(ModelCli, SetChangesModes) {
+  const nlohmann::json base = parse_json(run_cli("modes quarter-car --json", false));
+  const nlohmann::json soft = parse_json(run_cli("modes quarter-car --json --set ks=4000", false));
+  ASSERT_FALSE(base["modes"].empty());
+  ASSERT_FALSE(soft["modes"].empty());
+  // A quarter of the spring rate: the body mode drops by about half.
+  const double ratio = soft["modes"][0]["undamped_hz"].get<double>() / base["modes"][0]["undamped_hz"].get<double>();
+  EXPECT_GT(ratio, 0.45);
+  EXPECT_LT(ratio, 0.6);
+}
