@@ -17,7 +17,40 @@ struct ModelArgs {
   std::string model;
   std::vector<std::string> sets;
   bool json = false;
+  bool matrices = false;
 };
+
+// The compiled equations as plain numbers, so an external program (the scipy
+// comparison in bench/) integrates exactly the same model.
+nlohmann::json matrices_json(const Model& m) {
+  auto mat = [](const auto& a) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      std::vector<double> r(std::size_t(a.cols()));
+      for (Eigen::Index j = 0; j < a.cols(); ++j) r[std::size_t(j)] = a(i, j);
+      rows.push_back(r);
+    }
+    return rows;
+  };
+  nlohmann::json elements = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    const ForceElement& e = m.elements[i];
+    if (e.law != ForceLaw::linear)
+      throw InputError(m.source, 0, "--matrices", fmt::format("element '{}' is not linear; only linear models export", m.element_names[i]));
+    elements.push_back({{"name", m.element_names[i]}, {"stiffness", e.stiffness}, {"damping", e.damping}, {"preload", e.preload}});
+  }
+  nlohmann::json tires = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.tires.size(); ++i)
+    tires.push_back({{"name", m.tire_names[i]}, {"stiffness", m.tires[i].stiffness}, {"damping", m.tires[i].damping},
+                     {"offset", m.tires[i].offset}});
+  nlohmann::json channels = nlohmann::json::array();
+  for (const Channel& ch : m.channels)
+    channels.push_back({{"name", ch.name}, {"quantity", channel_quantity_name(ch.quantity)},
+                        {"source", int(ch.source)}, {"index", ch.index}});
+  return {{"mass", mat(m.mass)}, {"gravity_force", std::vector<double>(m.gravity_force.data(), m.gravity_force.data() + m.dof())},
+          {"element_rows", mat(m.element_rows)}, {"elements", elements}, {"tire_rows", mat(m.tire_rows)}, {"tires", tires},
+          {"kinematic_rows", mat(m.kinematic_rows)}, {"channels", channels}};
+}
 
 void add_model_args(CLI::App* cmd, ModelArgs& a) {
   cmd->add_option("MODEL", a.model, "Built-in model name (see `roughride models`) or a model file (YAML)")->required();
@@ -74,6 +107,8 @@ void register_model_verbs(CLI::App& app) {
     auto* cmd = model->add_subcommand("check", "Compile a model: DOF count, total mass, static tyre loads");
     add_model_args(cmd, *a);
     cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->add_flag("--matrices", a->matrices,
+                  "With --json: add the compiled equations (mass matrix, element and tyre rows, parameters; linear models)");
     cmd->callback([a] {
       const Model m = load_model(a->model, parse_set_options(a->sets));
       nlohmann::json loads = nlohmann::json::object();
@@ -83,12 +118,12 @@ void register_model_verbs(CLI::App& app) {
         sum += m.static_state.tire_load[Eigen::Index(i)];
       }
       if (a->json) {
-        print_json({{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass}, {"static_tire_loads", loads},
-                    {"coordinates", m.dof_names}, {"channels", [&] {
-                       std::vector<std::string> c;
-                       for (const auto& ch : m.channels) c.push_back(ch.name);
-                       return c;
-                     }()}});
+        std::vector<std::string> channel_names;
+        for (const auto& ch : m.channels) channel_names.push_back(ch.name);
+        nlohmann::json out = {{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass},
+                              {"static_tire_loads", loads}, {"coordinates", m.dof_names}, {"channels", channel_names}};
+        if (a->matrices) out["matrices"] = matrices_json(m);
+        print_json(out);
         return;
       }
       std::cout << fmt::format("model       {}\ndof         {} ({})\ntotal mass  {:.1f} kg (weight {:.0f} N)\n", m.name,

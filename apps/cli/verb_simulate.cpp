@@ -1,6 +1,7 @@
 // simulate: time-domain response of a model over a road.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -93,7 +94,9 @@ void register_simulate_verb(CLI::App& app) {
         }
       };
     }
+    const auto started = std::chrono::steady_clock::now();
     const SimulationSummary s = simulate(model, &road, opt, sink);
+    const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (file) {
       file->stream().write(buffer.data(), std::streamsize(buffer.size()));
       file->commit();
@@ -117,7 +120,8 @@ void register_simulate_verb(CLI::App& app) {
                                       {"lift_off_events", s.tires[i].lift_off_events}};
       print_json({{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
                   {"samples", s.samples}, {"channels", channels}, {"tires", tires}, {"solver", solver_name(opt.solver)},
-                  {"steps", s.steps}, {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations}});
+                  {"steps", s.steps}, {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
+                  {"compute_time_s", compute_s}});
       return;
     }
     std::cout << fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",

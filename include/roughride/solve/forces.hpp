@@ -74,6 +74,26 @@ inline double element_force(const Model& model, const ForceElement& e, double d,
   return 0.0;
 }
 
+// Power dissipated (W, ≥ 0 for passive elements) by one element at deflection
+// d, rate v and force f: the damping part times the rate (for a series
+// element F²/c, for friction F·v). Springs store and return energy: 0.
+inline double element_dissipation(const Model& model, const ForceElement& e, double d, double v, double f) {
+  switch (e.law) {
+    case ForceLaw::linear: return e.damping * v * v;
+    case ForceLaw::series: return f * f / e.damping;
+    case ForceLaw::curve:
+      return e.curve_v_count
+                 ? interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, v) * v
+                 : 0.0;
+    case ForceLaw::bump_stop: {
+      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
+      return penetration > 0 ? e.damping * v * v : 0.0;
+    }
+    case ForceLaw::friction: return f * v;
+  }
+  return 0.0;
+}
+
 // Evaluates every element and tyre at state y = [z, z', internal, distance]
 // for travel speed `speed` (m/s), and writes dy/dt. Fills the workspace
 // (forces, deflections, road input) as a by-product for the channels.

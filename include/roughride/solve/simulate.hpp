@@ -66,9 +66,19 @@ struct SimulationSummary {
 // channels' values in order.
 using SampleSink = std::function<void(double t, double x, std::span<const double> values)>;
 
+struct Workspace;
+
+// A sink that also sees the run's workspace at each output sample: every
+// element's deflection, rate and force, every tyre's load and road input
+// (solve/forces.hpp). For assessments that need more than the channels.
+using DetailedSampleSink =
+    std::function<void(double t, double x, std::span<const double> values, const Workspace& workspace)>;
+
 // road == nullptr: a flat road (then `duration` is required).
 // Throws NumericalError on a diverging integration or a non-finite state.
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& options,
                            const SampleSink& sink = {});
+SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road, const SimulationOptions& options,
+                                    const DetailedSampleSink& sink);
 
 }  // namespace roughride

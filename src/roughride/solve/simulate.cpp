@@ -41,10 +41,9 @@ namespace {
 class Recorder {
  public:
   Recorder(const Model& model, const RoadContact& contact, const RoadProfile* road, const SimulationOptions& opt,
-           const StaticState& st, const SampleSink& sink, SimulationSummary& summary)
+           const StaticState& st, const DetailedSampleSink& sink, SimulationSummary& summary)
       : model_(model), contact_(contact), road_(road), opt_(opt), st_(st), sink_(sink), summary_(summary), ws_(model),
         dydt_(model.state_size()) {
-    for (int c : summary_.channels) (void)c;
     values_.resize(summary_.channels.size());
     stats_.resize(summary_.channels.size());
     in_lift_off_.assign(model.tires.size(), false);
@@ -103,7 +102,7 @@ class Recorder {
       in_lift_off_[i] = lifted;
     }
     ++samples_;
-    if (sink_) sink_(t, (road_ ? road_->x0 : 0.0) + distance, values_);
+    if (sink_) sink_(t, (road_ ? road_->x0 : 0.0) + distance, values_, ws_);
   }
 
   void finish() {
@@ -119,7 +118,7 @@ class Recorder {
   const RoadProfile* road_;
   const SimulationOptions& opt_;
   const StaticState& st_;
-  const SampleSink& sink_;
+  const DetailedSampleSink& sink_;
   SimulationSummary& summary_;
   Workspace ws_;
   Eigen::VectorXd dydt_;
@@ -181,6 +180,13 @@ void check_cvode(int flag, const char* what, const CvodeData& data) {
 
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
                            const SampleSink& sink) {
+  if (!sink) return simulate_detailed(model, road, opt, {});
+  return simulate_detailed(model, road, opt,
+                           [&sink](double t, double x, std::span<const double> v, const Workspace&) { sink(t, x, v); });
+}
+
+SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
+                                    const DetailedSampleSink& sink) {
   if (!(opt.speed > 0)) throw InputError("", 0, "--speed", "speed must be positive");
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
   if (!(opt.rtol > 0) || !(opt.atol > 0)) throw InputError("", 0, "--rtol", "tolerances must be positive");

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# make bench: the Google Benchmark suite, then the comparisons with scipy.
+set -euo pipefail
+build=${1:-build}
+"$build/roughride_bench" --benchmark_counters_tabular=true
+for script in bench/compare_*.py; do
+  [ -e "$script" ] || continue
+  echo "== $script"
+  python3 "$script" "$build/roughride"
+done
+for script in bench/*.sh; do
+  case "$script" in bench/run.sh) continue ;; esac
+  echo "== $script"
+  bash "$script" "$build"
+done
