@@ -291,7 +291,7 @@ bodies:
 // Known parser bug (reported to the lead): number() replaces an evaluated
 // expression by its value in the YAML tree, which drops the node's mark, so
 // every check made after evaluation reports line 0. Enable once fixed.
-TEST(ModelErrors, DISABLED_ZeroMassFromAnExpressionKeepsItsLine) {
+TEST(ModelErrors, ZeroMassFromAnExpressionKeepsItsLine) {
   const InputError e = expect_input_error([] { parse_model(yaml(R"(
 name: x
 parameters:
@@ -320,7 +320,7 @@ bodies:
 // Known parser bug (reported to the lead): a section written as a list is
 // iterated as a map before its type is checked, and yaml-cpp's InvalidNode
 // escapes instead of an InputError. Enable once fixed.
-TEST(ModelErrors, DISABLED_SectionGivenAsAListIsAnInputError) {
+TEST(ModelErrors, SectionGivenAsAListIsAnInputError) {
   const InputError e = expect_input_error([] { parse_model(yaml(R"(
 name: x
 bodies:
@@ -371,7 +371,7 @@ elements:
   s2: {type: spring, from: q, to: p, stiffness: 1000}
 )")); });
   // The compiler knows no line for this whole-model property.
-  expect_location(e, 0, "bodies", "mass matrix is singular");
+  expect_location(e, 4, "bodies.dust", "mass matrix is singular");
   EXPECT_NE(e.detail().find("dust.z"), std::string::npos) << e.what();
 }
 
@@ -392,7 +392,7 @@ elements:
   EXPECT_NO_THROW(compile_model(d));
   d.bodies[0].inertia.setZero();
   const InputError e = expect_input_error([&] { compile_model(d); });
-  expect_location(e, 0, "bodies", "mass matrix is singular");
+  expect_location(e, 3, "bodies.b", "mass matrix is singular");
   EXPECT_NE(e.detail().find("b.pitch"), std::string::npos) << e.what();
 }
 

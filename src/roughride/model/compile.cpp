@@ -237,9 +237,11 @@ class Compiler {
     if (eig.eigenvalues().minCoeff() <= 1e-12 * largest) {
       Eigen::Index k;
       eig.eigenvalues().minCoeff(&k);
-      throw InputError(d_.file, 0, "bodies",
+      const std::string dof = dominant_full_dof(nmap * eig.eigenvectors().col(k));
+      const BodyDesc& body = d_.bodies[std::size_t(body_index_.at(dof.substr(0, dof.rfind('.'))))];
+      throw InputError(body.where.file, body.where.line, body.where.field,
                        fmt::format("the mass matrix is singular after the joints are eliminated (no inertia along "
-                                   "coordinate '{}')", dominant_full_dof(nmap * eig.eigenvectors().col(k))));
+                                   "coordinate '{}')", dof));
     }
     m_.mass_inverse = m_.mass.inverse();
   }
@@ -373,6 +375,7 @@ class Compiler {
         if (ch.index < 0) fail(c.where, c.where.field + ".element", fmt::format("undefined element '{}'", c.element));
         if (m_.element_types[std::size_t(ch.index)] == ElementType::rotational && ch.unit == "N") ch.unit = "N*m";
         if (m_.element_types[std::size_t(ch.index)] == ElementType::rotational && ch.unit == "m") ch.unit = "rad";
+        if (m_.element_types[std::size_t(ch.index)] == ElementType::rotational && ch.unit == "m/s") ch.unit = "rad/s";
       } else {
         ch.source = ChannelSource::tire;
         ch.index = m_.find_tire(c.tire);

@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -80,6 +82,9 @@ class Parser {
     resolve_parameters(root["parameters"], m);
     if (root["gravity"]) m.gravity = number(root["gravity"], "gravity");
 
+    for (const char* section : {"points", "elements", "joints", "tires", "channels"})
+      if (root[section] && !root[section].IsMap())
+        throw InputError(file_, line(root[section]), section, "must be a mapping of names to entries");
     const YAML::Node bodies = required_map(root, "bodies", "");
     for (auto it = bodies.begin(); it != bodies.end(); ++it) m.bodies.push_back(parse_body(it->first, it->second));
     if (m.bodies.empty()) throw InputError(file_, line(bodies), "bodies", "a model needs at least one body");
@@ -98,10 +103,7 @@ class Parser {
     if (root["channels"])
       for (auto it = root["channels"].begin(); it != root["channels"].end(); ++it)
         m.channels.push_back(parse_channel(it->first, it->second));
-    for (const char* section : {"points", "elements", "joints", "tires", "channels"})
-      if (root[section] && !root[section].IsMap())
-        throw InputError(file_, line(root[section]), section, "must be a mapping of names to entries");
-
+    for (auto& [node, value] : resolved_) node = fmt::format("{:.12g}", value);
     YAML::Emitter out;
     out << root;
     m.resolved_yaml = std::string(out.c_str()) + "\n";
@@ -112,6 +114,10 @@ class Parser {
   std::string file_;
   const ParameterOverrides& overrides_;
   std::map<std::string, double> params_;
+  // Expressions are replaced by their values only when the tree is emitted:
+  // assigning to a yaml-cpp node drops its source position, and later
+  // messages about the same field must still name the line.
+  std::vector<std::pair<YAML::Node, double>> resolved_;
 
   int line(const YAML::Node& n) const { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
   SourceRef ref(const YAML::Node& n, const std::string& field) const { return {file_, line(n), field}; }
@@ -140,6 +146,12 @@ class Parser {
     return n;
   }
 
+  // A scalar name (of a body, point, …) from a list entry.
+  std::string name_at(const YAML::Node& n, const std::string& field) {
+    if (!n.IsScalar()) fail(n, field, "must be a name");
+    return n.Scalar();
+  }
+
   std::string text_field(const YAML::Node& parent, const char* key, const std::string& path, bool required) {
     const std::string field = path.empty() ? key : path + "." + key;
     if (!parent[key]) {
@@ -148,6 +160,13 @@ class Parser {
     }
     if (!parent[key].IsScalar()) fail(parent[key], field, "must be a text value");
     return parent[key].as<std::string>();
+  }
+
+  static bool valid_parameter_name(const std::string& n) {
+    if (n.empty() || !(std::isalpha(static_cast<unsigned char>(n[0])))) return false;
+    for (char c : n)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    return true;
   }
 
   static bool parse_plain_number(const std::string& s, double& v) {
@@ -178,7 +197,7 @@ class Parser {
       } catch (const mu::Parser::exception_type& e) {
         fail(n, field, fmt::format("cannot evaluate '{}': {}", s, e.GetMsg()));
       }
-      n = v;
+      resolved_.emplace_back(n, v);
     }
     if (!std::isfinite(v)) fail(n, field, fmt::format("'{}' is not a finite number", s));
     return v;
@@ -258,6 +277,9 @@ class Parser {
     std::vector<std::pair<std::string, YAML::Node>> pending;
     for (auto it = params.begin(); it != params.end(); ++it) {
       const std::string name = it->first.as<std::string>();
+      if (!valid_parameter_name(name))
+        fail(it->first, "parameters." + name,
+             "a parameter name is a letter followed by letters, digits or underscores (and not _pi or _e)");
       if (!overridden.count(name)) pending.emplace_back(name, it->second);
     }
     while (!pending.empty()) {
@@ -292,7 +314,8 @@ class Parser {
       const std::string name = it->first.as<std::string>();
       const double v = params_.at(name);
       if (!std::isfinite(v)) fail(it->second, "parameters." + name, "is not a finite number");
-      it->second = v;
+      double plain = 0;
+      if (overridden.count(name) || !parse_plain_number(it->second.Scalar(), plain)) resolved_.emplace_back(it->second, v);
       m.parameters.emplace_back(name, v);
     }
   }
@@ -350,7 +373,10 @@ class Parser {
       const BodyDesc* body = nullptr;
       for (const auto& b : m.bodies)
         if (b.name == p.body) body = &b;
-      if (!body) fail(n["body"], path + ".body", fmt::format("undefined body '{}'", p.body));
+      if (!body)
+        fail(n["body"], path + ".body",
+             p.body == "ground" ? std::string("a ground point needs a position, not an offset")
+                                : fmt::format("undefined body '{}'", p.body));
       p.position = body->position + vector3(n["offset"], path + ".offset");
     } else {
       fail(n, path + ".position", "missing required field (position, or offset from the body's CG)");
@@ -382,6 +408,21 @@ class Parser {
            fmt::format("unknown element type '{}' (spring, damper, spring_damper, series_spring_damper, curve, "
                        "bump_stop, friction, rotational)", type));
     e.type = t->second;
+    {
+      static const std::map<ElementType, std::vector<std::string>> used = {
+          {ElementType::spring, {"stiffness", "preload"}},
+          {ElementType::damper, {"damping"}},
+          {ElementType::spring_damper, {"stiffness", "damping", "preload"}},
+          {ElementType::rotational, {"stiffness", "damping", "preload"}},
+          {ElementType::series_spring_damper, {"stiffness", "damping"}},
+          {ElementType::curve, {"force_deflection", "force_velocity", "preload"}},
+          {ElementType::bump_stop, {"stiffness", "gap", "damping", "side"}},
+          {ElementType::friction, {"force", "band"}}};
+      const auto& ok = used.at(e.type);
+      for (const char* k : {"stiffness", "damping", "preload", "gap", "side", "force", "band", "force_deflection", "force_velocity"})
+        if (n[k] && std::find(ok.begin(), ok.end(), k) == ok.end())
+          fail(n[k], path + "." + k, fmt::format("'{}' does not apply to a {} element", k, type));
+    }
     e.from = text_field(n, "from", path, true);
     e.to = text_field(n, "to", path, true);
     if (n["axis"]) e.axis = axis(n["axis"], path + ".axis");
@@ -458,13 +499,13 @@ class Parser {
     j.constrained = c;
     if (!n["bodies"] || !n["bodies"].IsSequence() || n["bodies"].size() != 2)
       fail(n["bodies"] ? n["bodies"] : n, path + ".bodies", "must be a list of two bodies [a, b] (b may be ground)");
-    j.body1 = n["bodies"][0].as<std::string>();
-    j.body2 = n["bodies"][1].as<std::string>();
+    j.body1 = name_at(n["bodies"][0], path + ".bodies[0]");
+    j.body2 = name_at(n["bodies"][1], path + ".bodies[1]");
     if (n["at"] && n["position"]) fail(n, path, "give either at (a point) or position, not both");
     if (n["position"]) {
       j.position = vector3(n["position"], path + ".position");
     } else if (n["at"]) {
-      const std::string pname = n["at"].as<std::string>();
+      const std::string pname = name_at(n["at"], path + ".at");
       const PointDesc* p = nullptr;
       for (const auto& pt : m.points)
         if (pt.name == pname) p = &pt;
