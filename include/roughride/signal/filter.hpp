@@ -30,6 +30,17 @@ std::vector<double> sos_filtfilt(const SosFilter& filter, std::span<const double
 
 // Centred moving average over `window` samples (shrinking at the ends).
 std::vector<double> moving_average(std::span<const double> x, std::size_t window);
+// Least-squares straight line through x against the sample index, in the
+// centred form x ≈ mean + slope·(i − (n − 1)/2) (well conditioned for long
+// records). slope is per sample; 0 for fewer than two samples.
+struct LineFit {
+  double mean = 0;
+  double slope = 0;
+  double centre = 0;  // (n − 1)/2
+  double at(std::size_t i) const { return mean + slope * (double(i) - centre); }
+};
+LineFit fit_line(std::span<const double> x);
+
 // Removes the least-squares straight line.
 std::vector<double> detrend_linear(std::span<const double> x);
 

@@ -6,6 +6,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/road/psd.hpp"
+#include "roughride/signal/filter.hpp"
 
 namespace roughride {
 
@@ -14,18 +15,8 @@ Statistics profile_statistics(std::span<const double> z, bool detrend) {
   // Residual about the least-squares line, formed on the fly in each pass so
   // the samples are never copied (a 1000 km profile is 160 MB per track).
   const std::size_t n = z.size();
-  double mean = 0;
-  for (double v : z) mean += v;
-  mean /= double(n);
-  const double c = 0.5 * double(n - 1);
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = double(i) - c;
-    sxy += t * (z[i] - mean);
-    sxx += t * t;
-  }
-  const double slope = sxy / sxx;
-  auto residual = [&](std::size_t i) { return z[i] - mean - slope * (double(i) - c); };
+  const LineFit fit = fit_line(z);
+  auto residual = [&](std::size_t i) { return z[i] - fit.at(i); };
   RunningStatistics acc;
   for (std::size_t i = 0; i < n; ++i) acc.add(residual(i));
   Statistics s = acc.result();

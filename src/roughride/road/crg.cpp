@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 
+#include "roughride/io/text.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/spec.hpp"
@@ -19,16 +20,6 @@
 namespace roughride {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 // Text before an inline comment ('!').
 std::string strip_comment(const std::string& s) {
   const auto p = s.find('!');
@@ -110,7 +101,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       break;
     }
     if (!line.empty() && line[0] == '$') {
-      const std::string kw = lower(strip_comment(line.substr(1)));
+      const std::string kw = to_lower(strip_comment(line.substr(1)));
       section = kw;  // "" closes the section
       continue;
     }
@@ -120,7 +111,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
     if (section == "road_crg") {
       const auto eq = t.find('=');
       if (eq == std::string::npos) continue;
-      const std::string key = lower(trim(t.substr(0, eq)));
+      const std::string key = to_lower(trim(t.substr(0, eq)));
       const std::string val = strip_comment(t.substr(eq + 1));
       auto num = [&]() { return parse_number(val, key, path, lineno); };
       if (key == "reference_line_start_u") h.u_start = num();
@@ -138,7 +129,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       if (t.rfind("#:", 0) == 0) {
         h.format = t.substr(2, 4);
       } else if (t.rfind("D:", 0) == 0 || t.rfind("d:", 0) == 0) {
-        const std::string def = lower(strip_comment(t.substr(2)));
+        const std::string def = to_lower(strip_comment(t.substr(2)));
         const auto comma = def.find(',');
         const std::string what = trim(def.substr(0, comma));
         Channel ch;

@@ -1,4 +1,5 @@
 // CSV / plain-text and ERD profile readers and writers (roads.md §6).
+#include "roughride/io/text.hpp"
 #include "roughride/road/formats.hpp"
 
 #include <fmt/format.h>
@@ -20,10 +21,6 @@
 namespace roughride {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -264,22 +261,22 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
           if (!unit.empty()) {
             if (length_unit_scale(unit) == 0)
               throw InputError(path, in.line_number(), names[c], fmt::format("unknown unit '{}'", unit));
-            if (!header_unit.empty() && header_unit != lower(unit))
+            if (!header_unit.empty() && header_unit != to_lower(unit))
               throw InputError(path, in.line_number(), names[c], "columns in different units");
-            header_unit = lower(unit);
+            header_unit = to_lower(unit);
           }
         }
         if (ncol == 2) {
           road.track_names = {base[0].empty() ? std::string("z") : base[0]};
         } else {
           road.track_names = {"left", "right"};
-          if (lower(base[0]) == "right" && lower(base[1]) == "left") swap_lr = 1;
+          if (to_lower(base[0]) == "right" && to_lower(base[1]) == "left") swap_lr = 1;
         }
       } else {
         names = ncol == 2 ? std::vector<std::string>{"x", "z"} : std::vector<std::string>{"x", "left", "right"};
         road.track_names = ncol == 2 ? std::vector<std::string>{"z"} : std::vector<std::string>{"left", "right"};
       }
-      const std::string unit = !options.units.empty() ? lower(options.units) : (header_unit.empty() ? "m" : header_unit);
+      const std::string unit = !options.units.empty() ? to_lower(options.units) : (header_unit.empty() ? "m" : header_unit);
       scale = length_unit_scale(unit);
       if (scale == 0) throw InputError(path, 0, "units", fmt::format("unknown unit '{}' (m, mm, cm, in, ft)", unit));
       road.tracks.assign(ncol - 1, std::vector<double>());
@@ -387,13 +384,13 @@ void write_rows(const RoadProfile& road, std::ostream& os, double scale, char se
 
 std::string ends_lower(const std::string& path) {
   const auto dot = path.find_last_of('.');
-  return dot == std::string::npos ? "" : lower(path.substr(dot));
+  return dot == std::string::npos ? "" : to_lower(path.substr(dot));
 }
 
 }  // namespace
 
 double length_unit_scale(const std::string& unit) {
-  const std::string u = lower(std::string(trim(unit)));
+  const std::string u = to_lower(std::string(trim(unit)));
   if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1.0;
   if (u == "mm" || u == "millimeter" || u == "millimeters" || u == "millimetre" || u == "millimetres") return 1e-3;
   if (u == "cm") return 1e-2;
@@ -454,7 +451,7 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
   std::string title;
   bool end_seen = false;
   while (in.next(line)) {
-    const std::string key = lower(std::string(trim(line.substr(0, std::min<std::size_t>(8, line.size())))));
+    const std::string key = to_lower(std::string(trim(line.substr(0, std::min<std::size_t>(8, line.size())))));
     const std::string_view rest = line.size() > 8 ? line.substr(8) : std::string_view();
     if (key == "end") {
       end_seen = true;
@@ -488,7 +485,7 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
   } else {
     int li = -1, ri = -1;
     for (std::size_t c = 0; c < labels.size() && c < nchan; ++c) {
-      const std::string lab = lower(labels[c]);
+      const std::string lab = to_lower(labels[c]);
       if (li < 0 && lab.find("left") != std::string::npos) li = int(c);
       else if (ri < 0 && lab.find("right") != std::string::npos) ri = int(c);
     }
@@ -551,7 +548,7 @@ void write_csv_profile(const RoadProfile& road, const std::string& path, const s
   check_writable(road);
   const double scale = output_scale(units);
   AtomicOutputFile out(path);
-  const std::string suffix = scale == 1.0 ? "" : "_" + lower(units);
+  const std::string suffix = scale == 1.0 ? "" : "_" + to_lower(units);
   out.stream() << "x";
   for (const auto& name : road.track_names) out.stream() << "," << name << suffix;
   out.stream() << "\n";
@@ -580,7 +577,7 @@ void write_erd_profile(const RoadProfile& road, const std::string& path, const s
   os << fmt::format("{}, {}, -1, 1, 5, {}, -1,\n", nchan, road.samples(), road.dx);
   os << fmt::format("{:<8}{}\n", "TITLE", title.empty() ? road.source : title);
   os << fmt::format("{:<8}", "UNITSNAM");
-  for (std::size_t c = 0; c < nchan; ++c) os << fmt::format("{:<8}", lower(units));
+  for (std::size_t c = 0; c < nchan; ++c) os << fmt::format("{:<8}", to_lower(units));
   os << "\n" << fmt::format("{:<8}", "LABELS");
   for (const auto& name : road.track_names) {
     std::string lab = name;

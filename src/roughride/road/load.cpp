@@ -1,3 +1,4 @@
+#include "roughride/io/text.hpp"
 #include "roughride/road/load.hpp"
 
 #include <fmt/format.h>
@@ -15,13 +16,9 @@
 namespace roughride {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string extension(const std::string& path) {
-  return lower(std::filesystem::path(path).extension().string());
+  return to_lower(std::filesystem::path(path).extension().string());
 }
 
 ProfileReadOptions read_options(const RoadLoadOptions& o) {
@@ -70,7 +67,7 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
   RoadProfile road;
   if (std::filesystem::is_regular_file(spec)) {
     road = read_profile_file(spec, options);
-  } else if (lower(spec) == "flat") {
+  } else if (to_lower(spec) == "flat") {
     double length = options.length;
     if (!(length > 0)) {
       // A feature-only road needs no 1000 m: cover the features and 20 m more.

@@ -1,3 +1,4 @@
+#include "roughride/io/text.hpp"
 #include "roughride/road/psd.hpp"
 
 #include <fmt/format.h>
@@ -14,10 +15,6 @@
 namespace roughride {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 char class_letter(const std::string& text, const std::string& field, char last) {
   if (text.size() == 1) {
@@ -150,8 +147,8 @@ double RoadPsd::gd(double n) const {
 
 bool is_psd_spec(const std::string& spec) {
   const auto colon = spec.find(':');
-  if (colon == std::string::npos) return lower(spec) == "hac";
-  const std::string kind = lower(spec.substr(0, colon));
+  if (colon == std::string::npos) return to_lower(spec) == "hac";
+  const std::string kind = to_lower(spec.substr(0, colon));
   return kind == "iso8608" || kind == "powerlaw" || kind == "hac" || kind == "table";
 }
 

@@ -1,3 +1,4 @@
+#include "roughride/io/text.hpp"
 #include "roughride/road/spec.hpp"
 
 #include <fmt/format.h>
@@ -11,16 +12,6 @@
 
 namespace roughride {
 namespace {
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
 }  // namespace
 
 double parse_number(const std::string& text, const std::string& field, const std::string& file, int line) {
@@ -39,7 +30,7 @@ KeyValueSpec parse_key_values(const std::string& spec) {
   KeyValueSpec out;
   out.spec = spec;
   const auto colon = spec.find(':');
-  out.kind = lower(trim(spec.substr(0, colon)));
+  out.kind = to_lower(trim(spec.substr(0, colon)));
   if (colon == std::string::npos) return out;
   std::string rest = spec.substr(colon + 1);
   std::size_t pos = 0;
@@ -51,7 +42,7 @@ KeyValueSpec parse_key_values(const std::string& spec) {
       if (eq == std::string::npos)
         out.items.emplace_back("", part);
       else
-        out.items.emplace_back(lower(trim(part.substr(0, eq))), trim(part.substr(eq + 1)));
+        out.items.emplace_back(to_lower(trim(part.substr(0, eq))), trim(part.substr(eq + 1)));
     }
     if (comma == std::string::npos) break;
     pos = comma + 1;

@@ -199,22 +199,27 @@ std::vector<double> moving_average(std::span<const double> x, std::size_t window
   return y;
 }
 
-std::vector<double> detrend_linear(std::span<const double> x) {
+LineFit fit_line(std::span<const double> x) {
+  LineFit fit;
   const std::size_t n = x.size();
-  std::vector<double> y(x.begin(), x.end());
-  if (n == 0) return y;
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= double(n);
-  const double c = 0.5 * double(n - 1);
+  if (n == 0) return fit;
+  for (double v : x) fit.mean += v;
+  fit.mean /= double(n);
+  fit.centre = 0.5 * double(n - 1);
   double sxy = 0, sxx = 0;
   for (std::size_t j = 0; j < n; ++j) {
-    const double t = double(j) - c;
-    sxy += t * (x[j] - mean);
+    const double t = double(j) - fit.centre;
+    sxy += t * (x[j] - fit.mean);
     sxx += t * t;
   }
-  const double slope = sxx > 0 ? sxy / sxx : 0.0;
-  for (std::size_t j = 0; j < n; ++j) y[j] = x[j] - mean - slope * (double(j) - c);
+  fit.slope = sxx > 0 ? sxy / sxx : 0.0;
+  return fit;
+}
+
+std::vector<double> detrend_linear(std::span<const double> x) {
+  const LineFit fit = fit_line(x);
+  std::vector<double> y(x.begin(), x.end());
+  for (std::size_t j = 0; j < y.size(); ++j) y[j] -= fit.at(j);
   return y;
 }
 

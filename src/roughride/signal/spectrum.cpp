@@ -1,4 +1,5 @@
 #include "roughride/signal/spectrum.hpp"
+#include "roughride/signal/filter.hpp"
 
 #include <kissfft.hh>
 
@@ -23,23 +24,12 @@ std::vector<double> hann(std::size_t n) {
 void remove_trend(std::vector<double>& seg, Detrend detrend) {
   const std::size_t n = seg.size();
   if (detrend == Detrend::none || n == 0) return;
-  double mean = 0;
-  for (double v : seg) mean += v;
-  mean /= double(n);
+  const LineFit fit = fit_line(seg);
   if (detrend == Detrend::mean || n < 2) {
-    for (double& v : seg) v -= mean;
+    for (double& v : seg) v -= fit.mean;
     return;
   }
-  // Least-squares line against the centred index (well conditioned).
-  const double c = 0.5 * double(n - 1);
-  double sxy = 0, sxx = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const double t = double(j) - c;
-    sxy += t * (seg[j] - mean);
-    sxx += t * t;
-  }
-  const double slope = sxx > 0 ? sxy / sxx : 0.0;
-  for (std::size_t j = 0; j < n; ++j) seg[j] -= mean + slope * (double(j) - c);
+  for (std::size_t j = 0; j < n; ++j) seg[j] -= fit.at(j);
 }
 
 // Index of the last bin that is doubled in a one-sided density: every bin but

@@ -1,3 +1,4 @@
+#include "roughride/io/text.hpp"
 #include "roughride/signal/timeseries.hpp"
 
 #include <fmt/format.h>
@@ -15,12 +16,6 @@
 namespace roughride {
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 std::vector<std::string> split_fields(const std::string& line, char sep) {
   std::vector<std::string> out;
