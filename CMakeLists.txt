@@ -65,7 +65,7 @@ target_link_libraries(roughride_tests PRIVATE roughride_lib GTest::gtest GTest::
 target_compile_definitions(roughride_tests PRIVATE
   ROUGHRIDE_BIN="$<TARGET_FILE:roughride>"
   ROUGHRIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ROUGHRIDE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  ROUGHRIDE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 add_dependencies(roughride_tests roughride)
 gtest_discover_tests(roughride_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

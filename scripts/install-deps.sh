@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev
   libkissfft-dev nlohmann-json3-dev libsundials-dev libnlopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-scipy
+  python3 python3-numpy python3-scipy time
 )
 missing=()
 for p in "${packages[@]}"; do

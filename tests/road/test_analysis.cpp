@@ -89,7 +89,7 @@ TEST(RoadAnalysis, TwoTrackAnalysisAndSegments) {
 TEST(RoadAnalysis, MeasuredProfileRegularAndResampledAgree) {
   // The same levelled road, regular and irregular: the resampled IRI stays close.
   RoadLoadOptions o;
-  const std::string dir = std::string(ROUGHRIDE_SHARED_DIR) + "/data/profiles/";
+  const std::string dir = std::string(ROUGHRIDE_DATA_DIR) + "/profiles/";
   const ProfileAnalysis reg = analyze_profile(load_road(dir + "geodetic_0.25m.txt", o));
   testing::internal::CaptureStderr();
   const ProfileAnalysis irr = analyze_profile(load_road(dir + "geodetic_irregular.txt", o));

@@ -59,7 +59,7 @@ RoadProfile two_track() {
   return r;
 }
 
-const std::string kShared = ROUGHRIDE_SHARED_DIR;
+const std::string kData = ROUGHRIDE_DATA_DIR;
 
 }  // namespace
 
@@ -140,7 +140,7 @@ TEST(RoadFormats, ErdLtppLayout) {
 
 TEST(RoadFormats, MeasuredPlainTextFiles) {
   RoadLoadOptions o;
-  const RoadProfile reg = load_road(kShared + "/data/profiles/geodetic_0.25m.txt", o);
+  const RoadProfile reg = load_road(kData + "/profiles/geodetic_0.25m.txt", o);
   EXPECT_EQ(reg.samples(), 2177u);
   EXPECT_NEAR(reg.dx, 0.25, 1e-12);
   EXPECT_NEAR(reg.x0, 478.0, 1e-12);
@@ -148,7 +148,7 @@ TEST(RoadFormats, MeasuredPlainTextFiles) {
   EXPECT_DOUBLE_EQ(reg.tracks[0][0], 583.1370);  // absolute elevations kept
   // The irregular file is resampled onto its mean spacing, with a warning.
   testing::internal::CaptureStderr();
-  const RoadProfile irr = load_road(kShared + "/data/profiles/geodetic_irregular.txt", o);
+  const RoadProfile irr = load_road(kData + "/profiles/geodetic_irregular.txt", o);
   const std::string warn = testing::internal::GetCapturedStderr();
   EXPECT_NE(warn.find("roughride: warning:"), std::string::npos);
   EXPECT_NEAR(irr.dx, 0.25, 1e-9);
@@ -161,7 +161,7 @@ TEST(RoadFormats, MeasuredPlainTextFiles) {
     maxdiff = std::max(maxdiff, std::abs(reg.tracks[0][i] - irr.tracks[0][i]));
   EXPECT_LT(maxdiff, 0.02);
   o.strict = true;
-  const Caught c = catch_input([&] { load_road(kShared + "/data/profiles/geodetic_irregular.txt", o); });
+  const Caught c = catch_input([&] { load_road(kData + "/profiles/geodetic_irregular.txt", o); });
   EXPECT_TRUE(c.thrown);
   EXPECT_GE(c.line, 3);
   EXPECT_EQ(c.field, "x");
@@ -169,7 +169,7 @@ TEST(RoadFormats, MeasuredPlainTextFiles) {
   o.strict = false;
   o.resample_dx = 0.1;
   testing::internal::CaptureStderr();
-  EXPECT_NEAR(load_road(kShared + "/data/profiles/geodetic_irregular.txt", o).dx, 0.1, 1e-12);
+  EXPECT_NEAR(load_road(kData + "/profiles/geodetic_irregular.txt", o).dx, 0.1, 1e-12);
   testing::internal::GetCapturedStderr();
 }
 

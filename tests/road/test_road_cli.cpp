@@ -86,7 +86,7 @@ TEST(RoadCli, FixedSeedGivesIdenticalFiles) {
 }
 
 TEST(RoadCli, FilterHighpassAndFormats) {
-  const std::string in = std::string(ROUGHRIDE_SHARED_DIR) + "/data/profiles/geodetic_0.25m.txt";
+  const std::string in = std::string(ROUGHRIDE_DATA_DIR) + "/profiles/geodetic_0.25m.txt";
   const std::string out = tmp("hp.erd");
   ASSERT_EQ(run("road filter " + in + " --highpass 91 -o " + out).status, 0);
   const auto raw = nlohmann::json::parse(run("road analyze " + in + " --no-detrend --json").out);
@@ -109,7 +109,7 @@ TEST(RoadCli, BadInputExitsTwoAndLeavesNoFile) {
   const std::string bad = tmp("bad.csv");
   std::ofstream(bad) << "x,z\n0,0\n0.1,nan\n";
   EXPECT_EQ(run("road analyze " + bad + " --json").status, 2);
-  const std::string irr = std::string(ROUGHRIDE_SHARED_DIR) + "/data/profiles/geodetic_irregular.txt";
+  const std::string irr = std::string(ROUGHRIDE_DATA_DIR) + "/profiles/geodetic_irregular.txt";
   EXPECT_EQ(run("road analyze " + irr + " --strict").status, 2);
   EXPECT_EQ(run("road analyze " + irr + " --json").status, 0);
 }
