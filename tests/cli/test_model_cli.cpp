@@ -1,6 +1,8 @@
 // The model verbs through the real binary: exit status 2 and file:line for a
 // bad model file, and the JSON keys of interfaces.md.
 #include <gtest/gtest.h>
+
+#include "cli_util.hpp"
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,24 +15,8 @@
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out;  // stdout and stderr together unless split
-};
-
-// Runs the CLI with `args` (already shell-quoted where needed).
-RunResult run_cli(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(ROUGHRIDE_BIN) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int raw = pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using RunResult = roughride::test::CliRun;
+using roughride::test::run_cli;
 
 std::filesystem::path temp_file(const std::string& stem, const std::string& text) {
   const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /

@@ -2,6 +2,8 @@
 // binary on generated files and check the JSON against closed forms.
 #include <gtest/gtest.h>
 
+#include "cli_util.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -16,23 +18,9 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ROUGHRIDE_BIN) + " " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using roughride::test::CliRun;
+// stdout only; stderr is discarded.
+CliRun run(const std::string& args) { return roughride::test::run_cli(args, false); }
 
 std::string temp_path(const std::string& name) {
   return testing::TempDir() + "/roughride_sigcli_" + std::to_string(getpid()) + "_" + name;

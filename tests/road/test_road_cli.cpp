@@ -1,6 +1,8 @@
 // The `road` verbs end to end: generate -> analyze JSON keys, determinism of
 // the written file, filter, exit status 2 and no output on bad input.
 #include <gtest/gtest.h>
+
+#include "cli_util.hpp"
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -11,23 +13,9 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ROUGHRIDE_BIN) + " " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using roughride::test::CliRun;
+// stdout only; stderr is discarded.
+CliRun run(const std::string& args) { return roughride::test::run_cli(args, false); }
 
 std::string tmp(const std::string& name) {
   return testing::TempDir() + "roughride_cli_" + std::to_string(::getpid()) + "_" + name;

@@ -16,7 +16,7 @@ using namespace roughride;
 namespace {
 constexpr double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;
 
-double channel_index(const Model& m, const char* name) { return m.find_channel(name); }
+int channel_index(const Model& m, const char* name) { return m.find_channel(name); }
 
 // Exact complex amplitudes (body, wheel) of the quarter car for road Y = 1 at ω.
 std::pair<std::complex<double>, std::complex<double>> exact_response(double w, double c_s, double c_t = 0) {
@@ -75,10 +75,10 @@ TEST(QuarterCar, LinearFrfMatchesClosedForm) {
     const double w = 2 * M_PI * f;
     const auto [zs, zu] = exact_response(w, cs, 300.0);
     const Eigen::MatrixXcd h = frequency_response(lin, w);
-    EXPECT_NEAR(std::abs(h(int(channel_index(m, "body.az")), 0) - (-w * w * zs)), 0.0, 1e-9 * std::abs(w * w * zs));
-    EXPECT_NEAR(std::abs(h(int(channel_index(m, "susp.travel")), 0) - (zs - zu)), 0.0, 1e-9 * std::abs(zs - zu) + 1e-15);
+    EXPECT_NEAR(std::abs(h(channel_index(m, "body.az"), 0) - (-w * w * zs)), 0.0, 1e-9 * std::abs(w * w * zs));
+    EXPECT_NEAR(std::abs(h(channel_index(m, "susp.travel"), 0) - (zs - zu)), 0.0, 1e-9 * std::abs(zs - zu) + 1e-15);
     const std::complex<double> tire_dyn = 160000.0 * (zu - 1.0) + std::complex<double>(0, w) * 300.0 * (zu - 1.0);
-    EXPECT_NEAR(std::abs(h(int(channel_index(m, "tire.force")), 0) - tire_dyn), 0.0, 1e-9 * std::abs(tire_dyn));
+    EXPECT_NEAR(std::abs(h(channel_index(m, "tire.force"), 0) - tire_dyn), 0.0, 1e-9 * std::abs(tire_dyn));
   }
 }
 

@@ -37,16 +37,14 @@ struct Decay {
 };
 
 // Max |error| of the displacement over [0, T] against the exact free decay.
-double decay_error(const Model& m, SimulationOptions opt, double x0, double* final_error = nullptr) {
+double decay_error(const Model& m, SimulationOptions opt, double x0) {
   const double k = 3947.8417604357433, c = 12.566370614359172, mass = 10;
   const Decay exact{std::sqrt(k / mass), c / (2 * std::sqrt(k * mass)), x0};
   opt.initial_offset = Eigen::VectorXd::Constant(1, x0);
-  double worst = 0, last = 0;
+  double worst = 0;
   simulate(m, nullptr, opt, [&](double t, double, std::span<const double> v) {
-    last = std::abs(v[0] - exact.x(t));
-    worst = std::max(worst, last);
+    worst = std::max(worst, std::abs(v[0] - exact.x(t)));
   });
-  if (final_error) *final_error = last;
   return worst;
 }
 
@@ -219,7 +217,6 @@ TEST(Simulation, StartsInEquilibriumOnAnElevatedRoad) {
 
 TEST(Simulation, DivergenceIsReportedNotPrinted) {
   // A negative damper makes the oscillator unstable: the run must fail loudly.
-  const Model m = test::model_from_yaml(kOscillator);
   ModelDescription d = parse_model(kOscillator, "osc.yaml");
   d.elements[0].damping = -400;  // not allowed in files; forced here
   const Model unstable = compile_model(d);
@@ -227,5 +224,4 @@ TEST(Simulation, DivergenceIsReportedNotPrinted) {
   opt.duration = 200;
   opt.initial_offset = Eigen::VectorXd::Constant(1, 0.01);
   EXPECT_THROW(simulate(unstable, nullptr, opt), NumericalError);
-  (void)m;
 }
