@@ -120,7 +120,8 @@ void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
                               "Road: a profile file (.csv, .erd, .crg, plain text) or a generator spec such as "
                               "iso8608:C (see `roughride road generate --help`)");
   if (required) opt->required();
-  cmd->add_option("--length", o.length, "Length of a generated road, m (default 1000)");
+  cmd->add_option("--length", o.length,
+                  "Length of a generated road, m (default 1000); with a profile file, the distance to travel");
   cmd->add_option("--dx", o.dx, "Sample interval of a generated road, m")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Random seed of a generated road")->capture_default_str();
   cmd->add_option("--tracks", o.tracks, "Tracks of a generated road (1 or 2)")->capture_default_str();

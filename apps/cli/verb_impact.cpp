@@ -73,6 +73,7 @@ void register_impact_verb(CLI::App& app) {
     sim.speed = parse_speed(a->speed);
     sim.rate = a->rate;
     sim.solver = parse_solver(a->solver);
+    sim.distance = a->road.length;  // 0: the whole profile
     if (a->rate < 250) throw InputError("", 0, "--rate", "ISO 2631-1 weighting needs a rate of at least 250 Hz");
     ImpactOptions opt;
     opt.segment_length = a->segment;

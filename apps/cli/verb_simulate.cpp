@@ -54,7 +54,8 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--atol", a->atol, "Absolute tolerance (dopri5, implicit)")->capture_default_str();
   cmd->add_option("--step", a->step, "Fixed step of rk4, s (default: 1/rate, at most one road sample interval)");
   cmd->add_option("--duration", a->duration, "Simulated time, s (default: until the front axle reaches the end)");
-  cmd->add_option("--distance", a->distance, "Distance to travel, m (default: the profile length)");
+  cmd->add_option("--distance", a->distance,
+                  "Distance to travel, m (default: --length, else the profile length; the road is flat beyond its end)");
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
@@ -69,7 +70,9 @@ void register_simulate_verb(CLI::App& app) {
     opt.atol = a->atol;
     opt.step = a->step;
     opt.duration = a->duration;
-    opt.distance = a->distance;
+    // --length sizes a generated road and, for any road, is the distance to
+    // travel (beyond a file's end the road continues flat); --distance too.
+    opt.distance = a->distance > 0 ? a->distance : a->road.length;
     opt.channels = select_channels(model, a->channels);
 
     std::optional<AtomicOutputFile> file;
