@@ -204,15 +204,51 @@ TEST(Simulation, RunEndsWhenFrontAxleReachesProfileEnd) {
   for (const Statistics& st : s.channel_stats) EXPECT_LT(std::abs(st.max) + std::abs(st.min), 1e-6);
 }
 
-TEST(Simulation, StartsInEquilibriumOnAnElevatedRoad) {
-  // A road that starts 0.3 m up: the static solution sits on it, so nothing moves.
-  const Model m = load_model("quarter-car");
-  const RoadProfile road = test::make_road(50.0, 0.05, [](double) { return 0.3; });
+TEST(Simulation, StartsInEquilibriumOnARaisedOrLoweredRoad) {
+  // A road that starts 0.3 m up, or 5 cm / 1 m down (below the unloaded
+  // wheels): the static solution sits on it, so nothing moves.
+  for (const char* name : {"quarter-car", "mini-baja"}) {
+    const Model m = load_model(name);
+    for (double level : {0.3, -0.05, -1.0}) {
+      const RoadProfile road = test::make_road(50.0, 0.05, [&](double) { return level; });
+      SimulationOptions opt;
+      opt.speed = 10;
+      const SimulationSummary s = simulate(m, &road, opt);
+      for (const Statistics& st : s.channel_stats) EXPECT_LT(std::abs(st.max) + std::abs(st.min), 1e-6) << name << level;
+      double load = 0;
+      for (const auto& t : s.tires) load += t.static_load;
+      EXPECT_NEAR(load, m.total_mass * 9.81, 1e-6 * load) << name << " " << level;
+    }
+  }
+}
+
+TEST(Simulation, BumpStopPushesButNeverPulls) {
+  // A body on a soft spring and a stiff, heavily damped compression stop,
+  // released 5 cm below equilibrium: on rebound c·v exceeds k·penetration,
+  // and the stop must let go instead of pulling.
+  const Model m = test::model_from_yaml(R"(
+name: stop
+bodies:
+  b: {mass: 100, position: [0, 0, 1], dofs: [z]}
+points:
+  p: {body: b, position: [0, 0, 1]}
+elements:
+  spring: {type: spring, from: p, to: ground, axis: z, stiffness: 10000}
+  stop: {type: bump_stop, from: p, to: ground, axis: z, stiffness: 100000, gap: 0.09, damping: 20000}
+channels:
+  f: {quantity: force, element: stop}
+)");
   SimulationOptions opt;
-  opt.speed = 10;
-  const SimulationSummary s = simulate(m, &road, opt);
-  for (const Statistics& st : s.channel_stats) EXPECT_LT(std::abs(st.max) + std::abs(st.min), 1e-6);
-  EXPECT_NEAR(s.tires[0].static_load, 285 * 9.81, 1e-6);
+  opt.speed = 1;
+  opt.duration = 2;
+  opt.initial_offset = Eigen::VectorXd::Constant(1, -0.05);
+  double most_tension = 0, most_push = 0;
+  simulate(m, nullptr, opt, [&](double, double, std::span<const double> v) {
+    most_tension = std::max(most_tension, v[0]);
+    most_push = std::min(most_push, v[0]);
+  });
+  EXPECT_LT(most_push, -100.0);  // it did engage
+  EXPECT_LE(most_tension, 0.0);
 }
 
 TEST(Simulation, DivergenceIsReportedNotPrinted) {

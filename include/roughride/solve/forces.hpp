@@ -66,7 +66,8 @@ inline double element_force(const Model& model, const ForceElement& e, double d,
     case ForceLaw::bump_stop: {
       const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
       if (penetration <= 0) return 0.0;
-      return e.side * e.stiffness * penetration + e.damping * v;
+      // A stop only pushes: on fast rebound the damping cannot make it pull.
+      return e.side * std::max(0.0, e.stiffness * penetration + e.side * e.damping * v);
     }
     case ForceLaw::friction:
       return e.friction_force * std::clamp((d - e.reference_deflection) / e.band, -1.0, 1.0);
@@ -85,10 +86,9 @@ inline double element_dissipation(const Model& model, const ForceElement& e, dou
       return e.curve_v_count
                  ? interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, v) * v
                  : 0.0;
-    case ForceLaw::bump_stop: {
-      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
-      return penetration > 0 ? e.damping * v * v : 0.0;
-    }
+    case ForceLaw::bump_stop:
+      // The damping part of the (clamped) stop force times the rate.
+      return f != 0.0 ? (f - e.side * e.stiffness * (e.side > 0 ? d - e.gap : -d - e.gap)) * v : 0.0;
     case ForceLaw::friction: return f * v;
   }
   return 0.0;

@@ -81,7 +81,6 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   std::vector<SegmentAccumulators> whole_storage;
   std::vector<double> az, ax, ay;           // seat record (weighted once over the whole run)
   std::vector<std::size_t> segment_begin;   // first sample of each segment
-  std::vector<double> power;
   double next_progress = 0.1;
   std::size_t current = 0;  // segment of the latest sample
   const double total_time = opt.duration > 0 ? opt.duration : length / opt.speed;

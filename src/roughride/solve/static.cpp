@@ -77,7 +77,21 @@ Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z) 
 StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevation) {
   const Eigen::VectorXd road =
       road_elevation.size() ? road_elevation : Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
+  // Start from the solution with every tyre touching and the elements at
+  // their design-position tangents: exact for linear models, and it puts the
+  // wheels on the road when the road starts below their unloaded position
+  // (from z = 0 every tyre would be airborne and damped Newton would creep).
   Eigen::VectorXd z = Eigen::VectorXd::Zero(model.dof());
+  {
+    const Residual at_design = residual(model, z, road);
+    Eigen::VectorXd kt(model.tire_rows.rows());
+    for (Eigen::Index i = 0; i < kt.size(); ++i) kt[i] = model.tires[std::size_t(i)].stiffness;
+    // Residual with unclamped (linear) tyres: the contact force k·(road − wheel) at z = 0.
+    const Eigen::VectorXd r_contact = at_design.r - model.tire_rows.transpose() * at_design.load +
+                                      model.tire_rows.transpose() * kt.cwiseProduct(road);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(tangent_stiffness(model, z));
+    if (lu.isInvertible()) z = lu.solve(r_contact);
+  }
   Residual res = residual(model, z, road);
   const double scale = model.gravity_force.norm() + 1.0;
   bool converged = false;
