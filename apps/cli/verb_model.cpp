@@ -97,8 +97,13 @@ void register_model_verbs(CLI::App& app) {
     auto a = std::make_shared<ModelArgs>();
     auto* cmd = model->add_subcommand("show", "Print the model file with every parameter and expression resolved");
     add_model_args(cmd, *a);
+    cmd->add_flag("--json", a->json, "Print the resolved model as one JSON object");
     cmd->callback([a] {
       const ModelDescription d = load_model_description(a->model, parse_set_options(a->sets));
+      if (a->json) {
+        print_json({{"model", d.name}, {"source", d.file}, {"file", yaml_to_json(d.resolved_yaml)}});
+        return;
+      }
       std::cout << d.resolved_yaml;
     });
   }

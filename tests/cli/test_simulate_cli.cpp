@@ -100,3 +100,13 @@ TEST(ImpactCli, TableNamesIriAndA8AndJsonHasSegments) {
   ASSERT_EQ(half.status, 0) << half.out;
   EXPECT_NEAR(nlohmann::json::parse(half.out)["total"]["seat"]["a8"].get<double>(), aw * std::sqrt(0.5), 1e-9);
 }
+
+TEST(ModelShowCli, JsonCarriesResolvedExpressions) {
+  const auto r = run_cli("model show golden-car --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "golden-car");
+  // kt = k1·ms = 653 · 250 (models.md §2).
+  EXPECT_NEAR(j["file"]["parameters"]["kt"].get<double>(), 163250.0, 1e-6);
+  EXPECT_NEAR(j["file"]["elements"]["susp"]["stiffness"].get<double>(), 15825.0, 1e-6);
+}

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -139,6 +140,10 @@ using ParameterOverrides = std::vector<std::pair<std::string, double>>;
 // Parses YAML text. `file` is used in messages. Throws InputError.
 ModelDescription parse_model(const std::string& yaml_text, const std::string& file,
                              const ParameterOverrides& overrides = {});
+// The same content as JSON (mappings → objects, numbers → numbers), for
+// `model show --json`.
+nlohmann::json yaml_to_json(const std::string& yaml_text);
+
 // MODEL as the CLI takes it: a built-in name or a path to a file.
 ModelDescription load_model_description(const std::string& model, const ParameterOverrides& overrides = {});
 

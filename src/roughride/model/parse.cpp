@@ -583,6 +583,29 @@ class Parser {
 
 }  // namespace
 
+namespace {
+nlohmann::json node_to_json(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (auto it = n.begin(); it != n.end(); ++it) o[it->first.as<std::string>()] = node_to_json(it->second);
+    return o;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& e : n) a.push_back(node_to_json(e));
+    return a;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& s = n.Scalar();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (!s.empty() && end && *end == '\0') return v;
+  return s;
+}
+}  // namespace
+
+nlohmann::json yaml_to_json(const std::string& yaml_text) { return node_to_json(YAML::Load(yaml_text)); }
+
 ModelDescription parse_model(const std::string& yaml_text, const std::string& file, const ParameterOverrides& overrides) {
   return Parser(file, overrides).parse(yaml_text);
 }
