@@ -54,4 +54,9 @@ struct RoadCliOptions {
 };
 void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required = true);
 
+// Warns on stderr when tyres and road tracks do not match one to one: tyres
+// without a track on a two-track road read the left track; on a one-track
+// road every tyre reads the only track.
+void warn_track_mapping(const std::vector<std::string>& tire_tracks, const std::vector<std::string>& road_tracks);
+
 }  // namespace roughride::cli

@@ -69,6 +69,9 @@ void register_impact_verb(CLI::App& app) {
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const RoadProfile road = load_road(a->road.road, a->road.load_options());
+    std::vector<std::string> tire_tracks;
+    for (const auto& t : model.tires) tire_tracks.push_back(t.track);
+    warn_track_mapping(tire_tracks, road.track_names);
     SimulationOptions sim;
     sim.speed = parse_speed(a->speed);
     sim.rate = a->rate;

@@ -62,6 +62,9 @@ void register_simulate_verb(CLI::App& app) {
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const RoadProfile road = load_road(a->road.road, a->road.load_options());
+    std::vector<std::string> tire_tracks;
+    for (const auto& t : model.tires) tire_tracks.push_back(t.track);
+    warn_track_mapping(tire_tracks, road.track_names);
     SimulationOptions opt;
     opt.solver = parse_solver(a->solver);
     opt.speed = parse_speed(a->speed);
