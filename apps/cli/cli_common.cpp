@@ -138,14 +138,16 @@ void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
 
 namespace roughride::cli {
 
-void warn_track_mapping(const std::vector<std::string>& tire_tracks, const std::vector<std::string>& road_tracks) {
+RoadProfile load_road_for(const Model& model, const RoadCliOptions& options) {
+  RoadProfile road = load_road(options.road, options.load_options());
   bool named = false, unnamed = false;
-  for (const auto& t : tire_tracks) (t.empty() ? unnamed : named) = true;
-  if (road_tracks.size() >= 2 && unnamed)
+  for (const auto& t : model.tires) (t.track.empty() ? unnamed : named) = true;
+  if (road.track_names.size() >= 2 && unnamed)
     std::cerr << "roughride: warning: the model's tyres name no track; on this two-track road they read the '"
-              << road_tracks.front() << "' track\n";
-  if (road_tracks.size() == 1 && named)
+              << road.track_names.front() << "' track\n";
+  if (road.track_names.size() == 1 && named)
     std::cerr << "roughride: warning: one-track road: the left and right tyres all read the same profile\n";
+  return road;
 }
 
 }  // namespace roughride::cli

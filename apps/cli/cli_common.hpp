@@ -36,6 +36,7 @@ void print_json(const nlohmann::json& j);
 
 }  // namespace roughride::cli
 
+#include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
 
 namespace roughride::cli {
@@ -54,9 +55,10 @@ struct RoadCliOptions {
 };
 void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required = true);
 
-// Warns on stderr when tyres and road tracks do not match one to one: tyres
-// without a track on a two-track road read the left track; on a one-track
-// road every tyre reads the only track.
-void warn_track_mapping(const std::vector<std::string>& tire_tracks, const std::vector<std::string>& road_tracks);
+// Loads the ROAD for a run of `model`, and warns on stderr when its tyres and
+// the road's tracks do not pair up one to one (tyres without a track on a
+// two-track road read the left track; on a one-track road every tyre reads
+// the only track).
+RoadProfile load_road_for(const Model& model, const RoadCliOptions& options);
 
 }  // namespace roughride::cli

@@ -68,10 +68,7 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
-    const RoadProfile road = load_road(a->road.road, a->road.load_options());
-    std::vector<std::string> tire_tracks;
-    for (const auto& t : model.tires) tire_tracks.push_back(t.track);
-    warn_track_mapping(tire_tracks, road.track_names);
+    const RoadProfile road = load_road_for(model, a->road);
     SimulationOptions sim;
     sim.speed = parse_speed(a->speed);
     sim.rate = a->rate;
