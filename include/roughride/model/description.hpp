@@ -47,7 +47,7 @@ enum class ElementType {
   spring_damper,         // F = preload + k·d + c·v
   series_spring_damper,  // spring k in series with damper c (internal massless state)
   curve,                 // F = preload + f(d) + g(v), piecewise-linear tables
-  bump_stop,             // F = k·(|d| - gap) beyond the gap, on one side (+ c·v while engaged)
+  bump_stop,             // F = k·(|d| - gap) + c·v beyond the gap, on one side; it never pulls
   friction,              // Coulomb f regularised over a deflection band (models.md §4)
   rotational,            // torsional spring/damper between two bodies' rotations about an axis
 };
