@@ -21,6 +21,10 @@ struct ImpactOptions {
   double damage_exponent = 4;        // road-damage power law
   std::string seat_z, seat_x, seat_y;  // seat acceleration channels; "" = found by name (seat.az, seat.ax, …)
   std::function<void(double fraction)> progress;  // called now and then with the share of the run done
+  // How the seat signal is weighted: the exact FFT realisation over the held
+  // record, or the causal IIR filter streaming (no record held); automatic =
+  // streaming for runs over an hour at ≥ 1 kHz.
+  enum class SeatWeighting { automatic, record, streaming } seat_weighting = SeatWeighting::automatic;
 };
 
 struct ImpactFigures {

@@ -8,6 +8,7 @@
 #include "roughride/assess/energy.hpp"
 #include "roughride/assess/road_damage.hpp"
 #include "roughride/assess/tire_loads.hpp"
+#include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/solve/forces.hpp"
@@ -29,11 +30,26 @@ int find_seat_channel(const Model& m, const std::string& requested, const char* 
   return -1;
 }
 
-// Per-segment accumulators of the tyre and energy figures (streaming).
+// Sums of the weighted seat accelerations: a_w = √(Σa²/n), VDV = (Σa⁴·dt)^¼.
+struct SeatSums {
+  long double z2 = 0, z4 = 0, x2 = 0, y2 = 0;
+  std::size_t n = 0;
+  void add(double z, double x, double y) {
+    const long double zz = (long double)z * z;
+    z2 += zz;
+    z4 += zz * zz;
+    x2 += (long double)x * x;
+    y2 += (long double)y * y;
+    ++n;
+  }
+};
+
+// Per-segment accumulators (streaming).
 struct SegmentAccumulators {
   std::vector<TireLoadAccumulator> loads;
   std::vector<RoadDamageAccumulator> damage;
   DissipationAccumulator energy;
+  SeatSums seat;
   SegmentAccumulators(const std::vector<double>& static_loads, double dt, double exponent) : energy(dt) {
     RoadDamageOptions ro;
     ro.exponent = exponent;
@@ -69,21 +85,31 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   for (int c : {seat_z, seat_x, seat_y})
     if (c >= 0) opt.channels.push_back(c);
 
-  const double dt = 1.0 / opt.rate;
+  const double dt = 1.0 / opt.rate;  // s
   const double length = opt.distance > 0 ? opt.distance : road.length();
   const double seg = options.segment_length > 0 ? options.segment_length : length;
   const std::size_t nseg = std::max<std::size_t>(1, std::size_t(std::ceil(length / seg - 1e-9)));
 
+  // Seat weighting: the exact FFT realisation over the whole record (held in
+  // memory, ~60 bytes per sample) for runs up to an hour; beyond that, at
+  // rates of 1 kHz and more, the causal IIR realisation streams sample by
+  // sample (no record held; within 0.8 % of the analog weighting at 1 kHz).
+  const double total_time = opt.duration > 0 ? opt.duration : length / opt.speed;
+  const bool stream = options.seat_weighting == ImpactOptions::SeatWeighting::streaming ||
+                      (options.seat_weighting == ImpactOptions::SeatWeighting::automatic && opt.rate >= 1000.0 &&
+                       total_time > 3600.0);
+  WeightingFilter filter_z(Weighting::Wk, opt.rate), filter_x(Weighting::Wd, opt.rate), filter_y(Weighting::Wd, opt.rate);
+
   // The static loads are known only after the run's static solve; the
   // accumulators are created at the first sample.
   std::vector<SegmentAccumulators> acc;
-  SegmentAccumulators* whole = nullptr;
   std::vector<SegmentAccumulators> whole_storage;
-  std::vector<double> az, ax, ay;           // seat record (weighted once over the whole run)
+  SegmentAccumulators* whole = nullptr;
+  std::vector<double> az, ax, ay;           // seat record (FFT weighting only)
   std::vector<std::size_t> segment_begin;   // first sample of each segment
+  std::size_t samples = 0;
+  std::size_t current = 0;                  // segment of the latest sample
   double next_progress = 0.1;
-  std::size_t current = 0;  // segment of the latest sample
-  const double total_time = opt.duration > 0 ? opt.duration : length / opt.speed;
 
   simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
     if (acc.empty()) {
@@ -94,11 +120,23 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       segment_begin.assign(nseg + 1, 0);
     }
     const std::size_t k = std::min(nseg - 1, std::size_t(std::max(0.0, x - road.x0) / seg));
-    for (; current < k; ++current) segment_begin[current + 1] = az.size();
+    for (; current < k; ++current) segment_begin[current + 1] = samples;
+    ++samples;
     std::size_t col = 0;
-    az.push_back(v[col++]);
-    if (seat_x >= 0) ax.push_back(v[col++]);
-    if (seat_y >= 0) ay.push_back(v[col++]);
+    const double sz = v[col++];
+    const double sx = seat_x >= 0 ? v[col++] : 0.0;
+    const double sy = seat_y >= 0 ? v[col++] : 0.0;
+    if (stream) {
+      const double wz = filter_z.process(sz);
+      const double wx = seat_x >= 0 ? filter_x.process(sx) : 0.0;
+      const double wy = seat_y >= 0 ? filter_y.process(sy) : 0.0;
+      acc[k].seat.add(wz, wx, wy);
+      whole->seat.add(wz, wx, wy);
+    } else {
+      az.push_back(sz);
+      if (seat_x >= 0) ax.push_back(sx);
+      if (seat_y >= 0) ay.push_back(sy);
+    }
     double p = 0;
     for (std::size_t e = 0; e < model.elements.size(); ++e) {
       const Eigen::Index i = Eigen::Index(e);
@@ -120,25 +158,29 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       next_progress += 0.1;
     }
   });
+  for (; current < nseg; ++current) segment_begin[current + 1] = samples;
 
-  for (; current < nseg; ++current) segment_begin[current + 1] = az.size();
+  if (!stream) {
+    // Weight the whole record once, then add each sample to its segment.
+    const std::vector<double> wz = apply_weighting(az, opt.rate, Weighting::Wk);
+    const std::vector<double> wx = ax.empty() ? std::vector<double>{} : apply_weighting(ax, opt.rate, Weighting::Wd);
+    const std::vector<double> wy = ay.empty() ? std::vector<double>{} : apply_weighting(ay, opt.rate, Weighting::Wd);
+    for (std::size_t k = 0; k < nseg; ++k)
+      for (std::size_t i = segment_begin[k]; i < segment_begin[k + 1]; ++i) {
+        const double x = wx.empty() ? 0.0 : wx[i], y = wy.empty() ? 0.0 : wy[i];
+        acc[k].seat.add(wz[i], x, y);
+        whole->seat.add(wz[i], x, y);
+      }
+  }
 
-  // Seat vibration: weight the whole record once, then evaluate slices.
-  const std::vector<double> wz = apply_weighting(az, opt.rate, Weighting::Wk);
-  const std::vector<double> wx = ax.empty() ? std::vector<double>{} : apply_weighting(ax, opt.rate, Weighting::Wd);
-  const std::vector<double> wy = ay.empty() ? std::vector<double>{} : apply_weighting(ay, opt.rate, Weighting::Wd);
-
-  auto fill = [&](ImpactFigures& f, std::size_t begin, std::size_t end, SegmentAccumulators& a) {
-    const std::size_t n = end > begin ? end - begin : 0;
-    f.duration_s = double(n) * dt;
-    if (n == 0) return;
-    auto slice = [&](const std::vector<double>& w) {
-      return w.empty() ? std::span<const double>{} : std::span<const double>(w.data() + begin, n);
-    };
-    f.aw = weighted_rms(slice(wz));
-    f.vdv = vibration_dose_value(slice(wz), opt.rate);
-    const double awx = wx.empty() ? 0.0 : weighted_rms(slice(wx));
-    const double awy = wy.empty() ? 0.0 : weighted_rms(slice(wy));
+  auto fill = [&](ImpactFigures& f, SegmentAccumulators& a) {
+    const SeatSums& seat = a.seat;
+    f.duration_s = double(seat.n) * dt;
+    if (seat.n == 0) return;
+    const long double n = (long double)seat.n;
+    f.aw = double(std::sqrt(seat.z2 / n));
+    f.vdv = double(std::pow(seat.z4 * dt, 0.25L));
+    const double awx = double(std::sqrt(seat.x2 / n)), awy = double(std::sqrt(seat.y2 / n));
     const double kh[3] = {1.4, 1.4, 1.0}, kc[3] = {1, 1, 1}, a3[3] = {awx, awy, f.aw};
     f.av = vibration_total_value(kh, a3);
     f.av_comfort = vibration_total_value(kc, a3);
@@ -168,7 +210,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     ImpactFigures f;
     f.start_m = road.x0 + double(k) * seg;
     f.end_m = road.x0 + std::min(length, double(k + 1) * seg);
-    fill(f, segment_begin[k], segment_begin[k + 1], acc[k]);
+    fill(f, acc[k]);
     if (f.duration_s <= 0) continue;
     for (std::size_t tr = 0; tr < road.tracks.size(); ++tr)
       f.iri.push_back(k < track_iri[tr].size() ? track_iri[tr][k].iri : 0.0);
@@ -177,7 +219,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   }
   report.total.start_m = road.x0;
   report.total.end_m = road.x0 + length;
-  fill(report.total, 0, az.size(), *whole);
+  fill(report.total, *whole);
   for (std::size_t tr = 0; tr < road.tracks.size(); ++tr) report.total.iri.push_back(iri(road, int(tr)));
   if (road.tracks.size() == 2) report.total.hri = hri(road);
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
