@@ -110,3 +110,11 @@ TEST(ModelShowCli, JsonCarriesResolvedExpressions) {
   EXPECT_NEAR(j["file"]["parameters"]["kt"].get<double>(), 163250.0, 1e-6);
   EXPECT_NEAR(j["file"]["elements"]["susp"]["stiffness"].get<double>(), 15825.0, 1e-6);
 }
+
+TEST(VibrationCli, NonFiniteSampleIsAnInputErrorNotAVerdict) {
+  const auto path = temp_dir() / "nan.csv";
+  std::ofstream(path) << "t,az\n0,1\n0.001,nan\n0.002,1\n";
+  const auto r = run_cli("vibration '" + path.string() + "' --z az --json");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(path.string() + ":3: field 'az'"), std::string::npos) << r.out;
+}

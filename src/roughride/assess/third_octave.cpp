@@ -28,7 +28,8 @@ double nominal_frequency(int index) {
   const int m = (index >= 0) ? index / 10 : -((-index + 9) / 10);
   const int r = index - 10 * m;
   // R10 preferred numbers (31.5 rather than 31.6, 0.5 for 10^-0.3).
-  return kR10[std::size_t(r)] * std::pow(10.0, m);
+  // Divide for negative decades so 0.16 comes out as 0.16, not 0.16000000000000003.
+  return m >= 0 ? kR10[std::size_t(r)] * std::pow(10.0, m) : kR10[std::size_t(r)] / std::pow(10.0, -m);
 }
 
 ThirdOctaveBand third_octave_band(int index) {

@@ -147,7 +147,13 @@ double iri(std::span<const double> z, double dx, const IriOptions& options) {
 
 double iri(const RoadProfile& road, int track, const IriOptions& options) {
   check_track(road, track);
-  return iri(road.tracks[std::size_t(track)], road.dx, options);
+  try {
+    return iri(road.tracks[std::size_t(track)], road.dx, options);
+  } catch (const InputError& e) {
+    // Name the profile: the span overload does not know where it came from.
+    if (!e.file().empty()) throw;
+    throw InputError(road.source, e.line(), e.field(), e.detail());
+  }
 }
 
 double hri(const RoadProfile& road, const IriOptions& options) {

@@ -112,6 +112,8 @@ CsvTable parse_csv_table(const std::string& text, const std::string& source) {
       double v;
       if (!parse_double(fields[i], v))
         throw InputError(source, lineno, t.names[i], fmt::format("'{}' is not a number", fields[i]));
+      if (!std::isfinite(v))
+        throw InputError(source, lineno, t.names[i], fmt::format("'{}' is not a finite number", fields[i]));
       t.columns[i].push_back(v);
     }
     t.lines.push_back(lineno);
