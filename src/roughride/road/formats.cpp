@@ -559,6 +559,10 @@ void write_csv_profile(const RoadProfile& road, const std::string& path, const s
 void write_text_profile(const RoadProfile& road, const std::string& path, const std::string& units) {
   check_writable(road);
   const double scale = output_scale(units);
+  // Plain text has no header to carry the unit: say how to read it back.
+  if (scale != 1.0)
+    std::cerr << "roughride: warning: " << path << " holds elevations in " << units
+              << " without a header; read it back with --units " << units << "\n";
   AtomicOutputFile out(path);
   write_rows(road, out.stream(), scale, ' ');
   out.commit();
