@@ -238,7 +238,6 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
   int swap_lr = 0;
   GridCheck grid;
   double prev_x = 0;
-  int first_data_line = 0;
   while (in.next(line)) {
     if (is_comment_or_blank(line)) continue;
     if (!have_layout) {
@@ -301,7 +300,6 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
       road.tracks[(c - 1) ^ std::size_t(swap_lr)].push_back(z);
     }
     grid.add(x);
-    if (grid.n == 1) first_data_line = in.line_number();
     if (!grid.regular && !keep_x) {
       if (options.strict)
         throw InputError(path, in.line_number(), names[0],
@@ -313,7 +311,6 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
     if (keep_x && x_out) x_out->push_back(x);
     prev_x = x;
   }
-  (void)first_data_line;
   if (grid.n < 2) throw InputError(path, 0, "", fmt::format("a profile needs at least 2 samples, found {}", grid.n));
   road.x0 = grid.x0;
   road.dx = grid.interval();

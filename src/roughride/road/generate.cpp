@@ -55,7 +55,7 @@ std::size_t sample_count(double length, double dx) {
   return std::size_t(n);
 }
 
-RoadProfile empty_profile(std::size_t n, double dx, int tracks, const std::string& source) {
+RoadProfile empty_profile(double dx, int tracks, const std::string& source) {
   if (tracks != 1 && tracks != 2) throw InputError("", 0, "tracks", fmt::format("{} tracks: use 1 or 2", tracks));
   RoadProfile road;
   road.source = source;
@@ -63,13 +63,12 @@ RoadProfile empty_profile(std::size_t n, double dx, int tracks, const std::strin
   road.x0 = 0.0;
   road.track_names = tracks == 1 ? std::vector<std::string>{"z"} : std::vector<std::string>{"left", "right"};
   road.tracks.assign(std::size_t(tracks), std::vector<double>());
-  (void)n;
   return road;
 }
 
 RoadProfile generate_fft(const RoadPsd& psd, const GenerateOptions& o) {
   const std::size_t n = sample_count(o.length, o.dx);
-  RoadProfile road = empty_profile(n, o.dx, o.tracks, psd.spec);
+  RoadProfile road = empty_profile(o.dx, o.tracks, psd.spec);
   const std::size_t m = fft_fast_size(n);
   const double df = 1.0 / (double(m) * o.dx);
   const double nyquist = 0.5 / o.dx;
@@ -147,7 +146,7 @@ RoadProfile generate_filter(const RoadPsd& psd, const GenerateOptions& o) {
   if (o.tracks == 2 && kind != CoherenceModel::Kind::none && kind != CoherenceModel::Kind::full)
     throw InputError("", 0, "coherence", "method 'filter' supports coherence none or full; use method fft");
   const std::size_t n = sample_count(o.length, o.dx);
-  RoadProfile road = empty_profile(n, o.dx, o.tracks, psd.spec);
+  RoadProfile road = empty_profile(o.dx, o.tracks, psd.spec);
   const HacShapingFilter f = hac_shaping_filter(psd.mu);
   Eigen::Matrix3d a;
   a << 0, 1, 0, 0, 0, 1, -f.a0, -f.a1, -f.a2;
@@ -268,7 +267,7 @@ RoadProfile generate_profile(const RoadPsd& psd, const GenerateOptions& options)
 
 RoadProfile flat_profile(double length, double dx, int tracks) {
   const std::size_t n = sample_count(length, dx);
-  RoadProfile road = empty_profile(n, dx, tracks, "flat");
+  RoadProfile road = empty_profile(dx, tracks, "flat");
   for (auto& t : road.tracks) t.assign(n, 0.0);
   return road;
 }

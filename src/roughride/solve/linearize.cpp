@@ -145,7 +145,6 @@ LinearModel linearize(const Model& model) {
 
 Eigen::MatrixXcd frequency_response(const LinearModel& lin, double omega) {
   using C = std::complex<double>;
-  const Eigen::Index ns = lin.a.rows();
   const C jw(0.0, omega);
   Eigen::MatrixXcd sys = -lin.a.cast<C>();
   sys.diagonal().array() += jw;
@@ -157,7 +156,6 @@ Eigen::MatrixXcd frequency_response(const LinearModel& lin, double omega) {
     const Eigen::RowVectorXcd on_x = r.state.cast<C>() + jw * r.state_rate.cast<C>();
     h.row(Eigen::Index(c)) = on_x * x + r.road.cast<C>() + jw * r.road_rate.cast<C>();
   }
-  (void)ns;
   return h;
 }
 
