@@ -61,7 +61,7 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
   cmd->add_option("--solver", a->solver, "dopri5, rk4 or implicit")->capture_default_str();
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
-  cmd->add_option("--seat-z", a->seat_z, "Seat vertical acceleration channel (default: seat.az, cg.az or body.az)");
+  cmd->add_option("--seat-z", a->seat_z, "Seat vertical acceleration channel (default: the first vertical acceleration named seat…, else the first one)");
   cmd->add_option("--seat-x", a->seat_x, "Seat fore-aft acceleration channel (default: seat.ax if the model has it)");
   cmd->add_option("--seat-y", a->seat_y, "Seat lateral acceleration channel (default: seat.ay if the model has it)");
   cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");

@@ -12,22 +12,24 @@
 #include "roughride/error.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/solve/forces.hpp"
+#include "roughride/solve/spectral.hpp"
 
 namespace roughride {
 namespace {
 
+// The seat channel for one axis: the one named on the command line, else
+// for z the automatic seat channel of the frequency-domain analysis (first
+// vertical acceleration named seat…, else the first vertical acceleration),
+// and for x/y `seat.ax`/`seat.ay` when the model has them.
 int find_seat_channel(const Model& m, const std::string& requested, const char* axis) {
   if (!requested.empty()) {
     const int i = m.find_channel(requested);
     if (i < 0) throw InputError("", 0, fmt::format("--seat-{}", axis), fmt::format("model '{}' has no channel '{}'", m.name, requested));
     return i;
   }
-  for (const std::string& name : {fmt::format("seat.a{}", axis), fmt::format("driver.a{}", axis), fmt::format("cab.a{}", axis),
-                                  fmt::format("cg.a{}", axis), fmt::format("body.a{}", axis)}) {
-    const int i = m.find_channel(name);
-    if (i >= 0 && m.channels[std::size_t(i)].quantity == ChannelQuantity::acceleration) return i;
-  }
-  return -1;
+  if (std::string(axis) == "z") return seat_channel(m, acceleration_weightings(m));
+  const int i = m.find_channel(fmt::format("seat.a{}", axis));
+  return i >= 0 && m.channels[std::size_t(i)].quantity == ChannelQuantity::acceleration ? i : -1;
 }
 
 // Sums of the weighted seat accelerations: a_w = √(Σa²/n), VDV = (Σa⁴·dt)^¼.
@@ -75,7 +77,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   const int seat_z = find_seat_channel(model, options.seat_z, "z");
   if (seat_z < 0)
     throw InputError(model.source, 0, "channels",
-                     "no seat acceleration channel found (seat.az, cg.az or body.az); name one with --seat-z");
+                     "no vertical acceleration channel to judge as the seat; name one with --seat-z");
   const int seat_x = find_seat_channel(model, options.seat_x, "x");
   const int seat_y = find_seat_channel(model, options.seat_y, "y");
   report.seat_channel = model.channels[std::size_t(seat_z)].name;
