@@ -8,10 +8,14 @@ description: >
   inputs under the six wheels, which here are the point contacts of the six
   tyres on their track (left/right, 2 m apart), so they are prescribed inputs,
   not states. Each front half and each bogie hangs on a spring, a damper and
-  a dry-friction element (Coulomb force regularised over a deflection band);
-  tyres are springs without damping (parameter c_tire = 0, as published;
-  the bogies' pitch mode is then undamped in the linear model). Total mass
-  21 500 kg (published); all other values are REPRESENTATIVE engineering
+  a dry-friction element: Coulomb friction f opposing the deflection rate,
+  with stick-slip (a Dahl bristle law with presliding stiffness k_presliding,
+  so a stuck suspension is stiff and a sliding one dissipates f per unit of
+  travel). Tyres are springs with dampers; the published simulation
+  neglected tyre damping (--set c_tire=0 to reproduce it: the bogies' pitch
+  mode is then undamped and their tyres leave the road on rough roads).
+  Total mass 21 500 kg (published); all other values, the tyre damping and
+  the presliding stiffness included, are REPRESENTATIVE engineering
   estimates, not measured data (no published parameter set is available).
   Channel tire_*.force is the total (static + dynamic) contact force.
 parameters:
@@ -35,13 +39,13 @@ parameters:
   c_front: 15000         # N·s/m
   k_bogie: 1000000       # N/m, bogie spring (at the bogie centre)
   c_bogie: 20000         # N·s/m
-  f_friction: 2000       # N, dry friction force f of each suspension
-  dc_friction: 0.001     # m, regularisation band dc
+  f_friction: 2000       # N, dry friction force f of each suspension (Coulomb level)
+  k_presliding: 4000000  # N/m, stiffness of a stuck suspension's friction (presliding 0.5 mm at f)
   k_tire: 900000         # N/m, each tyre
-  # Tyre damping is 0 as in the published simulation. Note that then nothing
-  # damps the bogies' pitch mode (about 5 Hz) but the tyres' lift-off: the
-  # suspension acts at the bogie centre. --set c_tire=... to study it.
-  c_tire: 0              # N·s/m, each tyre
+  # Tyre damping: representative (models.md §4). The published run used 0,
+  # which leaves the bogies' pitch mode (the suspension acts at the bogie
+  # centre) damped only by tyre lift-off.
+  c_tire: 2000           # N·s/m, each tyre
   # Derived positions.
   x_front: a_front
   x_bogie: -b_bogie
@@ -87,13 +91,13 @@ elements:
   # The four joining elements of the suspension, each spring + damper +
   # dry friction (the friction carries no static load).
   susp_fr:     {type: spring_damper, from: mount_fr, to: wheel_fr, axis: z, stiffness: k_front, damping: c_front}
-  friction_fr: {type: friction, from: mount_fr, to: wheel_fr, axis: z, force: f_friction, band: dc_friction}
+  friction_fr: {type: friction, from: mount_fr, to: wheel_fr, axis: z, force: f_friction, law: stick_slip, presliding_stiffness: k_presliding}
   susp_fl:     {type: spring_damper, from: mount_fl, to: wheel_fl, axis: z, stiffness: k_front, damping: c_front}
-  friction_fl: {type: friction, from: mount_fl, to: wheel_fl, axis: z, force: f_friction, band: dc_friction}
+  friction_fl: {type: friction, from: mount_fl, to: wheel_fl, axis: z, force: f_friction, law: stick_slip, presliding_stiffness: k_presliding}
   susp_rr:     {type: spring_damper, from: mount_rr, to: bogie_right_ctr, axis: z, stiffness: k_bogie, damping: c_bogie}
-  friction_rr: {type: friction, from: mount_rr, to: bogie_right_ctr, axis: z, force: f_friction, band: dc_friction}
+  friction_rr: {type: friction, from: mount_rr, to: bogie_right_ctr, axis: z, force: f_friction, law: stick_slip, presliding_stiffness: k_presliding}
   susp_rl:     {type: spring_damper, from: mount_rl, to: bogie_left_ctr, axis: z, stiffness: k_bogie, damping: c_bogie}
-  friction_rl: {type: friction, from: mount_rl, to: bogie_left_ctr, axis: z, force: f_friction, band: dc_friction}
+  friction_rl: {type: friction, from: mount_rl, to: bogie_left_ctr, axis: z, force: f_friction, law: stick_slip, presliding_stiffness: k_presliding}
 tires:
   # Point contacts: the road elevation under each is the paper's massless
   # contact coordinate of that wheel.

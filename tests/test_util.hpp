@@ -1,12 +1,16 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/simulate.hpp"
 
 namespace roughride::test {
 
@@ -25,6 +29,42 @@ RoadProfile make_road(double length, double dx, F elevation) {
   r.tracks.assign(1, std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) r.tracks[0][i] = elevation(double(i) * dx);
   return r;
+}
+
+}  // namespace roughride::test
+
+namespace roughride::test {
+
+// The energy account of a run, from the engine's own element and tyre laws:
+// mechanical energy (kinetic + springs + gravity) at the first and last
+// output sample, heat dissipated and work done by the road in between
+// (trapezoid rule over the output samples). The balance
+//   E_end − E_start + dissipated − road_work = 0
+// must close to the integration error when the laws are consistent.
+struct EnergyAccount {
+  double start = 0, end = 0, dissipated = 0, road_work = 0;
+  double residual() const { return end - start + dissipated - road_work; }
+  double scale() const { return std::max({std::abs(dissipated), std::abs(road_work), std::abs(end - start), 1e-12}); }
+};
+
+inline EnergyAccount energy_account(const Model& model, const RoadProfile* road, const SimulationOptions& opt) {
+  EnergyAccount a;
+  bool first = true;
+  double t_prev = 0, p_diss = 0, p_road = 0;
+  simulate_detailed(model, road, opt, [&](double t, double, std::span<const double>, const Workspace& ws) {
+    const double e = mechanical_energy(model, ws, ws.state.data());
+    const double pd = dissipated_power(model, ws), pr = road_power(model, ws);
+    if (first) {
+      a.start = e;
+      first = false;
+    } else {
+      a.dissipated += 0.5 * (pd + p_diss) * (t - t_prev);
+      a.road_work += 0.5 * (pr + p_road) * (t - t_prev);
+    }
+    a.end = e;
+    t_prev = t, p_diss = pd, p_road = pr;
+  });
+  return a;
 }
 
 }  // namespace roughride::test

@@ -48,10 +48,16 @@ enum class ElementType {
   series_spring_damper,  // spring k in series with damper c (internal massless state)
   curve,                 // F = preload + f(d) + g(v), piecewise-linear tables
   bump_stop,             // F = k·(|d| - gap) + c·v beyond the gap, on one side; it never pulls
-  friction,              // Coulomb f regularised over a deflection band (models.md §4)
+  friction,              // dry friction f opposing the deformation rate (models.md §4), see FrictionLaw
   rotational,            // torsional spring/damper between two bodies' rotations about an axis
 };
 const char* element_type_name(ElementType type);
+
+// Laws of a friction element (docs/model-files.md, docs/engine.md).
+enum class FrictionLaw {
+  coulomb,     // F = f·tanh(v / v_c): regularised Coulomb, memoryless; creeps at |v| ≤ v_c under loads below f
+  stick_slip,  // Dahl bristle model with presliding stiffness σ0: F = σ0·z, z' = v − σ0·|v|·z / f (internal state z)
+};
 
 // A force element. Deflection d = axis·(u_from − u_to) (extension positive),
 // measured from the design position in the file; F > 0 is tension (pulls the
@@ -67,8 +73,10 @@ struct ElementDesc {
   double preload = 0;     // N, force at d = 0
   double gap = 0;         // m, bump stop clearance
   int side = -1;          // bump stop: -1 engages in compression (d < -gap), +1 in extension
-  double friction_force = 0;  // N
-  double band = 0;            // m, regularisation band dc
+  double friction_force = 0;  // N, Coulomb level f
+  FrictionLaw friction_law = FrictionLaw::coulomb;
+  double velocity_band = 0;         // m/s, coulomb: regularisation velocity v_c
+  double presliding_stiffness = 0;  // N/m, stick_slip: bristle stiffness σ0
   std::vector<std::pair<double, double>> force_deflection;  // (m, N), increasing d
   std::vector<std::pair<double, double>> force_velocity;    // (m/s, N), increasing v
   SourceRef where;

@@ -22,24 +22,27 @@ namespace roughride {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// The laws of include/roughride/model/element_law.hpp.
 enum class ForceLaw : std::uint8_t {
-  linear,     // preload + k·d + c·v (springs, dampers, rotational elements)
-  series,     // k in series with c: F = k·(d − s), s' = F / c
-  curve,      // preload + f(d) + g(v), piecewise linear, linear extrapolation
-  bump_stop,  // k·(d ∓ gap) + c·v beyond the gap on its side, 0 inside
-  friction,   // f·clamp((d − d_static)/band, −1, 1)
+  linear,               // preload + k·d + c·v (springs, dampers, rotational elements)
+  series,               // k in series with c: F = k·(d − s), s' = F / c
+  curve,                // preload + f(d) + g(v), piecewise linear, linear extrapolation
+  bump_stop,            // k·(d ∓ gap) + c·v beyond the gap on its side, 0 inside; only pushes
+  coulomb_friction,     // f·tanh(v / v_c)
+  stick_slip_friction,  // Dahl: F = σ0·s, s' = v − σ0·|v|·s / f
 };
 
 struct ForceElement {
   ForceLaw law = ForceLaw::linear;
-  double stiffness = 0, damping = 0, preload = 0;  // N/m, N·s/m, N
+  double stiffness = 0, damping = 0, preload = 0;  // N/m, N·s/m, N (rotational: N·m/rad, N·m·s/rad, N·m)
   double gap = 0;                                  // m
   int side = -1;                                   // bump stop side
-  double friction_force = 0, band = 0;             // N, m
+  double friction_force = 0;                       // N, Coulomb level f
+  double velocity_band = 0;                        // m/s, coulomb_friction: v_c
+  double presliding_stiffness = 0;                 // N/m, stick_slip_friction: σ0
   int curve_d_begin = 0, curve_d_count = 0;        // into Model::curve_x / curve_f
   int curve_v_begin = 0, curve_v_count = 0;
-  int internal_state = -1;                         // series: index into the internal states
-  double reference_deflection = 0;                 // friction: deflection at static equilibrium, m
+  int internal_state = -1;                         // laws with memory: index into the internal states
 };
 
 struct Tire {
@@ -63,7 +66,7 @@ struct Channel {
 // Static equilibrium under gravity on a road of given elevation under each tyre.
 struct StaticState {
   Eigen::VectorXd z;                   // independent coordinates
-  Eigen::VectorXd internal;            // series-element internal states
+  Eigen::VectorXd internal;            // element internal states (series dampers, friction bristles)
   Eigen::VectorXd element_deflection;  // m (rad)
   Eigen::VectorXd element_force;       // N (N·m)
   Eigen::VectorXd tire_deflection;     // m: wheel minus road (negative = compressed)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "roughride/model/element_law.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
 
@@ -17,87 +18,64 @@ struct Workspace {
   explicit Workspace(const Model& model);
 
   Eigen::VectorXd element_deflection, element_rate, element_force;  // per element
+  Eigen::VectorXd element_state;                                    // per element: its internal state (0 if none)
   Eigen::VectorXd tire_deflection, tire_rate, tire_load;            // per tyre; load ≥ 0
-  Eigen::VectorXd road_elevation, road_rate;                        // per tyre, m and m/s
+  Eigen::VectorXd road_elevation, road_rate;                        // per tyre, m (relative to the run's
+                                                                    // reference elevation) and m/s
+  Eigen::VectorXd road_slope;                                       // per tyre, m/m
+  Eigen::VectorXd state;                                            // y at the latest output sample (the
+                                                                    // recorder sets it; not per step)
   Eigen::VectorXd generalized_force;                                // N
   Eigen::VectorXd acceleration;                                     // z'', m/s²
+  // Tangents (compute_jacobian only): per element ∂F/∂d, ∂F/∂v; per tyre
+  // ∂N/∂h, ∂N/∂h'; and the assembled n × n stiffness and damping.
+  Eigen::VectorXd element_stiffness, element_damping, tire_stiffness, tire_damping;
+  Eigen::MatrixXd stiffness, damping;
 };
 
 // How a run meets its road: which track each tyre reads, and the speed.
+//
+// Elevations are taken relative to a reference (the road under the front tyre
+// at the start), so a levelling file at 5 000 m above sea level gives the same
+// response as one at 0 m: the engine's coordinates stay small displacements
+// and keep their full precision.
 struct RoadContact {
   const RoadProfile* road = nullptr;  // nullptr: flat road at zero elevation
   std::vector<int> tire_track;        // track index per tyre
+  double reference_elevation = 0;     // m, subtracted from every sampled elevation
 };
 
 // Resolves each tyre's track on this road (left/right on two-track roads; the
-// only track otherwise; tyres with no track read the first).
+// only track otherwise; tyres with no track read the first) and the reference
+// elevation (the first track's elevation at the profile start).
 RoadContact make_road_contact(const Model& model, const RoadProfile* road);
-
-// Piecewise-linear table lookup with linear extrapolation beyond both ends.
-inline double interpolate_table(const double* x, const double* f, int count, double at, double* slope = nullptr) {
-  int i = 0;
-  if (at >= x[count - 1]) i = count - 2;
-  else if (at > x[0]) i = int(std::upper_bound(x, x + count, at) - x) - 1;
-  const double s = (f[i + 1] - f[i]) / (x[i + 1] - x[i]);
-  if (slope) *slope = s;
-  return f[i] + s * (at - x[i]);
-}
-
-// Force of one element (tension positive) at deflection d and rate v; for a
-// series element also the internal state s and its rate.
-inline double element_force(const Model& model, const ForceElement& e, double d, double v, double s,
-                            double* s_rate) {
-  switch (e.law) {
-    case ForceLaw::linear:
-      return e.preload + e.stiffness * d + e.damping * v;
-    case ForceLaw::series: {
-      const double f = e.stiffness * (d - s);
-      *s_rate = f / e.damping;
-      return f;
-    }
-    case ForceLaw::curve: {
-      double f = e.preload;
-      if (e.curve_d_count)
-        f += interpolate_table(&model.curve_x[e.curve_d_begin], &model.curve_f[e.curve_d_begin], e.curve_d_count, d);
-      if (e.curve_v_count)
-        f += interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, v);
-      return f;
-    }
-    case ForceLaw::bump_stop: {
-      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
-      if (penetration <= 0) return 0.0;
-      // A stop only pushes: on fast rebound the damping cannot make it pull.
-      return e.side * std::max(0.0, e.stiffness * penetration + e.side * e.damping * v);
-    }
-    case ForceLaw::friction:
-      return e.friction_force * std::clamp((d - e.reference_deflection) / e.band, -1.0, 1.0);
-  }
-  return 0.0;
-}
-
-// Power dissipated (W, ≥ 0 for passive elements) by one element at deflection
-// d, rate v and force f: the damping part times the rate (for a series
-// element F²/c, for friction F·v). Springs store and return energy: 0.
-inline double element_dissipation(const Model& model, const ForceElement& e, double d, double v, double f) {
-  switch (e.law) {
-    case ForceLaw::linear: return e.damping * v * v;
-    case ForceLaw::series: return f * f / e.damping;
-    case ForceLaw::curve:
-      return e.curve_v_count
-                 ? interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, v) * v
-                 : 0.0;
-    case ForceLaw::bump_stop:
-      // The damping part of the (clamped) stop force times the rate.
-      return f != 0.0 ? (f - e.side * e.stiffness * (e.side > 0 ? d - e.gap : -d - e.gap)) * v : 0.0;
-    case ForceLaw::friction: return f * v;
-  }
-  return 0.0;
-}
 
 // Evaluates every element and tyre at state y = [z, z', internal, distance]
 // for travel speed `speed` (m/s), and writes dy/dt. Fills the workspace
 // (forces, deflections, road input) as a by-product for the channels.
 void compute_derivative(const Model& model, const RoadContact& contact, double speed, const double* y,
                         Workspace& ws, double* dydt);
+
+// The Jacobian ∂(dy/dt)/∂y at state y (state_size² entries, column-major, as
+// SUNDIALS' dense matrices), from the laws' analytic tangents. Fills the
+// workspace as compute_derivative does. The road is piecewise linear, so its
+// slope's change across a knot is not part of the tangent.
+void compute_jacobian(const Model& model, const RoadContact& contact, double speed, const double* y, Workspace& ws,
+                      double* jacobian);
+
+// Power turned into heat (W) by every element and tyre at the state last
+// evaluated into `ws` (element_dissipation, point_tire_dissipation).
+double dissipated_power(const Model& model, const Workspace& ws);
+// Energy stored in every element's and tyre's springs (J) at that state.
+double stored_energy(const Model& model, const Workspace& ws);
+// Kinetic + stored + gravitational energy (J) at state y (z' = y[n..2n)),
+// with ws evaluated at y; gravity's potential is −Q_gravityᵀ·z.
+double mechanical_energy(const Model& model, const Workspace& ws, const double* y);
+// Power the road puts into the vehicle (W): Σ tyre load × road elevation rate.
+double road_power(const Model& model, const Workspace& ws);
+
+// The road elevation (relative to the contact's reference) and its rate under
+// each tyre at travelled distance `distance`, into the workspace.
+void sample_road(const Model& model, const RoadContact& contact, double speed, double distance, Workspace& ws);
 
 }  // namespace roughride

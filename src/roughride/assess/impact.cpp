@@ -139,15 +139,9 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       if (seat_x >= 0) ax.push_back(sx);
       if (seat_y >= 0) ay.push_back(sy);
     }
-    double p = 0;
-    for (std::size_t e = 0; e < model.elements.size(); ++e) {
-      const Eigen::Index i = Eigen::Index(e);
-      p += element_dissipation(model, model.elements[e], ws.element_deflection[i], ws.element_rate[i], ws.element_force[i]);
-    }
+    const double p = dissipated_power(model, ws);
     for (std::size_t i = 0; i < model.tires.size(); ++i) {
-      const Eigen::Index ti = Eigen::Index(i);
-      const double load = ws.tire_load[ti];
-      if (load > 0) p += model.tires[i].damping * ws.tire_rate[ti] * ws.tire_rate[ti];
+      const double load = ws.tire_load[Eigen::Index(i)];
       acc[k].loads[i].add(load);
       acc[k].damage[i].add(load);
       whole->loads[i].add(load);

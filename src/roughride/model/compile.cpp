@@ -8,6 +8,7 @@
 #include <map>
 
 #include "roughride/error.hpp"
+#include "roughride/model/element_law.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/static.hpp"
 
@@ -72,11 +73,6 @@ class Compiler {
     } catch (const NumericalError& e) {
       throw InputError(d_.file, 0, "", std::string("no static equilibrium: ") + e.what());
     }
-    // Friction elements carry no static load; their force is measured from
-    // the static deflection.
-    for (std::size_t i = 0; i < m_.elements.size(); ++i)
-      if (m_.elements[i].law == ForceLaw::friction)
-        m_.elements[i].reference_deflection = m_.static_state.element_deflection[Eigen::Index(i)];
     return m_;
   }
 
@@ -246,6 +242,12 @@ class Compiler {
     m_.mass_inverse = m_.mass.inverse();
   }
 
+  // A stiffness-like scale (N/m) of an element that carries no static load,
+  // so its rows count as support in check_support.
+  static double element_scale(const ForceElement& e) {
+    return std::max({e.stiffness, e.damping, e.presliding_stiffness, e.friction_force, 1.0});
+  }
+
   std::string dominant_full_dof(const Eigen::VectorXd& q) const {
     Eigen::Index k;
     q.cwiseAbs().maxCoeff(&k);
@@ -280,7 +282,8 @@ class Compiler {
       fe.gap = e.gap;
       fe.side = e.side;
       fe.friction_force = e.friction_force;
-      fe.band = e.band;
+      fe.velocity_band = e.velocity_band;
+      fe.presliding_stiffness = e.presliding_stiffness;
       switch (e.type) {
         case ElementType::spring:
         case ElementType::damper:
@@ -288,7 +291,6 @@ class Compiler {
         case ElementType::rotational: fe.law = ForceLaw::linear; break;
         case ElementType::series_spring_damper:
           fe.law = ForceLaw::series;
-          fe.internal_state = m_.internal_states++;
           break;
         case ElementType::curve:
           fe.law = ForceLaw::curve;
@@ -300,8 +302,14 @@ class Compiler {
           for (auto [x, f] : e.force_velocity) m_.curve_x.push_back(x), m_.curve_f.push_back(f);
           break;
         case ElementType::bump_stop: fe.law = ForceLaw::bump_stop; break;
-        case ElementType::friction: fe.law = ForceLaw::friction; break;
+        case ElementType::friction:
+          // f = 0 (e.g. --set f_friction=0) is no friction: the memoryless law gives F ≡ 0.
+          fe.law = e.friction_law == FrictionLaw::stick_slip && e.friction_force > 0 ? ForceLaw::stick_slip_friction
+                                                                                       : ForceLaw::coulomb_friction;
+          if (fe.velocity_band <= 0) fe.velocity_band = 1e-3;
+          break;
       }
+      if (law_has_state(fe.law)) fe.internal_state = m_.internal_states++;
       m_.elements.push_back(fe);
       m_.element_names.push_back(e.name);
       m_.element_types.push_back(e.type);
@@ -387,10 +395,19 @@ class Compiler {
     for (std::size_t i = 0; i < rows.size(); ++i) m_.kinematic_rows.row(Eigen::Index(i)) = rows[i];
   }
 
-  // A coordinate with no stiffness behind it (all tyres touching, friction
-  // ignored) would drift away: report the body instead of failing in Newton.
+  // A coordinate that nothing resists, neither at rest nor in motion (no
+  // element or tyre deflects along it), is a rigid-body mode: report the body
+  // instead of failing in Newton. A direction resisted only by elements that
+  // carry no static load (a series spring–damper, as the lateral force of a
+  // relaxation tyre; dampers; friction) is accepted: where no static load
+  // acts along it the static solver keeps the design position, and where one
+  // does it says so.
   void check_support() {
-    const Eigen::MatrixXd k = tangent_stiffness(m_, Eigen::VectorXd::Zero(m_.dof()));
+    Eigen::MatrixXd k = tangent_stiffness(m_, Eigen::VectorXd::Zero(m_.dof()));
+    for (std::size_t i = 0; i < m_.elements.size(); ++i)
+      if (!law_carries_static_load(m_.elements[i].law))
+        k += m_.element_rows.row(Eigen::Index(i)).transpose() * m_.element_rows.row(Eigen::Index(i)) *
+             element_scale(m_.elements[i]);
     // Mass-normalised so the threshold does not depend on units of rotation.
     const Eigen::MatrixXd l = m_.mass.llt().matrixL();
     const Eigen::MatrixXd linv = l.inverse();

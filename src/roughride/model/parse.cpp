@@ -391,7 +391,8 @@ class Parser {
     e.where = ref(key, path);
     if (!n.IsMap()) fail(n, path, "must be a mapping");
     check_keys(n, path, {"type", "from", "to", "axis", "stiffness", "damping", "preload", "gap", "side", "force",
-                         "band", "force_deflection", "force_velocity"});
+                         "band", "law", "velocity_band", "presliding_stiffness", "force_deflection",
+                         "force_velocity"});
     const std::string type = text_field(n, "type", path, true);
     static const std::map<std::string, ElementType> types = {
         {"spring", ElementType::spring},
@@ -417,9 +418,10 @@ class Parser {
           {ElementType::series_spring_damper, {"stiffness", "damping"}},
           {ElementType::curve, {"force_deflection", "force_velocity", "preload"}},
           {ElementType::bump_stop, {"stiffness", "gap", "damping", "side"}},
-          {ElementType::friction, {"force", "band"}}};
+          {ElementType::friction, {"force", "band", "law", "velocity_band", "presliding_stiffness"}}};
       const auto& ok = used.at(e.type);
-      for (const char* k : {"stiffness", "damping", "preload", "gap", "side", "force", "band", "force_deflection", "force_velocity"})
+      for (const char* k : {"stiffness", "damping", "preload", "gap", "side", "force", "band", "law", "velocity_band",
+                            "presliding_stiffness", "force_deflection", "force_velocity"})
         if (n[k] && std::find(ok.begin(), ok.end(), k) == ok.end())
           fail(n[k], path + "." + k, fmt::format("'{}' does not apply to a {} element", k, type));
     }
@@ -462,12 +464,36 @@ class Parser {
         else fail(n["side"], path + ".side", "must be compression or extension");
         break;
       }
-      case ElementType::friction:
+      case ElementType::friction: {
+        // Dry friction opposes the deformation rate (models.md §4). The old
+        // deflection band made a conservative saturating spring: refuse it
+        // with the way forward rather than reading it as something else.
+        if (n["band"])
+          fail(n["band"], path + ".band",
+               "'band' (a deflection band) no longer applies: dry friction opposes the deformation rate; give "
+               "velocity_band (m/s, law coulomb) or law: stick_slip with presliding_stiffness (N/m)");
         e.friction_force = need("force");
-        e.band = need("band");
-        if (!(e.band > 0)) fail(n["band"], path + ".band", "band must be positive");
-        if (e.friction_force < 0) fail(n["force"], path + ".force", "friction force must not be negative");
+        if (!(e.friction_force >= 0)) fail(n["force"], path + ".force", "friction force must not be negative");
+        const std::string law = n["law"] ? text_field(n, "law", path, false) : "coulomb";
+        if (law == "coulomb") {
+          e.friction_law = FrictionLaw::coulomb;
+          if (n["presliding_stiffness"])
+            fail(n["presliding_stiffness"], path + ".presliding_stiffness",
+                 "presliding_stiffness applies to law stick_slip only");
+          e.velocity_band = opt("velocity_band", 1e-3);
+          if (!(e.velocity_band > 0)) fail(n["velocity_band"], path + ".velocity_band", "velocity_band must be positive");
+        } else if (law == "stick_slip") {
+          e.friction_law = FrictionLaw::stick_slip;
+          if (n["velocity_band"])
+            fail(n["velocity_band"], path + ".velocity_band", "velocity_band applies to law coulomb only");
+          e.presliding_stiffness = need("presliding_stiffness");
+          if (!(e.presliding_stiffness > 0))
+            fail(n["presliding_stiffness"], path + ".presliding_stiffness", "presliding_stiffness must be positive");
+        } else {
+          fail(n["law"], path + ".law", fmt::format("unknown friction law '{}' (coulomb, stick_slip)", law));
+        }
         break;
+      }
     }
     if (e.stiffness < 0) fail(n["stiffness"], path + ".stiffness", "stiffness must not be negative");
     if (e.damping < 0) fail(n["damping"], path + ".damping", "damping must not be negative");

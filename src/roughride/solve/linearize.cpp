@@ -3,7 +3,8 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "roughride/solve/forces.hpp"
+#include "roughride/model/element_law.hpp"
+#include "roughride/tire/point.hpp"
 
 namespace roughride {
 
@@ -18,78 +19,67 @@ LinearModel linearize(const Model& model) {
   lin.internal = ni;
   lin.mass = model.mass;
 
-  // Tangent stiffness/damping of each element at static equilibrium.
+  // Each element's tangent at static equilibrium, from its own law: ∂F/∂d,
+  // ∂F/∂v and, for laws with an internal state, ∂F/∂s and the state's rate.
   const Eigen::Index ne = Eigen::Index(model.elements.size());
-  Eigen::VectorXd kd = Eigen::VectorXd::Zero(ne), cd = Eigen::VectorXd::Zero(ne);
-  for (Eigen::Index i = 0; i < ne; ++i) {
-    const ForceElement& e = model.elements[std::size_t(i)];
-    const double d = st.element_deflection[i];
-    switch (e.law) {
-      case ForceLaw::linear:
-        kd[i] = e.stiffness;
-        cd[i] = e.damping;
-        break;
-      case ForceLaw::curve: {
-        double slope = 0;
-        if (e.curve_d_count) {
-          interpolate_table(&model.curve_x[e.curve_d_begin], &model.curve_f[e.curve_d_begin], e.curve_d_count, d, &slope);
-          kd[i] = slope;
-        }
-        if (e.curve_v_count) {
-          interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, 0.0, &slope);
-          cd[i] = slope;
-        }
-        break;
-      }
-      case ForceLaw::bump_stop: {
-        const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
-        if (penetration > 0) kd[i] = e.stiffness, cd[i] = e.damping;
-        break;
-      }
-      case ForceLaw::friction:
-        lin.ignored.push_back(fmt::format("friction element '{}'", model.element_names[std::size_t(i)]));
-        break;
-      case ForceLaw::series:
-        break;
-    }
-  }
-  Eigen::VectorXd kt(nt), ct(nt);
-  for (int i = 0; i < nt; ++i) kt[i] = model.tires[std::size_t(i)].stiffness, ct[i] = model.tires[std::size_t(i)].damping;
-  if (nt) lin.ignored.push_back("tyre lift-off");
-
   const auto& E = model.element_rows;
   const auto& T = model.tire_rows;
-  lin.stiffness = E.transpose() * kd.asDiagonal() * E + T.transpose() * kt.asDiagonal() * T;
-  lin.damping = E.transpose() * cd.asDiagonal() * E + T.transpose() * ct.asDiagonal() * T;
-
-  // Series elements: F = k(d − s), s' = F/c.
-  Eigen::MatrixXd k_series_zz = Eigen::MatrixXd::Zero(n, n), k_series_zs = Eigen::MatrixXd::Zero(n, ni);
-  Eigen::MatrixXd s_from_z = Eigen::MatrixXd::Zero(ni, n);
-  Eigen::VectorXd s_from_s = Eigen::VectorXd::Zero(ni);
+  Eigen::VectorXd kd = Eigen::VectorXd::Zero(ne), cd = Eigen::VectorXd::Zero(ne);
+  std::vector<ElementResponse> tangent(static_cast<std::size_t>(ne));
+  Eigen::MatrixXd force_from_state = Eigen::MatrixXd::Zero(n, ni);  // ∂Q/∂s
+  Eigen::MatrixXd state_rate = Eigen::MatrixXd::Zero(ni, ns);       // ∂s'/∂x
+  Eigen::MatrixXd k_state_laws = Eigen::MatrixXd::Zero(n, n), c_state_laws = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index i = 0; i < ne; ++i) {
     const ForceElement& e = model.elements[std::size_t(i)];
-    if (e.law != ForceLaw::series) continue;
-    const Eigen::RowVectorXd row = E.row(i);
-    k_series_zz += e.stiffness * row.transpose() * row;
-    k_series_zs.col(e.internal_state) -= e.stiffness * row.transpose();
-    s_from_z.row(e.internal_state) = e.stiffness / e.damping * row;
-    s_from_s[e.internal_state] = -e.stiffness / e.damping;
+    if (!law_is_linearizable(e.law)) {
+      lin.ignored.push_back(fmt::format("friction element '{}'", model.element_names[std::size_t(i)]));
+      continue;
+    }
+    const double s0 = e.internal_state >= 0 ? st.internal[e.internal_state] : 0.0;
+    const ElementResponse r = element_response<true>(model, e, st.element_deflection[i], 0.0, s0);
+    tangent[std::size_t(i)] = r;
+    kd[i] = r.dforce_dd;
+    cd[i] = r.dforce_dv;
+    if (e.internal_state < 0) continue;
+    // Laws with memory act through their state: their direct tangent goes
+    // into A only (LinearModel::stiffness/damping hold the memoryless ones).
+    k_state_laws += r.dforce_dd * E.row(i).transpose() * E.row(i);
+    c_state_laws += r.dforce_dv * E.row(i).transpose() * E.row(i);
+    force_from_state.col(e.internal_state) = -r.dforce_ds * E.row(i).transpose();
+    state_rate.block(e.internal_state, 0, 1, n) = r.drate_dd * E.row(i);
+    state_rate.block(e.internal_state, n, 1, n) = r.drate_dv * E.row(i);
+    state_rate(e.internal_state, 2 * n + e.internal_state) = r.drate_ds;
   }
+  // Tyres taken in contact: the point law's contact tangent.
+  Eigen::VectorXd kt(nt), ct(nt);
+  for (int i = 0; i < nt; ++i) {
+    const TireResponse r = point_tire_contact_tangent(model.tires[std::size_t(i)]);
+    kt[i] = -r.dload_dh;
+    ct[i] = -r.dload_dhdot;
+  }
+  if (nt) lin.ignored.push_back("tyre lift-off");
+
+  Eigen::VectorXd kd_memoryless = kd, cd_memoryless = cd;
+  for (Eigen::Index i = 0; i < ne; ++i)
+    if (model.elements[std::size_t(i)].internal_state >= 0) kd_memoryless[i] = cd_memoryless[i] = 0;
+  lin.stiffness = E.transpose() * kd_memoryless.asDiagonal() * E + T.transpose() * kt.asDiagonal() * T;
+  lin.damping = E.transpose() * cd_memoryless.asDiagonal() * E + T.transpose() * ct.asDiagonal() * T;
 
   const Eigen::MatrixXd& minv = model.mass_inverse;
   lin.a = Eigen::MatrixXd::Zero(ns, ns);
   lin.a.block(0, n, n, n).setIdentity();
-  lin.a.block(n, 0, n, n) = -minv * (lin.stiffness + k_series_zz);
-  lin.a.block(n, n, n, n) = -minv * lin.damping;
+  lin.a.block(n, 0, n, n) = -minv * (lin.stiffness + k_state_laws);
+  lin.a.block(n, n, n, n) = -minv * (lin.damping + c_state_laws);
   if (ni) {
-    lin.a.block(n, 2 * n, n, ni) = -minv * k_series_zs;
-    lin.a.block(2 * n, 0, ni, n) = s_from_z;
-    lin.a.block(2 * n, 2 * n, ni, ni) = s_from_s.asDiagonal();
+    lin.a.block(n, 2 * n, n, ni) = minv * force_from_state;
+    lin.a.block(2 * n, 0, ni, ns) = state_rate;
   }
   lin.b_road = Eigen::MatrixXd::Zero(ns, nt);
   lin.b_rate = Eigen::MatrixXd::Zero(ns, nt);
-  lin.b_road.block(n, 0, n, nt) = minv * T.transpose() * kt.asDiagonal();
-  lin.b_rate.block(n, 0, n, nt) = minv * T.transpose() * ct.asDiagonal();
+  if (nt) {
+    lin.b_road.block(n, 0, n, nt) = minv * T.transpose() * kt.asDiagonal();
+    lin.b_rate.block(n, 0, n, nt) = minv * T.transpose() * ct.asDiagonal();
+  }
 
   for (const Channel& ch : model.channels) {
     ChannelRow r{Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(ns), Eigen::RowVectorXd::Zero(nt),
@@ -107,12 +97,10 @@ LinearModel linearize(const Model& model) {
           r.state.head(n) = E.row(i);
         } else if (ch.quantity == ChannelQuantity::deflection_rate) {
           r.state.segment(n, n) = E.row(i);
-        } else if (e.law == ForceLaw::series) {
-          r.state.head(n) = e.stiffness * E.row(i);
-          r.state[2 * n + e.internal_state] = -e.stiffness;
         } else {
           r.state.head(n) = kd[i] * E.row(i);
           r.state.segment(n, n) = cd[i] * E.row(i);
+          if (e.internal_state >= 0) r.state[2 * n + e.internal_state] = tangent[std::size_t(i)].dforce_ds;
         }
         break;
       }

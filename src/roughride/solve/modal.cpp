@@ -7,6 +7,7 @@
 #include <complex>
 
 #include "roughride/error.hpp"
+#include "roughride/model/element_law.hpp"
 #include "roughride/solve/linearize.hpp"
 
 namespace roughride {
@@ -17,11 +18,17 @@ ModalResult modal_analysis(const Model& model) {
   ModalResult result;
   result.ignored = lin.ignored;
 
+  // Undamped modes see a series spring–damper with its damper locked: its
+  // spring's direct tangent ∂F/∂d from the law (friction stays out, as in A).
   Eigen::MatrixXd k = lin.stiffness;
-  for (std::size_t i = 0; i < model.elements.size(); ++i)
-    if (model.elements[i].law == ForceLaw::series)
-      k += model.elements[i].stiffness * model.element_rows.row(Eigen::Index(i)).transpose() *
-           model.element_rows.row(Eigen::Index(i));
+  for (std::size_t i = 0; i < model.elements.size(); ++i) {
+    const ForceElement& e = model.elements[i];
+    if (e.internal_state < 0 || !law_is_linearizable(e.law)) continue;
+    const Eigen::Index r = Eigen::Index(i);
+    const double kd = element_response<true>(model, e, model.static_state.element_deflection[r], 0.0,
+                                             model.static_state.internal[e.internal_state]).dforce_dd;
+    k += kd * model.element_rows.row(r).transpose() * model.element_rows.row(r);
+  }
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> undamped(k, model.mass);
   if (undamped.info() != Eigen::Success) throw NumericalError("the undamped eigenproblem did not converge");
 

@@ -57,6 +57,7 @@ class Recorder {
 
   void record(double t, const double* y) {
     compute_derivative(model_, contact_, opt_.speed, y, ws_, dydt_.data());
+    std::copy(y, y + model_.state_size(), ws_.state.data());
     const int n = model_.dof();
     Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n);
     const double distance = y[2 * n + model_.internal_states];
@@ -129,11 +130,22 @@ class Recorder {
   std::size_t samples_ = 0;
 };
 
-void check_state(const Eigen::VectorXd& y, int n, double t) {
-  if (!y.allFinite() || y.head(n).cwiseAbs().maxCoeff() > 1e3)
+// Divergence guard: displacements are small motions about a road taken
+// relative to its start elevation, so anything beyond the road's own
+// elevation span plus 1 km (or not finite) has diverged.
+void check_state(const Eigen::VectorXd& y, int n, double t, double bound) {
+  if (!y.allFinite() || (n > 0 && y.head(n).cwiseAbs().maxCoeff() > bound))
     throw NumericalError(fmt::format(
-        "the integration diverged at t = {:.6g} s (displacements beyond 1 km or not finite); the model may be unstable "
-        "or too stiff for the step size", t));
+        "the integration diverged at t = {:.6g} s (displacements beyond {:.4g} m, or not finite); the model may be "
+        "unstable or too stiff for the step size", t, bound));
+}
+
+double divergence_bound(const RoadContact& contact) {
+  double span = 0;
+  if (contact.road)
+    for (const auto& track : contact.road->tracks)
+      for (double z : track) span = std::max(span, std::abs(z - contact.reference_elevation));
+  return 1e3 + span;
 }
 
 struct CvodeData {
@@ -147,6 +159,14 @@ struct CvodeData {
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<CvodeData*>(user);
   compute_derivative(*d->model, *d->contact, d->speed, N_VGetArrayPointer(y), *d->ws, N_VGetArrayPointer(ydot));
+  return 0;
+}
+
+// The analytic Jacobian from the laws' tangents (forces.hpp), instead of
+// CVODE's dense finite differences (one rhs call per state per update).
+int cvode_jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* user, N_Vector, N_Vector, N_Vector) {
+  auto* d = static_cast<CvodeData*>(user);
+  compute_jacobian(*d->model, *d->contact, d->speed, N_VGetArrayPointer(y), *d->ws, SUNDenseMatrix_Data(jac));
   return 0;
 }
 
@@ -198,11 +218,10 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
     for (std::size_t i = 0; i < model.channels.size(); ++i) summary.channels.push_back(int(i));
 
   const RoadContact contact = make_road_contact(model, road);
-  Eigen::VectorXd road0 = Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
-  if (road)
-    for (std::size_t i = 0; i < model.tires.size(); ++i)
-      road0[Eigen::Index(i)] = sample_track(*road, contact.tire_track[i], -model.tires[i].offset).elevation;
-  summary.initial_static = solve_static(model, road0);
+  const double bound = divergence_bound(contact);
+  Workspace ws(model);
+  sample_road(model, contact, opt.speed, 0.0, ws);
+  summary.initial_static = solve_static(model, ws.road_elevation);
   const StaticState& st = summary.initial_static;
 
   const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
@@ -222,7 +241,6 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   const auto output_time = [&](std::size_t k) { return std::min(double(k) / opt.rate, duration); };
 
   Recorder recorder(model, contact, road, opt, st, sink, summary);
-  Workspace ws(model);
   auto rhs = [&](double, const double* y, double* dydt) { compute_derivative(model, contact, opt.speed, y, ws, dydt); };
   Eigen::VectorXd out(model.state_size());
   recorder.record(0.0, y0.data());
@@ -242,7 +260,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
                 "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
                 "(try --solver implicit)", integrator.t()));
           }
-          check_state(integrator.y(), n, integrator.t());
+          check_state(integrator.y(), n, integrator.t(), bound);
         }
         integrator.interpolate(tk, out.data());
         recorder.record(tk, out.data());
@@ -267,7 +285,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
           ++j;
           const double t_next = std::min(double(j) * h, duration);
           integrator.step(rhs, t_next - integrator.t());
-          check_state(integrator.y(), n, integrator.t());
+          check_state(integrator.y(), n, integrator.t(), bound);
         }
         integrator.interpolate(tk, out.data());
         recorder.record(tk, out.data());
@@ -292,6 +310,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       run.a = SUNDenseMatrix(size, size, run.ctx);
       run.ls = SUNLinSol_Dense(run.y, run.a, run.ctx);
       check_cvode(CVodeSetLinearSolver(run.mem, run.ls, run.a), "CVodeSetLinearSolver", data);
+      check_cvode(CVodeSetJacFn(run.mem, cvode_jacobian), "CVodeSetJacFn", data);
       check_cvode(CVodeSetMaxStep(run.mem, max_step), "CVodeSetMaxStep", data);
       check_cvode(CVodeSetStopTime(run.mem, duration), "CVodeSetStopTime", data);
       check_cvode(CVodeSetMaxNumSteps(run.mem, 100000000L), "CVodeSetMaxNumSteps", data);
@@ -300,7 +319,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
         sunrealtype t_reached = 0;
         check_cvode(CVode(run.mem, tk, run.y, &t_reached, CV_NORMAL), "CVode", data);
         Eigen::Map<const Eigen::VectorXd> yk(N_VGetArrayPointer(run.y), size);
-        check_state(yk, n, tk);
+        check_state(yk, n, tk, bound);
         recorder.record(tk, yk.data());
       }
       long steps = 0, evals = 0, fails = 0;

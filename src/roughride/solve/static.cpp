@@ -6,38 +6,20 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
-#include "roughride/solve/forces.hpp"
+#include "roughride/model/element_law.hpp"
+#include "roughride/tire/point.hpp"
 
 namespace roughride {
 namespace {
 
-// Static force and tangent of one element: dampers, series elements and
-// friction carry no static load.
+// Static force and tangent of one element: the element's own law at rest.
+// Laws that carry no static load (series dampers, friction) give zero.
 double static_force(const Model& model, const ForceElement& e, double d, double* tangent) {
   *tangent = 0;
-  switch (e.law) {
-    case ForceLaw::linear:
-      *tangent = e.stiffness;
-      return e.preload + e.stiffness * d;
-    case ForceLaw::curve: {
-      double f = e.preload;
-      if (e.curve_d_count)
-        f += interpolate_table(&model.curve_x[e.curve_d_begin], &model.curve_f[e.curve_d_begin], e.curve_d_count, d, tangent);
-      if (e.curve_v_count)
-        f += interpolate_table(&model.curve_x[e.curve_v_begin], &model.curve_f[e.curve_v_begin], e.curve_v_count, 0.0);
-      return f;
-    }
-    case ForceLaw::bump_stop: {
-      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
-      if (penetration <= 0) return 0.0;
-      *tangent = e.stiffness;
-      return e.side * e.stiffness * penetration;
-    }
-    case ForceLaw::series:
-    case ForceLaw::friction:
-      return 0.0;
-  }
-  return 0.0;
+  if (!law_carries_static_load(e.law)) return 0.0;
+  const ElementResponse r = element_response<true>(model, e, d, 0.0, 0.0);
+  *tangent = r.dforce_dd;
+  return r.force;
 }
 
 struct Residual {
@@ -56,9 +38,24 @@ Residual residual(const Model& model, const Eigen::VectorXd& z, const Eigen::Vec
   out.h = model.tire_rows * z - road;
   out.load.resize(out.h.size());
   for (Eigen::Index i = 0; i < out.h.size(); ++i)
-    out.load[i] = std::max(0.0, -model.tires[std::size_t(i)].stiffness * out.h[i]);
+    out.load[i] = point_tire_static(model.tires[std::size_t(i)], out.h[i]).load;
   out.r = model.gravity_force - model.element_rows.transpose() * out.f + model.tire_rows.transpose() * out.load;
   return out;
+}
+
+// The minimum-norm solution of K·step = r. Directions that no element
+// resists at rest (a body held sideways only by a series spring–damper, whose
+// damper relaxes) leave K singular; where no load acts along them, any
+// position along them is in equilibrium and the design position (no motion
+// along them) is taken. `unbalanced` receives the part of r that K cannot
+// balance (N).
+Eigen::VectorXd newton_step(const Eigen::MatrixXd& k, const Eigen::VectorXd& r, double* unbalanced) {
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+  cod.setThreshold(1e-12);
+  cod.compute(k);
+  const Eigen::VectorXd step = cod.solve(r);
+  if (unbalanced) *unbalanced = cod.rank() == k.rows() ? 0.0 : (k * step - r).norm();
+  return step;
 }
 
 }  // namespace
@@ -89,18 +86,18 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
     // Residual with unclamped (linear) tyres: the contact force k·(road − wheel) at z = 0.
     const Eigen::VectorXd r_contact = at_design.r - model.tire_rows.transpose() * at_design.load +
                                       model.tire_rows.transpose() * kt.cwiseProduct(road);
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(tangent_stiffness(model, z));
-    if (lu.isInvertible()) z = lu.solve(r_contact);
+    z = newton_step(tangent_stiffness(model, z), r_contact, nullptr);
   }
   Residual res = residual(model, z, road);
   const double scale = model.gravity_force.norm() + 1.0;
   bool converged = false;
   for (int iter = 0; iter < 100 && !converged; ++iter) {
-    const Eigen::MatrixXd k = tangent_stiffness(model, z);
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(k);
-    if (!lu.isInvertible())
-      throw NumericalError("the tangent stiffness is singular (a body without support, or all its tyres off the ground)");
-    const Eigen::VectorXd step = lu.solve(res.r);
+    double unbalanced = 0;
+    const Eigen::VectorXd step = newton_step(tangent_stiffness(model, z), res.r, &unbalanced);
+    if (unbalanced > 1e-9 * scale)
+      throw NumericalError(fmt::format(
+          "no static equilibrium: {:.3g} N of load acts along a direction that no spring or tyre resists at rest "
+          "(a body without support, all its tyres off the ground, or held only by dampers or friction)", unbalanced));
     // Damped Newton: halve the step until the residual falls (piecewise
     // force laws such as bump stops and tyre lift-off make plain Newton cycle).
     double alpha = 1.0;
@@ -122,7 +119,8 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
   s.z = z;
   s.internal = Eigen::VectorXd::Zero(model.internal_states);
   for (std::size_t i = 0; i < model.elements.size(); ++i)
-    if (model.elements[i].internal_state >= 0) s.internal[model.elements[i].internal_state] = res.d[Eigen::Index(i)];
+    if (model.elements[i].internal_state >= 0)
+      s.internal[model.elements[i].internal_state] = static_internal_state(model.elements[i], res.d[Eigen::Index(i)]);
   s.element_deflection = res.d;
   s.element_force = res.f;
   s.tire_deflection = res.h;
