@@ -38,7 +38,9 @@ namespace roughride::test {
 // The energy account of a run, from the engine's own element and tyre laws:
 // mechanical energy (kinetic + springs + gravity) at the first and last
 // output sample, heat dissipated and work done by the road in between
-// (trapezoid rule over the output samples). The balance
+// (trapezoid rule over the output samples; the road's work as
+// Σ ½(N_i + N_i+1)·(r_i+1 − r_i) per tyre, exact for the piecewise-linear
+// road whose rate jumps at every knot). The balance
 //   E_end − E_start + dissipated − road_work = 0
 // must close to the integration error when the laws are consistent.
 struct EnergyAccount {
@@ -50,19 +52,20 @@ struct EnergyAccount {
 inline EnergyAccount energy_account(const Model& model, const RoadProfile* road, const SimulationOptions& opt) {
   EnergyAccount a;
   bool first = true;
-  double t_prev = 0, p_diss = 0, p_road = 0;
+  double t_prev = 0, p_diss = 0;
+  Eigen::VectorXd load_prev, road_prev;
   simulate_detailed(model, road, opt, [&](double t, double, std::span<const double>, const Workspace& ws) {
     const double e = mechanical_energy(model, ws, ws.state.data());
-    const double pd = dissipated_power(model, ws), pr = road_power(model, ws);
+    const double pd = dissipated_power(model, ws);
     if (first) {
       a.start = e;
       first = false;
     } else {
       a.dissipated += 0.5 * (pd + p_diss) * (t - t_prev);
-      a.road_work += 0.5 * (pr + p_road) * (t - t_prev);
+      a.road_work += 0.5 * (ws.tire_load + load_prev).dot(ws.road_elevation - road_prev);
     }
     a.end = e;
-    t_prev = t, p_diss = pd, p_road = pr;
+    t_prev = t, p_diss = pd, load_prev = ws.tire_load, road_prev = ws.road_elevation;
   });
   return a;
 }

@@ -148,9 +148,13 @@ inline double element_dissipation(const Model& model, const ForceElement& e, dou
                                                  e.curve_v_count, v) * v
                              : 0.0;
     case ForceLaw::bump_stop: {
+      // F·v less the growth of ½·k·p² (p the penetration, p' = side·v): c·v²
+      // while the stop pushes, and the spring energy lost while a fast
+      // rebound clamps its force at zero.
+      const double penetration = e.side > 0 ? d - e.gap : -d - e.gap;
+      if (penetration <= 0) return 0.0;
       const double f = element_response<false>(model, e, d, v, s).force;
-      // The damping part of the (clamped) stop force times the rate.
-      return f != 0.0 ? (f - e.side * e.stiffness * (e.side > 0 ? d - e.gap : -d - e.gap)) * v : 0.0;
+      return f * v - e.stiffness * penetration * e.side * v;
     }
     case ForceLaw::coulomb_friction: return e.friction_force * std::tanh(v / e.velocity_band) * v;
     case ForceLaw::stick_slip_friction: {

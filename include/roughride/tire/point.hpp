@@ -30,9 +30,13 @@ inline TireResponse point_tire_static(const Tire& t, double h) { return point_ti
 // The tangent while in contact (linearisation about a loaded tyre).
 inline TireResponse point_tire_contact_tangent(const Tire& t) { return {0.0, -t.stiffness, -t.damping}; }
 
-// Power dissipated in the tyre's damper (W): c·h'² while in contact.
+// Power turned into heat (W): the power the wheel puts into the tyre,
+// −N·h', less the growth of its spring energy ½·k·h² (h < 0). In contact
+// that is the damper's c·h'²; while the load is clamped at zero on a fast
+// rebound of a still-compressed tyre, the spring's energy is lost (−k·h·h').
 inline double point_tire_dissipation(const Tire& t, double h, double h_rate) {
-  return point_tire_response(t, h, h_rate).load > 0 ? t.damping * h_rate * h_rate : 0.0;
+  const double load = point_tire_response(t, h, h_rate).load;
+  return -load * h_rate - (h < 0 ? t.stiffness * h * h_rate : 0.0);
 }
 
 // Energy stored in the tyre spring (J): ½·k·h² while compressed.
