@@ -9,6 +9,7 @@
 #include "roughride/road/generate.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
+#include "iri_reference.hpp"
 
 using namespace roughride;
 
@@ -78,8 +79,17 @@ TEST(RoadAnalysis, TwoTrackAnalysisAndSegments) {
   const ProfileAnalysis a = analyze_profile(road, ao);
   ASSERT_EQ(a.tracks.size(), 2u);
   EXPECT_TRUE(a.has_pair);
-  EXPECT_NEAR(a.mri, 0.5 * (a.tracks[0].iri + a.tracks[1].iri), 1e-12);
-  EXPECT_NEAR(a.hri, hri(road), 1e-12);
+  // Per-track IRI, MRI and HRI against the independent ASTM E1926
+  // implementation (iri_reference.hpp): equal up to rounding.
+  const double left = test::reference_iri(road.tracks[0], road.dx);
+  const double right = test::reference_iri(road.tracks[1], road.dx);
+  std::vector<double> mean(road.samples());
+  for (std::size_t i = 0; i < mean.size(); ++i) mean[i] = 0.5 * (road.tracks[0][i] + road.tracks[1][i]);
+  const double half = test::reference_iri(mean, road.dx);
+  EXPECT_NEAR(a.tracks[0].iri, left, 1e-9 * left);
+  EXPECT_NEAR(a.tracks[1].iri, right, 1e-9 * right);
+  EXPECT_NEAR(a.mri, 0.5 * (left + right), 1e-9 * (left + right));
+  EXPECT_NEAR(a.hri, half, 1e-9 * half);
   EXPECT_LT(a.hri, a.mri);  // averaging two partly coherent tracks smooths
   ASSERT_EQ(a.segments.size(), 10u);
   EXPECT_EQ(a.segments[3].iri.size(), 2u);
@@ -94,8 +104,15 @@ TEST(RoadAnalysis, MeasuredProfileRegularAndResampledAgree) {
   testing::internal::CaptureStderr();
   const ProfileAnalysis irr = analyze_profile(load_road(dir + "geodetic_irregular.txt", o));
   testing::internal::GetCapturedStderr();
-  EXPECT_GT(reg.tracks[0].iri, 1.0);
-  EXPECT_LT(reg.tracks[0].iri, 10.0);
+  // tests/data/profiles/geodetic_0.25m.txt is the regular file of
+  // ../shared/data/profiles (byte for byte). Its IRI from two independent
+  // implementations (the publication's repository and ours in
+  // iri_reference.hpp) is 3.3355 m/km.
+  EXPECT_NEAR(reg.tracks[0].iri, 3.3355, 0.005 * 3.3355);
+  const RoadProfile levelled = load_road(dir + "geodetic_0.25m.txt", o);
+  const double reference = test::reference_iri(levelled.tracks[0], levelled.dx);
+  EXPECT_NEAR(reference, 3.3355, 0.005 * 3.3355);
+  EXPECT_NEAR(reg.tracks[0].iri, reference, 1e-9 * reference);
   EXPECT_NEAR(irr.tracks[0].iri, reg.tracks[0].iri, 0.15 * reg.tracks[0].iri);
   // Detrended statistics: about the least-squares line, so the mean is 0 and
   // the spread is below the raw one (which includes the grade).

@@ -8,6 +8,8 @@
 #include "roughride/error.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/iri.hpp"
+#include "roughride/road/load.hpp"
+#include "iri_reference.hpp"
 
 using namespace roughride;
 
@@ -149,23 +151,47 @@ TEST(RoadIri, SegmentsAverageToTheWhole) {
   EXPECT_NEAR(weighted / 19996.0, iri(road, 0), 1e-9);
 }
 
-TEST(RoadIri, MriAndHri) {
-  GenerateOptions g;
-  g.length = 500;
-  g.dx = 0.1;
-  g.tracks = 2;
-  RoadProfile road = generate_profile(parse_psd_spec("iso8608:B"), g);
-  EXPECT_NEAR(mri(road), 0.5 * (iri(road, 0) + iri(road, 1)), 1e-12);
-  // HRI is the IRI of the mean profile.
-  RoadProfile mean = road;
-  mean.tracks = {std::vector<double>(road.samples())};
-  mean.track_names = {"z"};
-  for (std::size_t i = 0; i < road.samples(); ++i) mean.tracks[0][i] = 0.5 * (road.tracks[0][i] + road.tracks[1][i]);
-  EXPECT_NEAR(hri(road), iri(mean, 0), 1e-9);
-  // Antisymmetric tracks (pure roll): HRI 0.
-  for (std::size_t i = 0; i < road.samples(); ++i) road.tracks[1][i] = -road.tracks[0][i];
-  EXPECT_NEAR(hri(road), 0.0, 1e-12);
-  EXPECT_LE(hri(road), mri(road));
+// MRI against the independent ASTM E1926 implementation of iri_reference.hpp
+// on two different two-track roads: a generated coherent pair at 0.05 m
+// (moving average over 5 samples) and the levelled road of tests/data at
+// 0.25 m (no smoothing) with, as its right track, the same road reversed.
+// The two implementations differ only by rounding: 1e-9 relative.
+TEST(RoadIri, MriAndHriMatchAnIndependentAstmImplementation) {
+  RoadLoadOptions o;
+  o.length = 600;
+  o.dx = 0.05;
+  o.tracks = 2;
+  o.seed = 11;
+  o.coherence = "piecewise:n1=0.2";
+  const RoadProfile generated = load_road("iso8608:C", o);
+  RoadProfile levelled = load_road(std::string(ROUGHRIDE_DATA_DIR) + "/profiles/geodetic_0.25m.txt", RoadLoadOptions{});
+  ASSERT_EQ(levelled.tracks.size(), 1u);
+  ASSERT_NEAR(levelled.dx, 0.25, 1e-12);
+  levelled.tracks.push_back(std::vector<double>(levelled.tracks[0].rbegin(), levelled.tracks[0].rend()));
+  levelled.track_names = {"left", "right"};
+  for (const RoadProfile* road : std::vector<const RoadProfile*>{&generated, &levelled}) {
+    SCOPED_TRACE(road->source);
+    const double left = test::reference_iri(road->tracks[0], road->dx);
+    const double right = test::reference_iri(road->tracks[1], road->dx);
+    ASSERT_GT(std::abs(left - right), 1e-3 * left);  // two different tracks, far beyond the tolerance below
+    EXPECT_NEAR(mri(*road), 0.5 * (left + right), 1e-9 * (left + right));
+    // HRI: the IRI of the point-by-point mean, by the reference.
+    std::vector<double> mean(road->samples());
+    for (std::size_t i = 0; i < mean.size(); ++i) mean[i] = 0.5 * (road->tracks[0][i] + road->tracks[1][i]);
+    const double half = test::reference_iri(mean, road->dx);
+    EXPECT_NEAR(hri(*road), half, 1e-9 * half);
+    EXPECT_LT(hri(*road), mri(*road));  // averaging two partly coherent tracks smooths
+    // Identical tracks: the half car sees the track itself, HRI = MRI = IRI.
+    RoadProfile same = *road;
+    same.tracks[1] = same.tracks[0];
+    EXPECT_NEAR(hri(same), left, 1e-9 * left);
+    EXPECT_NEAR(mri(same), left, 1e-9 * left);
+    // Mirrored tracks (right = −left, pure roll): the mean is flat, HRI 0.
+    RoadProfile mirrored = *road;
+    for (std::size_t i = 0; i < mirrored.samples(); ++i) mirrored.tracks[1][i] = -mirrored.tracks[0][i];
+    EXPECT_NEAR(hri(mirrored), 0.0, 1e-9 * left);
+    EXPECT_NEAR(mri(mirrored), left, 1e-9 * left);  // IRI is the same for z and −z
+  }
 }
 
 TEST(RoadIri, RejectsTooShortProfiles) {
