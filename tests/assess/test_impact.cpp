@@ -1,13 +1,19 @@
-// The impact report against its parts: per-segment figures recombine into
-// the totals, and the streaming seat weighting agrees with the exact one.
+// The impact report against closed forms (a quarter car on a long sine road:
+// DLC, seat a_w, damper power and A(8) from the hand-derived 2-DOF frequency
+// response), against an independent IRI, and against its parts: per-segment
+// figures recombine into the totals, and the streaming seat weighting agrees
+// with the exact one.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include "roughride/assess/impact.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/road/psd.hpp"
+#include "iri_reference.hpp"
+#include "test_util.hpp"
 
 using namespace roughride;
 
@@ -43,10 +49,6 @@ TEST(Impact, SegmentsRecombineIntoTotals) {
   EXPECT_NEAR(std::sqrt(aw2t / t), rep.total.aw, 1e-9 * rep.total.aw);   // a_w² is time-additive
   EXPECT_NEAR(std::pow(vdv4, 0.25), rep.total.vdv, 1e-9 * rep.total.vdv);  // VDV⁴ is additive
   EXPECT_NEAR(energy / 1500.0, rep.total.energy_per_km, 2e-3 * rep.total.energy_per_km);
-  // The road's IRI is the road module's.
-  EXPECT_NEAR(rep.total.iri[0], iri(r.road, 0), 1e-12);
-  // 8 h of exposure: A(8) equals a_w (z dominates, no x/y channels).
-  EXPECT_NEAR(rep.total.a8, rep.total.aw, 1e-12);
 }
 
 TEST(Impact, StreamingSeatWeightingAgreesWithTheExactOne) {
@@ -60,5 +62,69 @@ TEST(Impact, StreamingSeatWeightingAgreesWithTheExactOne) {
   // The IIR realisation is within 0.8 % of the analog weighting at 1 kHz.
   EXPECT_NEAR(b.total.aw, a.total.aw, 0.01 * a.total.aw);
   EXPECT_NEAR(b.total.vdv, a.total.vdv, 0.02 * a.total.vdv);
-  EXPECT_DOUBLE_EQ(b.total.dlc, a.total.dlc);
+}
+
+// Quarter car (models.md §1) at v over a long sine road of amplitude A and
+// wavelength λ = 5 m, so f = v/λ = 3.981 Hz, an ISO 8041-1 Annex B frequency
+// (|Wk| = 0.9648, human-vibration.md §1). The steady-state response follows
+// from the two equations of motion solved here with complex arithmetic:
+//   (−ms·ω² + jω·cs + ks)·Zs − (jω·cs + ks)·Zu = 0
+//   −(jω·cs + ks)·Zs + (−mu·ω² + jω·cs + ks + kt)·Zu = kt·A
+// Then per segment (100 m = 20 wavelengths, after the first segment has
+// taken the start transient and the weighting's settling; the last one is
+// left out too):
+//   DLC  = kt·|Zu − A| / (√2·(ms + mu)·g)
+//   a_w  = 0.9648·ω²·|Zs| / √2
+//   P    = ½·cs·ω²·|Zs − Zu|²   (the only damper; no tyre damping)
+//   A(8) = a_w·√(2 h / 8 h) = a_w / 2 for a 2 h exposure.
+// Tolerances: the table value carries 4 digits (5e-5), a segment holds
+// 20 periods but ends on a sample (1 of ~5000 samples: 2e-4), the road is
+// sampled every 2 cm (interpolation loss ~5e-5); 1e-3 covers them. The
+// streaming IIR weighting is within 0.8 % of the analog one at 1 kHz.
+TEST(Impact, QuarterCarOnSineRoadMatchesClosedForms) {
+  const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // models.md §1
+  const double wk = 0.9648, f = 3.981, wavelength = 5.0, amp = 0.005;
+  const double v = f * wavelength, w = 2 * M_PI * f;
+  const Model m = load_model("quarter-car");
+  const RoadProfile road = test::make_road(1500.0, 0.02, [&](double x) { return amp * std::sin(2 * M_PI * x / wavelength); });
+  const std::complex<double> jw(0, w);
+  const auto a11 = -ms * w * w + jw * cs + ks, a12 = -(jw * cs + ks), a22 = -mu * w * w + jw * cs + ks + kt;
+  const auto det = a11 * a22 - a12 * a12;
+  const auto zs = -a12 * kt * amp / det, zu = a11 * kt * amp / det;
+  const double dlc = kt * std::abs(zu - amp) / (std::sqrt(2.0) * (ms + mu) * m.gravity);
+  const double aw = wk * w * w * std::abs(zs) / std::sqrt(2.0);
+  const double power = 0.5 * cs * w * w * std::norm(zs - zu);
+  const double energy_per_km = power * 1000.0 / v;  // J/km
+  ASSERT_LT(dlc, 0.5);  // no lift-off: the linear closed form holds
+
+  SimulationOptions sim;
+  sim.speed = v;
+  sim.rate = 1000;
+  sim.rtol = 1e-8;
+  sim.atol = 1e-10;
+  for (auto weighting : {ImpactOptions::SeatWeighting::record, ImpactOptions::SeatWeighting::streaming}) {
+    const bool exact = weighting == ImpactOptions::SeatWeighting::record;
+    SCOPED_TRACE(exact ? "record (FFT) weighting" : "streaming (IIR) weighting");
+    ImpactOptions opt;
+    opt.segment_length = 100;
+    opt.exposure_s = 2 * 3600;
+    opt.seat_weighting = weighting;
+    const ImpactReport rep = assess_impact(m, road, sim, opt);
+    EXPECT_EQ(rep.seat_channel, "body.az");
+    ASSERT_EQ(rep.segments.size(), 15u);
+    for (std::size_t k = 1; k + 1 < rep.segments.size(); ++k) {
+      const ImpactFigures& s = rep.segments[k];
+      SCOPED_TRACE("segment " + std::to_string(k));
+      EXPECT_NEAR(s.dlc, dlc, 1e-3 * dlc);
+      EXPECT_NEAR(s.aw, aw, (exact ? 1e-3 : 8e-3) * aw);
+      EXPECT_NEAR(s.a8, 0.5 * aw, (exact ? 1e-3 : 8e-3) * 0.5 * aw);
+      EXPECT_NEAR(s.energy_per_km, energy_per_km, 1e-3 * energy_per_km);
+      EXPECT_EQ(s.lift_off_share, 0.0);
+    }
+    // The road's IRI: the independent ASTM E1926 implementation.
+    const double ref = test::reference_iri(road.tracks[0], road.dx);
+    ASSERT_EQ(rep.total.iri.size(), 1u);
+    EXPECT_NEAR(rep.total.iri[0], ref, 1e-9 * ref);
+    EXPECT_EQ(rep.total.hri, -1.0);  // one track
+  }
 }
