@@ -166,12 +166,47 @@ TEST(VibrationWeighting, PairEqualsTwoSingleCalls) {
   }
 }
 
-TEST(VibrationWeighting, StreamingFilterEqualsIirApplication) {
-  std::vector<double> x(2000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.01 * double(i * i));
-  const auto y = apply_weighting(x, 1000, Weighting::Wk, WeightingMethod::iir, false);
-  WeightingFilter f(Weighting::Wk, 1000);
-  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_DOUBLE_EQ(f.process(x[i]), y[i]);
+// The streaming filter (the IIR path impact uses) against the analog
+// weighting, not against apply_weighting (which loops over the same filter):
+// at fs = 4 kHz, where the pre-warped cascade is accurate, a steady sine of
+// amplitude A at each Annex B frequency comes out with r.m.s. |W(f)|·A/√2
+// (printed table within 0.5 %, analog function within 0.2 %), and the a_w of
+// a sum of three sines is √(Σ (|W(f_i)|·A_i)²/2) (within 0.2 %). The r.m.s.
+// is taken over whole periods after the start transient (e^-9 of the
+// slowest pole).
+TEST(VibrationWeighting, StreamingFilterMatchesAnalogWeightingOnSines) {
+  const double fs = 4000;
+  const auto streamed_rms = [&](Weighting w, const std::vector<std::pair<double, double>>& tones, double period) {
+    WeightingFilter filter(w, fs);
+    const double settle = weighting_settling_time(w) / 2.0;
+    const std::size_t i0 = std::size_t(std::ceil(settle * fs));
+    const std::size_t n = i0 + std::size_t(std::llround(std::ceil(10.0 / period) * period * fs));
+    double sum2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double x = 0;
+      for (const auto& [f, a] : tones) x += a * std::sin(2 * M_PI * f * double(i) / fs + 0.4);
+      const double y = filter.process(x);
+      if (i >= i0) sum2 += y * y;
+    }
+    return std::sqrt(sum2 / double(n - i0));
+  };
+  for (const auto& col : kAnnex)
+    for (int i = 0; i < 8; ++i) {
+      const double f = kAnnexFreq[i], a = 1.7;
+      // Whole periods: 4000/f is not an integer, so take the length in samples
+      // nearest to an integer number of periods (error < 1/(4π·periods)).
+      const double got = streamed_rms(col.w, {{f, a}}, 1.0 / f);
+      EXPECT_NEAR(got / (col.v[i] * a / std::sqrt(2.0)), 1.0, 0.005) << weighting_name(col.w) << " " << f << " Hz";
+      EXPECT_NEAR(got / (weighting_magnitude(col.w, f) * a / std::sqrt(2.0)), 1.0, 0.002)
+          << weighting_name(col.w) << " " << f << " Hz";
+    }
+  // Three tones, 2, 5 and 16 Hz: 1 s holds whole periods of each.
+  for (Weighting w : {Weighting::Wk, Weighting::Wd, Weighting::Wb}) {
+    const std::vector<std::pair<double, double>> tones = {{2.0, 1.0}, {5.0, 0.6}, {16.0, 0.3}};
+    double expected2 = 0;
+    for (const auto& [f, a] : tones) expected2 += std::pow(weighting_magnitude(w, f) * a, 2) / 2;
+    EXPECT_NEAR(streamed_rms(w, tones, 1.0), std::sqrt(expected2), 0.002 * std::sqrt(expected2)) << weighting_name(w);
+  }
 }
 
 TEST(VibrationWeighting, ParsesNamesAndRejectsUnknown) {
