@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/generate.hpp"
@@ -140,6 +141,46 @@ TEST(Spectral, QuarterCarMatchesClosedFormWhiteVelocityIntegrals) {
   // The integrals give plausible magnitudes for a class-C road at 72 km/h.
   EXPECT_GT(s_acc, 0.5);
   EXPECT_LT(s_acc, 3.0);
+}
+
+// σ of the quarter car's dynamic tyre force, with tyre damping, against a
+// numerical integral of |H_F|²·G over the band. H_F = (kt + jω·ct)(Zu − Y)/Y
+// comes from the two equations of motion (models.md §1) solved here with
+// complex arithmetic, G(f) = Gd(f/v)/v with Gd = 256e-6·(n/0.1)^-2 written
+// out; midpoint rule in log f with 200 000 points (error < 1e-8). The
+// library's default 2000-point grid is converged to 1e-4 (DefaultGridIsConverged).
+TEST(Spectral, QuarterCarTyreForceSigmaMatchesIntegralOfHandFrf) {
+  constexpr double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000, ct = 300;
+  const Model m = load_model("quarter-car", {{"ct", ct}});
+  const double v = 20.0, f_lo = 0.3, f_hi = 50.0;
+  const auto g_of = [&](double f) { return 256e-6 * std::pow(f / v / 0.1, -2.0) / v; };
+  const auto h_force = [&](double f) {
+    const double w = 2 * M_PI * f;
+    const cpx jw(0, w);
+    const cpx a11 = -ms * w * w + jw * cs + ks, a12 = -(jw * cs + ks), a22 = -mu * w * w + jw * (cs + ct) + ks + kt;
+    const cpx zu = a11 * (kt + jw * ct) / (a11 * a22 - a12 * a12);  // per unit road displacement
+    return (kt + jw * ct) * (zu - 1.0);
+  };
+  const int steps = 200000;
+  double var = 0;
+  for (int i = 0; i < steps; ++i) {
+    const double f = f_lo * std::pow(f_hi / f_lo, (i + 0.5) / steps);
+    const double df = f * std::log(f_hi / f_lo) / steps;
+    var += std::norm(h_force(f)) * g_of(f) * df;
+  }
+  const double sigma = std::sqrt(var);
+  SpectralOptions o;
+  o.speed = v;
+  o.f_min = f_lo;
+  o.f_max = f_hi;
+  const SpectralResult r = spectral_analysis(m, road_of("iso8608:Gd=256e-6"), o);
+  EXPECT_NEAR(find(r, "tire.force").rms, sigma, 1e-4 * sigma);
+  ASSERT_EQ(r.tyres.size(), 1u);
+  EXPECT_NEAR(r.tyres[0].dynamic_rms, sigma, 1e-4 * sigma);
+  const double weight = (ms + mu) * m.gravity;
+  EXPECT_NEAR(r.tyres[0].static_load, weight, 1e-9 * weight);
+  const double p = 0.5 * std::erfc(weight / (sigma * std::sqrt(2.0)));
+  EXPECT_NEAR(r.tyres[0].lift_off_probability, p, 1e-3 * p + 1e-15);
 }
 
 TEST(Spectral, EngineMatchesLuFrequencyResponse) {
@@ -378,8 +419,11 @@ TEST(Spectral, WeightedRmsUsesIsoWeighting) {
   EXPECT_FALSE(find(r, "susp.travel").weighting.has_value());
 }
 
-// models.md §3: the truck's channels, with σ for the literature's road input.
-TEST(Spectral, TruckChannelsPresentWithModelsMdNames) {
+// models.md §3: the truck's channels; σ of each, and of each tyre's dynamic
+// force, against an integral written here: H·S·Hᴴ with the LU frequency
+// response and the one-track input matrix S_ij = G·e^(−jω(τi − τj)),
+// τi = offset_i/v, midpoint rule in log f over 0.1–80 Hz with 20 000 points.
+TEST(Spectral, TruckChannelsWithModelsMdNamesMatchIntegralOfInputMatrix) {
   const Model m = load_model("truck-trailer-9dof");
   SpectralOptions o;
   o.speed = 90 / 3.6;
@@ -392,24 +436,51 @@ TEST(Spectral, TruckChannelsPresentWithModelsMdNames) {
       expected.push_back(s);
     }
   ASSERT_EQ(r.channels.size(), expected.size());
+  const LinearModel lin = linearize(m);
+  const RoadPsd psd = parse_psd_spec("powerlaw:class=B");
+  const int nt = int(m.tires.size());
+  std::vector<double> var(m.channels.size(), 0.0);
+  double seat_aw2 = 0;
+  const int seat = m.find_channel("seat.az");
+  const double f_lo = 0.1, f_hi = 80.0;
+  const int steps = 20000;
+  for (int i = 0; i < steps; ++i) {
+    const double f = f_lo * std::pow(f_hi / f_lo, (i + 0.5) / steps);
+    const double df = f * std::log(f_hi / f_lo) / steps, w = 2 * M_PI * f;
+    const double g = psd.gd(f / o.speed) / o.speed;
+    Eigen::MatrixXcd sm(nt, nt);
+    for (int a = 0; a < nt; ++a)
+      for (int b = 0; b < nt; ++b)
+        sm(a, b) = g * std::polar(1.0, -w * (m.tires[std::size_t(a)].offset - m.tires[std::size_t(b)].offset) / o.speed);
+    const Eigen::MatrixXcd h = frequency_response(lin, w);
+    for (std::size_t c = 0; c < m.channels.size(); ++c) {
+      const double p = (h.row(Eigen::Index(c)) * sm * h.row(Eigen::Index(c)).adjoint())(0, 0).real();
+      var[c] += p * df;
+      if (int(c) == seat) seat_aw2 += std::norm(weighting_response(Weighting::Wk, f)) * p * df;
+    }
+  }
   for (const auto& name : expected) {
     const ChannelSpectrum& c = find(r, name);
-    EXPECT_TRUE(std::isfinite(c.rms) && c.rms > 0) << name;
+    const double sigma = std::sqrt(var[std::size_t(m.find_channel(name))]);
+    EXPECT_NEAR(c.rms, sigma, 3e-4 * sigma) << name;
     EXPECT_FALSE(c.third_octave.empty()) << name;
   }
   EXPECT_EQ(find(r, "seat.az").weighting, Weighting::Wk);
-  EXPECT_GT(find(r, "seat.az").aw, 0.0);
+  EXPECT_NEAR(find(r, "seat.az").aw, std::sqrt(seat_aw2), 3e-4 * std::sqrt(seat_aw2));
   ASSERT_TRUE(r.iso2631_1978.has_value());
   EXPECT_EQ(r.iso2631_1978->name, "seat.az");
   EXPECT_EQ(r.iso2631_1978->bands.front().nominal_hz, 1.0);
   EXPECT_EQ(r.iso2631_1978->bands.back().nominal_hz, 63.0);  // the 80 Hz band (71–89 Hz) is not inside 0.1–80 Hz
   ASSERT_EQ(r.tyres.size(), 4u);
+  double static_sum = 0;
   for (std::size_t t = 0; t < 4; ++t) {
-    // The estimate uses the same force as the tireN.force channel.
-    EXPECT_NEAR(r.tyres[t].dynamic_rms, find(r, "tire" + std::to_string(t + 1) + ".force").rms,
-                1e-9 * r.tyres[t].dynamic_rms);
-    EXPECT_GT(r.tyres[t].static_load, 10000.0);
+    // The estimate's force is k·h + c·h', the tireN.force channel of the LU response.
+    const double sigma = std::sqrt(var[std::size_t(m.find_channel("tire" + std::to_string(t + 1) + ".force"))]);
+    EXPECT_NEAR(r.tyres[t].dynamic_rms, sigma, 3e-4 * sigma) << t;
+    EXPECT_NEAR(r.tyres[t].static_load, m.static_state.tire_load[Eigen::Index(t)], 1e-9 * r.tyres[t].static_load);
+    static_sum += r.tyres[t].static_load;
   }
+  EXPECT_NEAR(static_sum, m.total_mass * m.gravity, 1e-9 * static_sum);
   EXPECT_FALSE(r.ignored.empty());
 }
 
