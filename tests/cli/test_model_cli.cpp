@@ -7,6 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "roughride/model/model.hpp"
+#include "roughride/solve/static.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -126,6 +131,17 @@ TEST(ModelCli, ModesJsonKeysSortedByFrequency) {
     EXPECT_GE(mode["undamped_hz"].get<double>(), previous);
     previous = mode["undamped_hz"].get<double>();
   }
+  // The undamped frequencies are √eig(M⁻¹K)/2π of the compiled model's
+  // mass and tangent stiffness matrices at static equilibrium.
+  const roughride::Model m = roughride::load_model("mini-baja");
+  const Eigen::MatrixXd k = roughride::tangent_stiffness(m, m.static_state.z);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(k, m.mass);
+  ASSERT_EQ(eig.info(), Eigen::Success);
+  for (int i = 0; i < 7; ++i) {
+    const double f = std::sqrt(eig.eigenvalues()[i]) / (2 * M_PI);  // ascending
+    EXPECT_NEAR(j["modes"][std::size_t(i)]["undamped_hz"].get<double>(), f, 1e-9 * f) << i;
+    EXPECT_EQ(j["modes"][std::size_t(i)]["index"].get<int>(), i + 1);
+  }
 }
 
 TEST(ModelCli, SetChangesModes) {
@@ -133,8 +149,23 @@ TEST(ModelCli, SetChangesModes) {
   const nlohmann::json soft = parse_json(run_cli("modes quarter-car --json --set ks=4000", false));
   ASSERT_FALSE(base["modes"].empty());
   ASSERT_FALSE(soft["modes"].empty());
-  // A quarter of the spring rate: the body mode drops by about half.
+  // Undamped quarter car (models.md §1): ω² are the roots of
+  // ms·mu·ω⁴ − (ks(ms + mu) + kt·ms)·ω² + ks·kt = 0.
+  const auto modes_hz = [](double ks) {
+    const double ms = 250, mu = 35, kt = 160000;
+    const double a = ms * mu, b = -(ks * (ms + mu) + kt * ms), c = ks * kt;
+    const double d = std::sqrt(b * b - 4 * a * c);
+    const double lo = 2 * c / (-b + d), hi = (-b + d) / (2 * a);  // stable forms of the two roots
+    return std::make_pair(std::sqrt(lo) / (2 * M_PI), std::sqrt(hi) / (2 * M_PI));
+  };
+  ASSERT_EQ(base["modes"].size(), 2u);
+  ASSERT_EQ(soft["modes"].size(), 2u);
+  for (const auto& [json, ks] : {std::make_pair(&base, 16000.0), std::make_pair(&soft, 4000.0)}) {
+    const auto [body, wheel] = modes_hz(ks);
+    EXPECT_NEAR((*json)["modes"][0]["undamped_hz"].get<double>(), body, 1e-9 * body) << ks;
+    EXPECT_NEAR((*json)["modes"][1]["undamped_hz"].get<double>(), wheel, 1e-9 * wheel) << ks;
+  }
+  // A quarter of the spring rate: the body mode drops to about half (0.52).
   const double ratio = soft["modes"][0]["undamped_hz"].get<double>() / base["modes"][0]["undamped_hz"].get<double>();
-  EXPECT_GT(ratio, 0.45);
-  EXPECT_LT(ratio, 0.6);
+  EXPECT_NEAR(ratio, modes_hz(4000).first / modes_hz(16000).first, 1e-9);
 }

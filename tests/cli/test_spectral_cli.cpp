@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,12 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+
+#include "roughride/model/model.hpp"
+#include "roughride/road/psd.hpp"
+#include "roughride/solve/spectral.hpp"
+
+using namespace roughride;
 
 namespace {
 
@@ -62,22 +69,40 @@ TEST(SpectralCli, SingleRunJsonHasInterfaceKeys) {
   ASSERT_EQ(j["band_hz"].size(), 2u);
   EXPECT_DOUBLE_EQ(j["band_hz"][0].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(j["band_hz"][1].get<double>(), 80.0);
+  // The values are the library's spectral_analysis for the same input (the
+  // library is checked against closed forms in tests/solve/test_spectral.cpp).
+  const Model m = load_model("truck-trailer-9dof");
+  SpectralOptions o;
+  o.speed = 90 / 3.6;
+  const SpectralResult lib = spectral_analysis(m, RoadInput{parse_psd_spec("powerlaw:class=B"), {}}, o);
+  const auto lib_channel = [&](const std::string& name) -> const ChannelSpectrum& {
+    for (const auto& c : lib.channels)
+      if (c.name == name) return c;
+    throw std::runtime_error("no channel " + name);
+  };
   for (const char* name : {"seat.az", "susp1.travel", "susp4.travel", "tire1.deflection", "tire4.force"}) {
     ASSERT_TRUE(j["channels"].contains(name)) << name;
     const auto& c = j["channels"][name];
-    EXPECT_GT(c["rms"].get<double>(), 0.0);
+    const ChannelSpectrum& expected = lib_channel(name);
+    EXPECT_NEAR(c["rms"].get<double>(), expected.rms, 1e-12 * expected.rms) << name;
     ASSERT_TRUE(c["third_octave"].is_array());
-    ASSERT_FALSE(c["third_octave"].empty());
-    EXPECT_TRUE(c["third_octave"][0].contains("fc"));
-    EXPECT_TRUE(c["third_octave"][0].contains("rms"));
+    ASSERT_EQ(c["third_octave"].size(), expected.third_octave.size()) << name;
+    for (std::size_t b = 0; b < expected.third_octave.size(); ++b) {
+      EXPECT_DOUBLE_EQ(c["third_octave"][b]["fc"].get<double>(), expected.third_octave[b].nominal_hz) << name;
+      EXPECT_NEAR(c["third_octave"][b]["rms"].get<double>(), expected.third_octave[b].rms,
+                  1e-12 * expected.third_octave[b].rms + 1e-300) << name << " band " << b;
+    }
   }
   EXPECT_EQ(j["channels"]["seat.az"]["weighting"], "Wk");
-  EXPECT_GT(j["channels"]["seat.az"]["aw"].get<double>(), 0.0);
+  EXPECT_NEAR(j["channels"]["seat.az"]["aw"].get<double>(), lib_channel("seat.az").aw, 1e-12 * lib_channel("seat.az").aw);
   EXPECT_FALSE(j["channels"]["susp1.travel"].contains("aw"));
   ASSERT_TRUE(j.contains("iso2631_1978"));
   EXPECT_EQ(j["iso2631_1978"]["channel"], "seat.az");
   EXPECT_TRUE(j["iso2631_1978"]["bands"][0].contains("limit_8h"));
-  EXPECT_TRUE(j["tires"]["tire1"].contains("lift_off_probability"));
+  ASSERT_EQ(lib.tyres.size(), 4u);
+  EXPECT_EQ(lib.tyres[0].name, "tire1");
+  EXPECT_NEAR(j["tires"]["tire1"]["lift_off_probability"].get<double>(), lib.tyres[0].lift_off_probability,
+              1e-12 * lib.tyres[0].lift_off_probability + 1e-300);
   // The linearisation's warning names what it left out.
   EXPECT_NE(r.err.find("roughride: warning:"), std::string::npos);
   EXPECT_NE(r.err.find("tyre lift-off"), std::string::npos);
@@ -97,10 +122,27 @@ TEST(SpectralCli, SweepOverSpeedsAndCasesGivesResultsArray) {
   EXPECT_EQ(j["results"][3]["case"]["label"], "full");
   EXPECT_DOUBLE_EQ(j["results"][3]["case"]["set"]["cargo_trailer"].get<double>(), 12400.0);
   EXPECT_EQ(j["results"][0]["channels"].size(), 2u);
+  // Each result is the library's analysis of that case at that speed.
+  const auto sigma = [&](int k, const char* name) { return j["results"][k]["channels"][name]["rms"].get<double>(); };
+  const ParameterOverrides empty = {{"cargo_tractor", 0}, {"cargo_trailer", 0}};
+  const ParameterOverrides full = {{"cargo_tractor", 12400}, {"cargo_trailer", 12400}};
+  int k = 0;
+  for (const ParameterOverrides* sets : {&empty, &full}) {
+    const Model m = load_model("truck-trailer-9dof", *sets);
+    for (double kmh : {60.0, 90.0}) {
+      SpectralOptions o;
+      o.speed = kmh / 3.6;
+      o.channels = {m.find_channel("seat.az"), m.find_channel("tire1.force")};
+      const SpectralResult lib = spectral_analysis(m, RoadInput{parse_psd_spec("powerlaw:class=B"), {}}, o);
+      EXPECT_DOUBLE_EQ(j["results"][k]["speed_kmh"].get<double>(), kmh);
+      EXPECT_NEAR(sigma(k, "seat.az"), lib.channels[0].rms, 1e-12 * lib.channels[0].rms) << k;
+      EXPECT_NEAR(sigma(k, "tire1.force"), lib.channels[1].rms, 1e-12 * lib.channels[1].rms) << k;
+      ++k;
+    }
+  }
   // Faster is rougher; an empty truck rides harder than a full one.
-  const auto sigma = [&](int k) { return j["results"][k]["channels"]["seat.az"]["rms"].get<double>(); };
-  EXPECT_GT(sigma(1), sigma(0));
-  EXPECT_NE(sigma(1), sigma(3));
+  EXPECT_GT(sigma(1, "seat.az"), sigma(0, "seat.az"));
+  EXPECT_GT(sigma(1, "seat.az"), sigma(3, "seat.az"));
 
   const CliRun t = run(
       "spectral truck-trailer-9dof --road-psd powerlaw:class=B --speed 60,90 --case empty:cargo_tractor=0 "
@@ -143,12 +185,43 @@ TEST(SpectralCli, FrfCsvAndJson) {
   EXPECT_EQ(count_lines(csv), 201u);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["channel"], "body.az");
-  EXPECT_EQ(j["magnitude"].size(), 200u);
-  // Body acceleration per road displacement peaks near the wheel-hop mode
-  // (about 11 Hz for the quarter car).
-  const double fp = j["peak"]["f"].get<double>();
-  EXPECT_GT(fp, 8.0);
-  EXPECT_LT(fp, 14.0);
+  ASSERT_EQ(j["magnitude"].size(), 200u);
+  ASSERT_EQ(j["frequency_hz"].size(), 200u);
+  // Body acceleration per road displacement, from the equations of motion
+  // (models.md §1): s²·kt(cs·s + ks)/Δ(s), Δ = (ms·s² + cs·s + ks)(mu·s² + cs·s
+  // + ks + kt) − (cs·s + ks)². Magnitude and phase at every point, and the
+  // peak at the grid maximum of the hand FRF (the wheel-hop mode, ~11 Hz).
+  const auto hand = [](double f) {
+    const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;
+    const std::complex<double> s(0, 2 * M_PI * f);
+    const auto c = cs * s + ks;
+    return s * s * kt * c / ((ms * s * s + c) * (mu * s * s + c + kt) - c * c);
+  };
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < 200; ++i) {
+    const double f = j["frequency_hz"][i].get<double>();
+    const auto h = hand(f);
+    EXPECT_NEAR(j["magnitude"][i].get<double>(), std::abs(h), 1e-9 * std::abs(h)) << f;
+    EXPECT_NEAR(j["phase_deg"][i].get<double>(), std::arg(h) * 180 / M_PI, 1e-6) << f;
+    if (std::abs(h) > std::abs(hand(j["frequency_hz"][peak].get<double>()))) peak = i;
+  }
+  EXPECT_NEAR(j["frequency_hz"][0].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(j["frequency_hz"][199].get<double>(), 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(j["peak"]["f"].get<double>(), j["frequency_hz"][peak].get<double>());
+  EXPECT_GT(j["peak"]["f"].get<double>(), 10.0);
+  EXPECT_LT(j["peak"]["f"].get<double>(), 12.0);
+  // The CSV carries the same curve (9 significant digits).
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  for (std::size_t i = 0; std::getline(lines, line); ++i) {
+    double f = 0, mag = 0, ph = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &f, &mag, &ph), 3) << line;
+    ASSERT_LT(i, 200u);
+    EXPECT_NEAR(f, j["frequency_hz"][i].get<double>(), 1e-8 * f) << line;
+    EXPECT_NEAR(mag, j["magnitude"][i].get<double>(), 1e-8 * mag) << line;
+    EXPECT_NEAR(ph, j["phase_deg"][i].get<double>(), 1e-5) << line;
+  }
   std::filesystem::remove(path);
 
   const CliRun bad = run("frf quarter-car --input front --channel body.az");
