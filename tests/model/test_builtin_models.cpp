@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/model.hpp"
+#include "roughride/solve/linearize.hpp"
+#include "roughride/solve/static.hpp"
 
 using namespace roughride;
 
@@ -30,12 +33,6 @@ std::vector<std::string> channel_names(const Model& m) {
   std::vector<std::string> names;
   for (const Channel& c : m.channels) names.push_back(c.name);
   return names;
-}
-
-double element_stiffness(const Model& m, const std::string& name) {
-  const int i = m.find_element(name);
-  EXPECT_GE(i, 0) << name;
-  return i < 0 ? 0.0 : m.elements[std::size_t(i)].stiffness;
 }
 
 }  // namespace
@@ -129,25 +126,48 @@ TEST(BuiltinModels, MiniBajaMassAndFrontShare) {
   EXPECT_NEAR(front / sum_loads(m), 0.43, 0.005);
 }
 
-TEST(BuiltinModels, MiniBajaCornerRideFrequencies) {
-  // Second method for the spring expressions: take each corner's sprung load
-  // from the static solution (tyre load minus the wheel's weight), put the
-  // model's spring in series with its tyre, and the ride frequency must be
-  // the target (2.0 Hz front, 2.3 Hz rear).
+TEST(BuiltinModels, MiniBajaRideFrequenciesAndDampingFromTheCompiledMatrices) {
+  // models.md §5 promises 2.0 Hz front / 2.3 Hz rear ride frequencies and a
+  // damping ratio of 0.3. The file defines them per corner (its description
+  // and parameter comments): the static sprung load m_c on the wheel-rate
+  // spring k_s in series with the tyre k_t, f = √(k_s·k_t/(k_s + k_t)/m_c)/2π,
+  // and ζ = c_s/(2√(k_s·m_c)). Here every quantity is read from the compiled
+  // model instead of the file's formulas: the wheel mass from the mass
+  // matrix, k_s from the tangent stiffness coupling of the wheel to the body's
+  // vertical coordinate (−K[wheel, body.z]), k_t from K[wheel, wheel] − k_s,
+  // c_s from the damping matrix, and m_c from the static tyre load.
   const Model m = load_model("mini-baja");
-  const double g = m.gravity, m_wheel = 18.5;
-  const auto ride_hz = [&](const char* tire, const char* susp) {
-    const double kt = m.tires[std::size_t(m.find_tire(tire))].stiffness;
-    const double ks = element_stiffness(m, susp);
-    const double sprung = tire_load(m, tire) / g - m_wheel;
-    return std::sqrt(ks * kt / (ks + kt) / sprung) / (2 * M_PI);
+  const LinearModel lin = linearize(m);
+  const auto dof = [&](const std::string& name) {
+    for (std::size_t i = 0; i < m.dof_names.size(); ++i)
+      if (m.dof_names[i] == name) return Eigen::Index(i);
+    ADD_FAILURE() << "no DOF " << name;
+    return Eigen::Index(0);
   };
-  EXPECT_NEAR(ride_hz("tire_fl", "susp_fl"), 2.0, 1e-9);
-  EXPECT_NEAR(ride_hz("tire_fr", "susp_fr"), 2.0, 1e-9);
-  EXPECT_NEAR(ride_hz("tire_rl", "susp_rl"), 2.3, 1e-9);
-  EXPECT_NEAR(ride_hz("tire_rr", "susp_rr"), 2.3, 1e-9);
-  EXPECT_DOUBLE_EQ(m.tires[std::size_t(m.find_tire("tire_fl"))].stiffness, 69000.0);
-  EXPECT_DOUBLE_EQ(m.tires[std::size_t(m.find_tire("tire_rr"))].stiffness, 117000.0);
+  const Eigen::Index bz = dof("body.z");
+  const Eigen::MatrixXd k_static = tangent_stiffness(m, m.static_state.z);
+  EXPECT_LT((k_static - lin.stiffness).norm(), 1e-9 * lin.stiffness.norm());  // linear springs: one tangent
+  double sprung_sum = 0;
+  for (const auto& [corner, f_target, kt_measured] :
+       {std::make_tuple("fl", 2.0, 69000.0), std::make_tuple("fr", 2.0, 69000.0), std::make_tuple("rl", 2.3, 117000.0),
+        std::make_tuple("rr", 2.3, 117000.0)}) {
+    SCOPED_TRACE(corner);
+    const Eigen::Index w = dof(std::string("wheel_") + corner + ".z");
+    const double m_wheel = m.mass(w, w);
+    EXPECT_NEAR(m_wheel, 18.5, 1e-12);
+    const double ks = -lin.stiffness(w, bz);
+    const double kt = lin.stiffness(w, w) - ks;
+    const double cs = lin.damping(w, w);  // no tyre damping
+    EXPECT_NEAR(-lin.damping(w, bz), cs, 1e-9 * cs);
+    EXPECT_NEAR(kt, kt_measured, 1e-9 * kt_measured);
+    const double m_c = tire_load(m, std::string("tire_") + corner) / m.gravity - m_wheel;
+    sprung_sum += m_c;
+    EXPECT_NEAR(std::sqrt(ks * kt / (ks + kt) / m_c) / (2 * M_PI), f_target, 1e-9);
+    EXPECT_NEAR(cs / (2 * std::sqrt(ks * m_c)), 0.3, 1e-9);
+  }
+  // The four corner loads carry the sprung mass of the mass matrix (180 kg).
+  EXPECT_NEAR(sprung_sum, m.mass(bz, bz), 1e-9 * sprung_sum);
+  EXPECT_NEAR(m.mass(bz, bz), 180.0, 1e-9);
 }
 
 TEST(BuiltinModels, MiniBajaCgPointPitchKinematics) {
