@@ -11,6 +11,7 @@
 #include "roughride/error.hpp"
 #include "roughride/model/description.hpp"
 #include "roughride/model/model.hpp"
+#include "roughride/solve/static.hpp"
 
 using namespace roughride;
 
@@ -616,6 +617,56 @@ elements:
 }
 
 TEST(ModelErrors, DuplicateNamesAcrossSectionsAreAllowedWithinOneSectionNot) {
+  // One name in every section: a parameter, a body, a point, an element, a
+  // tyre and a channel are all called `a` (and a second body, point and
+  // channel `w`). It compiles, and each reference resolves in its own
+  // section: the body's mass is the parameter, the element joins the points
+  // a and w (not the bodies' origins), the tyre sits on point w, and the
+  // channels name the element and the tyre.
+  const Model m = compile_text(yaml(R"(
+name: x
+parameters:
+  a: 100
+bodies:
+  a: {mass: a, position: [0, 0, 0.6], dofs: [z]}
+  w: {mass: a / 10, position: [0, 0, 0.3], dofs: [z]}
+points:
+  a: {body: a, offset: [0, 0, 0]}
+  w: {body: w, offset: [0, 0, 0]}
+elements:
+  a: {type: spring_damper, from: a, to: w, stiffness: 10000, damping: 100}
+tires:
+  a: {point: w, stiffness: 100000}
+channels:
+  a: {quantity: deflection, element: a}
+  w: {quantity: force, tire: a}
+)"));
+  ASSERT_EQ(m.dof(), 2);
+  EXPECT_DOUBLE_EQ(m.total_mass, 110.0);  // 100 + 100/10: the parameter, twice
+  ASSERT_EQ(m.find_element("a"), 0);
+  ASSERT_EQ(m.find_tire("a"), 0);
+  const int ca = m.find_channel("a"), cw = m.find_channel("w");
+  ASSERT_GE(ca, 0);
+  ASSERT_GE(cw, 0);
+  EXPECT_EQ(m.channels[std::size_t(ca)].source, ChannelSource::element);
+  EXPECT_EQ(m.channels[std::size_t(cw)].source, ChannelSource::tire);
+  // The spring between the two bodies and the tyre under the lower one:
+  // the tyre carries the whole weight, the spring the upper body's.
+  EXPECT_NEAR(m.static_state.tire_load[0], 110.0 * m.gravity, 1e-9 * 110.0 * m.gravity);
+  EXPECT_NEAR(std::abs(m.static_state.element_force[0]), 100.0 * m.gravity, 1e-9 * 100.0 * m.gravity);  // compressed
+  // Stiffness: the element joins a.z and w.z, the tyre grounds w.z.
+  int za = -1, zw = -1;
+  for (std::size_t i = 0; i < m.dof_names.size(); ++i) {
+    if (m.dof_names[i] == "a.z") za = int(i);
+    if (m.dof_names[i] == "w.z") zw = int(i);
+  }
+  ASSERT_GE(za, 0);
+  ASSERT_GE(zw, 0);
+  const Eigen::MatrixXd k = tangent_stiffness(m, m.static_state.z);
+  EXPECT_NEAR(k(za, za), 10000.0, 1e-6);
+  EXPECT_NEAR(k(za, zw), -10000.0, 1e-6);
+  EXPECT_NEAR(k(zw, zw), 110000.0, 1e-6);
+
   // A name used twice in one section (here two channels) is an error.
   const InputError e = expect_input_error([] { compile_text(yaml(R"(
 name: x
