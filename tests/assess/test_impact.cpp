@@ -79,8 +79,11 @@ TEST(Impact, StreamingSeatWeightingAgreesWithTheExactOne) {
 //   A(8) = a_w·√(2 h / 8 h) = a_w / 2 for a 2 h exposure.
 // Tolerances: the table value carries 4 digits (5e-5), a segment holds
 // 20 periods but ends on a sample (1 of ~5000 samples: 2e-4), the road is
-// sampled every 2 cm (interpolation loss ~5e-5); 1e-3 covers them. The
-// streaming IIR weighting is within 0.8 % of the analog one at 1 kHz.
+// sampled every 2 cm (interpolation loss ~5e-5); 1e-3 covers them
+// (measured: a_w and DLC 1.6e-4, energy 4.8e-4 at worst). The streaming IIR
+// weighting is within 0.8 % of the analog one at 1 kHz over the band, but
+// at 4 Hz it measured 1.5e-4 as well: 2e-3. The first segment is 1.8 % off
+// in DLC (the transient), which is why it is left out.
 TEST(Impact, QuarterCarOnSineRoadMatchesClosedForms) {
   const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // models.md §1
   const double wk = 0.9648, f = 3.981, wavelength = 5.0, amp = 0.005;
@@ -116,8 +119,8 @@ TEST(Impact, QuarterCarOnSineRoadMatchesClosedForms) {
       const ImpactFigures& s = rep.segments[k];
       SCOPED_TRACE("segment " + std::to_string(k));
       EXPECT_NEAR(s.dlc, dlc, 1e-3 * dlc);
-      EXPECT_NEAR(s.aw, aw, (exact ? 1e-3 : 8e-3) * aw);
-      EXPECT_NEAR(s.a8, 0.5 * aw, (exact ? 1e-3 : 8e-3) * 0.5 * aw);
+      EXPECT_NEAR(s.aw, aw, (exact ? 1e-3 : 2e-3) * aw);
+      EXPECT_NEAR(s.a8, 0.5 * aw, (exact ? 1e-3 : 2e-3) * 0.5 * aw);
       EXPECT_NEAR(s.energy_per_km, energy_per_km, 1e-3 * energy_per_km);
       EXPECT_EQ(s.lift_off_share, 0.0);
     }

@@ -170,8 +170,9 @@ TEST(VibrationWeighting, PairEqualsTwoSingleCalls) {
 // weighting, not against apply_weighting (which loops over the same filter):
 // at fs = 4 kHz, where the pre-warped cascade is accurate, a steady sine of
 // amplitude A at each Annex B frequency comes out with r.m.s. |W(f)|·A/√2
-// (printed table within 0.5 %, analog function within 0.2 %), and the a_w of
-// a sum of three sines is √(Σ (|W(f_i)|·A_i)²/2) (within 0.2 %). The r.m.s.
+// (printed table within 0.5 %: its values carry 3–4 digits; analog function
+// within 0.1 %, measured 4.8e-4 at worst), and the a_w of a sum of three
+// sines is √(Σ (|W(f_i)|·A_i)²/2) (within 2e-4, measured 2e-6). The r.m.s.
 // is taken over whole periods after the start transient (e^-9 of the
 // slowest pole).
 TEST(VibrationWeighting, StreamingFilterMatchesAnalogWeightingOnSines) {
@@ -197,7 +198,7 @@ TEST(VibrationWeighting, StreamingFilterMatchesAnalogWeightingOnSines) {
       // nearest to an integer number of periods (error < 1/(4π·periods)).
       const double got = streamed_rms(col.w, {{f, a}}, 1.0 / f);
       EXPECT_NEAR(got / (col.v[i] * a / std::sqrt(2.0)), 1.0, 0.005) << weighting_name(col.w) << " " << f << " Hz";
-      EXPECT_NEAR(got / (weighting_magnitude(col.w, f) * a / std::sqrt(2.0)), 1.0, 0.002)
+      EXPECT_NEAR(got / (weighting_magnitude(col.w, f) * a / std::sqrt(2.0)), 1.0, 0.001)
           << weighting_name(col.w) << " " << f << " Hz";
     }
   // Three tones, 2, 5 and 16 Hz: 1 s holds whole periods of each.
@@ -205,7 +206,7 @@ TEST(VibrationWeighting, StreamingFilterMatchesAnalogWeightingOnSines) {
     const std::vector<std::pair<double, double>> tones = {{2.0, 1.0}, {5.0, 0.6}, {16.0, 0.3}};
     double expected2 = 0;
     for (const auto& [f, a] : tones) expected2 += std::pow(weighting_magnitude(w, f) * a, 2) / 2;
-    EXPECT_NEAR(streamed_rms(w, tones, 1.0), std::sqrt(expected2), 0.002 * std::sqrt(expected2)) << weighting_name(w);
+    EXPECT_NEAR(streamed_rms(w, tones, 1.0), std::sqrt(expected2), 2e-4 * std::sqrt(expected2)) << weighting_name(w);
   }
 }
 

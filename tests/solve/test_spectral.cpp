@@ -147,8 +147,8 @@ TEST(Spectral, QuarterCarMatchesClosedFormWhiteVelocityIntegrals) {
 // numerical integral of |H_F|²·G over the band. H_F = (kt + jω·ct)(Zu − Y)/Y
 // comes from the two equations of motion (models.md §1) solved here with
 // complex arithmetic, G(f) = Gd(f/v)/v with Gd = 256e-6·(n/0.1)^-2 written
-// out; midpoint rule in log f with 200 000 points (error < 1e-8). The
-// library's default 2000-point grid is converged to 1e-4 (DefaultGridIsConverged).
+// out; midpoint rule in log f with 200 000 points. Measured agreement with
+// the library's default 2000-point grid: 2e-8; tolerance 1e-6.
 TEST(Spectral, QuarterCarTyreForceSigmaMatchesIntegralOfHandFrf) {
   constexpr double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000, ct = 300;
   const Model m = load_model("quarter-car", {{"ct", ct}});
@@ -174,9 +174,9 @@ TEST(Spectral, QuarterCarTyreForceSigmaMatchesIntegralOfHandFrf) {
   o.f_min = f_lo;
   o.f_max = f_hi;
   const SpectralResult r = spectral_analysis(m, road_of("iso8608:Gd=256e-6"), o);
-  EXPECT_NEAR(find(r, "tire.force").rms, sigma, 1e-4 * sigma);
+  EXPECT_NEAR(find(r, "tire.force").rms, sigma, 1e-6 * sigma);
   ASSERT_EQ(r.tyres.size(), 1u);
-  EXPECT_NEAR(r.tyres[0].dynamic_rms, sigma, 1e-4 * sigma);
+  EXPECT_NEAR(r.tyres[0].dynamic_rms, sigma, 1e-6 * sigma);
   const double weight = (ms + mu) * m.gravity;
   EXPECT_NEAR(r.tyres[0].static_load, weight, 1e-9 * weight);
   const double p = 0.5 * std::erfc(weight / (sigma * std::sqrt(2.0)));
@@ -422,7 +422,8 @@ TEST(Spectral, WeightedRmsUsesIsoWeighting) {
 // models.md §3: the truck's channels; σ of each, and of each tyre's dynamic
 // force, against an integral written here: H·S·Hᴴ with the LU frequency
 // response and the one-track input matrix S_ij = G·e^(−jω(τi − τj)),
-// τi = offset_i/v, midpoint rule in log f over 0.1–80 Hz with 20 000 points.
+// τi = offset_i/v, midpoint rule in log f over 0.1–80 Hz with 20 000 points
+// (measured agreement 1.3e-7; tolerance 1e-5).
 TEST(Spectral, TruckChannelsWithModelsMdNamesMatchIntegralOfInputMatrix) {
   const Model m = load_model("truck-trailer-9dof");
   SpectralOptions o;
@@ -462,11 +463,11 @@ TEST(Spectral, TruckChannelsWithModelsMdNamesMatchIntegralOfInputMatrix) {
   for (const auto& name : expected) {
     const ChannelSpectrum& c = find(r, name);
     const double sigma = std::sqrt(var[std::size_t(m.find_channel(name))]);
-    EXPECT_NEAR(c.rms, sigma, 3e-4 * sigma) << name;
+    EXPECT_NEAR(c.rms, sigma, 1e-5 * sigma) << name;
     EXPECT_FALSE(c.third_octave.empty()) << name;
   }
   EXPECT_EQ(find(r, "seat.az").weighting, Weighting::Wk);
-  EXPECT_NEAR(find(r, "seat.az").aw, std::sqrt(seat_aw2), 3e-4 * std::sqrt(seat_aw2));
+  EXPECT_NEAR(find(r, "seat.az").aw, std::sqrt(seat_aw2), 1e-5 * std::sqrt(seat_aw2));
   ASSERT_TRUE(r.iso2631_1978.has_value());
   EXPECT_EQ(r.iso2631_1978->name, "seat.az");
   EXPECT_EQ(r.iso2631_1978->bands.front().nominal_hz, 1.0);
@@ -476,7 +477,7 @@ TEST(Spectral, TruckChannelsWithModelsMdNamesMatchIntegralOfInputMatrix) {
   for (std::size_t t = 0; t < 4; ++t) {
     // The estimate's force is k·h + c·h', the tireN.force channel of the LU response.
     const double sigma = std::sqrt(var[std::size_t(m.find_channel("tire" + std::to_string(t + 1) + ".force"))]);
-    EXPECT_NEAR(r.tyres[t].dynamic_rms, sigma, 3e-4 * sigma) << t;
+    EXPECT_NEAR(r.tyres[t].dynamic_rms, sigma, 1e-5 * sigma) << t;
     EXPECT_NEAR(r.tyres[t].static_load, m.static_state.tire_load[Eigen::Index(t)], 1e-9 * r.tyres[t].static_load);
     static_sum += r.tyres[t].static_load;
   }
