@@ -57,6 +57,18 @@ void add_model_args(CLI::App* cmd, ModelArgs& a) {
   cmd->add_option("--set", a.sets, "Override a model parameter: NAME=VALUE (repeatable)");
 }
 
+// JSON output carries names and text from the model file; text that is not
+// UTF-8 is the file's fault (the parser refuses it; this is the last guard).
+void print_model_json(const std::string& file, const nlohmann::json& j) {
+  std::string text;
+  try {
+    text = j.dump(2);
+  } catch (const nlohmann::json::type_error& e) {
+    throw InputError(file, 0, "", fmt::format("the model's text cannot be written as JSON ({})", e.what()));
+  }
+  std::cout << text << std::endl;
+}
+
 void warn_ignored(const std::vector<std::string>& ignored) {
   for (const auto& what : ignored)
     if (what.rfind("friction", 0) == 0)
@@ -95,16 +107,20 @@ void register_model_verbs(CLI::App& app) {
   model->require_subcommand(1);
   {
     auto a = std::make_shared<ModelArgs>();
-    auto* cmd = model->add_subcommand("show", "Print the model file with every parameter and expression resolved");
+    auto* cmd = model->add_subcommand(
+        "show",
+        "Print the model file as it is written (parameters and expressions kept, comments too); --set values are "
+        "written over the parameters' values. `model show NAME > my.yaml` starts a model of your own");
     add_model_args(cmd, *a);
-    cmd->add_flag("--json", a->json, "Print the resolved model as one JSON object");
+    cmd->add_flag("--json", a->json,
+                  "Print the model as one JSON object with every parameter and expression resolved to its value");
     cmd->callback([a] {
       const ModelDescription d = load_model_description(a->model, parse_set_options(a->sets));
       if (a->json) {
-        print_json({{"model", d.name}, {"source", d.file}, {"file", yaml_to_json(d.resolved_yaml)}});
+        print_model_json(d.file, {{"model", d.name}, {"source", d.file}, {"file", yaml_to_json(d.resolved_yaml)}});
         return;
       }
-      std::cout << d.resolved_yaml;
+      std::cout << d.source_text;
     });
   }
   {
@@ -128,7 +144,7 @@ void register_model_verbs(CLI::App& app) {
         nlohmann::json out = {{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass},
                               {"static_tire_loads", loads}, {"coordinates", m.dof_names}, {"channels", channel_names}};
         if (a->matrices) out["matrices"] = matrices_json(m);
-        print_json(out);
+        print_model_json(m.source, out);
         return;
       }
       std::cout << fmt::format("model       {}\ndof         {} ({})\ntotal mass  {:.1f} kg (weight {:.0f} N)\n", m.name,

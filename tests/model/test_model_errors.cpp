@@ -642,3 +642,109 @@ TEST(ModelErrors, LoadModelOfAMissingFile) {
   EXPECT_NE(e.detail().find("no such model file"), std::string::npos) << e.what();
   EXPECT_NE(e.detail().find("quarter-car"), std::string::npos) << e.what();  // lists the built-ins
 }
+
+// Issue 8 §5: errors yaml-cpp would report as "bad conversion", silently
+// taken duplicates and hexadecimal numbers, text that cannot become JSON,
+// and --set of a parameter that reaches no field.
+
+TEST(ModelErrors, NonScalarKeyNamesFileAndLine) {
+  const InputError e = expect_input_error([] { compile_text(yaml(R"(
+name: m
+bodies:
+  ? [a, b]
+  : {mass: 10, dofs: [z]}
+)")); });
+  EXPECT_EQ(e.file(), kFile);
+  EXPECT_EQ(e.line(), 3) << e.what();
+  EXPECT_EQ(e.field(), "bodies.(key)");
+  EXPECT_NE(e.detail().find("plain name"), std::string::npos) << e.what();
+}
+
+TEST(ModelErrors, DuplicateKeysAreRefusedAtTheSecond) {
+  const InputError top = expect_input_error([] { compile_text(yaml(R"(
+name: first
+bodies:
+  b: {mass: 10, dofs: [z]}
+name: second
+)")); });
+  EXPECT_EQ(top.line(), 4) << top.what();
+  EXPECT_EQ(top.field(), "name");
+  EXPECT_NE(top.detail().find("line 1"), std::string::npos) << top.what();
+  const InputError inner = expect_input_error([] { compile_text(yaml(R"(
+name: m
+bodies:
+  b: {mass: 10, mass: 20, dofs: [z]}
+)")); });
+  EXPECT_EQ(inner.line(), 3) << inner.what();
+  EXPECT_EQ(inner.field(), "bodies.b.mass");
+}
+
+TEST(ModelErrors, HexadecimalNumbersAreRefused) {
+  const InputError field = expect_input_error([] { compile_text(yaml(R"(
+name: m
+bodies:
+  b: {mass: 0x100, dofs: [z]}
+)")); });
+  expect_location(field, 3, "bodies.b.mass", "hexadecimal");
+  const InputError param = expect_input_error([] { compile_text(yaml(R"(
+name: m
+parameters:
+  m: 0X1F
+bodies:
+  b: {mass: m, dofs: [z]}
+)")); });
+  expect_location(param, 3, "parameters.m", "hexadecimal");
+}
+
+TEST(ModelErrors, TextThatIsNotUtf8IsRefused) {
+  const std::string text = "name: m\ndescription: caf\xe9\nbodies:\n  b: {mass: 10, dofs: [z]}\n";
+  const InputError e = expect_input_error([&] { compile_text(text); });
+  expect_location(e, 2, "description", "UTF-8");
+}
+
+TEST(ModelErrors, SetOfAParameterNoFieldUsesIsRefused) {
+  const std::string text = yaml(R"(
+name: m
+parameters:
+  base: 5
+  mass_b: 2 * base
+  spare: 3
+bodies:
+  b: {mass: mass_b, dofs: [z]}
+)");
+  const InputError e = expect_input_error([&] { parse_model(text, kFile, {{"spare", 1.0}}); });
+  EXPECT_EQ(e.file(), kFile);
+  EXPECT_EQ(e.field(), "--set spare");
+  EXPECT_NE(e.detail().find("used by no field"), std::string::npos) << e.what();
+  // A parameter that reaches a field through another one is used: 2·7 = 14 kg.
+  const ModelDescription d = parse_model(text, kFile, {{"base", 7.0}});
+  ASSERT_EQ(d.bodies.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.bodies[0].mass, 14.0);
+}
+
+TEST(ModelErrors, SourceTextKeepsTheFileAndWritesSetValuesOverTheParameters) {
+  const std::string text = yaml(R"(
+name: m   # a comment
+parameters:
+  k: 1000      # N/m
+  c: "50"
+  m: k / 100
+bodies:
+  b: {mass: m, dofs: [z]}
+points:
+  p: {body: b, position: [0, 0, 0]}
+elements:
+  s: {type: spring_damper, from: p, to: ground, stiffness: k, damping: c}
+)");
+  EXPECT_EQ(parse_model(text, kFile).source_text, text);
+  const ModelDescription d = parse_model(text, kFile, {{"k", 2500}, {"c", 0.25}});
+  std::string expected = text;
+  expected.replace(expected.find("1000"), 4, "2500");
+  expected.replace(expected.find("\"50\""), 4, "0.25");
+  EXPECT_EQ(d.source_text, expected);
+  // The rewritten text parses to the same model as the overrides did.
+  const ModelDescription again = parse_model(d.source_text, kFile);
+  EXPECT_DOUBLE_EQ(again.bodies[0].mass, 25.0);
+  EXPECT_DOUBLE_EQ(again.elements[0].stiffness, 2500.0);
+  EXPECT_DOUBLE_EQ(again.elements[0].damping, 0.25);
+}

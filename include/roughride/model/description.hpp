@@ -131,7 +131,8 @@ struct ModelDescription {
   std::vector<JointDesc> joints;
   std::vector<TireDesc> tires;
   std::vector<ChannelDesc> channels;
-  std::string resolved_yaml;  // the file with parameters resolved (for `model show`)
+  std::string resolved_yaml;  // the file with parameters resolved (for `model show --json`)
+  std::string source_text;    // the file's own text, --set values written over the parameters' (`model show`)
 };
 
 // Parameter overrides from --set, applied before expressions are evaluated.

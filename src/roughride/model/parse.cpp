@@ -66,12 +66,21 @@ class Parser {
   Parser(std::string file, const ParameterOverrides& overrides) : file_(std::move(file)), overrides_(overrides) {}
 
   ModelDescription parse(const std::string& text) {
-    YAML::Node root;
+    // Anything yaml-cpp throws beyond the syntax errors (a bad conversion, an
+    // invalid node) is still the file's fault: name the file and the line.
     try {
-      root = YAML::Load(text);
+      return parse_text(text);
     } catch (const YAML::ParserException& e) {
       throw InputError(file_, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    } catch (const YAML::Exception& e) {
+      throw InputError(file_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "unreadable YAML: " + e.msg);
     }
+  }
+
+ private:
+  ModelDescription parse_text(const std::string& text) {
+    const YAML::Node root = YAML::Load(text);
+    check_tree(root, "");
     if (!root.IsMap()) throw InputError(file_, 1, "", "a model file must be a YAML mapping");
     check_keys(root, "", {"name", "description", "gravity", "parameters", "bodies", "points", "elements",
                           "joints", "tires", "channels"});
@@ -103,6 +112,8 @@ class Parser {
     if (root["channels"])
       for (auto it = root["channels"].begin(); it != root["channels"].end(); ++it)
         m.channels.push_back(parse_channel(it->first, it->second));
+    check_overrides_used(m.name);
+    m.source_text = apply_overrides_to_text(text);
     for (auto& [node, value] : resolved_) node = fmt::format("{:.12g}", value);
     YAML::Emitter out;
     out << root;
@@ -110,7 +121,6 @@ class Parser {
     return m;
   }
 
- private:
   std::string file_;
   const ParameterOverrides& overrides_;
   std::map<std::string, double> params_;
@@ -118,6 +128,105 @@ class Parser {
   // assigning to a yaml-cpp node drops its source position, and later
   // messages about the same field must still name the line.
   std::vector<std::pair<YAML::Node, double>> resolved_;
+  // Parameters named by the fields' expressions, and by each parameter's own
+  // expression: a --set that reaches no field is refused.
+  std::set<std::string> field_uses_;
+  std::map<std::string, std::set<std::string>> parameter_uses_;
+  // The parameters' value nodes that --set replaces, with the new values.
+  std::vector<std::pair<YAML::Node, double>> overridden_nodes_;
+
+  static bool valid_utf8(const std::string& s) {
+    std::size_t i = 0;
+    while (i < s.size()) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+      if (extra < 0 || i + std::size_t(extra) >= s.size()) return false;
+      for (int k = 1; k <= extra; ++k)
+        if ((static_cast<unsigned char>(s[i + std::size_t(k)]) >> 6) != 0x2) return false;
+      i += std::size_t(extra) + 1;
+    }
+    return true;
+  }
+
+  // Before anything reads the tree: every key is a plain scalar and appears
+  // once per mapping, and all text is UTF-8 (it goes into JSON output).
+  void check_tree(const YAML::Node& n, const std::string& path) {
+    if (n.IsScalar() && !valid_utf8(n.Scalar())) fail(n, path, "text is not valid UTF-8");
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size(); ++i) check_tree(n[i], fmt::format("{}[{}]", path, i));
+    if (!n.IsMap()) return;
+    std::map<std::string, int> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar())
+        fail(it->first, path.empty() ? "(key)" : path + ".(key)", "a key must be a plain name, not a list or a mapping");
+      const std::string key = it->first.Scalar();
+      const std::string field = path.empty() ? key : path + "." + key;
+      if (!valid_utf8(key)) fail(it->first, path, "a key is not valid UTF-8");
+      if (const auto prev = seen.find(key); prev != seen.end())
+        fail(it->first, field, fmt::format("duplicate key: '{}' is used twice in this mapping (first on line {})", key, prev->second));
+      seen.emplace(key, line(it->first));
+      check_tree(it->second, field);
+    }
+  }
+
+  static bool hexadecimal(const std::string& s) {
+    std::size_t i = 0;
+    while (i < s.size() && (s[i] == ' ' || s[i] == '+' || s[i] == '-')) ++i;
+    return i + 1 < s.size() && s[i] == '0' && (s[i + 1] == 'x' || s[i + 1] == 'X');
+  }
+
+  void check_overrides_used(const std::string& model) {
+    std::set<std::string> used = field_uses_;
+    std::vector<std::string> todo(used.begin(), used.end());
+    while (!todo.empty()) {
+      const std::string p = todo.back();
+      todo.pop_back();
+      if (const auto it = parameter_uses_.find(p); it != parameter_uses_.end())
+        for (const auto& q : it->second)
+          if (used.insert(q).second) todo.push_back(q);
+    }
+    for (const auto& [name, value] : overrides_)
+      if (!used.count(name))
+        throw InputError(file_, 0, "--set " + name,
+                         fmt::format("parameter '{}' of model '{}' is used by no field, so setting it would change "
+                                     "nothing", name, model));
+  }
+
+  // The file's own text with the --set values written over the parameters'
+  // values (expressions and comments elsewhere untouched).
+  std::string apply_overrides_to_text(std::string text) const {
+    std::map<std::size_t, std::pair<std::size_t, std::string>> edits;  // begin -> end, replacement (last --set wins)
+    for (const auto& [node, value] : overridden_nodes_) {
+      if (node.Mark().pos < 0 || std::size_t(node.Mark().pos) > text.size() || !node.IsScalar())
+        fail(node, "parameters", "--set cannot rewrite this value in the file's text");
+      const std::size_t begin = std::size_t(node.Mark().pos);
+      std::size_t end = std::string::npos;
+      const char q = begin < text.size() ? text[begin] : '\0';
+      if (q == '"' || q == '\'') {
+        for (std::size_t i = begin + 1; i < text.size() && text[i] != '\n'; ++i) {
+          if (q == '"' && text[i] == '\\') {
+            ++i;
+          } else if (text[i] == q) {
+            if (q == '\'' && i + 1 < text.size() && text[i + 1] == q) {
+              ++i;
+              continue;
+            }
+            end = i + 1;
+            break;
+          }
+        }
+      } else if (text.compare(begin, node.Scalar().size(), node.Scalar()) == 0) {
+        end = begin + node.Scalar().size();
+      }
+      if (end == std::string::npos)
+        fail(node, "parameters", "--set cannot rewrite this value in the file's text (write it on one line)");
+      edits[begin] = {end, fmt::format("{}", value)};
+    }
+    for (auto it = edits.rbegin(); it != edits.rend(); ++it)
+      text.replace(it->first, it->second.first - it->first, it->second.second);
+    if (!text.empty() && text.back() != '\n') text += '\n';
+    return text;
+  }
 
   int line(const YAML::Node& n) const { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
   SourceRef ref(const YAML::Node& n, const std::string& field) const { return {file_, line(n), field}; }
@@ -178,11 +287,16 @@ class Parser {
   }
 
   // Evaluates an expression with the resolved parameters. Throws mu::Parser::exception_type.
-  double evaluate(const std::string& expr) const {
+  // The names the expression uses are added to *used.
+  double evaluate(const std::string& expr, std::set<std::string>* used = nullptr) const {
     mu::Parser p;
-    for (const auto& [name, value] : params_) p.DefineConst(name, value);
+    std::map<std::string, double> vars = params_;
+    for (auto& [name, value] : vars) p.DefineVar(name, &value);
     p.SetExpr(expr);
-    return p.Eval();
+    const double v = p.Eval();
+    if (used)
+      for (const auto& [name, ptr] : p.GetUsedVar()) used->insert(name);
+    return v;
   }
 
   // A numeric field. Replaces an expression by its value in the tree, so the
@@ -190,10 +304,11 @@ class Parser {
   double number(YAML::Node n, const std::string& field) {
     if (!n.IsScalar()) fail(n, field, "must be a number or an expression");
     const std::string s = n.Scalar();
+    if (hexadecimal(s)) fail(n, field, fmt::format("'{}': hexadecimal numbers are not accepted (write it in decimal)", s));
     double v = 0;
     if (!parse_plain_number(s, v)) {
       try {
-        v = evaluate(s);
+        v = evaluate(s, &field_uses_);
       } catch (const mu::Parser::exception_type& e) {
         fail(n, field, fmt::format("cannot evaluate '{}': {}", s, e.GetMsg()));
       }
@@ -270,6 +385,7 @@ class Parser {
         throw InputError(file_, 0, "--set " + name, fmt::format("model '{}' has no parameter '{}'", m.name, name));
       params_[name] = value;
       overridden.insert(name);
+      overridden_nodes_.emplace_back(params[name], value);
     }
     if (!params) return;
     if (!params.IsMap()) fail(params, "parameters", "must be a mapping of names to numbers or expressions");
@@ -286,13 +402,16 @@ class Parser {
       std::vector<std::pair<std::string, YAML::Node>> still;
       for (auto& [name, node] : pending) {
         if (!node.IsScalar()) fail(node, "parameters." + name, "must be a number or an expression");
+        if (hexadecimal(node.Scalar()))
+          fail(node, "parameters." + name,
+               fmt::format("'{}': hexadecimal numbers are not accepted (write it in decimal)", node.Scalar()));
         double v = 0;
         if (parse_plain_number(node.Scalar(), v)) {
           params_[name] = v;
           continue;
         }
         try {
-          params_[name] = evaluate(node.Scalar());
+          params_[name] = evaluate(node.Scalar(), &parameter_uses_[name]);
         } catch (const mu::Parser::exception_type&) {
           still.emplace_back(name, node);
         }
@@ -599,7 +718,7 @@ nlohmann::json node_to_json(const YAML::Node& n) {
   const std::string& s = n.Scalar();
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (!s.empty() && end && *end == '\0') return v;
+  if (!s.empty() && end && *end == '\0' && s.find_first_of("xX") == std::string::npos) return v;
   return s;
 }
 }  // namespace
