@@ -264,3 +264,29 @@ TEST(Miner, BadInputThrows) {
   EXPECT_THROW(RainflowCounter(-1.0), InputError);
   EXPECT_THROW(damage_equivalent_range(rainflow_count(x), 3.0, 0.0), InputError);
 }
+
+TEST(Miner, AccumulatorSampleBySampleEqualsTheWholeRecord) {
+  // The streaming form used by `impact` against the whole-record form and
+  // the closed form of a constant-amplitude history.
+  const double A = 12.0;
+  const int per = 40, N = 25;
+  FatigueOptions o;
+  o.curve.m = 4;
+  FatigueAccumulator acc(o);
+  std::vector<double> x;
+  for (int i = 0; i <= per * N; ++i) {
+    x.push_back(A * std::cos(2 * M_PI * i / per));
+    acc.add(x.back());
+  }
+  const FatigueResult s = acc.result();
+  EXPECT_DOUBLE_EQ(s.cycles, N);
+  EXPECT_NEAR(s.pseudo_damage, N * std::pow(2 * A, 4), 1e-9 * s.pseudo_damage);
+  const FatigueResult w = assess_fatigue(x, o);
+  EXPECT_DOUBLE_EQ(s.pseudo_damage, w.pseudo_damage);
+  EXPECT_DOUBLE_EQ(s.equivalent_range, w.equivalent_range);
+  EXPECT_THROW(acc.add(1.0), NumericalError);  // finished
+  FatigueAccumulator empty(o);
+  EXPECT_THROW(empty.result(), InputError);
+  o.curve.m = -1;
+  EXPECT_THROW(FatigueAccumulator{o}, InputError);
+}

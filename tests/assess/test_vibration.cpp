@@ -194,3 +194,52 @@ TEST(Vibration, BadInputIsReported) {
   o.exposure_s = 0;
   EXPECT_THROW(evaluate_whole_body(in, o), InputError);
 }
+
+// Issue 8 §5: A(8) in the vibration-total-value form, beside the directive's
+// highest-axis form; §7: no verdict from sums that overflow.
+TEST(Vibration, A8FormsFromClosedFormAxisLevels) {
+  // Sines whose weighted r.m.s. is chosen: a_wx = 0.3, a_wy = 0.4, a_wz = 0.5
+  // m/s² (amplitude √2·a/|W(f)|, whole periods, FFT weighting is exact).
+  const double fs = 1000, T = 120;
+  const auto axis = [&](double aw, Weighting w, double f) {
+    return sine(std::sqrt(2.0) * aw / weighting_magnitude(w, f), f, fs, T);
+  };
+  const auto x = axis(0.3, Weighting::Wd, 2), y = axis(0.4, Weighting::Wd, 1), z = axis(0.5, Weighting::Wk, 8);
+  WholeBodyInput in;
+  in.fs = fs;
+  in.x = x;
+  in.y = y;
+  in.z = z;
+  VibrationOptions o;
+  o.exposure_s = 2 * 3600;  // √(2/8) = 1/2
+  const auto h = evaluate_whole_body(in, o);
+  // a_v = √(0.42² + 0.56² + 0.5²) = √0.74; highest axis 1.4·0.4 = 0.56.
+  EXPECT_NEAR(h.a8_vibration_total_value, std::sqrt(0.74) / 2, 0.003);
+  EXPECT_NEAR(h.a8_highest_axis, 0.28, 0.002);
+  EXPECT_EQ(h.a8_form, A8Form::highest_axis);
+  EXPECT_DOUBLE_EQ(h.a8, h.a8_highest_axis);
+  EXPECT_EQ(h.eu.dominant_axis, "y");
+  EXPECT_FALSE(h.eu.action_exceeded);  // 0.28 < 0.5
+  o.a8_form = A8Form::vibration_total_value;
+  const auto v = evaluate_whole_body(in, o);
+  EXPECT_DOUBLE_EQ(v.a8, v.a8_vibration_total_value);
+  EXPECT_DOUBLE_EQ(v.eu.a8, v.a8);
+  EXPECT_FALSE(v.eu.action_exceeded);  // 0.43 < 0.5
+  // 4 h (√(4/8) = 0.707): the form changes the verdict, 0.608 above the
+  // action value against 0.396 below it.
+  o.exposure_s = 4 * 3600;
+  EXPECT_TRUE(evaluate_whole_body(in, o).eu.action_exceeded);
+  o.a8_form = A8Form::highest_axis;
+  EXPECT_FALSE(evaluate_whole_body(in, o).eu.action_exceeded);
+  EXPECT_STREQ(a8_form_name(A8Form::vibration_total_value), "vibration-total-value");
+}
+
+TEST(Vibration, OverflowingSumsThrowInsteadOfAVerdict) {
+  // Finite samples whose fourth powers (VDV) and squares overflow.
+  const auto z = sine(1e200, 5, 500, 10);
+  WholeBodyInput in;
+  in.fs = 500;
+  in.z = z;
+  EXPECT_THROW(evaluate_whole_body(in), NumericalError);
+  EXPECT_THROW(eu_directive_check(INFINITY, 0, 0, 0, 0, 0, 10, 3600), NumericalError);
+}

@@ -103,6 +103,26 @@ struct FatigueResult {
   double max_range = 0;         // largest counted range, signal units
 };
 
+// Streaming form of assess_fatigue: samples in one at a time, the cycles
+// folded into the sums as they close (memory: the open reversals only).
+// Throws InputError for the same bad options as assess_fatigue.
+class FatigueAccumulator {
+ public:
+  explicit FatigueAccumulator(const FatigueOptions& options = {});
+  void add(double x);
+  // Ends the history (residue as half cycles) and returns the figures;
+  // further add() calls throw. Throws InputError when nothing was added.
+  FatigueResult result();
+
+ private:
+  void drain();
+  FatigueOptions options_;
+  RainflowCounter counter_;
+  FatigueResult sums_;
+  std::size_t samples_ = 0;
+  bool finished_ = false;
+};
+
 // Rainflow count and Miner damage in one pass, without keeping all cycles.
 // Throws InputError for an empty signal, m <= 0, s_ref <= 0, n_ref <= 0,
 // hysteresis < 0 or n_equivalent < 0.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "roughride/assess/fatigue.hpp"
 #include "roughride/assess/vibration.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
@@ -25,6 +26,18 @@ struct ImpactOptions {
   // record, or the causal IIR filter streaming (no record held); automatic =
   // streaming for runs over an hour at ≥ 1 kHz.
   enum class SeatWeighting { automatic, record, streaming } seat_weighting = SeatWeighting::automatic;
+  // Fatigue of every tyre load and element force over the whole run:
+  // rainflow + Miner with this S–N (Basquin) exponent, the equivalent range
+  // taken at 1 cycle per second of the run (the "1 Hz damage-equivalent load").
+  double sn_exponent = 3.0;
+};
+
+// Fatigue of one load history of the run (a tyre's contact force or an
+// element's force, N).
+struct ImpactFatigue {
+  std::string name;
+  std::string kind;  // "tire" or "element"
+  FatigueResult result;
 };
 
 struct ImpactFigures {
@@ -56,6 +69,7 @@ struct ImpactReport {
   std::string seat_channel;
   std::vector<std::string> tire_names;
   std::vector<double> tire_dlc, tire_damage_factor, tire_lift_off_share;  // whole run, per tyre
+  std::vector<ImpactFatigue> fatigue;  // tyres, then elements, model order
 };
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,

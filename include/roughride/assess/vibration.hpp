@@ -58,12 +58,21 @@ struct WholeBodyInput {
   std::span<const double> x, y, z, rx, ry, rz;
 };
 
+enum class A8Form { highest_axis, vibration_total_value };
+// "highest-axis" / "vibration-total-value" (CLI and JSON spelling).
+const char* a8_form_name(A8Form form);
+
 struct VibrationOptions {
   double exposure_s = 8 * 3600.0;  // daily exposure the record stands for
   double tau_s = 1.0;              // running r.m.s. integration time
   WeightingMethod method = WeightingMethod::fft;
   bool remove_mean = true;         // see apply_weighting
   Weighting z_weighting = Weighting::Wk;  // Wb for BS 6841 work
+  // Which A(8) is reported and checked against the EU action and limit
+  // values: the directive's highest-axis form max(1.4 a_wx, 1.4 a_wy, a_wz)
+  // (default), or the vibration-total-value form a_v·√(T/8 h) with the
+  // health a_v (k = 1.4, 1.4, 1) used in off-road studies.
+  A8Form a8_form = A8Form::highest_axis;
 };
 
 // EU Directive 2002/44/EC, whole body.
@@ -83,8 +92,11 @@ struct WholeBodyVibration {
   double exposure_s = 0;
   double av_health = 0;   // √Σ(k a_w)², k = 1.4, 1.4, 1 (x, y, z)
   double av_comfort = 0;  // k = 1 translational; 0.63, 0.4, 0.2 m/rad rotational
-  double a8 = 0;          // = eu.a8
-  EuDirectiveCheck eu;
+  double a8 = 0;          // = eu.a8, in the form options.a8_form asked for
+  A8Form a8_form = A8Form::highest_axis;
+  double a8_highest_axis = 0;           // max(1.4 a_wx, 1.4 a_wy, a_wz)·√(T/8 h)
+  double a8_vibration_total_value = 0;  // av_health·√(T/8 h)
+  EuDirectiveCheck eu;    // action/limit verdicts from the chosen A(8) form; VDV as the directive
   // Health guidance caution zone (4–8 h daily): dominant k·a_w vs 0.45–0.9 m/s².
   double health_aw = 0;
   std::string health_zone;      // "below", "caution", "above"
@@ -94,6 +106,8 @@ struct WholeBodyVibration {
   std::vector<std::string> warnings;
 };
 
+// Every reported number is checked finite: accelerations so large that the
+// sums overflow throw NumericalError instead of giving a verdict.
 WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const VibrationOptions& opt = {});
 
 // --- Small pure helpers (also used by evaluate_whole_body) ---------------------
@@ -104,7 +118,8 @@ double daily_exposure_a8(double a, double exposure_s);
 double scale_vdv(double vdv, double record_s, double exposure_s);
 // √(Σ (k_i a_i)²).
 double vibration_total_value(std::span<const double> k, std::span<const double> a);
-// EU check from per-axis a_w and VDV (NaN or 0 for an axis not measured).
+// EU check from per-axis a_w and VDV (NaN or 0 for an axis not measured;
+// an infinite value throws NumericalError).
 EuDirectiveCheck eu_directive_check(double awx, double awy, double awz, double vdvx, double vdvy,
                                     double vdvz, double record_s, double exposure_s);
 // ISO 2631-1 comfort reactions (overlapping on purpose), all that apply to a_v:

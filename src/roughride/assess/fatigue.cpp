@@ -1,5 +1,7 @@
 #include "roughride/assess/fatigue.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -120,31 +122,52 @@ double damage_equivalent_range(std::span<const RainflowCycle> cycles, double m, 
   return std::pow(pseudo(cycles, m) / n_equivalent, 1.0 / m);
 }
 
-FatigueResult assess_fatigue(std::span<const double> x, const FatigueOptions& options) {
-  if (x.empty()) throw InputError("", 0, "signal", "fatigue signal is empty");
+FatigueAccumulator::FatigueAccumulator(const FatigueOptions& options)
+    : options_(options), counter_(options.hysteresis) {
   check_curve(options.curve);
   if (!(options.n_equivalent >= 0)) throw InputError("", 0, "n_equivalent", "equivalent cycle count must be >= 0");
-  RainflowCounter rc(options.hysteresis);
-  const double m = options.curve.m;
-  FatigueResult r;
-  auto drain = [&] {
-    for (const auto& c : rc.cycles()) {
-      r.cycles += c.count;
-      r.max_range = std::max(r.max_range, c.range);
-      if (c.range > 0) r.pseudo_damage += c.count * std::pow(c.range, m);
-    }
-    rc.clear_cycles();
-  };
-  for (double v : x) {
-    rc.add(v);
-    if (rc.cycles().size() >= 256) drain();
+}
+
+void FatigueAccumulator::drain() {
+  const double m = options_.curve.m;
+  for (const auto& c : counter_.cycles()) {
+    sums_.cycles += c.count;
+    sums_.max_range = std::max(sums_.max_range, c.range);
+    if (c.range > 0) sums_.pseudo_damage += c.count * std::pow(c.range, m);
   }
-  rc.finish();
-  drain();
-  r.damage = r.pseudo_damage / (std::pow(options.curve.s_ref, m) * options.curve.n_ref);
-  r.n_equivalent = options.n_equivalent > 0 ? options.n_equivalent : r.cycles;
+  counter_.clear_cycles();
+}
+
+void FatigueAccumulator::add(double x) {
+  counter_.add(x);
+  ++samples_;
+  if (counter_.cycles().size() >= 256) drain();
+}
+
+FatigueResult FatigueAccumulator::result() {
+  if (samples_ == 0) throw InputError("", 0, "signal", "fatigue signal is empty");
+  if (!finished_) {
+    counter_.finish();
+    drain();
+    finished_ = true;
+  }
+  FatigueResult r = sums_;
+  const double m = options_.curve.m;
+  r.damage = r.pseudo_damage / (std::pow(options_.curve.s_ref, m) * options_.curve.n_ref);
+  r.n_equivalent = options_.n_equivalent > 0 ? options_.n_equivalent : r.cycles;
   r.equivalent_range = r.n_equivalent > 0 ? std::pow(r.pseudo_damage / r.n_equivalent, 1.0 / m) : 0.0;
+  if (!std::isfinite(r.pseudo_damage) || !std::isfinite(r.damage) || !std::isfinite(r.equivalent_range))
+    throw NumericalError(fmt::format("fatigue sums overflow (largest range {:g}, exponent {:g}): rescale the signal "
+                                     "or lower the S-N exponent",
+                                     r.max_range, m));
   return r;
+}
+
+FatigueResult assess_fatigue(std::span<const double> x, const FatigueOptions& options) {
+  if (x.empty()) throw InputError("", 0, "signal", "fatigue signal is empty");
+  FatigueAccumulator acc(options);
+  for (double v : x) acc.add(v);
+  return acc.result();
 }
 
 }  // namespace roughride

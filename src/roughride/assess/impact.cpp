@@ -62,6 +62,30 @@ struct SegmentAccumulators {
   }
 };
 
+// No verdict from NaN: every reported figure must be finite.
+void check_figures_finite(const ImpactFigures& f) {
+  const std::pair<const char*, double> figures[] = {
+      {"a_w", f.aw}, {"a_v", f.av}, {"VDV", f.vdv}, {"A(8)", f.a8}, {"comfort a_v", f.av_comfort},
+      {"DLC", f.dlc}, {"lift-off share", f.lift_off_share}, {"minimum tyre load", f.min_tire_load},
+      {"road-damage factor", f.road_damage_factor}, {"energy per km", f.energy_per_km}, {"HRI", f.hri}};
+  for (const auto& [what, v] : figures)
+    if (!std::isfinite(v))
+      throw NumericalError(fmt::format("the {} of segment {:g} to {:g} m is not finite: the response diverged or "
+                                       "overflowed, so no verdict is given",
+                                       what, f.start_m, f.end_m));
+  for (double v : f.iri)
+    if (!std::isfinite(v))
+      throw NumericalError(fmt::format("the IRI of segment {:g} to {:g} m is not finite", f.start_m, f.end_m));
+}
+
+void check_report_finite(const ImpactReport& r) {
+  for (const auto& f : r.segments) check_figures_finite(f);
+  check_figures_finite(r.total);
+  for (const auto& f : r.fatigue)
+    if (!std::isfinite(f.result.pseudo_damage) || !std::isfinite(f.result.equivalent_range))
+      throw NumericalError(fmt::format("the fatigue sums of {} '{}' are not finite", f.kind, f.name));
+}
+
 }  // namespace
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,
@@ -112,6 +136,12 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   std::size_t samples = 0;
   std::size_t current = 0;                  // segment of the latest sample
   double next_progress = 0.1;
+  if (!(options.sn_exponent > 0) || !std::isfinite(options.sn_exponent))
+    throw InputError("", 0, "--sn-exponent", "the S-N exponent must be a positive number");
+  FatigueOptions fatigue_options;
+  fatigue_options.curve.m = options.sn_exponent;
+  std::vector<FatigueAccumulator> tire_fatigue(model.tires.size(), FatigueAccumulator(fatigue_options));
+  std::vector<FatigueAccumulator> element_fatigue(model.elements.size(), FatigueAccumulator(fatigue_options));
 
   simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
     if (acc.empty()) {
@@ -143,11 +173,13 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     for (std::size_t e = 0; e < model.elements.size(); ++e) {
       const Eigen::Index i = Eigen::Index(e);
       p += element_dissipation(model, model.elements[e], ws.element_deflection[i], ws.element_rate[i], ws.element_force[i]);
+      element_fatigue[e].add(ws.element_force[i]);
     }
     for (std::size_t i = 0; i < model.tires.size(); ++i) {
       const Eigen::Index ti = Eigen::Index(i);
       const double load = ws.tire_load[ti];
       if (load > 0) p += model.tires[i].damping * ws.tire_rate[ti] * ws.tire_rate[ti];
+      tire_fatigue[i].add(load);
       acc[k].loads[i].add(load);
       acc[k].damage[i].add(load);
       whole->loads[i].add(load);
@@ -230,6 +262,18 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     report.tire_lift_off_share.push_back(l.liftoff_share);
     report.tire_damage_factor.push_back(whole->damage[i].result().damage_factor);
   }
+  // Equivalent ranges at one cycle per second of the run.
+  const double n_eq = std::max(1.0, report.total.duration_s);
+  const auto fatigue_of = [&](FatigueAccumulator& a, const std::string& name, const char* kind) {
+    FatigueResult r = a.result();
+    r.n_equivalent = n_eq;
+    r.equivalent_range = std::pow(r.pseudo_damage / n_eq, 1.0 / options.sn_exponent);
+    report.fatigue.push_back({name, kind, r});
+  };
+  for (std::size_t i = 0; i < model.tires.size(); ++i) fatigue_of(tire_fatigue[i], model.tire_names[i], "tire");
+  for (std::size_t e = 0; e < model.elements.size(); ++e)
+    fatigue_of(element_fatigue[e], model.element_names[e], "element");
+  check_report_finite(report);
   return report;
 }
 

@@ -117,6 +117,8 @@ double vibration_total_value(std::span<const double> k, std::span<const double> 
 EuDirectiveCheck eu_directive_check(double awx, double awy, double awz, double vdvx, double vdvy,
                                     double vdvz, double record_s, double exposure_s) {
   EuDirectiveCheck c;
+  for (double v : {awx, awy, awz, vdvx, vdvy, vdvz, record_s, exposure_s})
+    if (std::isinf(v)) throw NumericalError("EU directive check of an infinite vibration level: no verdict");
   const std::array<double, 3> a = {1.4 * nan_to_zero(awx), 1.4 * nan_to_zero(awy), nan_to_zero(awz)};
   const std::array<double, 3> v = {1.4 * nan_to_zero(vdvx), 1.4 * nan_to_zero(vdvy), nan_to_zero(vdvz)};
   static const std::array<const char*, 3> names = {"x", "y", "z"};
@@ -154,6 +156,37 @@ std::string comfort_label(double av) {
   for (std::size_t i = 0; i < r.size(); ++i) s += (i ? " to " : "") + r[i];
   return s;
 }
+
+const char* a8_form_name(A8Form form) {
+  return form == A8Form::vibration_total_value ? "vibration-total-value" : "highest-axis";
+}
+
+namespace {
+// No verdict from numbers that are not finite (a sum of a⁴ overflows long
+// before the samples do).
+void check_finite(const WholeBodyVibration& r) {
+  const auto need = [](double v, const std::string& what) {
+    if (!std::isfinite(v))
+      throw NumericalError(fmt::format("{} is not finite: the accelerations are too large to evaluate (sums "
+                                       "overflow), so no verdict is given; check the units of the input",
+                                       what));
+  };
+  for (const auto& a : r.axes) {
+    need(a.aw, "a_w of axis " + a.axis);
+    need(a.vdv, "VDV of axis " + a.axis);
+    need(a.mtvv, "MTVV of axis " + a.axis);
+    need(a.mtvv_exponential, "exponential MTVV of axis " + a.axis);
+    need(a.peak, "peak of axis " + a.axis);
+  }
+  need(r.av_health, "a_v (health)");
+  need(r.av_comfort, "a_v (comfort)");
+  need(r.a8_highest_axis, "A(8)");
+  need(r.a8_vibration_total_value, "A(8) (vibration total value)");
+  need(r.eu.vdv, "VDV over the exposure");
+  need(r.health_aw, "the health guidance level");
+  if (r.msdv_z) need(*r.msdv_z, "MSDV_z");
+}
+}  // namespace
 
 WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const VibrationOptions& opt) {
   check_rate(in.fs);
@@ -250,12 +283,23 @@ WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const Vibration
   r.av_comfort = vibration_total_value(kc, ac);
   r.eu = eu_directive_check(aw[0], aw[1], aw[2], vdv[0], vdv[1], vdv[2], r.duration_s, opt.exposure_s);
   r.a8 = r.eu.a8;
+  r.a8_form = opt.a8_form;
+  r.a8_highest_axis = r.eu.a8;
+  r.a8_vibration_total_value = daily_exposure_a8(r.av_health, opt.exposure_s);
+  if (opt.a8_form == A8Form::vibration_total_value) {
+    r.eu.a8 = r.a8_vibration_total_value;
+    r.eu.dominant_axis = "a_v";
+    r.eu.action_exceeded = r.eu.a8 > EuDirectiveCheck::kActionA8;
+    r.eu.limit_exceeded = r.eu.a8 > EuDirectiveCheck::kLimitA8;
+  }
+  r.a8 = r.eu.a8;
   r.health_aw = std::max({1.4 * aw[0], 1.4 * aw[1], aw[2]});
   r.health_zone = r.health_aw < 0.45 ? "below" : (r.health_aw <= 0.9 ? "caution" : "above");
   r.comfort_reactions = comfort_reactions(r.av_comfort);
   r.comfort = comfort_label(r.av_comfort);
   if (!present[2] && (present[0] || present[1]))
     r.warnings.push_back("no z axis: a_v and A(8) from the horizontal axes only");
+  check_finite(r);
   return r;
 }
 
