@@ -10,6 +10,9 @@
 
 namespace roughride::cli {
 namespace {
+constexpr double kMinSpeedKmh = 0.01, kMaxSpeedKmh = 1000;
+double parse_speed_value(const std::string& text, const std::string& option);
+
 bool parse_number_prefix(const std::string& text, double& value, std::string& rest) {
   const char* begin = text.c_str();
   char* end = nullptr;
@@ -22,6 +25,15 @@ bool parse_number_prefix(const std::string& text, double& value, std::string& re
 }  // namespace
 
 double parse_speed(const std::string& text, const std::string& option) {
+  if (text.find(',') != std::string::npos)
+    throw InputError("", 0, option,
+                     fmt::format("'{}' is a list; this verb takes one speed (lists belong to `spectral` and "
+                                 "`simulate`)", text));
+  return parse_speed_value(text, option);
+}
+
+namespace {
+double parse_speed_value(const std::string& text, const std::string& option) {
   double v = 0;
   std::string unit;
   if (!parse_number_prefix(text, v, unit))
@@ -34,12 +46,16 @@ double parse_speed(const std::string& text, const std::string& option) {
   else
     throw InputError("", 0, option, fmt::format("unknown speed unit '{}' (use km/h or m/s)", unit));
   if (!(ms > 0)) throw InputError("", 0, option, "speed must be positive");
+  if (!(ms * 3.6 >= kMinSpeedKmh && ms * 3.6 <= kMaxSpeedKmh))
+    throw InputError("", 0, option,
+                     fmt::format("speed '{}' is outside {:g} to {:g} km/h", text, kMinSpeedKmh, kMaxSpeedKmh));
   return ms;
 }
+}  // namespace
 
 std::vector<double> parse_speed_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
-  for (const auto& part : split_list(text)) out.push_back(parse_speed(part, option));
+  for (const auto& part : split_list(text)) out.push_back(parse_speed_value(part, option));
   if (out.empty()) throw InputError("", 0, option, "no speed given");
   return out;
 }
@@ -101,13 +117,20 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; 
 
 namespace roughride::cli {
 
+void check_count(double count, const std::string& option, const std::string& what) {
+  if (!(count > 0) || !(count <= kMaxCount))
+    throw InputError("", 0, option,
+                     fmt::format("{} {:.4g} {} (at most {:g})", count > kMaxCount ? "too many:" : "not a usable count:",
+                                 count, what, kMaxCount));
+}
+
 RoadLoadOptions RoadCliOptions::load_options() const {
   RoadLoadOptions o;
   o.length = length;
   o.dx = dx;
   o.seed = seed;
-  o.tracks = tracks;
-  o.coherence = coherence;
+  o.tracks = tracks > 0 ? tracks : 1;
+  o.coherence = coherence.empty() ? "none" : coherence;
   o.track_width = track_width;
   o.units = units;
   o.strict = strict;
@@ -124,10 +147,15 @@ void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
                   "Length of a generated road, m (default 1000); with a profile file, the distance to travel");
   cmd->add_option("--dx", o.dx, "Sample interval of a generated road, m")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Random seed of a generated road")->capture_default_str();
-  cmd->add_option("--tracks", o.tracks, "Tracks of a generated road (1 or 2)")->capture_default_str();
+  cmd->add_option("--tracks", o.tracks,
+                  "Tracks of a generated road (1 or 2; default: 2 when the model's tyres use the left and right "
+                  "tracks, else 1)");
   cmd->add_option("--coherence", o.coherence,
-                  "Two-track coherence of a generated road: none|full|piecewise:n1=N|parametric:class=C")
-      ->capture_default_str();
+                  "Two-track coherence of a generated road: none|full|piecewise:n1=N|parametric:class=C (default: "
+                  "parametric:class=C when two tracks are made for a two-track model, none with --tracks 2)");
+  cmd->add_flag("--same-track", o.same_track,
+                "Let a two-track model's left and right tyres both read a one-track profile file (refused "
+                "otherwise)");
   cmd->add_option("--track-width", o.track_width, "Distance between the two wheel tracks, m")->capture_default_str();
   cmd->add_option("--units", o.units, "Elevation units of a profile file without unit information: m|mm");
   cmd->add_flag("--strict", o.strict, "Refuse irregularly spaced profiles instead of resampling them");
@@ -139,14 +167,27 @@ void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
 namespace roughride::cli {
 
 RoadProfile load_road_for(const Model& model, const RoadCliOptions& options) {
-  RoadProfile road = load_road(options.road, options.load_options());
   bool named = false, unnamed = false;
   for (const auto& t : model.tires) (t.track.empty() ? unnamed : named) = true;
+  RoadLoadOptions lo = options.load_options();
+  if (options.tracks == 0 && named) {
+    lo.tracks = 2;
+    if (options.coherence.empty()) lo.coherence = "parametric:class=C";
+  }
+  RoadProfile road = load_road(options.road, lo);
   if (road.track_names.size() >= 2 && unnamed)
     std::cerr << "roughride: warning: the model's tyres name no track; on this two-track road they read the '"
               << road.track_names.front() << "' track\n";
-  if (road.track_names.size() == 1 && named)
-    std::cerr << "roughride: warning: one-track road: the left and right tyres all read the same profile\n";
+  if (road.track_names.size() == 1 && named) {
+    if (options.tracks == 1 || options.same_track)
+      std::cerr << "roughride: warning: one-track road: the left and right tyres all read the same profile\n";
+    else
+      throw InputError(options.road, 0, "--road",
+                       fmt::format("model '{}' runs on a left and a right track but this road has one; give a "
+                                   "two-track profile (CSV columns left,right, or a .crg), or --same-track to let "
+                                   "both sides read this profile",
+                                   model.name));
+  }
   return road;
 }
 

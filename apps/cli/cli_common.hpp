@@ -18,7 +18,9 @@ void register_spectral_verbs(CLI::App& app);  // spectral, frf
 void register_signal_verbs(CLI::App& app);    // signal, vibration, compare
 void register_impact_verb(CLI::App& app);     // impact
 
-// "90" (km/h), "90kmh", "25m/s" -> m/s. Throws InputError naming `option`.
+// "90" (km/h), "90kmh", "25m/s" -> m/s, between 0.01 and 1000 km/h. Throws
+// InputError naming `option`; a list ("15,30") is refused with a pointer to
+// the verbs that take lists.
 double parse_speed(const std::string& text, const std::string& option = "--speed");
 // Comma-separated list of speeds, each as parse_speed.
 std::vector<double> parse_speed_list(const std::string& text, const std::string& option = "--speed");
@@ -46,19 +48,28 @@ struct RoadCliOptions {
   std::string road;
   double length = 0, dx = 0.05, track_width = 1.8;
   std::uint64_t seed = 1;
-  int tracks = 1;
-  std::string coherence = "none", units;
-  bool strict = false;
+  int tracks = 0;         // 0: as many as the model's tyres use (1 or 2)
+  std::string coherence;  // "": none for --tracks 2, parametric:class=C when chosen for the model
+  std::string units;
+  bool strict = false, same_track = false;
   std::vector<std::string> add;
 
   RoadLoadOptions load_options() const;
 };
 void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required = true);
 
-// Loads the ROAD for a run of `model`, and warns on stderr when its tyres and
-// the road's tracks do not pair up one to one (tyres without a track on a
-// two-track road read the left track; on a one-track road every tyre reads
-// the only track).
+// Loads the ROAD for a run of `model`. A model whose tyres use the left and
+// right tracks gets a two-track road: generators make two correlated tracks
+// (unless --tracks 1), a one-track profile file is refused unless
+// --same-track lets both sides read it. Warns on stderr when tyres without a
+// track run on a two-track road (they read the left track).
 RoadProfile load_road_for(const Model& model, const RoadCliOptions& options);
+
+// The largest number of samples, bins, points or segments an option may ask
+// for: refused before anything is allocated.
+inline constexpr double kMaxCount = 1e7;
+// Throws InputError naming `option` unless 0 < count <= kMaxCount (count is
+// the number the option implies, e.g. length / segment).
+void check_count(double count, const std::string& option, const std::string& what);
 
 }  // namespace roughride::cli

@@ -1,6 +1,7 @@
 // impact: the main job — what this road does to this vehicle, per segment.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -16,9 +17,25 @@ struct ImpactArgs {
   std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y;
   std::vector<std::string> sets;
   RoadCliOptions road;
-  double segment = 100, rate = 1000, damage_exponent = 4;
+  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3;
   bool json = false, quiet = false;
 };
+
+// "IRI" on a one-track road, "IRI left"/"IRI right" on two.
+std::string iri_label(const std::vector<std::string>& tracks, std::size_t i) {
+  return tracks.size() == 1 ? "IRI" : "IRI " + tracks[i];
+}
+
+nlohmann::json fatigue_json(const ImpactReport& r, double sn_exponent) {
+  nlohmann::json tires = nlohmann::json::object(), elements = nlohmann::json::object();
+  for (const auto& f : r.fatigue)
+    (f.kind == "tire" ? tires : elements)[f.name] = {{"cycles", f.result.cycles},
+                                                     {"max_range_N", f.result.max_range},
+                                                     {"pseudo_damage", f.result.pseudo_damage},
+                                                     {"equivalent_range_N", f.result.equivalent_range},
+                                                     {"n_equivalent", f.result.n_equivalent}};
+  return {{"sn_exponent", sn_exponent}, {"tires", tires}, {"elements", elements}};
+}
 
 nlohmann::json figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
   nlohmann::json iri = nlohmann::json::object();
@@ -56,11 +73,17 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
   add_road_options(cmd, a->road);
   cmd->add_option("--speed", a->speed, "Forward speed: km/h (80, 80kmh) or m/s (22m/s)")->required();
-  cmd->add_option("--segment", a->segment, "Segment length, m (0: the whole road as one segment)")->capture_default_str();
+  cmd->add_option("--segment", a->segment,
+                  "Segment length, m (0: the whole road as one segment; at most 10 million segments)")
+      ->capture_default_str();
   cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
   cmd->add_option("--solver", a->solver, "dopri5, rk4 or implicit")->capture_default_str();
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
+  cmd->add_option("--sn-exponent", a->sn_exponent,
+                  "Fatigue of every tyre load and element force (rainflow, Miner): Basquin S-N exponent m "
+                  "(3: welded steel details)")
+      ->capture_default_str();
   cmd->add_option("--seat-z", a->seat_z, "Seat vertical acceleration channel (default: the first vertical acceleration named seat…, else the first one)");
   cmd->add_option("--seat-x", a->seat_x, "Seat fore-aft acceleration channel (default: seat.ax if the model has it)");
   cmd->add_option("--seat-y", a->seat_y, "Seat lateral acceleration channel (default: seat.ay if the model has it)");
@@ -75,10 +98,14 @@ void register_impact_verb(CLI::App& app) {
     sim.solver = parse_solver(a->solver);
     sim.distance = a->road.length;  // 0: the whole profile
     if (a->rate < 250) throw InputError("", 0, "--rate", "ISO 2631-1 weighting needs a rate of at least 250 Hz");
+    if (!(a->segment >= 0)) throw InputError("", 0, "--segment", "segment length must not be negative");
+    if (a->segment > 0) check_count((a->road.length > 0 ? a->road.length : road.length()) / a->segment, "--segment",
+                                    "segments");
     ImpactOptions opt;
     opt.segment_length = a->segment;
     opt.exposure_s = parse_duration(a->exposure, "--exposure");
     opt.damage_exponent = a->damage_exponent;
+    opt.sn_exponent = a->sn_exponent;
     opt.seat_z = a->seat_z;
     opt.seat_x = a->seat_x;
     opt.seat_y = a->seat_y;
@@ -95,29 +122,50 @@ void register_impact_verb(CLI::App& app) {
                                   {"road_damage_factor", r.tire_damage_factor[i]}};
       print_json({{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", a->segment},
                   {"exposure_s", opt.exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
-                  {"total", figures_json(r.total, r.tracks)}, {"tires", tires}});
+                  {"total", figures_json(r.total, r.tracks)}, {"tires", tires},
+                  {"fatigue", fatigue_json(r, a->sn_exponent)}});
       return;
     }
     std::cout << fmt::format("Road impact: {} at {:.0f} km/h over {} ({:.0f} m), exposure {:.1f} h, seat {}\n\n", r.model,
                              r.speed * 3.6, r.road, r.total.end_m - r.total.start_m, opt.exposure_s / 3600,
                              r.seat_channel);
     std::string iri_head;
-    for (const auto& t : r.tracks) iri_head += fmt::format(" {:>8}", "IRI " + t);
-    std::cout << fmt::format("{:>15}{} {:>7} {:>7} {:>7} {:>6}  {:<30} {:>6} {:>7} {:>7} {:>8}\n", "segment m", iri_head,
-                             "a_w", "VDV", "A(8)", "EU", "comfort", "DLC", "lift %", "damage", "kJ/km");
-    auto row = [&](const ImpactFigures& f, const std::string& label) {
+    for (std::size_t i = 0; i < r.tracks.size(); ++i) iri_head += fmt::format(" {:>9}", iri_label(r.tracks, i));
+    // Columns as wide as their longest entry: comfort labels run to 40
+    // characters, lead-in segments start below 0.
+    const auto label = [](const ImpactFigures& f) { return fmt::format("{:.0f} to {:.0f}", f.start_m, f.end_m); };
+    std::size_t seg_w = std::string("segment m").size(), comfort_w = std::string("comfort").size();
+    for (const auto* f : {&r.total}) comfort_w = std::max(comfort_w, f->comfort.size());
+    for (const auto& f : r.segments) {
+      seg_w = std::max(seg_w, label(f).size());
+      comfort_w = std::max(comfort_w, f.comfort.size());
+    }
+    std::cout << fmt::format("{:>{}}{} {:>7} {:>7} {:>7} {:>6}  {:<{}} {:>6} {:>7} {:>7} {:>8}\n", "segment m", seg_w,
+                             iri_head, "a_w", "VDV", "A(8)", "EU", "comfort", comfort_w, "DLC", "lift %", "damage",
+                             "kJ/km");
+    auto row = [&](const ImpactFigures& f, const std::string& text) {
       std::string iri_cols;
-      for (double v : f.iri) iri_cols += fmt::format(" {:>8.2f}", v);
-      std::cout << fmt::format("{:>15}{} {:>7.3f} {:>7.2f} {:>7.3f} {:>6}  {:<30} {:>6.3f} {:>7.2f} {:>7.3f} {:>8.1f}\n", label,
-                               iri_cols, f.aw, f.vdv, f.a8, eu_word(f), f.comfort, f.dlc, 100 * f.lift_off_share,
-                               f.road_damage_factor, f.energy_per_km / 1000);
+      for (double v : f.iri) iri_cols += fmt::format(" {:>9.2f}", v);
+      std::cout << fmt::format("{:>{}}{} {:>7.3f} {:>7.2f} {:>7.3f} {:>6}  {:<{}} {:>6.3f} {:>7.2f} {:>7.3f} {:>8.1f}\n",
+                               text, seg_w, iri_cols, f.aw, f.vdv, f.a8, eu_word(f), f.comfort, comfort_w, f.dlc,
+                               100 * f.lift_off_share, f.road_damage_factor, f.energy_per_km / 1000);
     };
-    for (const auto& f : r.segments) row(f, fmt::format("{:.0f}-{:.0f}", f.start_m, f.end_m));
+    for (const auto& f : r.segments) row(f, label(f));
     row(r.total, "total");
     std::cout << "\nIRI in m/km; a_w (Wk) in m/s²; VDV in m/s^1.75 over the segment; A(8) in m/s² for the exposure, EU "
                  "2002/44/EC action 0.5 / limit 1.15;\nDLC = σ(tyre load)/static load of the worst tyre; lift % = share "
                  "of time a tyre is off the road; damage = E[(P/P_static)^"
               << a->damage_exponent << "] of the worst tyre; energy dissipated in dampers and tyres.\n";
+    std::size_t name_w = std::string("tyre/element").size();
+    for (const auto& f : r.fatigue) name_w = std::max(name_w, f.name.size());
+    std::cout << fmt::format("\nFatigue over the run (rainflow ASTM E1049, Miner, S-N exponent m = {:g}; equivalent "
+                             "range at 1 cycle/s):\n",
+                             a->sn_exponent);
+    std::cout << fmt::format("{:<{}} {:>8} {:>10} {:>14} {:>12}\n", "tyre/element", name_w, "kind", "cycles",
+                             "max range N", "eq. range N");
+    for (const auto& f : r.fatigue)
+      std::cout << fmt::format("{:<{}} {:>8} {:>10.1f} {:>14.5g} {:>12.5g}\n", f.name, name_w, f.kind, f.result.cycles,
+                               f.result.max_range, f.result.equivalent_range);
   });
 }
 

@@ -28,7 +28,7 @@ struct GenerateArgs {
 };
 
 struct AnalyzeArgs {
-  std::string file, psd_out, units, coherence = "none";
+  std::string file, psd_out, psd_track, units, coherence = "none";
   double segment = 0, length = 0, dx = 0.05, track_width = 1.8, resample_dx = 0;
   int tracks = 1;
   std::uint64_t seed = 1;
@@ -85,22 +85,32 @@ void run_generate(const GenerateArgs& a) {
   }
 }
 
-void write_psd_csv(const RoadProfile& road, bool detrend, const std::string& path) {
+// Always two columns n,gd, the form `--psd FILE` and `spectral --road-psd
+// FILE` read back: one track's PSD, or on a two-track road the mean of the
+// tracks' PSDs (the one PSD that generation and the spectral method assume
+// for both tracks) unless --psd-track picks one.
+void write_psd_csv(const RoadProfile& road, bool detrend, const std::string& track, const std::string& path) {
   std::vector<Spectrum> psd;
   for (const auto& t : road.tracks) psd.push_back(profile_psd(t, road.dx, 0, detrend));
+  std::vector<double> gd = psd[0].value;
+  if (!track.empty()) {
+    const int i = road.track_index(track);
+    if (i < 0)
+      throw InputError("", 0, "--psd-track",
+                       fmt::format("the road has no track '{}' (tracks: {})", track, fmt::join(road.track_names, ", ")));
+    gd = psd[std::size_t(i)].value;
+  } else if (psd.size() > 1) {
+    for (std::size_t k = 0; k < gd.size(); ++k) {
+      double sum = 0;
+      for (const auto& p : psd) sum += p.value[k];
+      gd[k] = sum / double(psd.size());
+    }
+  }
   AtomicOutputFile out(path);
   auto& os = out.stream();
-  os << "n";
-  if (road.tracks.size() == 1)
-    os << ",gd";  // readable back as a PSD table (`--psd psd.csv`)
-  else
-    for (const auto& name : road.track_names) os << ",gd_" << name;
-  os << "\n";
-  for (std::size_t k = 1; k < psd[0].frequency.size(); ++k) {
-    os << fmt::format("{}", psd[0].frequency[k]);
-    for (const auto& p : psd) os << fmt::format(",{}", p.value[k]);
-    os << "\n";
-  }
+  os << "n,gd\n";
+  for (std::size_t k = 1; k < psd[0].frequency.size(); ++k)
+    if (gd[k] > 0) os << fmt::format("{},{}\n", psd[0].frequency[k], gd[k]);  // log-log readers need gd > 0
   out.commit();
 }
 
@@ -124,7 +134,7 @@ void run_analyze(const AnalyzeArgs& a) {
   ao.segment_length = a.segment;
   ao.detrend = !a.no_detrend;
   const ProfileAnalysis r = analyze_profile(road, ao);
-  if (!a.psd_out.empty()) write_psd_csv(road, ao.detrend, a.psd_out);
+  if (!a.psd_out.empty()) write_psd_csv(road, ao.detrend, a.psd_track, a.psd_out);
 
   if (a.json) {
     nlohmann::json tracks = nlohmann::json::object();
@@ -276,7 +286,10 @@ void register_road_verbs(CLI::App& app) {
   an->alias("analyse");
   an->add_option("FILE", a->file, "Profile file or generator spec")->required();
   an->add_option("--segment", a->segment, "Report the IRI per segment of this length, m");
-  an->add_option("-o,--psd-output", a->psd_out, "Write the displacement PSD as CSV (n, gd…)");
+  an->add_option("-o,--psd-output", a->psd_out,
+                  "Write the displacement PSD as CSV n,gd, readable by `road generate --psd FILE` and `spectral "
+                  "--road-psd FILE` (two tracks: the mean of their PSDs)");
+  an->add_option("--psd-track", a->psd_track, "With -o on a two-track road: write this track's PSD (left or right)");
   an->add_flag("--json", a->json, "Print one JSON object on stdout");
   an->add_option("--units", a->units, "Elevation units of a file without unit information: m|mm");
   an->add_flag("--strict", a->strict, "Refuse irregularly spaced profiles instead of resampling them");

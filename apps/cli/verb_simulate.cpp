@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -38,6 +39,95 @@ std::vector<int> select_channels(const Model& m, const std::string& list) {
   return out;
 }
 
+// One simulation at `speed`: the JSON object and the text block (with a
+// km/h column when `several`).
+std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Model& model, const RoadProfile& road,
+                                                double speed, bool several) {
+  SimulationOptions opt;
+  opt.solver = parse_solver(a.solver);
+  opt.speed = speed;
+  opt.rate = a.rate;
+  opt.rtol = a.rtol;
+  opt.atol = a.atol;
+  opt.step = a.step;
+  opt.duration = a.duration;
+  // --length sizes a generated road and, for any road, is the distance to
+  // travel (beyond a file's end the road continues flat); --distance too.
+  opt.distance = a.distance > 0 ? a.distance : a.road.length;
+  opt.channels = select_channels(model, a.channels);
+
+  std::optional<AtomicOutputFile> file;
+  fmt::memory_buffer buffer;
+  SampleSink sink;
+  if (!a.output.empty()) {
+    file.emplace(a.output);
+    std::vector<std::string> header{"t", "x"};
+    const auto& ids = opt.channels;
+    if (ids.empty())
+      for (const auto& ch : model.channels) header.push_back(ch.name);
+    else
+      for (int i : ids) header.push_back(model.channels[std::size_t(i)].name);
+    file->stream() << fmt::format("{}\n", fmt::join(header, ","));
+    sink = [&](double t, double x, std::span<const double> values) {
+      fmt::format_to(std::back_inserter(buffer), "{:.6f},{:.6f}", t, x);
+      for (double v : values) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", v);
+      buffer.push_back('\n');
+      if (buffer.size() > (1 << 20)) {
+        file->stream().write(buffer.data(), std::streamsize(buffer.size()));
+        buffer.clear();
+      }
+    };
+  }
+  const auto started = std::chrono::steady_clock::now();
+  const SimulationSummary s = simulate(model, &road, opt, sink);
+  const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (file) {
+    file->stream().write(buffer.data(), std::streamsize(buffer.size()));
+    file->commit();
+  }
+  for (std::size_t i = 0; i < model.tires.size(); ++i)
+    if (s.tires[i].lift_off_events > 0)
+      std::cerr << fmt::format("roughride: warning: tyre '{}' lost contact {} time(s), {:.2f} % of the time at {:g} km/h\n",
+                               model.tire_names[i], s.tires[i].lift_off_events, 100 * s.tires[i].lift_off_share,
+                               speed * 3.6);
+
+  nlohmann::json channels = nlohmann::json::object();
+  for (std::size_t k = 0; k < s.channels.size(); ++k) {
+    const Statistics& st = s.channel_stats[k];
+    const std::string& name = model.channels[std::size_t(s.channels[k])].name;
+    for (double v : {st.mean, st.rms, st.std, st.min, st.max})
+      if (!std::isfinite(v))
+        throw NumericalError(fmt::format("channel '{}' at {:g} km/h is not finite: the response diverged", name,
+                                         speed * 3.6));
+    channels[name] = {{"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max}};
+  }
+  nlohmann::json tires = nlohmann::json::object();
+  for (std::size_t i = 0; i < model.tires.size(); ++i)
+    tires[model.tire_names[i]] = {{"static_load", s.tires[i].static_load}, {"min_load", s.tires[i].min_load},
+                                  {"lift_off_share", s.tires[i].lift_off_share},
+                                  {"lift_off_events", s.tires[i].lift_off_events}};
+  const nlohmann::json json = {{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
+                               {"samples", s.samples}, {"channels", channels}, {"tires", tires},
+                               {"solver", solver_name(opt.solver)}, {"steps", s.steps},
+                               {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
+                               {"compute_time_s", compute_s}};
+  std::string text;
+  if (!several) {
+    text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
+                        model.name, opt.speed * 3.6, road.source, s.duration * opt.speed, s.duration, s.samples,
+                        solver_name(opt.solver), s.steps);
+    text += fmt::format("{:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "channel", "mean", "rms", "std", "min", "max");
+  }
+  for (std::size_t k = 0; k < s.channels.size(); ++k) {
+    const Statistics& st = s.channel_stats[k];
+    const Channel& ch = model.channels[std::size_t(s.channels[k])];
+    if (several) text += fmt::format("{:>7.1f} ", opt.speed * 3.6);
+    text += fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean, st.rms,
+                        st.std, st.min, st.max, ch.unit);
+  }
+  return {json, text};
+}
+
 }  // namespace
 
 void register_simulate_verb(CLI::App& app) {
@@ -46,7 +136,9 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("MODEL", a->model, "Built-in model name or model file")->required();
   cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
   add_road_options(cmd, a->road);
-  cmd->add_option("--speed", a->speed, "Forward speed: km/h (90, 90kmh) or m/s (25m/s)")->required();
+  cmd->add_option("--speed", a->speed,
+                  "Forward speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s), 0.01 to 1000 km/h")
+      ->required();
   cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
   cmd->add_option("--solver", a->solver, "dopri5 (adaptive Dormand-Prince 5(4)), rk4 (fixed step) or implicit (CVODE BDF)")
       ->capture_default_str();
@@ -59,85 +151,34 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->footer(
+      "Several speeds (--speed 15,30,50) run one simulation each: one table with a km/h column, and with --json\n"
+      "{\"results\": [...]} (one object per speed, as `spectral`); -o takes a single speed.");
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const RoadProfile road = load_road_for(model, a->road);
-    SimulationOptions opt;
-    opt.solver = parse_solver(a->solver);
-    opt.speed = parse_speed(a->speed);
-    opt.rate = a->rate;
-    opt.rtol = a->rtol;
-    opt.atol = a->atol;
-    opt.step = a->step;
-    opt.duration = a->duration;
-    // --length sizes a generated road and, for any road, is the distance to
-    // travel (beyond a file's end the road continues flat); --distance too.
-    opt.distance = a->distance > 0 ? a->distance : a->road.length;
-    opt.channels = select_channels(model, a->channels);
-
-    std::optional<AtomicOutputFile> file;
-    fmt::memory_buffer buffer;
-    SampleSink sink;
-    if (!a->output.empty()) {
-      file.emplace(a->output);
-      std::vector<std::string> header{"t", "x"};
-      const auto& ids = opt.channels;
-      if (ids.empty())
-        for (const auto& ch : model.channels) header.push_back(ch.name);
-      else
-        for (int i : ids) header.push_back(model.channels[std::size_t(i)].name);
-      file->stream() << fmt::format("{}\n", fmt::join(header, ","));
-      sink = [&](double t, double x, std::span<const double> values) {
-        fmt::format_to(std::back_inserter(buffer), "{:.6f},{:.6f}", t, x);
-        for (double v : values) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", v);
-        buffer.push_back('\n');
-        if (buffer.size() > (1 << 20)) {
-          file->stream().write(buffer.data(), std::streamsize(buffer.size()));
-          buffer.clear();
-        }
-      };
-    }
-    const auto started = std::chrono::steady_clock::now();
-    const SimulationSummary s = simulate(model, &road, opt, sink);
-    const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (file) {
-      file->stream().write(buffer.data(), std::streamsize(buffer.size()));
-      file->commit();
-    }
-    for (std::size_t i = 0; i < model.tires.size(); ++i)
-      if (s.tires[i].lift_off_events > 0)
-        std::cerr << fmt::format("roughride: warning: tyre '{}' lost contact {} time(s), {:.2f} % of the time\n",
-                                 model.tire_names[i], s.tires[i].lift_off_events, 100 * s.tires[i].lift_off_share);
-
-    nlohmann::json channels = nlohmann::json::object();
-    for (std::size_t k = 0; k < s.channels.size(); ++k) {
-      const Statistics& st = s.channel_stats[k];
-      channels[model.channels[std::size_t(s.channels[k])].name] = {
-          {"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max}};
+    const std::vector<double> speeds = parse_speed_list(a->speed);
+    if (speeds.size() > 1 && !a->output.empty())
+      throw InputError("", 0, "-o", "-o writes one run's time series: give one --speed (or run once per speed)");
+    std::vector<nlohmann::json> results;
+    std::vector<std::string> rows;
+    for (double speed : speeds) {
+      const auto [json, text] = run_once(*a, model, road, speed, speeds.size() > 1);
+      results.push_back(json);
+      rows.push_back(text);
     }
     if (a->json) {
-      nlohmann::json tires = nlohmann::json::object();
-      for (std::size_t i = 0; i < model.tires.size(); ++i)
-        tires[model.tire_names[i]] = {{"static_load", s.tires[i].static_load}, {"min_load", s.tires[i].min_load},
-                                      {"lift_off_share", s.tires[i].lift_off_share},
-                                      {"lift_off_events", s.tires[i].lift_off_events}};
-      print_json({{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
-                  {"samples", s.samples}, {"channels", channels}, {"tires", tires}, {"solver", solver_name(opt.solver)},
-                  {"steps", s.steps}, {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
-                  {"compute_time_s", compute_s}});
+      if (results.size() == 1)
+        print_json(results.front());
+      else
+        print_json({{"results", results}});
       return;
     }
-    std::cout << fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
-                             model.name, opt.speed * 3.6, road.source, s.duration * opt.speed, s.duration, s.samples,
-                             solver_name(opt.solver), s.steps);
-    std::cout << fmt::format("{:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "channel", "mean", "rms", "std", "min", "max");
-    for (std::size_t k = 0; k < s.channels.size(); ++k) {
-      const Statistics& st = s.channel_stats[k];
-      const Channel& ch = model.channels[std::size_t(s.channels[k])];
-      std::cout << fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean, st.rms,
-                               st.std, st.min, st.max, ch.unit);
-    }
-    if (file) std::cout << "wrote " << a->output << "\n";
+    if (speeds.size() > 1)
+      std::cout << fmt::format("{:>7} {:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "km/h", "channel", "mean", "rms",
+                               "std", "min", "max");
+    for (const auto& r : rows) std::cout << r;
+    if (!a->output.empty()) std::cout << "wrote " << a->output << "\n";
   });
 }
 

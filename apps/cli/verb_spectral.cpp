@@ -19,18 +19,26 @@ namespace {
 
 constexpr const char* kDefaultBand = "0.1:80";
 
+// --points: a whole number from 2 to kMaxCount, refused before anything is allocated.
+int check_points(double points) {
+  check_count(points, "--points", "frequencies");
+  if (points < 2 || points != std::floor(points))
+    throw InputError("", 0, "--points", fmt::format("'{}' is not a whole number of at least 2", points));
+  return int(points);
+}
+
 struct SpectralArgs {
   std::string model, road_psd, speed, band = kDefaultBand, coherence = "none", channels, seat, output;
   std::vector<std::string> sets, cases;
   double track_width = 0;
-  int points = 2000;
+  double points = 2000;  // a count; double so 2e9 is read and refused by check_points
   bool json = false;
 };
 
 struct FrfArgs {
   std::string model, input, channel, speed, band = kDefaultBand, output;
   std::vector<std::string> sets;
-  int points = 2000;
+  double points = 2000;  // a count; double so 2e9 is read and refused by check_points
   bool json = false;
 };
 
@@ -153,7 +161,7 @@ void register_spectral(CLI::App& app) {
       ->required();
   cmd->add_option("--speed", a->speed, "Speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s)")->required();
   cmd->add_option("--band", a->band, "Frequency band FMIN:FMAX in Hz for rms, aw and the bands")->capture_default_str();
-  cmd->add_option("--points", a->points, "Log-spaced frequencies in the band")->capture_default_str();
+  cmd->add_option("--points", a->points, "Log-spaced frequencies in the band (2 to 10 million)")->capture_default_str();
   cmd->add_option("--coherence", a->coherence,
                   "Coherence between the left and right tracks (two-track models): none, full, piecewise:n1=N "
                   "(cycles/m), parametric:class=A..E")
@@ -214,7 +222,7 @@ void register_spectral(CLI::App& app) {
       SpectralOptions opt;
       opt.f_min = f_min;
       opt.f_max = f_max;
-      opt.points = a->points;
+      opt.points = check_points(a->points);
       for (const auto& name : split_list(a->channels)) opt.channels.push_back(find_channel_or_throw(model, name, "--channels"));
       opt.weightings = acceleration_weightings(model, &desc);
       if (a->seat == "none") opt.seat_channel = -2;
@@ -275,7 +283,7 @@ void register_spectral(CLI::App& app) {
 
     const Model& model = *first_model;
     std::cout << fmt::format("{} on {}, band {:g}–{:g} Hz ({} log-spaced points)\n", model.name, a->road_psd, f_min,
-                             f_max, a->points);
+                             f_max, int(a->points));
     if (runs.size() == 1) {
       const SpectralResult& r = runs.front().result;
       std::cout << fmt::format("speed {} km/h{}\n", fmt_speed(r.speed),
@@ -348,7 +356,7 @@ void register_frf(CLI::App& app) {
   cmd->add_option("--channel", a->channel, "Output channel name")->required();
   cmd->add_option("--speed", a->speed, "Speed for --input road: km/h (90, 90kmh) or m/s (25m/s)");
   cmd->add_option("--band", a->band, "Frequency band FMIN:FMAX in Hz")->capture_default_str();
-  cmd->add_option("--points", a->points, "Log-spaced frequencies in the band")->capture_default_str();
+  cmd->add_option("--points", a->points, "Log-spaced frequencies in the band (2 to 10 million)")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Write f,magnitude,phase_deg as CSV");
   cmd->add_flag("--json", a->json, "Print one JSON object with the whole curve");
   cmd->callback([a] {
@@ -369,7 +377,7 @@ void register_frf(CLI::App& app) {
       }
     }
     const auto [f_min, f_max] = parse_range(a->band, "--band");
-    const FrfCurve curve = channel_frf(model, channel, tyre, speed, f_min, f_max, a->points);
+    const FrfCurve curve = channel_frf(model, channel, tyre, speed, f_min, f_max, check_points(a->points));
     const auto phase = [](std::complex<double> h) { return std::arg(h) * 180.0 / M_PI; };
     std::size_t peak = 0;
     for (std::size_t i = 0; i < curve.response.size(); ++i)

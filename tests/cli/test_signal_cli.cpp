@@ -140,3 +140,77 @@ TEST(SignalCli, BadInputExitsWithStatusTwo) {
   EXPECT_EQ(run("signal --help").status, 0);
   std::remove(file.c_str());
 }
+
+// ---- issue 8 §5, §7: A(8) in the vibration-total-value form, no verdict
+// from overflow, signal fatigue.
+
+TEST(SignalCli, VibrationTotalValueFormOfA8) {
+  const std::string file = write_seat_file(500, 200, 0.4);
+  using roughride::Weighting;
+  const double awz = 0.4 * roughride::weighting_magnitude(Weighting::Wk, 5) / std::sqrt(2.0);
+  const double awx = 0.5 * roughride::weighting_magnitude(Weighting::Wd, 1) / std::sqrt(2.0);
+  const double awy = 0.3 * roughride::weighting_magnitude(Weighting::Wd, 2) / std::sqrt(2.0);
+  const double av = std::sqrt(1.96 * awx * awx + 1.96 * awy * awy + awz * awz);
+  const double highest = std::max({1.4 * awx, 1.4 * awy, awz});
+  // 2 h of exposure: A(8) = a · √(2/8) = a / 2.
+  const CliRun vtv = run("vibration " + file + " --z az --x ax --y ay --exposure 2h --a8-form vibration-total-value --json");
+  ASSERT_EQ(vtv.status, 0) << vtv.out;
+  const auto j = nlohmann::json::parse(vtv.out);
+  EXPECT_EQ(j["a8_form"], "vibration-total-value");
+  EXPECT_NEAR(j["a8"].get<double>() / (av / 2), 1.0, 0.005);
+  EXPECT_NEAR(j["a8_vibration_total_value"].get<double>() / (av / 2), 1.0, 0.005);
+  EXPECT_NEAR(j["a8_highest_axis"].get<double>() / (highest / 2), 1.0, 0.005);
+  EXPECT_NEAR(j["eu_directive"]["a8"].get<double>(), j["a8"].get<double>(), 1e-12);
+  EXPECT_EQ(j["eu_directive"]["action_exceeded"].get<bool>(), av / 2 > 0.5);
+  // The default stays the directive's highest-axis form.
+  const CliRun def = run("vibration " + file + " --z az --x ax --y ay --exposure 2h --json");
+  ASSERT_EQ(def.status, 0) << def.out;
+  const auto d = nlohmann::json::parse(def.out);
+  EXPECT_EQ(d["a8_form"], "highest-axis");
+  EXPECT_NEAR(d["a8"].get<double>() / (highest / 2), 1.0, 0.005);
+  EXPECT_EQ(run("vibration " + file + " --z az --a8-form biggest").status, 2);
+  std::remove(file.c_str());
+}
+
+TEST(SignalCli, HugeAccelerationsGiveNoVerdict) {
+  const std::string path = temp_path("huge.csv");
+  {
+    std::ofstream f(path);
+    f << "t,az\n";
+    for (int i = 0; i < 2000; ++i) f << i / 500.0 << "," << 1e200 * std::sin(2 * M_PI * 5 * i / 500.0) << "\n";
+  }
+  const CliRun r = roughride::test::run_cli("vibration " + path + " --z az");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("not finite"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("below"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  std::remove(path.c_str());
+}
+
+TEST(SignalCli, FatigueOfACosineCountsItsCycles) {
+  // 40 periods of A·cos: 40 full cycles of range 2A (ASTM; the two end
+  // half cycles pair up), pseudo-damage 40·(2A)^m.
+  const std::string path = temp_path("cos.csv");
+  const double A = 2.5, m = 3;
+  {
+    std::ofstream f(path);
+    f << "t,load\n";
+    for (int i = 0; i <= 40 * 20; ++i) f << i * 0.01 << "," << A * std::cos(2 * M_PI * i / 20.0) << "\n";
+  }
+  const CliRun r = run("signal " + path + " fatigue --column load --sn-exponent 3 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto f = nlohmann::json::parse(r.out)["fatigue"];
+  EXPECT_NEAR(f["cycles"].get<double>(), 40.0, 1e-9);
+  EXPECT_NEAR(f["max_range"].get<double>(), 2 * A, 1e-9);
+  EXPECT_NEAR(f["pseudo_damage"].get<double>(), 40 * std::pow(2 * A, m), 1e-6);
+  EXPECT_NEAR(f["equivalent_range"].get<double>(), 2 * A, 1e-9);
+  const std::string cycles = temp_path("cycles.csv");
+  ASSERT_EQ(run("signal " + path + " fatigue --column load -o " + cycles).status, 0);
+  std::ifstream in(cycles);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "range,mean,count");
+  EXPECT_EQ(run("signal " + path + " fatigue --column load --sn-exponent 0").status, 2);
+  std::remove(path.c_str());
+  std::remove(cycles.c_str());
+}

@@ -118,3 +118,146 @@ TEST(VibrationCli, NonFiniteSampleIsAnInputErrorNotAVerdict) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(path.string() + ":3: field 'az'"), std::string::npos) << r.out;
 }
+
+// ---- issue 8 §5 and §7: speed lists, two-track roads, limits, impact table.
+
+TEST(SimulateCli, SpeedListRunsOnceEachIntoOneJsonArrayAndOneTable) {
+  const auto r = run_cli("simulate quarter-car --road iso8608:C --length 100 --speed 36,72 --rate 200 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["results"].size(), 2u);
+  // 100 m at 10 and 20 m/s.
+  EXPECT_NEAR(j["results"][0]["speed_kmh"].get<double>(), 36.0, 1e-9);
+  EXPECT_NEAR(j["results"][0]["duration_s"].get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(j["results"][1]["duration_s"].get<double>(), 5.0, 1e-9);
+  const auto t = run_cli("simulate quarter-car --road iso8608:C --length 100 --speed 36,72 --rate 200 --channels body.az", false);
+  ASSERT_EQ(t.status, 0) << t.out;
+  EXPECT_NE(t.out.find("km/h"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("   36.0 body.az"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("   72.0 body.az"), std::string::npos) << t.out;
+  // One time series file per run: a list with -o is refused.
+  const auto o = run_cli("simulate quarter-car --road iso8608:C --length 100 --speed 36,72 -o '" +
+                         (temp_dir() / "two.csv").string() + "'");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_FALSE(std::filesystem::exists(temp_dir() / "two.csv"));
+}
+
+TEST(SimulateCli, AbsurdSpeedsAreRefused) {
+  for (const std::string v : {"1e308", "1e-300", "0", "-5", "2000"}) {
+    const auto r = run_cli("simulate quarter-car --road iso8608:C --length 100 --speed " + v);
+    EXPECT_EQ(r.status, 2) << v << ": " << r.out;
+    EXPECT_NE(r.out.find("--speed"), std::string::npos) << r.out;
+    EXPECT_EQ(run_cli("impact quarter-car --road iso8608:C --length 100 --speed " + v).status, 2) << v;
+  }
+  const auto list = run_cli("impact quarter-car --road iso8608:C --length 100 --speed 30,50");
+  EXPECT_EQ(list.status, 2) << list.out;
+  EXPECT_NE(list.out.find("list"), std::string::npos) << list.out;
+}
+
+TEST(ImpactCli, TwoTrackModelGetsTwoGeneratedTracks) {
+  const auto r = run_cli("impact mini-baja --road iso8608:C --length 100 --speed 20 --segment 0 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& iri = j["total"]["iri"];
+  ASSERT_TRUE(iri.contains("left") && iri.contains("right")) << iri.dump();
+  EXPECT_NE(iri["left"].get<double>(), iri["right"].get<double>());  // correlated, not identical
+  EXPECT_TRUE(j["total"].contains("hri"));
+  // --tracks 1 keeps the old behaviour, with its warning.
+  const auto one = run_cli("impact mini-baja --road iso8608:C --length 100 --speed 20 --segment 0 --tracks 1");
+  ASSERT_EQ(one.status, 0) << one.out;
+  EXPECT_NE(one.out.find("one-track road"), std::string::npos) << one.out;
+}
+
+TEST(ImpactCli, OneTrackFileWithATwoTrackModelIsRefusedUnlessAsked) {
+  const auto road = temp_dir() / "one.csv";
+  {
+    std::ofstream f(road);
+    f << "x,z\n";
+    for (int i = 0; i <= 1000; ++i) f << i * 0.1 << "," << 0.01 * std::sin(i * 0.1) << "\n";
+  }
+  const auto r = run_cli("simulate mini-baja --road '" + road.string() + "' --speed 20");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--same-track"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(road.string()), std::string::npos) << r.out;
+  const auto ok = run_cli("simulate mini-baja --road '" + road.string() + "' --speed 20 --same-track");
+  EXPECT_EQ(ok.status, 0) << ok.out;
+}
+
+TEST(ImpactCli, TableLabelsFitTheirColumns) {
+  const auto r = run_cli("impact quarter-car --road iso8608:E --length 200 --add leadin:length=121,ramp=10 "
+                         "--speed 60 --segment 100",
+                         false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("IRI z"), std::string::npos) << r.out;  // one track: plain "IRI"
+  EXPECT_EQ(r.out.find("--"), std::string::npos) << r.out;     // no "-131--31"
+  EXPECT_NE(r.out.find("-131 to -31"), std::string::npos) << r.out;
+  // Every line of the table (header to "total") is as long as the header:
+  // no label pushes the columns to its right.
+  std::istringstream in(r.out);
+  std::string line, header;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    if (line.find("segment m") != std::string::npos) {
+      header = line;
+      continue;
+    }
+    if (header.empty()) continue;
+    if (line.empty()) break;
+    EXPECT_EQ(line.size(), header.size()) << line << "\n" << header;
+    ++rows;
+  }
+  EXPECT_GE(rows, 3u);
+  EXPECT_EQ(r.out.back(), '\n');
+}
+
+TEST(ImpactCli, FatigueOfTheTyreLoadMatchesSignalFatigueOfTheSimulatedForce) {
+  // The same run twice: impact counts the tyre load as it streams; signal
+  // fatigue counts the written dynamic tyre force (static − load, so the
+  // same ranges) from the CSV.
+  const std::string road = "--road iso8608:C --length 200 --speed 50 --seed 3";
+  const auto csv = temp_dir() / "fatigue.csv";
+  ASSERT_EQ(run_cli("simulate quarter-car " + road + " -o '" + csv.string() + "'").status, 0);
+  const auto imp = run_cli("impact quarter-car " + road + " --segment 0 --sn-exponent 4 --json", false);
+  ASSERT_EQ(imp.status, 0) << imp.out;
+  const auto ji = nlohmann::json::parse(imp.out);
+  const auto& tyre = ji["fatigue"]["tires"]["tire"];
+  const double duration = 200 / (50 / 3.6);
+  const auto sig = run_cli("signal '" + csv.string() + "' fatigue --column tire.force --sn-exponent 4 --n-equivalent " +
+                               std::to_string(duration) + " --json",
+                           false);
+  ASSERT_EQ(sig.status, 0) << sig.out;
+  const auto js = nlohmann::json::parse(sig.out);
+  const auto& f = js["fatigue"];
+  EXPECT_GT(tyre["cycles"].get<double>(), 10.0);
+  EXPECT_NEAR(tyre["cycles"].get<double>(), f["cycles"].get<double>(), 1.0);
+  EXPECT_NEAR(tyre["max_range_N"].get<double>() / f["max_range"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(tyre["pseudo_damage"].get<double>() / f["pseudo_damage"].get<double>(), 1.0, 1e-4);
+  EXPECT_NEAR(tyre["equivalent_range_N"].get<double>() / f["equivalent_range"].get<double>(), 1.0, 1e-3);
+  EXPECT_TRUE(ji["fatigue"]["elements"].contains("susp"));
+}
+
+TEST(CliLimits, HugeCountsAreRefusedBeforeAllocating) {
+  const auto seg = run_cli("impact quarter-car --road iso8608:C --length 100 --speed 50 --segment 1e-6");
+  EXPECT_EQ(seg.status, 2) << seg.out;
+  EXPECT_NE(seg.out.find("--segment"), std::string::npos) << seg.out;
+  const auto pts = run_cli("spectral quarter-car --road-psd iso8608:C --speed 50 --points 2e9");
+  EXPECT_EQ(pts.status, 2) << pts.out;
+  EXPECT_NE(pts.out.find("--points"), std::string::npos) << pts.out;
+  const auto frf = run_cli("frf quarter-car --input tire --channel body.az --points 2e9");
+  EXPECT_EQ(frf.status, 2) << frf.out;
+  const auto csv = temp_dir() / "small.csv";
+  std::ofstream(csv) << "t,a\n0,1\n0.01,2\n0.02,0\n0.03,1\n";
+  const auto bins = run_cli("signal '" + csv.string() + "' pdf --column a --bins 2e9");
+  EXPECT_EQ(bins.status, 2) << bins.out;
+}
+
+TEST(CliOutput, TextReportsEndWithANewline) {
+  for (const std::string args : {"modes quarter-car", "modes quarter-car --json", "frf quarter-car --input tire --channel body.az",
+                                 "frf quarter-car --input tire --channel body.az --json", "model show golden-car",
+                                 "impact quarter-car --road iso8608:C --length 100 --speed 50"}) {
+    const auto r = run_cli(args, false);
+    ASSERT_EQ(r.status, 0) << args << ": " << r.out;
+    ASSERT_FALSE(r.out.empty()) << args;
+    EXPECT_EQ(r.out.back(), '\n') << args;
+  }
+}

@@ -1,0 +1,98 @@
+// Helpers shared by the signal-toolkit verbs (verb_signal_common.hpp).
+#include "verb_signal_common.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "roughride/error.hpp"
+#include "roughride/io/atomic_file.hpp"
+#include "roughride/signal/align.hpp"
+
+namespace roughride::cli {
+
+using nlohmann::json;
+
+json stats_json(const Statistics& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"ra", s.ra},       {"rq", s.rq},
+          {"variance", s.variance}, {"std", s.std}, {"rms", s.rms}, {"skewness", s.skewness},
+          {"kurtosis", s.kurtosis}, {"min", s.min}, {"max", s.max}, {"range", s.range}};
+}
+
+void print_stats_table(const Statistics& s) {
+  const auto row = [](const char* name, double v, const char* note) {
+    std::cout << fmt::format("  {:<10} {:>14.6g}  {}\n", name, v, note);
+  };
+  row("mean", s.mean, "");
+  row("Ra", s.ra, "mean |x - mean|");
+  row("Rq (std)", s.rq, "r.m.s. deviation");
+  row("variance", s.variance, "");
+  row("RMS", s.rms, "of the raw values");
+  row("skewness", s.skewness, "Rsk");
+  row("kurtosis", s.kurtosis, "Rku, 3 for a Gaussian");
+  row("min", s.min, "");
+  row("max", s.max, "");
+  row("range", s.range, "");
+}
+
+SegmentSpec parse_segment_spec(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const std::string unit(end);
+  if (end == text.c_str() || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s"))
+    throw InputError("", 0, "--segment", fmt::format("'{}' is not a segment length (samples, or seconds as 4s)", text));
+  SegmentSpec s;
+  if (unit == "s")
+    s.seconds = v;
+  else
+    s.samples = std::size_t(std::lround(v));
+  return s;
+}
+
+std::size_t parse_segment(const std::string& text, double fs, std::size_t n) {
+  if (text.empty()) {
+    std::size_t seg = 16;
+    while (seg * 2 <= n / 8) seg *= 2;
+    return std::min(seg, n);
+  }
+  const SegmentSpec s = parse_segment_spec(text);
+  const std::size_t seg = s.seconds > 0 ? std::size_t(std::lround(s.seconds * fs)) : s.samples;
+  if (seg < 4) throw InputError("", 0, "--segment", "segment must hold at least 4 samples");
+  return std::min(seg, n);
+}
+
+std::vector<double> SignalChannel::axis() const {
+  if (abscissa == "x") return table.column("x");
+  std::vector<double> t(values.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = sampling.t0 + double(i) / sampling.fs;
+  return t;
+}
+
+SignalChannel load_channel(const std::string& file, const std::string& column, std::optional<double> rate) {
+  SignalChannel c;
+  c.table = read_csv_table(file);
+  const Abscissa a = table_abscissa(c.table, rate);
+  c.sampling = a.sampling;
+  c.abscissa = a.name;
+  c.column = column;
+  c.values = c.table.column(column);
+  return c;
+}
+
+void write_columns(const std::string& path, const std::vector<std::string>& names,
+                   const std::vector<std::span<const double>>& cols) {
+  AtomicOutputFile f(path);
+  write_csv(f.stream(), names, cols);
+  f.commit();
+  std::cerr << fmt::format("roughride: wrote {} ({} rows)\n", path, cols.empty() ? 0 : cols.front().size());
+}
+
+std::string fmt_duration(double s) {
+  if (s >= 3600 && std::fmod(s, 3600) == 0) return fmt::format("{:g} h", s / 3600);
+  if (s >= 60 && std::fmod(s, 60) == 0) return fmt::format("{:g} min", s / 60);
+  return fmt::format("{:g} s", s);
+}
+
+}  // namespace roughride::cli

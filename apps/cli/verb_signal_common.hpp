@@ -1,0 +1,103 @@
+// Pieces shared by the signal-toolkit verbs (signal, vibration, compare):
+// reading a column, writing CSV results, the Welch segment option, and the
+// `signal` operations, one function each (verb_signal_*.cpp).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "roughride/signal/statistics.hpp"
+#include "roughride/signal/timeseries.hpp"
+
+namespace roughride::cli {
+
+void register_vibration_verb(CLI::App& app);  // verb_vibration.cpp
+void register_compare_verb(CLI::App& app);    // verb_compare.cpp
+
+nlohmann::json stats_json(const Statistics& s);
+void print_stats_table(const Statistics& s);
+
+// Welch segment as "1024" (samples) or "4s" (seconds).
+struct SegmentSpec {
+  std::size_t samples = 0;
+  double seconds = 0;
+};
+SegmentSpec parse_segment_spec(const std::string& text);
+// Segment in samples at rate fs for a record of n samples; empty text gives
+// about 8 segments (≈ 15 averages with 50 % overlap), a power of two.
+std::size_t parse_segment(const std::string& text, double fs, std::size_t n);
+
+// One column of a CSV file on its abscissa: time, or distance for a file
+// with an 'x' column and no time (see table_abscissa).
+struct SignalChannel {
+  CsvTable table;
+  Sampling sampling;
+  std::string abscissa = "t";  // "t" or "x": the name output files give it
+  std::string column;
+  std::vector<double> values;
+  std::vector<double> axis() const;  // the abscissa of every sample
+};
+SignalChannel load_channel(const std::string& file, const std::string& column, std::optional<double> rate);
+
+// Writes columns as CSV, whole or not at all, and says so on stderr.
+void write_columns(const std::string& path, const std::vector<std::string>& names,
+                   const std::vector<std::span<const double>>& cols);
+std::string fmt_duration(double s);
+
+struct SignalOptions {
+  std::string file, column, operation = "stats", output;
+  std::optional<double> rate;
+  bool json = false;
+  // pre-processing
+  bool detrend = false;
+  std::optional<double> lowpass, highpass;
+  std::string bandpass;
+  int order = 4;
+  // operations
+  std::string segment;
+  std::size_t pad = 0, bins = 0, window = 11;
+  int poly = 3, deriv = 0;
+  double drift_hz = 0.1;
+  int drift_order = 2;
+  std::optional<double> to_rate;
+  std::string marks, runs, band = "0.5:80";
+  int degree = 2;
+  double dx = 0, step = 0;
+  std::string align;  // "": the file's abscissa (t, or x for a distance-domain file)
+  double sn_exponent = 3, hysteresis = 0, n_equivalent = 0;
+};
+
+// What every operation works on: the pre-processed signal and the JSON
+// object it adds its results to.
+struct SignalRun {
+  const SignalOptions& o;
+  const SignalChannel& ch;
+  std::vector<double> x;  // after --detrend and the filters
+  std::vector<double> t;  // abscissa of each sample
+  double fs = 0;          // samples per s (or per m)
+  std::size_t n = 0;
+  bool human = true;      // print the text report
+  bool any_filter = false;
+  nlohmann::json& j;
+};
+
+// verb_signal_spectra.cpp
+void signal_stats(SignalRun& r);     // stats, filter
+void signal_pdf(SignalRun& r);
+void signal_spectrum(SignalRun& r);  // psd, periodogram, spectrum
+void signal_bands(SignalRun& r);
+// verb_signal_transform.cpp
+void signal_smooth(SignalRun& r);
+void signal_integrate(SignalRun& r);
+void signal_resample(SignalRun& r);
+void signal_distance(SignalRun& r);
+void signal_average(SignalRun& r);
+void signal_fatigue(SignalRun& r);
+
+}  // namespace roughride::cli
