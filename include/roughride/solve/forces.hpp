@@ -26,6 +26,9 @@ struct Workspace {
   Eigen::VectorXd state;                                            // y at the latest output sample (the
                                                                     // recorder sets it; not per step)
   Eigen::VectorXd generalized_force;                                // N
+  // Which slope a tyre exactly on a road knot reads: +1 the interval after
+  // it, −1 the one before (the end stages of a solver step landing on it).
+  int knot_side = +1;
   Eigen::VectorXd acceleration;                                     // z'', m/s²
   // Tangents (compute_jacobian only): per element ∂F/∂d, ∂F/∂v; per tyre
   // ∂N/∂h, ∂N/∂h'; and the assembled n × n stiffness and damping.

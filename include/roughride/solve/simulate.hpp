@@ -38,8 +38,9 @@ struct SimulationOptions {
   double distance = 0;    // m to travel; 0 = the profile length
   double step = 0;        // s, rk4 step (0 = the largest step ≤ 1/rate and ≤ one road sample interval)
   bool fixed_step = false;  // dopri5 with a constant `step` and no error control (convergence tests)
-  double max_step = 0;    // s, adaptive step limit; 0 = the time to travel one road sample interval,
-                          // so no road feature is stepped over
+  double max_step = 0;    // s, adaptive step limit; 0 = none for dopri5 (its steps end on every road knot,
+                          // so no road feature is stepped over), the larger of one road sample interval and
+                          // the output interval for the implicit solver
   std::vector<int> channels;      // indices into Model::channels; empty = all
   Eigen::VectorXd initial_offset;  // independent coordinates added to static equilibrium at t = 0 (free-decay tests)
 };

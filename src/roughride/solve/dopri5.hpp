@@ -47,14 +47,22 @@ class Dopri5 {
 
   // One accepted adaptive step (rejections happen inside). Returns false when
   // the step size underflows (divergence or extreme stiffness).
+  // One adaptive step that ends at `barrier` if it would cross it (a road
+  // knot, where the input's slope jumps: a step across it would be
+  // rejected, as the error estimate assumes a smooth right-hand side).
   template <class F>
-  bool step(F& f) {
+  bool step(F& f, double barrier = std::numeric_limits<double>::infinity()) {
     const double threshold = atol_ / rtol_;
     bool failed_before = false;
     for (;;) {
       const double remaining = t_end_ - t_;
       double h = std::min(h_, max_step_);
       if (1.1 * h >= remaining) h = remaining;
+      bool clipped = false;
+      if (barrier < t_end_ && t_ + h > barrier) {
+        h = barrier - t_;
+        clipped = true;
+      }
       stages(f, h);
       double err = 0;
       for (int i = 0; i < n_; ++i) {
@@ -66,12 +74,17 @@ class Dopri5 {
       if (!std::isfinite(err)) err = std::numeric_limits<double>::infinity();
       if (err <= rtol_) {
         accept(h);
+        const double proposed = h_;
         if (!failed_before) {
           const double temp = 1.25 * std::pow(err / rtol_, 0.2);
           h_ = temp > 0.2 ? h / temp : 5.0 * h;
         } else {
           h_ = h;
         }
+        // A step shortened to land on a barrier says nothing against the
+        // step size the controller had chosen.
+        if (clipped && !failed_before) h_ = std::max(h_, proposed);
+        landed_ = clipped;
         h_ = std::min(h_, max_step_);
         return true;
       }
@@ -87,6 +100,18 @@ class Dopri5 {
   }
 
   // Dense output at t in [t_prev, t] of the last step.
+  // Whether the last accepted step was shortened to end on its barrier.
+  bool landed_on_barrier() const { return landed_; }
+
+  // Evaluates the derivative at the current point afresh (instead of the
+  // last step's final stage): after landing on a knot of the input, where
+  // the right-hand side jumps, the next step starts on the knot's far side.
+  template <class F>
+  void refresh_derivative(F& f) {
+    f(t_, y_.data(), k_.col(0).data());
+    ++evaluations_;
+  }
+
   void interpolate(double t, double* out) const {
     const double theta = (t - t_prev_) / h_last_;
     const double theta1 = 1.0 - theta;
@@ -158,6 +183,7 @@ class Dopri5 {
   Eigen::MatrixXd k_;      // stages, one column each
   Eigen::MatrixXd rcont_;  // dense-output coefficients
   long steps_ = 0, rejected_ = 0, evaluations_ = 0;
+  bool landed_ = false;
 };
 
 // Classical fourth-order Runge–Kutta with a fixed step; cubic Hermite

@@ -48,7 +48,8 @@ void sample_road(const Model& model, const RoadContact& contact, double speed, d
   if (!contact.road) return;  // flat: the workspace's zeros
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Eigen::Index k = Eigen::Index(i);
-    const RoadPoint p = sample_track(*contact.road, contact.tire_track[i], distance - model.tires[i].offset);
+    const RoadPoint p =
+        sample_track(*contact.road, contact.tire_track[i], distance - model.tires[i].offset, ws.knot_side);
     ws.road_elevation[k] = p.elevation - contact.reference_elevation;
     ws.road_slope[k] = p.slope;
     ws.road_rate[k] = p.slope * speed;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "dopri5.hpp"
@@ -140,6 +141,27 @@ void check_state(const Eigen::VectorXd& y, int n, double t, double bound) {
         "unstable or too stiff for the step size", t, bound));
 }
 
+// The next instant after t at which a tyre reaches a knot of its road
+// profile (where the piecewise-linear input's slope jumps), at constant
+// speed, from the travelled distance x at t (tyre i is at x − offset_i).
+// Knots closer than 1e-6 of an interval count as reached: tyres whose
+// offsets differ from a whole number of intervals only by rounding share
+// their knots instead of forcing vanishing steps.
+double next_road_knot(const Model& model, const RoadContact& contact, double speed, double t, double x) {
+  if (!contact.road) return std::numeric_limits<double>::infinity();
+  const double dx = contact.road->dx, length = contact.road->length();
+  double next = std::numeric_limits<double>::infinity();
+  for (const Tire& tire : model.tires) {
+    const double s = x - tire.offset;
+    double knot;
+    if (s < -1e-6 * dx) knot = 0.0;
+    else if (s >= length - 1e-6 * dx) continue;
+    else knot = (std::floor(s / dx + 1e-6) + 1.0) * dx;
+    next = std::min(next, t + (knot - s) / speed);
+  }
+  return next;
+}
+
 double divergence_bound(const RoadContact& contact) {
   double span = 0;
   if (contact.road)
@@ -230,13 +252,22 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   summary.duration = duration;
 
   const int n = model.dof();
+  const int distance_index = model.state_size() - 1;
   Eigen::VectorXd y0 = Eigen::VectorXd::Zero(model.state_size());
   y0.head(n) = st.z;
   if (opt.initial_offset.size() == n) y0.head(n) += opt.initial_offset;
   y0.segment(2 * n, model.internal_states) = st.internal;
 
+  // Step limits. dopri5 ends a step on every road knot (it never steps over
+  // a road feature, and never has a step rejected for the slope's jump), so
+  // it needs no other limit; CVODE (which would restart at every stop) takes
+  // the output interval as its largest step and resolves the input by its
+  // error control.
   const double road_step = road ? road->dx / opt.speed : duration / 10.0;
-  const double max_step = opt.max_step > 0 ? opt.max_step : std::min(road_step, duration / 10.0);
+  const double output_interval = 1.0 / opt.rate;
+  const double max_step = opt.max_step > 0 ? opt.max_step : duration / 10.0;
+  const double implicit_max_step =
+      opt.max_step > 0 ? opt.max_step : std::min(std::max(road_step, output_interval), duration / 10.0);
   const std::size_t samples = std::size_t(std::floor(duration * opt.rate + 1e-9)) + 1;
   const auto output_time = [&](std::size_t k) { return std::min(double(k) / opt.rate, duration); };
 
@@ -249,16 +280,24 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
     case SolverKind::dopri5: {
       detail::Dopri5 integrator(model.state_size(), opt.rtol, opt.atol, max_step);
       integrator.start(rhs, 0.0, y0, duration);
-      const double h_fixed = opt.step > 0 ? opt.step : max_step;
+      const double h_fixed = opt.step > 0 ? opt.step : std::min(road_step, max_step);
       for (std::size_t k = 1; k < samples; ++k) {
         const double tk = output_time(k);
         while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
           if (opt.fixed_step) {
             integrator.fixed_step(rhs, std::min(h_fixed, duration - integrator.t()));
-          } else if (!integrator.step(rhs)) {
-            throw NumericalError(fmt::format(
-                "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
-                "(try --solver implicit)", integrator.t()));
+          } else {
+            // Steps end on road knots; their last stages read the slope
+            // before the knot, the next step starts with the slope after it.
+            const double knot = next_road_knot(model, contact, opt.speed, integrator.t(), integrator.y()[distance_index]);
+            ws.knot_side = -1;
+            const bool ok = integrator.step(rhs, knot);
+            ws.knot_side = +1;
+            if (!ok)
+              throw NumericalError(fmt::format(
+                  "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
+                  "(try --solver implicit)", integrator.t()));
+            if (integrator.landed_on_barrier()) integrator.refresh_derivative(rhs);
           }
           check_state(integrator.y(), n, integrator.t(), bound);
         }
@@ -311,13 +350,30 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       run.ls = SUNLinSol_Dense(run.y, run.a, run.ctx);
       check_cvode(CVodeSetLinearSolver(run.mem, run.ls, run.a), "CVodeSetLinearSolver", data);
       check_cvode(CVodeSetJacFn(run.mem, cvode_jacobian), "CVodeSetJacFn", data);
-      check_cvode(CVodeSetMaxStep(run.mem, max_step), "CVodeSetMaxStep", data);
+      check_cvode(CVodeSetMaxStep(run.mem, implicit_max_step), "CVodeSetMaxStep", data);
       check_cvode(CVodeSetStopTime(run.mem, duration), "CVodeSetStopTime", data);
       check_cvode(CVodeSetMaxNumSteps(run.mem, 100000000L), "CVodeSetMaxNumSteps", data);
+      // Road knots are stop times: no BDF step spans a jump of the input's
+      // slope (that would fail the error test at every knot), and the
+      // solver's history carries on across them (no restart).
+      sunrealtype t_reached = 0;
+      double stop = -1;
       for (std::size_t k = 1; k < samples; ++k) {
         const double tk = output_time(k);
-        sunrealtype t_reached = 0;
-        check_cvode(CVode(run.mem, tk, run.y, &t_reached, CV_NORMAL), "CVode", data);
+        while (t_reached < tk * (1 - 1e-14) - 1e-15) {
+          if (stop <= t_reached) {
+            stop = std::min(duration, next_road_knot(model, contact, opt.speed, t_reached,
+                                                     N_VGetArrayPointer(run.y)[distance_index]));
+            check_cvode(CVodeSetStopTime(run.mem, stop), "CVodeSetStopTime", data);
+          }
+          ws.knot_side = -1;  // evaluations on the stop time read the slope before it
+          const int flag = CVode(run.mem, tk, run.y, &t_reached, CV_NORMAL);
+          ws.knot_side = +1;
+          check_cvode(flag, "CVode", data);
+          if (flag != CV_TSTOP_RETURN) break;
+        }
+        if (t_reached < tk * (1 - 1e-14) - 1e-15 || t_reached > tk * (1 + 1e-14) + 1e-15)
+          check_cvode(CVodeGetDky(run.mem, tk, 0, run.y), "CVodeGetDky", data);
         Eigen::Map<const Eigen::VectorXd> yk(N_VGetArrayPointer(run.y), size);
         check_state(yk, n, tk, bound);
         recorder.record(tk, yk.data());
