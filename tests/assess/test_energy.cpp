@@ -5,6 +5,8 @@
 
 #include "roughride/assess/energy.hpp"
 #include "roughride/error.hpp"
+#include "roughride/solve/simulate.hpp"
+#include "test_util.hpp"
 
 using namespace roughride;
 
@@ -53,18 +55,38 @@ TEST(Energy, TrapezoidMatchesAnalyticIntegralAndConvergesSecondOrder) {
   }
 }
 
-TEST(Energy, CoulombFrictionDissipatesF0TimesMeanSpeed) {
-  // Friction F = F0·sign(v), v = V·sin: mean power F0·2V/π.
-  const double F0 = 2000, V = 0.1;
-  const int per = 4000, periods = 3;
-  const double dt = 1e-3;
-  std::vector<double> v(std::size_t(per) * periods + 1), F(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    v[i] = V * std::sin(2 * M_PI * double(i) / per);
-    F[i] = v[i] > 0 ? F0 : (v[i] < 0 ? -F0 : 0.0);
-  }
-  const auto r = dissipation(F, v, dt);
-  EXPECT_NEAR(r.mean_power_W, F0 * 2 * V / M_PI, 1e-5 * F0 * V);
+TEST(Energy, FrictionElementInSimulationDissipatesF0TimesMeanSpeed) {
+  // A friction element (the engine's law, not a hand-made sign(v)) between
+  // ground and a 20 kg body that a stiff tyre drives sinusoidally over a sine
+  // road, v ≈ V·sin: the assessment of its force and rate signals gives the
+  // mean power F0·mean|v| = F0·2V/π of Coulomb friction.
+  const Model m = test::model_from_yaml(R"(
+name: driven-friction
+bodies:
+  body: {mass: 20, position: [0, 0, 0.5], dofs: [z]}
+points:
+  p: {body: body, position: [0, 0, 0.5]}
+elements:
+  friction: {type: friction, from: p, to: ground, axis: z, force: 50, velocity_band: 1.0e-3}
+tires:
+  tyre: {point: p, stiffness: 1.0e7, damping: 20000}
+channels:
+  F: {quantity: force, element: friction}
+  v: {quantity: deflection_rate, element: friction}
+)");
+  const double F0 = 50, amp = 0.01, wavelength = 10, speed = 10;  // 1 Hz, V = 2π·0.01 m/s
+  const RoadProfile road = test::make_road(60, 0.01, [&](double s) { return amp * std::sin(2 * M_PI * s / wavelength); });
+  SimulationOptions opt;
+  opt.speed = speed, opt.rate = 2000, opt.rtol = 1e-7, opt.atol = 1e-10, opt.duration = 5.0;
+  std::vector<double> F, v;
+  simulate(m, &road, opt, [&](double t, double, std::span<const double> y) {
+    if (t >= 1.0 && t <= 5.0) F.push_back(y[0]), v.push_back(y[1]);  // four whole cycles after the start
+  });
+  double mean_abs_v = 0;
+  for (double x : v) mean_abs_v += std::abs(x) / double(v.size());
+  const auto r = dissipation(F, v, 1.0 / opt.rate, speed);
+  EXPECT_NEAR(r.mean_power_W, F0 * mean_abs_v, 2e-3 * F0 * mean_abs_v);
+  EXPECT_NEAR(r.mean_power_W, F0 * 2 * (2 * M_PI * amp) / M_PI, 0.01 * F0 * 2 * (2 * M_PI * amp) / M_PI);
 }
 
 TEST(Energy, SpringForceStoresButDoesNotDissipate) {

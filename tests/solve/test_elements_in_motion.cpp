@@ -1,6 +1,6 @@
 // Every element law and the joints in a time-domain simulation, each against
 // an independent result: a hand-built state-space solution (series
-// spring–damper, pinned bodies), closed-form free decay (curve tables,
+// spring–damper; pinned bodies in test_joints.cpp), closed-form free decay (curve tables,
 // rotational elements), the closed-form period of a piecewise-linear
 // oscillator (bump stop), and the energy balance (nonlinear curves).
 #include <gtest/gtest.h>
@@ -214,56 +214,6 @@ channels:
   EXPECT_LT(worst, 1e-6 * th0);
   // Moment at t = 0 (at rest, θ0): k·θ0 in magnitude.
   EXPECT_NEAR(std::abs(tr.y[0][1]), k * th0, 1e-9 * k * th0);
-}
-
-// Two bodies joined by a pin, undamped, released from a deflected shape:
-// the hand-derived modal superposition in (zA, θA, θB), zB eliminated.
-TEST(ElementsInMotion, PinnedBodiesFollowTheHandModalSolution) {
-  const Model model = test::model_from_yaml(R"(
-name: pinned-pair
-gravity: 0
-parameters: {m1: 1000, I1: 900, m2: 400, I2: 300, k: 50000, k2: 30000, xp: -1.8, xb: -3.0, xr: -4.2, a: 1.2}
-bodies:
-  A: {mass: m1, inertia: {pitch: I1}, position: [0, 0, 1], dofs: [z, pitch]}
-  B: {mass: m2, inertia: {pitch: I2}, position: [xb, 0, 1], dofs: [z, pitch]}
-points:
-  front: {body: A, position: [a, 0, 1]}
-  rear:  {body: A, position: [-a, 0, 1]}
-  pin:   {body: A, position: [xp, 0, 1]}
-  tail:  {body: B, position: [xr, 0, 1]}
-elements:
-  kf: {type: spring, from: front, to: ground, axis: z, stiffness: k}
-  kr: {type: spring, from: rear, to: ground, axis: z, stiffness: k}
-  kb: {type: spring, from: tail, to: ground, axis: z, stiffness: k2}
-joints:
-  hinge: {type: pin, bodies: [A, B], at: pin}
-channels:
-  zA: {quantity: displacement, body: A, dof: z}
-  thA: {quantity: displacement, body: A, dof: pitch}
-  thB: {quantity: displacement, body: B, dof: pitch}
-  zB: {quantity: displacement, body: B, dof: z}
-)");
-  ASSERT_EQ(model.dof_names, (std::vector<std::string>{"A.z", "A.pitch", "B.pitch"}));
-  const double m1 = 1000, I1 = 900, m2 = 400, I2 = 300, k = 50000, k2 = 30000, xp = -1.8, xb = -3.0, xr = -4.2, a = 1.2;
-  const Eigen::Vector3d u(1, xp, -(xp - xb));  // zB = u·q
-  Eigen::Matrix3d mass = Eigen::Vector3d(m1, I1, I2).asDiagonal();
-  mass += m2 * u * u.transpose();
-  const Eigen::Vector3d rf(1, a, 0), rr(1, -a, 0), rt = u + Eigen::Vector3d(0, 0, xr - xb);
-  const Eigen::Matrix3d stiff = k * rf * rf.transpose() + k * rr * rr.transpose() + k2 * rt * rt.transpose();
-  Eigen::Matrix<double, 6, 6> a6 = Eigen::Matrix<double, 6, 6>::Zero();
-  a6.block<3, 3>(0, 3).setIdentity();
-  a6.block<3, 3>(3, 0) = -mass.inverse() * stiff;
-  const Eigen::Vector3d q0(0.01, -0.004, 0.006);
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
-  x0.head(3) = q0;
-  const Trace tr = run(model, q0, 2.0);
-  double worst = 0;
-  for (std::size_t i = 0; i < tr.t.size(); ++i) {
-    const Eigen::VectorXd x = propagate(a6, x0, tr.t[i]);
-    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(tr.y[i][std::size_t(j)] - x[j]));
-    worst = std::max(worst, std::abs(tr.y[i][3] - u.dot(x.head(3))));  // the eliminated body follows the pin
-  }
-  EXPECT_LT(worst, 1e-8);
 }
 
 // Two bodies welded by a rigid joint ring as one body of their combined

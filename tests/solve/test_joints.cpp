@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "roughride/solve/modal.hpp"
+#include "roughride/solve/simulate.hpp"
 #include "roughride/solve/static.hpp"
 #include "test_util.hpp"
 
@@ -55,4 +56,40 @@ TEST(Joints, PinnedPairMatchesHandDerivation) {
   const Eigen::Vector3d gravity = -g * (m1 * Eigen::Vector3d(1, 0, 0) + m2 * u);
   const Eigen::Vector3d q = stiff.ldlt().solve(gravity);
   EXPECT_NEAR((m.static_state.z - q).norm(), 0.0, 1e-12);
+}
+
+// The same pair in motion, undamped, released from a deflected shape about
+// its equilibrium: the hand-derived modal superposition in (zA, θA, θB), and
+// the eliminated zB following the pin.
+TEST(Joints, PinnedPairInMotionFollowsTheHandModalSolution) {
+  const Model m = test::model_from_yaml(std::string(kPinned) + R"(
+channels:
+  zA: {quantity: displacement, body: A, dof: z}
+  thA: {quantity: displacement, body: A, dof: pitch}
+  thB: {quantity: displacement, body: B, dof: pitch}
+  zB: {quantity: displacement, body: B, dof: z}
+)");
+  const double m1 = 1000, I1 = 900, m2 = 400, I2 = 300, k = 50000, k2 = 30000, xp = -1.8, xb = -3.0, xr = -4.2, a = 1.2;
+  const Eigen::Vector3d u(1, xp, -(xp - xb));  // zB = u·q
+  Eigen::Matrix3d mass = Eigen::Vector3d(m1, I1, I2).asDiagonal();
+  mass += m2 * u * u.transpose();
+  const Eigen::Vector3d rf(1, a, 0), rr(1, -a, 0), rt = u + Eigen::Vector3d(0, 0, xr - xb);
+  const Eigen::Matrix3d stiff = k * rf * rf.transpose() + k * rr * rr.transpose() + k2 * rt * rt.transpose();
+  // Undamped modes: q(t) = Φ·cos(ωt)·Φᵀ·M·q0 with Φᵀ·M·Φ = I.
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> hand(stiff, mass);
+  const Eigen::Matrix3d phi = hand.eigenvectors();
+  const Eigen::Vector3d q0(0.01, -0.004, 0.006);
+  const Eigen::Vector3d modal0 = phi.transpose() * mass * q0;
+  SimulationOptions opt;
+  opt.speed = 1, opt.duration = 2.0, opt.rate = 1000, opt.rtol = 1e-9, opt.atol = 1e-12;
+  opt.initial_offset = q0;
+  double worst = 0;
+  simulate(m, nullptr, opt, [&](double t, double, std::span<const double> y) {
+    Eigen::Vector3d modal;
+    for (int i = 0; i < 3; ++i) modal[i] = modal0[i] * std::cos(std::sqrt(hand.eigenvalues()[i]) * t);
+    const Eigen::Vector3d q = phi * modal;
+    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(y[std::size_t(j)] - q[j]));
+    worst = std::max(worst, std::abs(y[3] - u.dot(q)));
+  });
+  EXPECT_LT(worst, 1e-8);
 }
