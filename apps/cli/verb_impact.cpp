@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli_common.hpp"
-#include "roughride/assess/impact.hpp"
+#include "roughride/study/impact.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/load.hpp"
 

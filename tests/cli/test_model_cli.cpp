@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "roughride/model/model.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

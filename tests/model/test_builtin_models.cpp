@@ -11,7 +11,7 @@
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/linearize.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 using namespace roughride;
 

@@ -11,7 +11,7 @@
 #include "roughride/error.hpp"
 #include "roughride/model/description.hpp"
 #include "roughride/model/model.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 using namespace roughride;
 

@@ -6,7 +6,7 @@
 
 #include "roughride/solve/modal.hpp"
 #include "roughride/solve/simulate.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;

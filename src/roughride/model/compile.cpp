@@ -10,7 +10,7 @@
 #include "roughride/error.hpp"
 #include "roughride/model/element_law.hpp"
 #include "roughride/model/model.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 namespace roughride {
 

@@ -15,7 +15,7 @@
 #include "dopri5.hpp"
 #include "roughride/error.hpp"
 #include "roughride/solve/forces.hpp"
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 namespace roughride {
 

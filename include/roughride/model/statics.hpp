@@ -1,6 +1,9 @@
 // Static equilibrium: the deflections under gravity, found by Newton's method
 // on the element and tyre force laws (dampers, series elements and friction
-// carry no static load).
+// carry no static load). It lives in the model room: the equilibrium is the
+// compiled model's reference state (compile_model stores it), built from the
+// same laws as everything else; simulations re-solve it on the road under
+// the tyres at t = 0.
 #pragma once
 
 #include <Eigen/Core>

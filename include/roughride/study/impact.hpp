@@ -2,6 +2,11 @@
 // road, then judge the run per road segment and in total — road IRI, seat
 // vibration (ISO 2631-1 a_w, VDV, A(8), EU 2002/44/EC, comfort), safety (DLC,
 // lift-off), road damage (fourth-power law) and energy dissipated.
+//
+// A study is orchestration: it runs the solver and feeds the pure
+// assessments of assess/ (signals in, numbers out) sample by sample. This is
+// the one place where simulation and assessment meet; assess/ never calls a
+// solver, so the same assessments judge measured records.
 #pragma once
 
 #include <functional>

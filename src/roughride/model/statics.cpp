@@ -1,4 +1,4 @@
-#include "roughride/solve/static.hpp"
+#include "roughride/model/statics.hpp"
 
 #include <Eigen/Dense>
 #include <fmt/format.h>

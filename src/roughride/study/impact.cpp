@@ -1,4 +1,4 @@
-#include "roughride/assess/impact.hpp"
+#include "roughride/study/impact.hpp"
 
 #include <fmt/format.h>
 

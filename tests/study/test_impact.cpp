@@ -8,7 +8,7 @@
 #include <cmath>
 #include <complex>
 
-#include "roughride/assess/impact.hpp"
+#include "roughride/study/impact.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/road/psd.hpp"
