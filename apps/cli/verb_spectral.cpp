@@ -203,8 +203,7 @@ void register_spectral(CLI::App& app) {
     for (const LoadCase& lc : cases) {
       auto overrides = sets;
       for (const auto& kv : lc.set) overrides.push_back(kv);
-      const ModelDescription desc = load_model_description(a->model, overrides);
-      models.push_back(compile_model(desc));
+      models.push_back(load_model(a->model, overrides));
       const Model& model = models.back();
       if (!first_model) first_model = &model;
 
@@ -212,7 +211,7 @@ void register_spectral(CLI::App& app) {
       for (const Tire& t : model.tires) (t.track == "right" ? any_right : any_left) = true;
       two = any_left && any_right;
       double width = a->track_width;
-      if (!(width > 0)) width = model_track_width(desc);
+      if (!(width > 0)) width = model_track_width(model);
       if (!(width > 0)) width = 1.8;
       road.coherence = parse_coherence(a->coherence, width);
       if (!two && a->coherence != "none" && &lc == &cases.front())
@@ -224,7 +223,7 @@ void register_spectral(CLI::App& app) {
       opt.f_max = f_max;
       opt.points = check_points(a->points);
       for (const auto& name : split_list(a->channels)) opt.channels.push_back(find_channel_or_throw(model, name, "--channels"));
-      opt.weightings = acceleration_weightings(model, &desc);
+      opt.weightings = acceleration_weightings(model);
       if (a->seat == "none") opt.seat_channel = -2;
       else if (!a->seat.empty()) opt.seat_channel = find_channel_or_throw(model, a->seat, "--seat");
       opt.keep_psd = !a->output.empty();

@@ -348,13 +348,13 @@ TEST(Spectral, TrackCoherenceMatchesHandCalculation) {
     const double hsh = (h.row(bounce) * s * h.row(bounce).adjoint())(0, 0).real();
     EXPECT_NEAR(hsh, eb, 1e-9 * eb);
   }
-  // Weightings from the description: vertical Wk, lateral Wd, roll We.
-  const ModelDescription d = parse_model(kRollAxle, "test.yaml");
-  const auto w = acceleration_weightings(m, &d);
+  // Weightings from the compiled channels' directions: vertical Wk, lateral
+  // Wd, roll We; the track width from the compiled tyre positions.
+  const auto w = acceleration_weightings(m);
   EXPECT_EQ(w[std::size_t(bounce)], Weighting::Wk);
   EXPECT_EQ(w[std::size_t(roll)], Weighting::We);
   EXPECT_EQ(w[std::size_t(m.find_channel("cg.ay"))], Weighting::Wd);
-  EXPECT_NEAR(model_track_width(d), 1.6, 1e-12);
+  EXPECT_NEAR(model_track_width(m), 1.6, 1e-12);
 }
 
 // The same wheelbase delays on one track: a two-axle road input matrix is

@@ -51,6 +51,7 @@ struct Tire {
   double damping = 0;    // N·s/m
   double offset = 0;     // m behind the front-most tyre (sets its input delay)
   std::string track;     // "left", "right" or "" (the only/first track)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, the wheel point in the vehicle frame (y: lateral)
 };
 
 enum class ChannelSource : std::uint8_t { kinematic, element, tire, total_tire };
@@ -61,6 +62,12 @@ struct Channel {
   ChannelSource source = ChannelSource::kinematic;
   int index = -1;  // kinematic: row of Model::kinematic_rows; element/tire: its index
   std::string unit;
+  // Kinematic channels: the measured direction in the vehicle frame, a unit
+  // vector (a point's axis, a body translation's axis, or a rotation's axis
+  // with `rotational`); zero for element and tyre channels. What the ISO
+  // 2631-1 weighting of an acceleration channel is chosen from.
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  bool rotational = false;
 };
 
 // Static equilibrium under gravity on a road of given elevation under each tyre.

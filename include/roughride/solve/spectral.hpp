@@ -170,18 +170,16 @@ SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, con
                                  const RoadInput& road, const SpectralOptions& options);
 
 // ISO 2631-1 weighting per channel: acceleration channels only; Wk for
-// vertical (z) translation, Wd for x/y, We for rotations. With the model
-// description the direction comes from the channel's axis or DOF; without it,
-// from the name (".ax"/".ay" → Wd) and unit ("rad…" → We), else Wk.
-std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model,
-                                                              const ModelDescription* description = nullptr);
+// vertical (z) translation, Wd for x/y, We for rotations, from the direction
+// the compiled channel measures (Channel::axis, Channel::rotational).
+std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model);
 // The automatic seat channel: the first Wk-weighted channel whose name starts
 // with "seat", else the first Wk-weighted channel; -1 if none.
 int seat_channel(const Model& model, const std::vector<std::optional<Weighting>>& weightings);
 
 // Lateral distance (m) between the model's left and right tyres (mean over
-// tyre pairs), 0 for a one-track model.
-double model_track_width(const ModelDescription& description);
+// tyre pairs, from the compiled tyre positions), 0 for a one-track model.
+double model_track_width(const Model& model);
 
 // ---- Single frequency response function ------------------------------------------
 

@@ -334,6 +334,7 @@ class Compiler {
       tire.stiffness = t.stiffness;
       tire.damping = t.damping;
       tire.track = t.track;
+      tire.position = point_position_[std::size_t(p)];
       m_.tires.push_back(tire);
       m_.tire_names.push_back(t.name);
       xs.push_back(point_position_[std::size_t(p)].x());
@@ -366,6 +367,7 @@ class Compiler {
         const int p = point_of(c.point, c.where, c.where.field + ".point", false);
         ch.source = ChannelSource::kinematic;
         ch.index = int(rows.size());
+        ch.axis = c.axis.normalized();
         rows.push_back(c.axis.transpose() * point_jacobian(p) * m_.coordinate_map);
       } else if (!c.body.empty()) {
         const int b = body_of(c.body, c.where, c.where.field + ".body", false);
@@ -374,6 +376,8 @@ class Compiler {
           fail(c.where, c.where.field + ".dof", fmt::format("body '{}' has no active DOF '{}'", c.body, dof_name(c.dof)));
         Eigen::RowVectorXd unit = Eigen::RowVectorXd::Zero(nf_);
         unit[col] = 1.0;
+        ch.rotational = rotation;
+        ch.axis = rotation ? rotation_axis(c.dof) : Eigen::Vector3d::Unit(int(c.dof));
         ch.source = ChannelSource::kinematic;
         ch.index = int(rows.size());
         rows.push_back(unit * m_.coordinate_map);

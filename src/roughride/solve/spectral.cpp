@@ -237,30 +237,14 @@ Eigen::MatrixXcd road_input_spectrum(const Model& model, const RoadInput& road, 
 
 // ---- Channel helpers ------------------------------------------------------------
 
-std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model, const ModelDescription* description) {
+std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model) {
   std::vector<std::optional<Weighting>> out(model.channels.size());
   for (std::size_t i = 0; i < model.channels.size(); ++i) {
     const Channel& ch = model.channels[i];
     if (ch.quantity != ChannelQuantity::acceleration) continue;
-    const ChannelDesc* cd = nullptr;
-    if (description)
-      for (const ChannelDesc& c : description->channels)
-        if (c.name == ch.name) cd = &c;
-    if (cd && !cd->body.empty()) {
-      const int d = int(cd->dof);
-      out[i] = d >= 3 ? Weighting::We : d == int(Dof::z) ? Weighting::Wk : Weighting::Wd;
-    } else if (cd && !cd->point.empty()) {
-      const Eigen::Vector3d a = cd->axis.cwiseAbs();
-      out[i] = a.z() >= std::max(a.x(), a.y()) ? Weighting::Wk : Weighting::Wd;
-    } else {
-      const auto ends = [&](const char* s) {
-        const std::string suf(s);
-        return ch.name.size() >= suf.size() && ch.name.compare(ch.name.size() - suf.size(), suf.size(), suf) == 0;
-      };
-      if (ch.unit.rfind("rad", 0) == 0) out[i] = Weighting::We;
-      else if (ends(".ax") || ends(".ay")) out[i] = Weighting::Wd;
-      else out[i] = Weighting::Wk;
-    }
+    const Eigen::Vector3d a = ch.axis.cwiseAbs();
+    if (ch.rotational) out[i] = Weighting::We;
+    else out[i] = a.z() >= std::max(a.x(), a.y()) ? Weighting::Wk : Weighting::Wd;
   }
   return out;
 }
@@ -275,14 +259,12 @@ int seat_channel(const Model& model, const std::vector<std::optional<Weighting>>
   return first;
 }
 
-double model_track_width(const ModelDescription& d) {
+double model_track_width(const Model& model) {
   double yl = 0, yr = 0;
   int nl = 0, nr = 0;
-  for (const TireDesc& t : d.tires) {
-    const auto p = std::find_if(d.points.begin(), d.points.end(), [&](const PointDesc& pd) { return pd.name == t.point; });
-    if (p == d.points.end()) continue;
-    if (t.track == "right") yr += p->position.y(), ++nr;
-    else if (t.track == "left") yl += p->position.y(), ++nl;
+  for (const Tire& t : model.tires) {
+    if (t.track == "right") yr += t.position.y(), ++nr;
+    else if (t.track == "left") yl += t.position.y(), ++nl;
   }
   if (!nl || !nr) return 0.0;
   return std::abs(yl / nl - yr / nr);
