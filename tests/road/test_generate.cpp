@@ -7,6 +7,7 @@
 #include <random>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
@@ -276,4 +277,46 @@ TEST(RoadGenerate, MalformedSpecs) {
   EXPECT_EQ(iso8608_class(256e-6), 'C');
   EXPECT_EQ(iso8608_class(131072e-6), 'H');
   EXPECT_DOUBLE_EQ(iso8608_class_mean('H'), 262144e-6);
+}
+
+// ---- Bounded work from small arguments (issue 8 §7) ----
+
+TEST(RoadGenerate, TinyMarkerSpacingIsRefusedNotAHang) {
+  RoadProfile road = flat_profile(100, 0.05, 1);
+  try {
+    apply_feature(road, parse_feature("markers:from=0,every=1e-9,height=0.01,length=1e-10"));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "every");
+  }
+  // A realistic spacing still works.
+  apply_feature(road, parse_feature("markers:from=10,every=2,height=0.01,length=0.1,count=3"));
+}
+
+TEST(RoadGenerate, HugeLeadInIsRefusedBeforeAllocating) {
+  RoadLoadOptions o;
+  o.add_features = {"leadin:length=1e9"};
+  try {
+    load_road("flat", o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "length");
+    EXPECT_NE(std::string(e.what()).find("ROUGHRIDE_MAX_SAMPLES"), std::string::npos) << e.what();
+  }
+  RoadProfile road = flat_profile(10, 0.05, 1);
+  EXPECT_THROW(add_lead_out(road, 1e300, 0), InputError);
+}
+
+TEST(RoadGenerate, SampleLimitIsSettable) {
+  set_max_samples(1000);
+  EXPECT_THROW(flat_profile(100, 0.05, 1), InputError);  // 2001 samples
+  EXPECT_NO_THROW(flat_profile(10, 0.05, 1));
+  set_max_samples(0);  // back to the default
+  EXPECT_EQ(max_samples(), kDefaultMaxSamples);
+  EXPECT_NO_THROW(flat_profile(100, 0.05, 1));
+  // The old 4e9-sample cap let 32 GB allocations through: now the limit.
+  GenerateOptions g;
+  g.length = 1e9;
+  g.dx = 0.05;
+  EXPECT_THROW(generate_profile(parse_psd_spec("iso8608:C"), g), InputError);
 }

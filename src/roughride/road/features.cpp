@@ -1,10 +1,12 @@
 // Deterministic road features (roads.md §3) and the simulation lead-in/out.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/spec.hpp"
 
@@ -149,6 +151,14 @@ void apply_feature(RoadProfile& road, const RoadFeature& f) {
     const double profile_end = road.x0 + road.length();
     const double stop = f.count > 0 ? f.at + double(f.count - 1) * f.every + 0.5 * f.every
                                     : (f.to >= 0 ? f.to : profile_end);
+    // Bounded work: no more markers than the road has samples (a marker
+    // spacing far below the sample interval cannot be represented anyway).
+    const double markers = std::floor((std::min(stop, profile_end) - f.at) / f.every) + 1;
+    if (markers > double(road.samples()) + 1)
+      throw InputError("", 0, "every",
+                       fmt::format("'{}' places {:.4g} markers on a road of {} samples (dx = {:g} m): make 'every' "
+                                   "at least the sample interval",
+                                   f.spec, markers, road.samples(), road.dx));
     for (long j = 0;; ++j) {
       const double start = f.at + double(j) * f.every;
       if (start > stop || start > profile_end) break;
@@ -167,6 +177,8 @@ void apply_feature(RoadProfile& road, const RoadFeature& f) {
 void add_lead_in(RoadProfile& road, double flat, double ramp) {
   const std::size_t n = road.samples();
   if (n == 0 || !(road.dx > 0)) return;
+  check_sample_count(double(n) + (flat + ramp) / road.dx, fmt::format("a lead-in of {:g} m", flat + ramp), "", 0,
+                     "length");
   const std::size_t extra = std::size_t(std::llround((flat + ramp) / road.dx));
   if (extra == 0) return;
   for (auto& z : road.tracks) {
@@ -185,6 +197,8 @@ void add_lead_in(RoadProfile& road, double flat, double ramp) {
 void add_lead_out(RoadProfile& road, double flat, double ramp) {
   const std::size_t n = road.samples();
   if (n == 0 || !(road.dx > 0)) return;
+  check_sample_count(double(n) + (flat + ramp) / road.dx, fmt::format("a lead-out of {:g} m", flat + ramp), "", 0,
+                     "length");
   const std::size_t extra = std::size_t(std::llround((flat + ramp) / road.dx));
   if (extra == 0) return;
   for (auto& z : road.tracks) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -17,16 +18,14 @@
 
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/io/tokenizer.hpp"
+#include "roughride/limits.hpp"
 
 namespace roughride {
 namespace {
 
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+std::string_view trim(std::string_view s) { return text::trim_view(s); }
 
 // Buffered line reader over a FILE*: hands out string_views into its buffer
 // (valid until the next call), so parsing allocates nothing per line.
@@ -102,14 +101,8 @@ std::size_t count_lines(const std::string& path) {
   return lines + (last != '\n' ? 1 : 0);
 }
 
-bool parse_double(std::string_view text, double& v) {
-  text = trim(text);
-  const char* b = text.data();
-  const char* e = b + text.size();
-  if (b != e && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, v);
-  return r.ec == std::errc() && r.ptr == e && b != e;
-}
+using text::parse_double;
+using text::split_fields;
 
 double number_or_throw(std::string_view field, const LineReader& in, const std::string& name) {
   double v = 0;
@@ -122,28 +115,14 @@ double number_or_throw(std::string_view field, const LineReader& in, const std::
   return v;
 }
 
-// Splits a line on `delim` (',' or ';'), or on runs of blanks when delim is 0.
-void split_fields(std::string_view line, char delim, std::vector<std::string_view>& out) {
-  out.clear();
-  if (delim) {
-    std::size_t pos = 0;
-    for (;;) {
-      const std::size_t d = line.find(delim, pos);
-      out.push_back(line.substr(pos, d == std::string_view::npos ? std::string_view::npos : d - pos));
-      if (d == std::string_view::npos) break;
-      pos = d + 1;
-    }
-    return;
-  }
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    if (i >= line.size()) break;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
-    out.push_back(line.substr(i, j - i));
-    i = j;
-  }
+// Refuses values beyond the plausibility bounds of limits.hpp (an elevation
+// after unit conversion, or a distance): a damaged file or a wrong unit.
+double plausible_or_throw(double v, double bound, const LineReader& in, const std::string& name, const char* what) {
+  if (!(std::abs(v) <= bound))
+    throw InputError(in.path(), in.line_number(), name,
+                     fmt::format("{} {:g} m is implausible (|{}| must not exceed {:g} m; see docs/robustness.md)",
+                                 what, v, what, bound));
+  return v;
 }
 
 bool is_comment_or_blank(std::string_view line) {
@@ -204,7 +183,9 @@ struct GridCheck {
 // Linear resampling of an irregular profile onto a uniform grid.
 RoadProfile resample(const std::vector<double>& x, RoadProfile road, double dx_new) {
   const double x0 = x.front(), x1 = x.back();
-  const std::size_t m = std::size_t(std::floor((x1 - x0) / dx_new + 1e-9)) + 1;
+  const double count = std::floor((x1 - x0) / dx_new + 1e-9) + 1;
+  check_sample_count(count, fmt::format("resampling {}..{} m at {:g} m", x0, x1, dx_new), road.source, 0, "x");
+  const std::size_t m = std::size_t(count);
   for (auto& z : road.tracks) {
     std::vector<double> out(m);
     std::size_t j = 0;
@@ -224,6 +205,7 @@ RoadProfile resample(const std::vector<double>& x, RoadProfile road, double dx_n
 RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& options, bool keep_x,
                             std::vector<double>* x_out, bool* irregular) {
   const std::size_t reserve = count_lines(path);
+  check_sample_count(double(reserve), "a profile of " + std::to_string(reserve) + " lines", path);
   LineReader in(path);
   std::string_view line;
   std::vector<std::string_view> fields;
@@ -241,7 +223,7 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
   while (in.next(line)) {
     if (is_comment_or_blank(line)) continue;
     if (!have_layout) {
-      delim = line.find(',') != std::string_view::npos ? ',' : (line.find(';') != std::string_view::npos ? ';' : 0);
+      delim = text::detect_delimiter(line, ",;");
       split_fields(line, delim, fields);
       double probe = 0;
       const bool header = !parse_double(fields[0], probe);
@@ -291,12 +273,12 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
                        fmt::format("expected {} columns, found {}{}", ncol, fields.size(),
                                    fields.size() < ncol ? " (missing column)" : ""));
     }
-    const double x = number_or_throw(fields[0], in, names[0]);
+    const double x = plausible_or_throw(number_or_throw(fields[0], in, names[0]), kMaxDistance, in, names[0], "x");
     if (grid.n > 0 && !(x > prev_x))
       throw InputError(path, in.line_number(), names[0],
                        fmt::format("distance {} is not greater than the previous {} (x must increase)", x, prev_x));
     for (std::size_t c = 1; c < ncol; ++c) {
-      const double z = number_or_throw(fields[c], in, names[c]) * scale;
+      const double z = plausible_or_throw(number_or_throw(fields[c], in, names[c]) * scale, kMaxElevation, in, names[c], "z");
       road.tracks[(c - 1) ^ std::size_t(swap_lr)].push_back(z);
     }
     grid.add(x);
@@ -440,7 +422,10 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     throw InputError(path, 2, "channels", fmt::format("'{}' is not a channel count", nchan_d));
   if (!(dx > 0)) throw InputError(path, 2, "interval", "sample interval (field 6) must be positive");
   const std::size_t nchan = std::size_t(nchan_d);
-  const long nsamp = nsamp_d == std::floor(nsamp_d) ? long(nsamp_d) : -1;
+  // A negative or fractional count means "unknown"; a huge one is refused
+  // before it is converted to an integer or reserved.
+  if (nsamp_d > 0) check_sample_count(nsamp_d * double(nchan), "the declared sample count", path, 2, "samples");
+  const long nsamp = nsamp_d > 0 && nsamp_d == std::floor(nsamp_d) ? long(nsamp_d) : -1;
 
   std::vector<std::string> units, labels;
   int units_line = 0;
@@ -472,6 +457,10 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
   if (!end_seen) throw InputError(path, in.line_number(), "END", "ERD header has no END line");
   dx *= xscale;
   x0 *= xscale;
+  if (!(dx > 0) || !std::isfinite(dx) || !(std::abs(x0) <= kMaxDistance))
+    throw InputError(path, 2, "interval",
+                     fmt::format("interval {:g} m from {:g} m is implausible (|x| must not exceed {:g} m)", dx, x0,
+                                 kMaxDistance));
 
   // Which channels become tracks.
   std::vector<std::size_t> keep;
@@ -514,8 +503,17 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
   road.dx = dx;
   road.track_names = names;
   road.tracks.assign(keep.size(), std::vector<double>());
-  if (nsamp > 0)
-    for (auto& t : road.tracks) t.reserve(std::size_t(nsamp));
+  if (nsamp > 0) {
+    // Reserve what the header declares, but no more than the file can hold
+    // (every value takes at least two bytes), so a lying header costs nothing.
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    const std::size_t fits = ec ? 0 : std::size_t(bytes / (2 * nchan)) + 1;
+    for (auto& t : road.tracks) t.reserve(std::min(std::size_t(nsamp), fits));
+  }
+  std::vector<std::string> channel_names(nchan);
+  for (std::size_t c = 0; c < nchan; ++c)
+    channel_names[c] = c < labels.size() && !labels[c].empty() ? labels[c] : fmt::format("channel {}", c + 1);
   std::size_t value_index = 0;
   std::vector<std::string_view> vals;
   while (in.next(line)) {
@@ -524,9 +522,10 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     if (!vals.empty() && trim(vals.back()).empty() && line.find(',') != std::string_view::npos) vals.pop_back();
     for (auto v : vals) {
       const std::size_t c = value_index % nchan;
-      const double z = number_or_throw(v, in, c < labels.size() && !labels[c].empty() ? labels[c] : fmt::format("channel {}", c + 1));
+      const double z =
+          plausible_or_throw(number_or_throw(v, in, channel_names[c]) * scale[c], kMaxElevation, in, channel_names[c], "z");
       for (std::size_t k = 0; k < keep.size(); ++k)
-        if (keep[k] == c) road.tracks[k].push_back(z * scale[c]);
+        if (keep[k] == c) road.tracks[k].push_back(z);
       ++value_index;
     }
   }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/spec.hpp"
 #include "roughride/signal/spectrum.hpp"
 
@@ -51,7 +52,7 @@ std::size_t sample_count(double length, double dx) {
   if (!(length > 0)) throw InputError("", 0, "length", "length must be positive");
   const double n = std::floor(length / dx + 1e-9) + 1.0;
   if (n < 2) throw InputError("", 0, "length", fmt::format("length {} m is shorter than one interval {} m", length, dx));
-  if (n > 4e9) throw InputError("", 0, "length", "profile too long");
+  check_sample_count(n, fmt::format("a road of {:g} m at {:g} m", length, dx), "", 0, "length");
   return std::size_t(n);
 }
 

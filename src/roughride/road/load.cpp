@@ -17,6 +17,13 @@ namespace roughride {
 namespace {
 
 
+// Whether `path` names a regular file. Never throws: a --road string of 300
+// characters (a long spec, ENAMETOOLONG) is simply not a file.
+bool is_file(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
 std::string extension(const std::string& path) {
   return to_lower(std::filesystem::path(path).extension().string());
 }
@@ -52,7 +59,7 @@ void apply_features(RoadProfile& road, const std::vector<RoadFeature>& features)
 }  // namespace
 
 RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& options) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "", "no such file");
+  if (!is_file(path)) throw InputError(path, 0, "", "no such file");
   const std::string ext = extension(path);
   const ProfileReadOptions ro = read_options(options);
   if (ext == ".erd") return read_erd_profile(path, ro);
@@ -65,7 +72,7 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
   for (const auto& f : options.add_features) features.push_back(parse_feature(f));
 
   RoadProfile road;
-  if (std::filesystem::is_regular_file(spec)) {
+  if (is_file(spec)) {
     road = read_profile_file(spec, options);
   } else if (to_lower(spec) == "flat") {
     double length = options.length;

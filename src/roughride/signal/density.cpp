@@ -4,12 +4,14 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/signal/statistics.hpp"
 
 namespace roughride {
 
 DensityEstimate probability_density(std::span<const double> x, std::size_t bins) {
   if (x.size() < 2) throw InputError("", 0, "", "a density needs at least two samples");
+  check_sample_count(double(bins), "a histogram of " + std::to_string(bins) + " bins", "", 0, "--bins");
   std::vector<double> s(x.begin(), x.end());
   std::sort(s.begin(), s.end());
   const Statistics st = compute_statistics(x);

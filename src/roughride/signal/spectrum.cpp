@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 
 namespace roughride {
 namespace {
@@ -195,6 +196,7 @@ Spectrum periodogram(std::span<const double> x, double fs, std::size_t pad_to) {
   const std::size_t n = x.size();
   if (n == 0) return s;
   if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  check_sample_count(double(pad_to), "zero-padding to " + std::to_string(pad_to), "", 0, "--pad");
   const std::size_t m = std::max(n, pad_to);
   std::vector<double> buf(m, 0.0);
   std::copy(x.begin(), x.end(), buf.begin());

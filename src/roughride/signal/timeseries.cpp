@@ -12,40 +12,24 @@
 #include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/io/tokenizer.hpp"
+#include "roughride/limits.hpp"
 
 namespace roughride {
 namespace {
 
 
+// Fields of a line, trimmed (the shared tokenizer of io/tokenizer.hpp).
 std::vector<std::string> split_fields(const std::string& line, char sep) {
+  std::vector<std::string_view> views;
+  text::split_fields(line, sep, views);
   std::vector<std::string> out;
-  if (sep == ' ') {  // any run of blanks or tabs
-    std::istringstream is(line);
-    std::string f;
-    while (is >> f) out.push_back(f);
-    return out;
-  }
-  std::string cur;
-  for (char c : line) {
-    if (c == sep) {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
+  out.reserve(views.size());
+  for (auto v : views) out.emplace_back(text::trim_view(v));
   return out;
 }
 
-bool parse_double(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  const char* b = s.c_str();
-  char* e = nullptr;
-  errno = 0;
-  v = std::strtod(b, &e);
-  return e != b && *e == '\0' && errno != ERANGE;
-}
+bool parse_double(const std::string& s, double& v) { return text::parse_double(s, v); }
 
 std::string column_list(const CsvTable& t) {
   std::string s;
@@ -85,10 +69,7 @@ CsvTable parse_csv_table(const std::string& text, const std::string& source) {
     const std::string line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
     if (line.empty()) continue;
     if (!have_header) {
-      sep = line.find(',') != std::string::npos   ? ','
-            : line.find(';') != std::string::npos ? ';'
-            : line.find('\t') != std::string::npos ? '\t'
-                                                   : ' ';
+      sep = text::detect_delimiter(line, ",;\t");
       auto fields = split_fields(line, sep);
       double dummy;
       const bool numeric = std::all_of(fields.begin(), fields.end(),
@@ -156,6 +137,10 @@ Sampling table_sampling(const CsvTable& table, std::optional<double> rate) {
   if (t.size() < 2) throw InputError(table.source, 0, tname, "need at least two samples");
   const double mean_dt = (t.back() - t.front()) / double(t.size() - 1);
   if (!(mean_dt > 0)) throw InputError(table.source, table.lines[1], tname, "time must increase");
+  // t = ±1e308 spans more than a double holds: the rate would be 0 Hz.
+  if (!std::isfinite(mean_dt) || !(1.0 / mean_dt > 0) || !std::isfinite(1.0 / mean_dt))
+    throw InputError(table.source, table.lines.back(), tname,
+                     fmt::format("times {:g}..{:g} s give no usable sampling rate", t.front(), t.back()));
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double dt = t[i] - t[i - 1];
     if (!(dt > 0))
