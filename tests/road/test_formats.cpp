@@ -249,11 +249,16 @@ TEST(RoadFormats, OpenCrgBinaryGrid) {
       std::memcpy(&b, &f, 4);
       for (int k = 3; k >= 0; --k) data += char((b >> (8 * k)) & 0xff);  // big-endian
     }
+  // The payload is a sequence of 80-byte cards: the last one padded.
+  while ((data.size() - crg_header("KRBI").size()) % 80) data += '\0';
   const std::string p = write_file("grid_bin.crg", data);
   ProfileReadOptions o;
   o.tracks = 2;
   o.track_width = 1.0;  // v = +0.5 (left) and -0.5 (right)
+  testing::internal::CaptureStderr();
   const RoadProfile r = read_crg_profile(p, o);
+  // An intact, padded file draws no "not a whole number of records" warning.
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   ASSERT_EQ(r.samples(), 5u);
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(r.tracks[0][std::size_t(i)], grid_z(i, 0.5), 1e-7);
@@ -345,4 +350,211 @@ TEST(RoadFormats, MalformedCrg) {
   const Caught e = catch_input([&] { read_crg_profile(partial); });
   EXPECT_TRUE(e.thrown);
   EXPECT_NE(e.message.find("mismatched"), std::string::npos) << e.message;
+}
+
+// ---- Readers that never turn a damaged file into numbers (issue 8 §6, §7) ----
+
+namespace {
+std::string be_float(float f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, 4);
+  std::string s;
+  for (int k = 3; k >= 0; --k) s += char((b >> (8 * k)) & 0xff);
+  return s;
+}
+
+// A KRBI grid of 5 records × 3 sections, padded to 80-byte cards.
+std::string krbi_grid(float (*z)(int, int)) {
+  std::string data = crg_header("KRBI");
+  const std::size_t start = data.size();
+  for (int i = 0; i < 5; ++i)
+    for (int v = 0; v < 3; ++v) data += be_float(z(i, v));
+  while ((data.size() - start) % 80) data += '\0';
+  return data;
+}
+
+std::string lrfi_line(std::initializer_list<const char*> fields) {
+  std::string line;
+  char f[32];
+  for (const char* v : fields) {
+    std::snprintf(f, sizeof f, "%10s", v);
+    line += f;
+  }
+  return line + "\n";
+}
+}  // namespace
+
+TEST(RoadFormats, CrgBinaryDamagedInTransferIsRefused) {
+  // A CR LF -> LF conversion of the payload drops bytes: the payload is no
+  // longer a whole number of 80-byte cards and would read as ±1e38 m.
+  std::string data = krbi_grid([](int i, int) { return 0.01f * float(i); });
+  // A CR LF pair inside a value (record 2, section 3: a tiny number).
+  const std::size_t start = crg_header("KRBI").size();
+  data[start + 20] = '\r';
+  data[start + 21] = '\n';
+  const std::string p = write_file("lf.crg", data);
+  ASSERT_FALSE(catch_input([&] { read_crg_profile(p); }).thrown);  // intact: fine
+  std::string damaged = data;
+  damaged.erase(start + 20, 1);  // the CR is lost
+  const std::string q = write_file("lf_damaged.crg", damaged);
+  const Caught c = catch_input([&] { read_crg_profile(q); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_NE(c.message.find(q), std::string::npos) << c.message;
+  EXPECT_NE(c.message.find("80-byte"), std::string::npos) << c.message;
+}
+
+TEST(RoadFormats, CrgImplausibleBinaryValuesAreRefused) {
+  const std::string p = write_file("huge.crg", krbi_grid([](int i, int) { return i == 3 ? 3e38f : 0.0f; }));
+  const Caught c = catch_input([&] { read_crg_profile(p); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "z");
+  EXPECT_NE(c.message.find("record 4"), std::string::npos) << c.message;
+  const std::string q = write_file("inf.crg", krbi_grid([](int i, int) { return i == 1 ? INFINITY : 0.0f; }));
+  EXPECT_TRUE(catch_input([&] { read_crg_profile(q); }).thrown);
+}
+
+TEST(RoadFormats, CrgMissingSlopeCellIsRefused) {
+  std::string text = crg_header("LRFI");
+  const std::string at = "D:long section at v = -1.000,m\n";
+  text.insert(text.find(at), "D:reference line slope,m/m\n");
+  for (int i = 0; i < 5; ++i)
+    text += lrfi_line({i == 3 ? "*missing*" : "0.0010000", "0.0000000", "0.0000000", "0.0000000"});
+  const std::string p = write_file("slope.crg", text);
+  const Caught c = catch_input([&] { read_crg_profile(p); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "reference line slope");
+  EXPECT_GT(c.line, 0);
+}
+
+TEST(RoadFormats, CrgSecondFormatLineIsRefused) {
+  std::string text = crg_header("LRFI");
+  text.insert(text.find("#:LRFI\n") + 7, "#:KRBI\n");
+  for (int i = 0; i < 5; ++i) text += lrfi_line({"0.0", "0.0", "0.0"});
+  const std::string p = write_file("twofmt.crg", text);
+  const Caught c = catch_input([&] { read_crg_profile(p); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "#:");
+  EXPECT_EQ(c.line, 12);
+}
+
+TEST(RoadFormats, CrgTextGarbageIsNotAMissingCell) {
+  std::string text = crg_header("LRFI");
+  for (int i = 0; i < 5; ++i) text += lrfi_line({"0.0", i == 1 ? "0.0x" : "0.0", "0.0"});
+  const std::string p = write_file("garbage.crg", text);
+  const Caught c = catch_input([&] { read_crg_profile(p); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_EQ(c.line, 18);
+  EXPECT_NE(c.message.find("0.0x"), std::string::npos) << c.message;
+}
+
+TEST(RoadFormats, CrgIncludesAnotherFile) {
+  // The standard's samples keep the grid in one file and include it:
+  // $ROAD_CRG_FILE, the name relative to the including file.
+  std::string grid = crg_header("LRFI");
+  for (int i = 0; i < 5; ++i) {
+    char f[3][16];
+    for (int v = 0; v < 3; ++v) std::snprintf(f[v], sizeof f[v], "%.7f", grid_z(i, v - 1.0));
+    grid += lrfi_line({f[0], f[1], f[2]});
+  }
+  const std::filesystem::path dir = temp_path("include_dir");
+  std::filesystem::create_directories(dir / "data");
+  std::ofstream(dir / "data" / "grid.crg") << grid;
+  std::ofstream(dir / "main.crg") << "$CT\nincludes the grid\n$\n$ROAD_CRG_FILE\ndata/grid.crg\n$\n";
+  ProfileReadOptions o;
+  o.lateral_offsets = {0.5};
+  const RoadProfile r = read_crg_profile((dir / "main.crg").string(), o);
+  ASSERT_EQ(r.samples(), 5u);
+  EXPECT_NEAR(r.x0, 10.0, 1e-12);
+  EXPECT_NEAR(r.tracks[0][4], grid_z(4, 0.5), 1e-7);
+  // An absent include is named.
+  std::ofstream(dir / "broken.crg") << "$ROAD_CRG_FILE\ndata/absent.crg\n$\n";
+  const Caught c = catch_input([&] { read_crg_profile((dir / "broken.crg").string()); });
+  ASSERT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "$ROAD_CRG_FILE");
+  EXPECT_EQ(c.line, 2);
+  EXPECT_NE(c.message.find("absent.crg"), std::string::npos) << c.message;
+  // A file that includes itself stops.
+  std::ofstream(dir / "self.crg") << "$ROAD_CRG_FILE\nself.crg\n$\n";
+  EXPECT_TRUE(catch_input([&] { read_crg_profile((dir / "self.crg").string()); }).thrown);
+}
+
+TEST(RoadFormats, CrgOffsetsLabelledBySide) {
+  std::string text = crg_header("LRFI");
+  for (int i = 0; i < 5; ++i) {
+    char f[3][16];
+    for (int v = 0; v < 3; ++v) std::snprintf(f[v], sizeof f[v], "%.7f", grid_z(i, v - 1.0));
+    text += lrfi_line({f[0], f[1], f[2]});
+  }
+  const std::string p = write_file("sides.crg", text);
+  ProfileReadOptions o;
+  o.lateral_offsets = {-0.9, 0.5};  // right first: still left = +0.5
+  const RoadProfile r = read_crg_profile(p, o);
+  EXPECT_EQ(r.track_names, (std::vector<std::string>{"left", "right"}));
+  EXPECT_NEAR(r.tracks[0][3], grid_z(3, 0.5), 1e-7);
+  EXPECT_NEAR(r.tracks[1][3], grid_z(3, -0.9), 1e-7);
+}
+
+TEST(RoadFormats, CsvImplausibleValuesAreRefused) {
+  for (const char* z : {"1e308", "-1e308", "10001"}) {
+    const std::string p = write_file("huge.csv", std::string("x,z\n0,0\n0.1,") + z + "\n0.2,0\n");
+    const Caught c = catch_input([&] { read_csv_profile(p); });
+    EXPECT_TRUE(c.thrown) << z;
+    EXPECT_EQ(c.line, 3) << z;
+    EXPECT_EQ(c.field, "z") << z;
+  }
+  // The bound is after units: 10 m written in mm is fine.
+  const std::string mm = write_file("mm.csv", "x,z_mm\n0,0\n0.1,10000\n0.2,0\n");
+  EXPECT_NEAR(read_csv_profile(mm).tracks[0][1], 10.0, 1e-12);
+}
+
+TEST(RoadFormats, CsvXSpanningTheDoublesIsRefused) {
+  // UBSan: size_t(NaN) in the resampler when x spans ±1.7e308.
+  const std::string p = write_file("span.txt", "-1.7e308 0\n0 0\n1.7e308 0\n");
+  const Caught c = catch_input([&] { read_csv_profile(p); });
+  EXPECT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "x");
+  EXPECT_EQ(c.line, 1);
+  // A resampling interval that would need too many samples.
+  const std::string q = write_file("irregular.txt", "0 0\n0.1 0\n0.35 0\n1000 0\n");
+  ProfileReadOptions o;
+  o.resample_dx = 1e-9;
+  testing::internal::CaptureStderr();
+  const Caught e = catch_input([&] { read_csv_profile(q, o); });
+  testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(e.thrown);
+  EXPECT_NE(e.message.find("ROUGHRIDE_MAX_SAMPLES"), std::string::npos) << e.message;
+}
+
+TEST(RoadFormats, ErdHugeSampleCountsAreRefused) {
+  // UBSan: long("41e151") overflowed; 1e15 samples reached a multi-GB reserve.
+  for (const char* n : {"41e151", "1e15"}) {
+    const std::string p =
+        write_file("huge.erd", std::string("ERDFILEV2.00\n1, ") + n + ", -1, 1, 5, 0.25, -1,\nUNITSNAM m\nEND\n0\n0\n");
+    const Caught c = catch_input([&] { read_erd_profile(p); });
+    EXPECT_TRUE(c.thrown) << n;
+    EXPECT_EQ(c.line, 2) << n;
+    EXPECT_EQ(c.field, "samples") << n;
+  }
+  // A count the file cannot hold is only reserved as far as the file goes,
+  // then reported as a mismatch.
+  const std::string p = write_file("lying.erd", "ERDFILEV2.00\n1, 100000000, -1, 1, 5, 0.25, -1,\nUNITSNAM m\nEND\n0\n0\n");
+  const Caught c = catch_input([&] { read_erd_profile(p); });
+  EXPECT_TRUE(c.thrown);
+  EXPECT_EQ(c.field, "samples");
+  // Elevations are checked after units.
+  const std::string q = write_file("tall.erd", "ERDFILEV2.00\n1, 3, -1, 1, 5, 0.25, -1,\nUNITSNAM m\nEND\n0\n2e4\n0\n");
+  const Caught e = catch_input([&] { read_erd_profile(q); });
+  EXPECT_TRUE(e.thrown);
+  EXPECT_EQ(e.line, 6);
+}
+
+TEST(RoadFormats, LongRoadStringIsAnInputError) {
+  // std::filesystem_error (ENAMETOOLONG) escaped for a --road over 255 characters.
+  RoadLoadOptions o;
+  o.length = 100;
+  EXPECT_THROW(load_road(std::string(300, 'x'), o), InputError);
+  // A long spec is still a spec.
+  EXPECT_NO_THROW(load_road("iso8608:C," + std::string(300, ' '), o));
+  EXPECT_THROW(load_road(std::string(300, 'y') + ".csv", o), InputError);
+  EXPECT_THROW(read_profile_file(std::string(300, 'z'), o), InputError);
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -14,6 +15,7 @@
 
 #include "roughride/io/text.hpp"
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/spec.hpp"
 
@@ -77,18 +79,35 @@ double text_field(const std::string& f) {
   }
 }
 
-}  // namespace
+// More channels than any CRG grid of a road needs: bounds the record buffer.
+constexpr std::size_t kMaxChannels = 100000;
 
-RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& options) {
+// The data block of a CRG file: the bytes after the "$$$$" line of the file
+// that holds it (the file itself, or one it includes).
+struct Payload {
+  std::string path;  // file the data come from, for messages
+  std::string data;  // the whole of that file
+  std::size_t pos = 0;
+  int lineno = 0;  // line of the "$$$$" end of header
+  bool found = false;
+};
+
+std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
-  Header h;
+constexpr int kMaxIncludeDepth = 8;
+
+// Reads the header sections of `path` into h; $ROAD_CRG_FILE sections name
+// further files (relative to the including file) whose sections and data are
+// read in their place.
+void read_header(const std::string& path, Header& h, Payload& payload, int depth) {
+  std::string data = read_whole_file(path);
   std::string section;
   std::size_t pos = 0;
   int lineno = 0;
-  bool header_done = false;
   while (pos < data.size()) {
     std::size_t nl = data.find('\n', pos);
     if (nl == std::string::npos) nl = data.size();
@@ -97,8 +116,15 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.rfind("$$", 0) == 0) {
-      header_done = true;
-      break;
+      if (payload.found)
+        throw InputError(path, lineno, "$$$$",
+                         fmt::format("a second data block (the first is in {})", payload.path));
+      payload.path = path;
+      payload.pos = std::min(pos, data.size());
+      payload.lineno = lineno;
+      payload.data = std::move(data);
+      payload.found = true;
+      return;
     }
     if (!line.empty() && line[0] == '$') {
       const std::string kw = to_lower(strip_comment(line.substr(1)));
@@ -108,6 +134,22 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
     if (section == "ct" || section.empty()) continue;
     const std::string t = trim(line);
     if (t.empty() || t[0] == '*') continue;
+    if (section == "road_crg_file") {
+      std::string name = strip_comment(t);
+      if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+      if (name.empty()) continue;
+      std::filesystem::path inc(name);
+      if (inc.is_relative()) inc = std::filesystem::path(path).parent_path() / inc;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(inc, ec))
+        throw InputError(path, lineno, "$ROAD_CRG_FILE",
+                         fmt::format("included file '{}' not found (looked for {})", name, inc.string()));
+      if (depth >= kMaxIncludeDepth)
+        throw InputError(path, lineno, "$ROAD_CRG_FILE",
+                         fmt::format("includes nested deeper than {} files (a file including itself?)", kMaxIncludeDepth));
+      read_header(inc.string(), h, payload, depth + 1);
+      continue;
+    }
     if (section == "road_crg") {
       const auto eq = t.find('=');
       if (eq == std::string::npos) continue;
@@ -127,6 +169,9 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       else if (key == "reference_line_start_z") h.z_start = num();
     } else if (section == "kd_definition") {
       if (t.rfind("#:", 0) == 0) {
+        if (!h.format.empty())
+          throw InputError(path, lineno, "#:",
+                           fmt::format("a second data format line ('{}' after '#:{}')", t, h.format));
         h.format = t.substr(2, 4);
       } else if (t.rfind("D:", 0) == 0 || t.rfind("d:", 0) == 0) {
         const std::string def = to_lower(strip_comment(t.substr(2)));
@@ -150,11 +195,25 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
           ch.role = r == "u" ? Role::u : r == "phi" ? Role::phi : r == "slope" ? Role::slope
                   : r == "banking" ? Role::bank : r == "x" ? Role::x : r == "y" ? Role::y : Role::other;
         }
+        if (h.channels.size() >= kMaxChannels)
+          throw InputError(path, lineno, "D:", fmt::format("more than {} channels", kMaxChannels));
         h.channels.push_back(ch);
       }
     }
   }
-  if (!header_done) throw InputError(path, lineno, "$$$$", "no end of header ($$$$) found");
+}
+
+}  // namespace
+
+RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& options) {
+  Header h;
+  Payload payload;
+  read_header(path, h, payload, 0);
+  if (!payload.found) throw InputError(path, 0, "$$$$", "no end of header ($$$$) found");
+  const std::string& data = payload.data;
+  const std::string& dpath = payload.path;
+  std::size_t pos = payload.pos;
+  int lineno = payload.lineno;
   if (h.format.size() != 4) throw InputError(path, 0, "#:", "no data format (#:LRFI, #:KRBI, …) in $KD_Definition");
   if (!(h.u_inc > 0)) throw InputError(path, 0, "REFERENCE_LINE_INCREMENT", "must be positive");
   const bool is_long = h.format.find('L') != std::string::npos;
@@ -202,6 +261,9 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       offsets = {0.0};
   }
   if (offsets.size() > 2) throw InputError(path, 0, "offsets", "at most two lateral offsets (left, right)");
+  // Tracks are labelled by their side, not by the order given: v is positive
+  // to the left, so the larger offset is the left track.
+  if (offsets.size() == 2 && offsets[0] < offsets[1]) std::swap(offsets[0], offsets[1]);
   std::vector<std::size_t> lo_index;
   std::vector<double> frac;
   for (double off : offsets) {
@@ -234,7 +296,11 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
   std::vector<double> u_values;
   double zref = h.z_start;
   std::size_t nrec = 0;
+  int where = 0;  // line of the current record (text payloads), for messages
 
+  auto refuse = [&](const std::string& field, const std::string& what) {
+    throw InputError(dpath, where, field, fmt::format("record {}: {}", nrec + 1, what));
+  };
   auto value_at = [&](std::size_t k) {
     // NaN cells take the nearest valid value in the same cross-section
     // (OpenCRG's default "keep last" extrapolation).
@@ -244,21 +310,38 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       if (k >= d && !std::isnan(rec[cs[k - d]])) return rec[cs[k - d]];
       if (k + d < cs.size() && !std::isnan(rec[cs[k + d]])) return rec[cs[k + d]];
     }
-    throw InputError(path, 0, "z", fmt::format("cross-section {} has no valid elevation", nrec + 1));
+    throw InputError(dpath, where, "z", fmt::format("cross-section {} has no valid elevation", nrec + 1));
+  };
+  // A reference-line value (u, slope, banking) has no neighbour to stand in
+  // for it: missing or non-finite is an error, not a NaN verdict.
+  auto reference = [&](int ch, double fallback, const char* name, double bound) {
+    if (ch < 0) return fallback;
+    const double v = rec[std::size_t(ch)];
+    if (!std::isfinite(v)) refuse(std::string("reference line ") + name, fmt::format("{} is missing or not finite", name));
+    if (!(std::abs(v) <= bound)) refuse(std::string("reference line ") + name, fmt::format("{} {:g} is implausible", name, v));
+    return v;
   };
   auto take_record = [&]() {
+    // Elevation cells: NaN is a missing cell; anything else must be finite
+    // and plausible (binary garbage reads as ±1e38).
+    for (std::size_t c : cs)
+      if (!std::isnan(rec[c]) && !(std::abs(rec[c]) <= kMaxElevation))
+        refuse("z", fmt::format("elevation {:g} m is implausible (|z| must not exceed {:g} m; damaged file?)", rec[c],
+                                kMaxElevation));
     if (ch_u >= 0) {
-      const double u = rec[std::size_t(ch_u)];
-      if (!u_values.empty() && !(u > u_values.back()))
-        throw InputError(path, 0, "reference line u", fmt::format("u does not increase at record {}", nrec + 1));
+      const double u = reference(ch_u, 0.0, "u", kMaxDistance);
+      if (!u_values.empty() && !(u > u_values.back())) refuse("reference line u", "u does not increase");
       u_values.push_back(u);
     }
-    const double slope = ch_slope >= 0 ? rec[std::size_t(ch_slope)] : h.slope_start;
-    const double bank = ch_bank >= 0 ? rec[std::size_t(ch_bank)] : h.bank_start;
+    const double slope = reference(ch_slope, h.slope_start, "slope", 10.0);
+    const double bank = reference(ch_bank, h.bank_start, "banking", 10.0);
     if (nrec > 0) zref += slope * h.u_inc;
     for (std::size_t t = 0; t < offsets.size(); ++t) {
       const double a = value_at(lo_index[t]), b = value_at(lo_index[t] + 1);
-      road.tracks[t].push_back(a + frac[t] * (b - a) + zref + bank * offsets[t]);
+      const double z = a + frac[t] * (b - a) + zref + bank * offsets[t];
+      if (!(std::abs(z) <= kMaxElevation))
+        refuse("z", fmt::format("elevation {:g} m (with the reference line's slope and banking) is implausible", z));
+      road.tracks[t].push_back(z);
     }
     ++nrec;
   };
@@ -272,13 +355,16 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       std::string line = data.substr(pos, nl - pos);
       pos = nl + 1;
       ++lineno;
+      where = lineno;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (trim(line).empty()) continue;
       for (std::size_t p = 0; p < line.size(); p += width) {
         const std::string f = line.substr(p, width);
         if (trim(f).empty() && p + width >= line.size()) break;
-        rec[k++] = text_field(f);
-        if (k == nch) {
+        rec[k] = text_field(f);
+        if (std::isnan(rec[k]) && trim(f).rfind('*', 0) != 0)
+          throw InputError(dpath, lineno, "", fmt::format("'{}' (column {}) is not a number", trim(f), p + 1));
+        if (++k == nch) {
           take_record();
           k = 0;
           if (is_long) break;  // long records start on a new line
@@ -286,16 +372,33 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       }
     }
     if (k != 0)
-      throw InputError(path, lineno, "",
+      throw InputError(dpath, lineno, "",
                        fmt::format("mismatched track lengths: the last record has {} of {} values", k, nch));
   } else {
+    // The binary payload is a sequence of 80-byte card images; long (L)
+    // records are padded to whole cards, short (K) ones run on and only the
+    // last card is padded.
     const std::size_t word = is_double ? 8 : 4;
     std::size_t recsize = word * nch;
     if (is_long && recsize % 80) recsize = (recsize / 80 + 1) * 80;
     const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
-    const std::size_t avail = (data.size() - std::min(pos, data.size())) / recsize;
-    if ((data.size() - std::min(pos, data.size())) % recsize != 0)
-      std::cerr << fmt::format("roughride: warning: {}: binary payload is not a whole number of records\n", path);
+    const std::size_t size = data.size() - std::min(pos, data.size());
+    if (size % 80 != 0)
+      throw InputError(dpath, lineno, "$$$$",
+                       fmt::format("the binary payload of {} bytes is not a whole number of 80-byte records: the "
+                                   "file is damaged (bytes lost in transfer, e.g. a CR LF to LF conversion)",
+                                   size));
+    std::size_t avail = size / recsize;
+    if (!std::isnan(h.u_end) && ch_u < 0) {
+      // The header says how many records there are: the rest is padding.
+      const double declared = std::floor((h.u_end - h.u_start) / h.u_inc + 0.5) + 1;
+      if (declared >= 1 && declared <= double(avail)) avail = std::size_t(declared);
+    }
+    if (size - avail * recsize >= std::max<std::size_t>(80, recsize))
+      throw InputError(dpath, lineno, "$$$$",
+                       fmt::format("the binary payload holds {} bytes after its {} records of {} bytes: more than "
+                                   "the padding of one record",
+                                   size - avail * recsize, avail, recsize));
     for (std::size_t r = 0; r < avail; ++r) {
       for (std::size_t c = 0; c < nch; ++c) rec[c] = read_be(bytes + pos + r * recsize + c * word, is_double);
       take_record();
