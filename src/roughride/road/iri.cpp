@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <iostream>
+
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
@@ -147,6 +149,13 @@ double iri(std::span<const double> z, double dx, const IriOptions& options) {
 
 double iri(const RoadProfile& road, int track, const IriOptions& options) {
   check_track(road, track);
+  // Once per profile (track 0): the verdict of a profile shorter than the
+  // initialisation length depends on how its first metres are taken.
+  if (track == 0 && road.samples() > 1 && road.length() < options.init_length)
+    std::cerr << fmt::format(
+        "roughride: warning: {}: the profile is {:g} m long, shorter than the IRI initialisation length {:g} m; "
+        "its IRI depends on how the golden car is started\n",
+        road.source, road.length(), options.init_length);
   try {
     return iri(road.tracks[std::size_t(track)], road.dx, options);
   } catch (const InputError& e) {
@@ -177,7 +186,18 @@ std::vector<IriSegment> iri_segments(std::span<const double> z, double dx, doubl
 std::vector<IriSegment> iri_segments(const RoadProfile& road, int track, double segment_length,
                                      const IriOptions& options) {
   check_track(road, track);
-  return iri_segments(road.tracks[std::size_t(track)], road.dx, segment_length, road.x0, options);
+  if (track == 0 && segment_length > 0 && segment_length < options.init_length)
+    std::cerr << fmt::format(
+        "roughride: warning: {}: IRI segments of {:g} m are shorter than the initialisation length {:g} m\n",
+        road.source, segment_length, options.init_length);
+  auto segs = iri_segments(road.tracks[std::size_t(track)], road.dx, segment_length, road.x0, options);
+  if (track == 0 && segs.size() > 1 && segment_length >= options.init_length &&
+      segs.back().end_m - segs.back().start_m < options.init_length)
+    std::cerr << fmt::format(
+        "roughride: warning: {}: the last IRI segment ({:g}..{:g} m) is shorter than the initialisation length "
+        "{:g} m\n",
+        road.source, segs.back().start_m, segs.back().end_m, options.init_length);
+  return segs;
 }
 
 std::vector<IriSegment> hri_segments(const RoadProfile& road, double segment_length, const IriOptions& options) {
