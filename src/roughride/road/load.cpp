@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
@@ -54,6 +56,23 @@ void apply_features(RoadProfile& road, const std::vector<RoadFeature>& features)
     if (f.kind != "leadin" && f.kind != "leadout") apply_feature(road, f);
   for (const auto& f : features)
     if (f.kind == "leadin" || f.kind == "leadout") apply_feature(road, f);
+}
+
+// A generator with absurd parameters (G0=1e300) or a feature (ramp grade
+// 1e308) must not hand inf or 1e300 m to the IRI: the same bound as the
+// readers' (limits.hpp).
+void check_plausible(const RoadProfile& road, const std::string& spec) {
+  for (std::size_t t = 0; t < road.tracks.size(); ++t)
+    for (std::size_t i = 0; i < road.tracks[t].size(); ++i) {
+      const double z = road.tracks[t][i];
+      if (!(std::abs(z) <= kMaxElevation))
+        throw InputError("", 0, "road",
+                         fmt::format("'{}' gives an elevation of {:g} m at x = {:g} m (track {}); |z| must not "
+                                     "exceed {:g} m",
+                                     spec, z, road.x0 + double(i) * road.dx,
+                                     t < road.track_names.size() ? road.track_names[t] : std::to_string(t),
+                                     kMaxElevation));
+    }
 }
 
 }  // namespace
@@ -104,6 +123,7 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
                                  spec));
   }
   apply_features(road, features);
+  check_plausible(road, spec);
   return road;
 }
 
