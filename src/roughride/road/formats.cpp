@@ -27,13 +27,22 @@ namespace {
 
 std::string_view trim(std::string_view s) { return text::trim_view(s); }
 
+// Read buffer: 1 MB, or less for a smaller file (a short file needs no
+// megabyte to be allocated and cleared).
+std::size_t buffer_size(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  return ec ? std::size_t(1 << 20) : std::clamp<std::size_t>(std::size_t(size) + 1, 4096, 1 << 20);
+}
+
 // Buffered line reader over a FILE*: hands out string_views into its buffer
 // (valid until the next call), so parsing allocates nothing per line.
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : path_(path), buf_(1 << 20) {
+  explicit LineReader(const std::string& path) : path_(path) {
     file_ = std::fopen(path.c_str(), "rb");
     if (!file_) throw InputError(path, 0, "", "cannot open file");
+    buf_.resize(buffer_size(path));
   }
   ~LineReader() {
     if (file_) std::fclose(file_);
@@ -90,7 +99,7 @@ class LineReader {
 std::size_t count_lines(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, 0, "", "cannot open file");
-  std::vector<char> buf(1 << 20);
+  std::vector<char> buf(buffer_size(path));
   std::size_t lines = 0, got = 0;
   char last = '\n';
   while ((got = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
