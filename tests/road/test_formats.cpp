@@ -373,6 +373,14 @@ std::string krbi_grid(float (*z)(int, int)) {
   return data;
 }
 
+// Writes a CRG file and reads it, expecting a refusal.
+Caught crg_error(const std::string& name, const std::string& text) {
+  const std::string p = write_file(name, text);
+  const Caught c = catch_input([&] { read_crg_profile(p); });
+  EXPECT_TRUE(c.thrown) << name;
+  return c;
+}
+
 std::string lrfi_line(std::initializer_list<const char*> fields) {
   std::string line;
   char f[32];
@@ -404,13 +412,10 @@ TEST(RoadFormats, CrgBinaryDamagedInTransferIsRefused) {
 }
 
 TEST(RoadFormats, CrgImplausibleBinaryValuesAreRefused) {
-  const std::string p = write_file("huge.crg", krbi_grid([](int i, int) { return i == 3 ? 3e38f : 0.0f; }));
-  const Caught c = catch_input([&] { read_crg_profile(p); });
-  ASSERT_TRUE(c.thrown);
+  const Caught c = crg_error("huge.crg", krbi_grid([](int i, int) { return i == 3 ? 3e38f : 0.0f; }));
   EXPECT_EQ(c.field, "z");
   EXPECT_NE(c.message.find("record 4"), std::string::npos) << c.message;
-  const std::string q = write_file("inf.crg", krbi_grid([](int i, int) { return i == 1 ? INFINITY : 0.0f; }));
-  EXPECT_TRUE(catch_input([&] { read_crg_profile(q); }).thrown);
+  crg_error("inf.crg", krbi_grid([](int i, int) { return i == 1 ? INFINITY : 0.0f; }));
 }
 
 TEST(RoadFormats, CrgMissingSlopeCellIsRefused) {
@@ -419,9 +424,7 @@ TEST(RoadFormats, CrgMissingSlopeCellIsRefused) {
   text.insert(text.find(at), "D:reference line slope,m/m\n");
   for (int i = 0; i < 5; ++i)
     text += lrfi_line({i == 3 ? "*missing*" : "0.0010000", "0.0000000", "0.0000000", "0.0000000"});
-  const std::string p = write_file("slope.crg", text);
-  const Caught c = catch_input([&] { read_crg_profile(p); });
-  ASSERT_TRUE(c.thrown);
+  const Caught c = crg_error("slope.crg", text);
   EXPECT_EQ(c.field, "reference line slope");
   EXPECT_GT(c.line, 0);
 }
@@ -430,9 +433,7 @@ TEST(RoadFormats, CrgSecondFormatLineIsRefused) {
   std::string text = crg_header("LRFI");
   text.insert(text.find("#:LRFI\n") + 7, "#:KRBI\n");
   for (int i = 0; i < 5; ++i) text += lrfi_line({"0.0", "0.0", "0.0"});
-  const std::string p = write_file("twofmt.crg", text);
-  const Caught c = catch_input([&] { read_crg_profile(p); });
-  ASSERT_TRUE(c.thrown);
+  const Caught c = crg_error("twofmt.crg", text);
   EXPECT_EQ(c.field, "#:");
   EXPECT_EQ(c.line, 12);
 }
@@ -440,22 +441,26 @@ TEST(RoadFormats, CrgSecondFormatLineIsRefused) {
 TEST(RoadFormats, CrgTextGarbageIsNotAMissingCell) {
   std::string text = crg_header("LRFI");
   for (int i = 0; i < 5; ++i) text += lrfi_line({"0.0", i == 1 ? "0.0x" : "0.0", "0.0"});
-  const std::string p = write_file("garbage.crg", text);
-  const Caught c = catch_input([&] { read_crg_profile(p); });
-  ASSERT_TRUE(c.thrown);
+  const Caught c = crg_error("garbage.crg", text);
   EXPECT_EQ(c.line, 18);
   EXPECT_NE(c.message.find("0.0x"), std::string::npos) << c.message;
 }
 
-TEST(RoadFormats, CrgIncludesAnotherFile) {
-  // The standard's samples keep the grid in one file and include it:
-  // $ROAD_CRG_FILE, the name relative to the including file.
+// The LRFI test grid: grid_z at v = -1, 0, 1 for 5 records.
+std::string lrfi_grid() {
   std::string grid = crg_header("LRFI");
   for (int i = 0; i < 5; ++i) {
     char f[3][16];
     for (int v = 0; v < 3; ++v) std::snprintf(f[v], sizeof f[v], "%.7f", grid_z(i, v - 1.0));
     grid += lrfi_line({f[0], f[1], f[2]});
   }
+  return grid;
+}
+
+TEST(RoadFormats, CrgIncludesAnotherFile) {
+  // The standard's samples keep the grid in one file and include it:
+  // $ROAD_CRG_FILE, the name relative to the including file.
+  const std::string grid = lrfi_grid();
   const std::filesystem::path dir = temp_path("include_dir");
   std::filesystem::create_directories(dir / "data");
   std::ofstream(dir / "data" / "grid.crg") << grid;
@@ -479,13 +484,7 @@ TEST(RoadFormats, CrgIncludesAnotherFile) {
 }
 
 TEST(RoadFormats, CrgOffsetsLabelledBySide) {
-  std::string text = crg_header("LRFI");
-  for (int i = 0; i < 5; ++i) {
-    char f[3][16];
-    for (int v = 0; v < 3; ++v) std::snprintf(f[v], sizeof f[v], "%.7f", grid_z(i, v - 1.0));
-    text += lrfi_line({f[0], f[1], f[2]});
-  }
-  const std::string p = write_file("sides.crg", text);
+  const std::string p = write_file("sides.crg", lrfi_grid());
   ProfileReadOptions o;
   o.lateral_offsets = {-0.9, 0.5};  // right first: still left = +0.5
   const RoadProfile r = read_crg_profile(p, o);

@@ -281,6 +281,21 @@ TEST(RoadGenerate, MalformedSpecs) {
 
 // ---- Bounded work from small arguments (issue 8 §7) ----
 
+namespace {
+// The InputError of load_road("flat", o) with these features; fails the
+// test when there is none.
+InputError flat_road_error(RoadLoadOptions o, std::vector<std::string> features) {
+  o.add_features = std::move(features);
+  try {
+    load_road("flat", o);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error";
+  return InputError("none");
+}
+}  // namespace
+
 TEST(RoadGenerate, TinyMarkerSpacingIsRefusedNotAHang) {
   RoadProfile road = flat_profile(100, 0.05, 1);
   try {
@@ -294,15 +309,9 @@ TEST(RoadGenerate, TinyMarkerSpacingIsRefusedNotAHang) {
 }
 
 TEST(RoadGenerate, HugeLeadInIsRefusedBeforeAllocating) {
-  RoadLoadOptions o;
-  o.add_features = {"leadin:length=1e9"};
-  try {
-    load_road("flat", o);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "length");
-    EXPECT_NE(std::string(e.what()).find("ROUGHRIDE_MAX_SAMPLES"), std::string::npos) << e.what();
-  }
+  const InputError e = flat_road_error({}, {"leadin:length=1e9"});
+  EXPECT_EQ(e.field(), "length");
+  EXPECT_NE(std::string(e.what()).find("ROUGHRIDE_MAX_SAMPLES"), std::string::npos) << e.what();
   RoadProfile road = flat_profile(10, 0.05, 1);
   EXPECT_THROW(add_lead_out(road, 1e300, 0), InputError);
 }
@@ -319,4 +328,12 @@ TEST(RoadGenerate, SampleLimitIsSettable) {
   g.length = 1e9;
   g.dx = 0.05;
   EXPECT_THROW(generate_profile(parse_psd_spec("iso8608:C"), g), InputError);
+}
+
+TEST(RoadGenerate, ImplausibleGeneratedElevationsAreRefused) {
+  RoadLoadOptions o;
+  o.length = 100;
+  EXPECT_EQ(flat_road_error(o, {"ramp:at=10,grade=1e308"}).field(), "road");
+  o.add_features = {"ramp:at=10,grade=0.05"};
+  EXPECT_NO_THROW(load_road("flat", o));
 }
