@@ -31,6 +31,23 @@ endforeach()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizers (`make test-sanitize`, docs/robustness.md): AddressSanitizer and
+# UndefinedBehaviorSanitizer on everything built here; any UB aborts.
+option(ROUGHRIDE_SANITIZE "Build with ASan + UBSan (-fno-sanitize-recover)" OFF)
+# libFuzzer harnesses in fuzz/ (`make fuzz`; needs clang).
+option(ROUGHRIDE_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only)" OFF)
+if(ROUGHRIDE_SANITIZE OR ROUGHRIDE_FUZZ)
+  set(ROUGHRIDE_SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${ROUGHRIDE_SAN_FLAGS})
+  add_link_options(${ROUGHRIDE_SAN_FLAGS})
+endif()
+if(ROUGHRIDE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROUGHRIDE_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Built-in models: every models/*.yaml is embedded in the binary.
 file(GLOB BUILTIN_MODEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.yaml)
 set(BUILTIN_MODELS_CPP ${CMAKE_BINARY_DIR}/generated/builtin_models.cpp)
@@ -68,6 +85,18 @@ target_compile_definitions(roughride_tests PRIVATE
   ROUGHRIDE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 add_dependencies(roughride_tests roughride)
 gtest_discover_tests(roughride_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(ROUGHRIDE_FUZZ)
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/fuzz)
+    target_link_libraries(${name} PRIVATE roughride_lib)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endforeach()
+endif()
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 if(BENCH_SOURCES)

@@ -2,6 +2,7 @@
 # Installs the Debian packages roughride needs, only those missing.
 # Runs `apt-get update` once before the first install (a fresh machine's
 # package lists are empty). Uses sudo when not root.
+#   --fuzz  also clang (for `make fuzz` only; `make test` never needs it)
 set -euo pipefail
 packages=(
   cmake make g++ pkg-config
@@ -10,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy time
 )
+if [ "${1:-}" = "--fuzz" ]; then packages=(clang); fi
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -1,0 +1,7 @@
+// ERD profiles: roughride::read_erd_profile. (fuzz_targets.hpp)
+#include "fuzz_common.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::profile_erd(data, size);
+  return 0;
+}

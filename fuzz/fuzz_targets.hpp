@@ -1,0 +1,155 @@
+// The fuzz targets of roughride (docs/robustness.md): each feeds bytes to a
+// library entry point. InputError and NumericalError are the documented
+// outcomes of bad input and are swallowed; any other exception escapes (in a
+// fuzzer std::terminate aborts and libFuzzer records a crash). Sanitizers
+// (ASan, UBSan without recovery) turn memory errors and undefined behaviour
+// into crashes too. Used by the harnesses fuzz/fuzz_*.cpp and by the
+// regression test tests/fuzz_regressions, which replays saved inputs.
+#pragma once
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <streambuf>
+#include <string>
+#include <vector>
+
+#include "roughride/error.hpp"
+#include "roughride/limits.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/road/formats.hpp"
+#include "roughride/road/generate.hpp"
+#include "roughride/road/load.hpp"
+#include "roughride/road/psd.hpp"
+#include "roughride/signal/timeseries.hpp"
+
+namespace fuzz {
+
+// A limit well below libFuzzer's -rss_limit_mb=2048: 10 M doubles = 80 MB.
+constexpr std::size_t kFuzzMaxSamples = 10'000'000;
+
+class NullBuffer : public std::streambuf {
+ protected:
+  int_type overflow(int_type c) override { return traits_type::not_eof(c); }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+// Called from LLVMFuzzerInitialize: bounded sizes, and the readers' warnings
+// (std::cerr) silenced so they do not slow the run down.
+inline void init() {
+  roughride::set_max_samples(kFuzzMaxSamples);
+  static NullBuffer null;
+  std::cerr.rdbuf(&null);
+}
+
+// Writes the input to a per-process file with the given extension and
+// returns its path (the profile readers take file names).
+inline std::string write_input(const std::uint8_t* data, std::size_t size, const char* ext) {
+  static const std::string dir = [] {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string d = std::string(tmp && *tmp ? tmp : "/tmp") + "/roughride-fuzz-" + std::to_string(::getpid());
+    ::mkdir(d.c_str(), 0700);
+    return d;
+  }();
+  const std::string path = dir + "/input" + ext;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) std::abort();
+  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
+  std::fclose(f);
+  return path;
+}
+
+template <class Fn>
+void expect_input_errors_only(Fn&& fn) {
+  try {
+    fn();
+  } catch (const roughride::InputError&) {
+  } catch (const roughride::NumericalError&) {
+  }
+}
+
+// ---- The targets ----
+
+// Model files: parse_model + compile_model on arbitrary YAML.
+inline void model(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  expect_input_errors_only([&] { (void)roughride::compile_model(roughride::parse_model(text, "fuzz.yaml")); });
+}
+
+// CSV and plain-text profiles (one reader). The input's length picks the
+// options (units, --strict, resampling), so seed files are used as they are.
+inline void profile_csv(const std::uint8_t* data, std::size_t size) {
+  roughride::ProfileReadOptions o;
+  const std::size_t flags = size % 16;
+  static const char* const units[] = {"", "mm", "m", "in"};
+  o.units = units[flags & 3];
+  o.strict = flags & 4;
+  if (flags & 8) o.resample_dx = 0.01;
+  const std::string path = write_input(data, size, ".csv");
+  expect_input_errors_only([&] { (void)roughride::read_csv_profile(path, o); });
+}
+
+inline void profile_erd(const std::uint8_t* data, std::size_t size) {
+  const std::string path = write_input(data, size, ".erd");
+  expect_input_errors_only([&] { (void)roughride::read_erd_profile(path); });
+}
+
+// OpenCRG, text and binary payloads; the length picks the profiles taken.
+inline void profile_crg(const std::uint8_t* data, std::size_t size) {
+  roughride::ProfileReadOptions o;
+  const std::size_t flags = size % 16;
+  if (flags & 1) o.tracks = 2;
+  if (flags & 2) o.lateral_offsets = {-0.4, 0.7};
+  const std::string path = write_input(data, size, ".crg");
+  expect_input_errors_only([&] { (void)roughride::read_crg_profile(path, o); });
+}
+
+inline void timeseries(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  expect_input_errors_only([&] {
+    const roughride::CsvTable t = roughride::parse_csv_table(text, "fuzz.csv");
+    (void)roughride::table_sampling(t, std::nullopt);
+    (void)roughride::table_sampling(t, 100.0);
+  });
+}
+
+// Road and PSD spec strings. Line 1: the road (or PSD) spec; line 2: a
+// coherence spec ('2' first: two tracks); further lines: --add features.
+inline void specs(const std::uint8_t* data, std::size_t size) {
+  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l) && lines.size() < 8;) lines.push_back(l);
+  if (lines.empty()) return;
+  expect_input_errors_only([&] { (void)roughride::parse_psd_spec(lines[0]); });
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    expect_input_errors_only([&] { (void)roughride::parse_feature(lines[i]); });
+    expect_input_errors_only([&] { (void)roughride::parse_coherence(lines[i], 1.8); });
+  }
+  roughride::RoadLoadOptions o;
+  o.length = 50;
+  o.dx = 0.1;
+  if (lines.size() > 1 && !lines[1].empty() && lines[1][0] == '2') {
+    o.tracks = 2;
+    o.coherence = lines[1].substr(1);
+  }
+  for (std::size_t i = 2; i < lines.size(); ++i) o.add_features.push_back(lines[i]);
+  expect_input_errors_only([&] { (void)roughride::load_road(lines[0], o); });
+}
+
+struct Target {
+  const char* name;  // harness name: fuzz/NAME.cpp, corpus folders
+  void (*run)(const std::uint8_t*, std::size_t);
+};
+inline const Target kTargets[] = {
+    {"fuzz_model", model},           {"fuzz_profile_csv", profile_csv}, {"fuzz_profile_erd", profile_erd},
+    {"fuzz_profile_crg", profile_crg}, {"fuzz_timeseries", timeseries}, {"fuzz_specs", specs},
+};
+
+}  // namespace fuzz

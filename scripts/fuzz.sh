@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of fuzz/ with clang (ASan + UBSan) in
+# build-fuzz/ and runs each for FUZZ_SECONDS (default 600) under nice -n 19,
+# FUZZ_JOBS at a time (default 1). Seeds: fuzz/corpus/<name>, models/ and
+# tests/data; the growing corpus stays in build-fuzz/corpus/<name>, findings
+# in build-fuzz/artifacts/<name>/. FUZZ_KEEP_GOING=1 (default) runs libFuzzer
+# in fork mode and goes on after a finding, so one known bug does not end
+# the run. See docs/robustness.md.
+#   scripts/fuzz.sh [HARNESS...]     (default: every fuzz/fuzz_*.cpp)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${FUZZ_BUILD_DIR:-build-fuzz}
+SECONDS_EACH=${FUZZ_SECONDS:-600}
+JOBS=${FUZZ_JOBS:-1}
+KEEP_GOING=${FUZZ_KEEP_GOING:-1}
+keep=()
+[ "$KEEP_GOING" = 1 ] && keep=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+BUILD_JOBS=${BUILD_JOBS:-2}
+
+bash scripts/install-deps.sh --fuzz
+CC=clang CXX=clang++ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROUGHRIDE_FUZZ=ON >/dev/null
+
+if [ $# -gt 0 ]; then harnesses=("$@"); else
+  harnesses=()
+  for f in fuzz/fuzz_*.cpp; do harnesses+=("$(basename "$f" .cpp)"); done
+fi
+nice -n 19 cmake --build "$BUILD" -j "$BUILD_JOBS" --target "${harnesses[@]}"
+
+seed() {  # seed directories of a harness
+  case "$1" in
+    fuzz_model) echo models ;;
+    fuzz_profile_csv) echo fuzz/corpus/csv tests/data/profiles ;;
+    fuzz_profile_erd) echo fuzz/corpus/erd ;;
+    fuzz_profile_crg) echo fuzz/corpus/crg ;;
+    fuzz_timeseries) echo fuzz/corpus/timeseries ;;
+    fuzz_specs) echo fuzz/corpus/specs ;;
+  esac
+}
+
+run_one() {
+  local h=$1 corpus="$BUILD/corpus/$1" art="$BUILD/artifacts/$1/"
+  mkdir -p "$corpus" "$art"
+  # shellcheck disable=SC2046
+  nice -n 19 "$BUILD/fuzz/$h" "$corpus" $(seed "$h") -max_total_time="$SECONDS_EACH" \
+    -rss_limit_mb=2048 -timeout=10 -max_len=65536 -artifact_prefix="$art" -print_final_stats=1 "${keep[@]}" \
+    >"$BUILD/$h.log" 2>&1 || true
+  local execs crashes
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$BUILD/$h.log" | grep -o '[0-9]*$' | tail -1)
+  # Fork mode prints no final stats: the last "#N" status line counts.
+  [ -z "$execs" ] && execs=$(grep -o '^#[0-9]*' "$BUILD/$h.log" | tail -1 | tr -d '#')
+  crashes=$(find "$art" -type f | wc -l)
+  echo "$h: ${execs:-?} executions, $crashes finding(s) in $art"
+}
+
+running=0
+for h in "${harnesses[@]}"; do
+  run_one "$h" &
+  running=$((running + 1))
+  if [ "$running" -ge "$JOBS" ]; then wait -n || true; running=$((running - 1)); fi
+done
+wait
+found=$(find "$BUILD/artifacts" -type f 2>/dev/null | wc -l)
+echo "fuzz: $found finding(s); reproduce one with $BUILD/fuzz/HARNESS FILE"
+[ "$found" -eq 0 ]

@@ -1,0 +1,117 @@
+// Replays saved fuzz inputs through the fuzz targets (fuzz/fuzz_targets.hpp):
+// every file in tests/fuzz_regressions/inputs/<harness>/ and the seed corpora
+// in fuzz/corpus/. The only acceptable outcomes are a result, an InputError
+// or a NumericalError; run under `make test-sanitize`, memory errors and
+// undefined behaviour fail too. A finding of `make fuzz` is added here by
+// copying its artifact into inputs/<harness>/ (docs/robustness.md). Inputs
+// named bug_* show bugs in code this suite does not own yet: they are left
+// out of the replay and each has a skipped test below saying what is wrong.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <typeinfo>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "../../fuzz/fuzz_targets.hpp"
+#include "roughride/limits.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<fs::path> files_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().filename().string().rfind("bug_", 0) != 0) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Seed folders of a harness (as scripts/fuzz.sh gives them).
+std::vector<fs::path> seed_dirs(const fs::path& src, const std::string& harness) {
+  if (harness == "fuzz_model") return {src / "models"};
+  std::string name = harness.substr(std::string("fuzz_").size());  // fuzz_profile_crg -> crg
+  if (name.rfind("profile_", 0) == 0) name = name.substr(std::string("profile_").size());
+  std::vector<fs::path> dirs{src / "fuzz" / "corpus" / name};
+  if (harness == "fuzz_profile_csv") dirs.push_back(src / "tests" / "data" / "profiles");
+  return dirs;
+}
+
+void replay(const fuzz::Target& t, const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  testing::internal::CaptureStderr();
+  try {
+    t.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << t.name << " " << file << ": uncaught " << typeid(e).name() << ": " << e.what();
+  } catch (...) {
+    ADD_FAILURE() << t.name << " " << file << ": uncaught non-standard exception";
+  }
+  testing::internal::GetCapturedStderr();
+}
+
+class FuzzRegressions : public testing::Test {
+ protected:
+  void SetUp() override { roughride::set_max_samples(fuzz::kFuzzMaxSamples); }
+  void TearDown() override { roughride::set_max_samples(0); }
+};
+
+}  // namespace
+
+TEST_F(FuzzRegressions, SavedInputsAndSeedsAreHandled) {
+  const fs::path src(ROUGHRIDE_SOURCE_DIR);
+  std::size_t replayed = 0;
+  for (const fuzz::Target& t : fuzz::kTargets) {
+    std::vector<fs::path> files = files_in(src / "tests" / "fuzz_regressions" / "inputs" / t.name);
+    for (const auto& d : seed_dirs(src, t.name))
+      for (const auto& f : files_in(d)) files.push_back(f);
+    for (const auto& f : files) {
+      replay(t, f);
+      ++replayed;
+    }
+  }
+  EXPECT_GT(replayed, 20u);
+}
+
+// ---- Known bugs outside the readers (not fixed here; see the report) ----
+
+TEST(FuzzRegressionsKnownBugs, PsdSpecOver255CharactersThrowsFilesystemError) {
+  // BUG: road/psd.cpp parse_psd_spec() ends with
+  // std::filesystem::is_regular_file(spec) without an error_code, so a PSD
+  // spec of more than 255 characters (ENAMETOOLONG) escapes as
+  // std::filesystem_error (exit 1) instead of an InputError (exit 2), e.g.
+  // `roughride road generate --psd xxxx…` (input:
+  // inputs/fuzz_specs/bug_psd_long_spec.txt). load_road() no longer reaches
+  // it for --road strings.
+  GTEST_SKIP() << "BUG in src/roughride/road/psd.cpp (not owned by the readers' work)";
+  EXPECT_THROW(roughride::parse_psd_spec(std::string(300, 'x')), roughride::InputError);
+}
+
+TEST(FuzzRegressionsKnownBugs, PsdTableFromADeviceReadsForever) {
+  // BUG: road/psd.cpp read_table() opens any path, so `--psd table:/dev/zero`
+  // (or a FIFO) reads one endless line into memory until std::bad_alloc.
+  // It should refuse what is not a regular file, and lines beyond a bound.
+  GTEST_SKIP() << "BUG in src/roughride/road/psd.cpp (not owned by the readers' work)";
+  EXPECT_THROW(roughride::parse_psd_spec("table:/dev/zero"), roughride::InputError);
+}
+
+TEST(FuzzRegressionsKnownBugs, ModelNonScalarKeyThrowsYamlBadConversion) {
+  // BUG (fuzz_model): model/parse.cpp Parser::check_keys() converts every
+  // key with Node::as<std::string>(); a key that is not a scalar (here a
+  // tagged null key in a flow map, `[0, 0, 0.6],!dofs: [z]`) throws
+  // YAML::TypedBadConversion, which is neither an InputError nor a
+  // NumericalError (exit 1 instead of 2, no file/line/field). Input:
+  // inputs/fuzz_model/bug_parse_check_keys_bad_conversion.yaml.
+  GTEST_SKIP() << "BUG in src/roughride/model/parse.cpp (not fixed here: model/ is owned elsewhere)";
+  std::ifstream in(std::string(ROUGHRIDE_SOURCE_DIR) +
+                   "/tests/fuzz_regressions/inputs/fuzz_model/bug_parse_check_keys_bad_conversion.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THROW(roughride::parse_model(text, "bug.yaml"), roughride::InputError);
+}
