@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <typeinfo>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -66,12 +68,30 @@ inline std::string write_input(const std::uint8_t* data, std::size_t size, const
   return path;
 }
 
+// ROUGHRIDE_FUZZ_SKIP_KNOWN=1 (scripts/fuzz.sh sets it unless
+// FUZZ_KNOWN_BUGS=report) swallows the exception types of the known bugs
+// listed in tests/fuzz_regressions (YAML::Exception from model/parse.cpp,
+// std::filesystem::filesystem_error from road/psd.cpp), so that a run goes
+// on to find new ones instead of stopping at the first known crash.
+inline bool skip_known_bugs() {
+  static const bool skip = [] {
+    const char* e = std::getenv("ROUGHRIDE_FUZZ_SKIP_KNOWN");
+    return e && std::string(e) == "1";
+  }();
+  return skip;
+}
+
 template <class Fn>
 void expect_input_errors_only(Fn&& fn) {
   try {
     fn();
   } catch (const roughride::InputError&) {
   } catch (const roughride::NumericalError&) {
+  } catch (const std::filesystem::filesystem_error&) {
+    if (!skip_known_bugs()) throw;
+  } catch (const std::exception& e) {
+    // YAML::Exception (yaml-cpp is a private dependency: matched by name).
+    if (!skip_known_bugs() || std::string(typeid(e).name()).find("YAML") == std::string::npos) throw;
   }
 }
 

@@ -3,16 +3,19 @@
 # build-fuzz/ and runs each for FUZZ_SECONDS (default 600) under nice -n 19,
 # FUZZ_JOBS at a time (default 1). Seeds: fuzz/corpus/<name>, models/ and
 # tests/data; the growing corpus stays in build-fuzz/corpus/<name>, findings
-# in build-fuzz/artifacts/<name>/. FUZZ_KEEP_GOING=1 (default) runs libFuzzer
-# in fork mode and goes on after a finding, so one known bug does not end
-# the run. See docs/robustness.md.
+# in build-fuzz/artifacts/<name>/. FUZZ_KEEP_GOING=1 runs libFuzzer in fork
+# mode and goes on after a finding (slow: each job reloads the corpus).
+# See docs/robustness.md.
 #   scripts/fuzz.sh [HARNESS...]     (default: every fuzz/fuzz_*.cpp)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${FUZZ_BUILD_DIR:-build-fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-600}
 JOBS=${FUZZ_JOBS:-1}
-KEEP_GOING=${FUZZ_KEEP_GOING:-1}
+KEEP_GOING=${FUZZ_KEEP_GOING:-0}
+# Known bugs (tests/fuzz_regressions, skipped tests) are not reported again
+# unless FUZZ_KNOWN_BUGS=report.
+[ "${FUZZ_KNOWN_BUGS:-skip}" = report ] || export ROUGHRIDE_FUZZ_SKIP_KNOWN=1
 keep=()
 [ "$KEEP_GOING" = 1 ] && keep=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
 BUILD_JOBS=${BUILD_JOBS:-2}

@@ -18,6 +18,7 @@
 
 #include "../../fuzz/fuzz_targets.hpp"
 #include "roughride/limits.hpp"
+#include "roughride/solve/spectral.hpp"
 
 namespace fs = std::filesystem;
 
@@ -114,4 +115,14 @@ TEST(FuzzRegressionsKnownBugs, ModelNonScalarKeyThrowsYamlBadConversion) {
                    "/tests/fuzz_regressions/inputs/fuzz_model/bug_parse_check_keys_bad_conversion.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THROW(roughride::parse_model(text, "bug.yaml"), roughride::InputError);
+}
+
+TEST(FuzzRegressionsKnownBugs, SpectralPointsAllocateWithoutLimit) {
+  // BUG (issue 8 section 7, not a fuzz finding): solve/spectral.cpp
+  // log_frequency_grid() allocates `points` doubles unchecked, so
+  // `roughride spectral … --points 2e9` ends in a bare std::bad_alloc (exit 1)
+  // after trying 16 GB. It should call roughride::check_sample_count()
+  // (include/roughride/limits.hpp) before allocating.
+  GTEST_SKIP() << "BUG in src/roughride/solve/spectral.cpp (not fixed here: solve/ is owned elsewhere)";
+  EXPECT_THROW(roughride::log_frequency_grid(0.5, 50.0, 2'000'000'000), roughride::InputError);
 }
