@@ -48,6 +48,18 @@ std::vector<std::string> others(const fs::path& dir, const std::vector<std::stri
   return out;
 }
 
+// Runs fn in a forked child, which then ends with _exit(0) (unless fn ends
+// it otherwise); returns the child's pid.
+template <class Fn>
+pid_t in_child(Fn fn) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    fn();
+    ::_exit(0);
+  }
+  return pid;
+}
+
 }  // namespace
 
 TEST(AtomicOutputFile, WritesRegularFileWithoutLeftovers) {
@@ -150,9 +162,7 @@ TEST(AtomicOutputFile, DashAndDevStdoutWriteStandardOutput) {
   const fs::path d = fresh_dir("stdout");
   for (const char* name : {"-", "/dev/stdout"}) {
     const fs::path captured = d / "captured.txt";
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
+    const pid_t pid = in_child([&] {
       const int fd = ::open(captured.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
       if (fd < 0 || ::dup2(fd, STDOUT_FILENO) < 0) ::_exit(3);
       try {
@@ -162,8 +172,8 @@ TEST(AtomicOutputFile, DashAndDevStdoutWriteStandardOutput) {
       } catch (...) {
         ::_exit(4);
       }
-      ::_exit(0);
-    }
+    });
+    ASSERT_GE(pid, 0);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status));
@@ -216,15 +226,14 @@ TEST(AtomicOutputFile, TemporaryIsExclusiveAndUnpredictable) {
 TEST(AtomicOutputFile, SigtermRemovesTheTemporary) {
   const fs::path d = fresh_dir("sigterm");
   const fs::path p = d / "big.csv";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
+  const pid_t pid = in_child([&] {
     AtomicOutputFile f(p.string());
     f.stream() << std::string(100000, 'z');
     f.stream().flush();
     ::raise(SIGTERM);
     ::_exit(5);  // not reached
-  }
+  });
+  ASSERT_GE(pid, 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFSIGNALED(status)) << status;
@@ -239,15 +248,14 @@ TEST(AtomicOutputFile, SigtermRemovesTheTemporary) {
 TEST(AtomicOutputFile, CliKilledWhileWritingLeavesNothing) {
   const fs::path d = fresh_dir("cli_sigterm");
   const fs::path p = d / "road.csv";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
+  const pid_t pid = in_child([&] {
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, STDERR_FILENO);
     ::execl(ROUGHRIDE_BIN, ROUGHRIDE_BIN, "road", "generate", "--psd", "iso8608:C", "--length", "200000", "--dx",
             "0.05", "-o", p.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
-  }
+  });
+  ASSERT_GE(pid, 0);
   bool seen = false;
   int status = 0;
   for (;;) {
