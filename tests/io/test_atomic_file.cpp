@@ -271,7 +271,9 @@ TEST(AtomicOutputFile, CliKilledWhileWritingLeavesNothing) {
   if (!seen || WIFEXITED(status)) GTEST_SKIP() << "the run ended before the signal could be sent";
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_EQ(WTERMSIG(status), SIGTERM);
-  EXPECT_TRUE(others(d, {}).empty());
+  // No temporary is left; the target exists only if the signal came after
+  // the rename (the output was complete by then).
+  EXPECT_TRUE(others(d, {"road.csv"}).empty());
 }
 
 TEST(AtomicOutputFile, CliDirectoryAsOutputIsExitTwo) {

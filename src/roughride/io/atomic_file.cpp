@@ -1,6 +1,7 @@
 #include "roughride/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <limits.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -183,6 +184,13 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)), o
   std::string name = dir + "/." + t.filename().string() + ".tmpXXXXXX";
   std::vector<char> tmpl(name.begin(), name.end());
   tmpl.push_back('\0');
+  // No cleanup signal between creating the temporary and registering it:
+  // one arriving in between would leave the file behind.
+  install_handlers();
+  sigset_t block, old_mask;
+  sigemptyset(&block);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+  ::pthread_sigmask(SIG_BLOCK, &block, &old_mask);
   fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
   if (fd_ < 0 && errno == ENAMETOOLONG) {
     name = dir + "/.roughride.tmpXXXXXX";
@@ -190,11 +198,15 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)), o
     tmpl.push_back('\0');
     fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
   }
-  if (fd_ < 0)
-    throw InputError(path_, 0, "", "cannot create a temporary file in " + dir + ": " + errno_text(errno));
+  if (fd_ < 0) {
+    const int e = errno;
+    ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+    throw InputError(path_, 0, "", "cannot create a temporary file in " + dir + ": " + errno_text(e));
+  }
   owns_fd_ = true;
   temp_path_ = tmpl.data();
   slot_ = register_temp(temp_path_);
+  ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
   // The permission bits the target has (or a new file would get).
   const mode_t mode = exists ? (st.st_mode & 07777) : (0666 & ~current_umask());
   if (::fchmod(fd_, mode) != 0) {
