@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
@@ -16,6 +18,13 @@
 namespace roughride {
 namespace {
 
+
+// Whether `path` names a regular file. Never throws: a --road string of 300
+// characters (a long spec, ENAMETOOLONG) is simply not a file.
+bool is_file(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
 
 std::string extension(const std::string& path) {
   return to_lower(std::filesystem::path(path).extension().string());
@@ -49,10 +58,27 @@ void apply_features(RoadProfile& road, const std::vector<RoadFeature>& features)
     if (f.kind == "leadin" || f.kind == "leadout") apply_feature(road, f);
 }
 
+// A generator with absurd parameters (G0=1e300) or a feature (ramp grade
+// 1e308) must not hand inf or 1e300 m to the IRI: the same bound as the
+// readers' (limits.hpp).
+void check_plausible(const RoadProfile& road, const std::string& spec) {
+  for (std::size_t t = 0; t < road.tracks.size(); ++t)
+    for (std::size_t i = 0; i < road.tracks[t].size(); ++i) {
+      const double z = road.tracks[t][i];
+      if (!(std::abs(z) <= kMaxElevation))
+        throw InputError("", 0, "road",
+                         fmt::format("'{}' gives an elevation of {:g} m at x = {:g} m (track {}); |z| must not "
+                                     "exceed {:g} m",
+                                     spec, z, road.x0 + double(i) * road.dx,
+                                     t < road.track_names.size() ? road.track_names[t] : std::to_string(t),
+                                     kMaxElevation));
+    }
+}
+
 }  // namespace
 
 RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& options) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "", "no such file");
+  if (!is_file(path)) throw InputError(path, 0, "", "no such file");
   const std::string ext = extension(path);
   const ProfileReadOptions ro = read_options(options);
   if (ext == ".erd") return read_erd_profile(path, ro);
@@ -65,7 +91,7 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
   for (const auto& f : options.add_features) features.push_back(parse_feature(f));
 
   RoadProfile road;
-  if (std::filesystem::is_regular_file(spec)) {
+  if (is_file(spec)) {
     road = read_profile_file(spec, options);
   } else if (to_lower(spec) == "flat") {
     double length = options.length;
@@ -97,6 +123,7 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
                                  spec));
   }
   apply_features(road, features);
+  check_plausible(road, spec);
   return road;
 }
 
