@@ -13,9 +13,9 @@ BUILD=${FUZZ_BUILD_DIR:-build-fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-600}
 JOBS=${FUZZ_JOBS:-1}
 KEEP_GOING=${FUZZ_KEEP_GOING:-0}
-# Known bugs (tests/fuzz_regressions, skipped tests) are not reported again
-# unless FUZZ_KNOWN_BUGS=report.
-[ "${FUZZ_KNOWN_BUGS:-skip}" = report ] || export ROUGHRIDE_FUZZ_SKIP_KNOWN=1
+# The exception types of the former known bugs (tests/fuzz_regressions) are
+# swallowed only with FUZZ_KNOWN_BUGS=skip: both are fixed, so runs report them.
+[ "${FUZZ_KNOWN_BUGS:-report}" = report ] || export ROUGHRIDE_FUZZ_SKIP_KNOWN=1
 keep=()
 [ "$KEEP_GOING" = 1 ] && keep=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
 BUILD_JOBS=${BUILD_JOBS:-2}

@@ -83,46 +83,42 @@ TEST_F(FuzzRegressions, SavedInputsAndSeedsAreHandled) {
 
 // ---- Known bugs outside the readers (not fixed here; see the report) ----
 
-TEST(FuzzRegressionsKnownBugs, PsdSpecOver255CharactersThrowsFilesystemError) {
-  // BUG: road/psd.cpp parse_psd_spec() ends with
+TEST(FuzzRegressionsFixed, PsdSpecOver255CharactersThrowsFilesystemError) {
+  // Was a bug: road/psd.cpp parse_psd_spec() ends with
   // std::filesystem::is_regular_file(spec) without an error_code, so a PSD
   // spec of more than 255 characters (ENAMETOOLONG) escapes as
   // std::filesystem_error (exit 1) instead of an InputError (exit 2), e.g.
   // `roughride road generate --psd xxxx…` (input:
   // inputs/fuzz_specs/bug_psd_long_spec.txt). load_road() no longer reaches
   // it for --road strings.
-  GTEST_SKIP() << "BUG in src/roughride/road/psd.cpp (not owned by the readers' work)";
   EXPECT_THROW(roughride::parse_psd_spec(std::string(300, 'x')), roughride::InputError);
 }
 
-TEST(FuzzRegressionsKnownBugs, PsdTableFromADeviceReadsForever) {
-  // BUG: road/psd.cpp read_table() opens any path, so `--psd table:/dev/zero`
+TEST(FuzzRegressionsFixed, PsdTableFromADeviceReadsForever) {
+  // Was a bug: road/psd.cpp read_table() opens any path, so `--psd table:/dev/zero`
   // (or a FIFO) reads one endless line into memory until std::bad_alloc.
   // It should refuse what is not a regular file, and lines beyond a bound.
-  GTEST_SKIP() << "BUG in src/roughride/road/psd.cpp (not owned by the readers' work)";
   EXPECT_THROW(roughride::parse_psd_spec("table:/dev/zero"), roughride::InputError);
 }
 
-TEST(FuzzRegressionsKnownBugs, ModelNonScalarKeyThrowsYamlBadConversion) {
-  // BUG (fuzz_model): model/parse.cpp Parser::check_keys() converts every
+TEST(FuzzRegressionsFixed, ModelNonScalarKeyThrowsYamlBadConversion) {
+  // Was a bug (fuzz_model): model/parse.cpp Parser::check_keys() converts every
   // key with Node::as<std::string>(); a key that is not a scalar (here a
   // tagged null key in a flow map, `[0, 0, 0.6],!dofs: [z]`) throws
   // YAML::TypedBadConversion, which is neither an InputError nor a
   // NumericalError (exit 1 instead of 2, no file/line/field). Input:
   // inputs/fuzz_model/bug_parse_check_keys_bad_conversion.yaml.
-  GTEST_SKIP() << "BUG in src/roughride/model/parse.cpp (not fixed here: model/ is owned elsewhere)";
   std::ifstream in(std::string(ROUGHRIDE_SOURCE_DIR) +
                    "/tests/fuzz_regressions/inputs/fuzz_model/bug_parse_check_keys_bad_conversion.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THROW(roughride::parse_model(text, "bug.yaml"), roughride::InputError);
 }
 
-TEST(FuzzRegressionsKnownBugs, SpectralPointsAllocateWithoutLimit) {
-  // BUG (issue 8 section 7, not a fuzz finding): solve/spectral.cpp
+TEST(FuzzRegressionsFixed, SpectralPointsAllocateWithoutLimit) {
+  // Was a bug (issue 8 section 7, not a fuzz finding): solve/spectral.cpp
   // log_frequency_grid() allocates `points` doubles unchecked, so
   // `roughride spectral … --points 2e9` ends in a bare std::bad_alloc (exit 1)
   // after trying 16 GB. It should call roughride::check_sample_count()
   // (include/roughride/limits.hpp) before allocating.
-  GTEST_SKIP() << "BUG in src/roughride/solve/spectral.cpp (not fixed here: solve/ is owned elsewhere)";
   EXPECT_THROW(roughride::log_frequency_grid(0.5, 50.0, 2'000'000'000), roughride::InputError);
 }

@@ -29,6 +29,10 @@ void require_positive(double v, const std::string& field, const std::string& spe
 }
 
 RoadPsd read_table(const std::string& path, const std::string& spec) {
+  // A table is a regular file: a device or FIFO (/dev/zero) would be read forever.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, 0, "psd", "a PSD table must be a regular file of n,gd rows");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open PSD table");
   RoadPsd psd;
@@ -204,7 +208,8 @@ RoadPsd parse_psd_spec(const std::string& spec) {
   } else if (kv.kind == "table") {
     const std::string path = spec.substr(spec.find(':') + 1);
     return read_table(path, spec);
-  } else if (std::filesystem::is_regular_file(spec)) {
+  } else if (std::error_code ec; std::filesystem::is_regular_file(spec, ec)) {
+    // (error_code form: a spec longer than a file name is no file, not a filesystem_error)
     return read_table(spec, spec);
   } else {
     throw InputError("", 0, "psd",

@@ -8,6 +8,7 @@
 
 #include "roughride/assess/third_octave.hpp"
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 
 namespace roughride {
 namespace {
@@ -56,6 +57,7 @@ void check_band(double f_min, double f_max, int points) {
 
 std::vector<double> log_frequency_grid(double f_min, double f_max, int points) {
   check_band(f_min, f_max, points);
+  check_sample_count(double(points), "frequency points", "", 0, "--points");
   std::vector<double> f(static_cast<std::size_t>(points));
   const double step = std::log(f_max / f_min) / double(points - 1);
   for (int i = 0; i < points; ++i) f[std::size_t(i)] = f_min * std::exp(step * double(i));
