@@ -199,7 +199,6 @@ void run_filter(const FilterArgs& a) {
   o.resample_dx = a.resample_dx;
   RoadProfile road = read_profile_file(a.file, o);
   const double fs = 1.0 / road.dx;  // samples per m
-  int steps = 0;
   for (auto& z : road.tracks) {
     if (a.detrend) z = detrend_linear(z);
     if (a.highpass > 0) z = sos_filtfilt(butterworth(a.order, FilterBand::highpass, 1.0 / a.highpass, 0, fs), z);
@@ -215,11 +214,7 @@ void run_filter(const FilterArgs& a) {
       z = moving_average(z, w);
     }
   }
-  steps = int(a.detrend) + int(a.highpass > 0) + int(a.lowpass > 0) + int(!a.bandpass.empty()) +
-          int(a.moving_average > 0);
-  if (steps == 0)
-    throw InputError("", 0, "filter",
-                     "nothing to do: give --highpass, --lowpass, --bandpass, --moving-average or --detrend");
+  // No filter option: a format (and unit) conversion of the profile as read.
   if (a.highpass < 0 || a.lowpass < 0 || a.moving_average < 0)
     throw InputError("", 0, "filter", "wavelengths and lengths must be positive");
   write_profile(road, a.output, a.out_units);
@@ -314,7 +309,8 @@ void register_road_verbs(CLI::App& app) {
       "Filter a profile in distance and write it in any supported format: linear detrend, zero-phase Butterworth "
       "high-pass/low-pass/band-pass (forward-backward, so the magnitude is squared: -6 dB at the cut-off "
       "wavelength), then a centred moving average. Cut-offs are wavelengths in m, e.g. --highpass 91 removes "
-      "wavelengths longer than 91 m as road agencies' profilers do.");
+      "wavelengths longer than 91 m as road agencies' profilers do. With no filter option it converts the "
+      "profile to the output's format and units.");
   fi->add_option("FILE", f->file, "Profile file (.csv, .erd, .crg, plain text)")->required();
   fi->add_option("-o,--output", f->output, "Output profile file (.csv, .erd, .txt)")->required();
   fi->add_option("--highpass", f->highpass, "High-pass cut-off wavelength, m (e.g. 91)");

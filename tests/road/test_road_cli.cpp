@@ -84,7 +84,14 @@ TEST(RoadCli, FilterHighpassAndFormats) {
   EXPECT_NEAR(raw["tracks"]["z"]["stats"]["mean"].get<double>(), 583.0, 1.0);
   EXPECT_NEAR(hp["tracks"]["z"]["iri"].get<double>(), raw["tracks"]["z"]["iri"].get<double>(),
               0.05 * raw["tracks"]["z"]["iri"].get<double>());
-  EXPECT_EQ(run("road filter " + in + " -o " + tmp("nothing.csv")).status, 2);
+  // Without a filter option it converts: the same profile in another format
+  // (plain text → ERD here), the same IRI and mean.
+  const std::string conv = tmp("converted.erd");
+  ASSERT_EQ(run("road filter " + in + " -o " + conv).status, 0);
+  const auto cv = nlohmann::json::parse(run("road analyze " + conv + " --no-detrend --json").out);
+  EXPECT_NEAR(cv["tracks"]["z"]["iri"].get<double>(), raw["tracks"]["z"]["iri"].get<double>(),
+              1e-6 * raw["tracks"]["z"]["iri"].get<double>());
+  EXPECT_NEAR(cv["tracks"]["z"]["stats"]["mean"].get<double>(), raw["tracks"]["z"]["stats"]["mean"].get<double>(), 1e-6);
 }
 
 TEST(RoadCli, BadInputExitsTwoAndLeavesNoFile) {
