@@ -243,3 +243,31 @@ TEST(Vibration, OverflowingSumsThrowInsteadOfAVerdict) {
   EXPECT_THROW(evaluate_whole_body(in), NumericalError);
   EXPECT_THROW(eu_directive_check(INFINITY, 0, 0, 0, 0, 0, 10, 3600), NumericalError);
 }
+
+TEST(WholeBody, WarningsSayWhatTheyTest) {
+  // 30 s of a 10 Hz sine at 500 Hz: the short-record warning names the 60 s
+  // it tests; the IIR method warns below the 2 kHz where it meets 0.5 % of
+  // Annex B (a 1.2 % error at 500 Hz), the FFT method does not.
+  const double fs = 500;
+  std::vector<double> z(std::size_t(30 * fs));
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] = std::sin(2 * M_PI * 10 * double(i) / fs);
+  WholeBodyInput in;
+  in.fs = fs;
+  in.z = z;
+  const auto has = [](const WholeBodyVibration& r, const std::string& text) {
+    for (const auto& w : r.warnings)
+      if (w.find(text) != std::string::npos) return true;
+    return false;
+  };
+  VibrationOptions opt;
+  const WholeBodyVibration fft = evaluate_whole_body(in, opt);
+  EXPECT_TRUE(has(fft, "shorter than 60 s"));
+  EXPECT_FALSE(has(fft, "IIR"));
+  opt.method = WeightingMethod::iir;
+  EXPECT_TRUE(has(evaluate_whole_body(in, opt), "IIR weighting at 500 Hz"));
+  std::vector<double> z2(std::size_t(30 * 2000));
+  for (std::size_t i = 0; i < z2.size(); ++i) z2[i] = std::sin(2 * M_PI * 10 * double(i) / 2000);
+  in.fs = 2000;
+  in.z = z2;
+  EXPECT_FALSE(has(evaluate_whole_body(in, opt), "IIR"));
+}

@@ -222,8 +222,15 @@ WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const Vibration
         "sampling rate {} Hz is below 250 Hz: the weightings' band up to 100 Hz is cut at {} Hz", in.fs,
         in.fs / 2));
   if (r.duration_s < 60.0)
-    r.warnings.push_back(fmt::format("record of {:.1f} s is short for a representative a_w (ISO 2631-1 asks for at least 108 s)",
-                                     r.duration_s));
+    r.warnings.push_back(fmt::format(
+        "record of {:.1f} s is shorter than 60 s: too short for a representative a_w (ISO 2631-1 asks for at "
+        "least 108 s)", r.duration_s));
+  // The pre-warped bilinear cascade meets the FFT path's 0.5 % of Annex B
+  // from 2 kHz up (1 % at 1 kHz, 1.2 % low at 500 Hz near the top band).
+  if (opt.method == WeightingMethod::iir && in.fs < 2000.0)
+    r.warnings.push_back(fmt::format(
+        "the IIR weighting at {} Hz is off ISO 2631-1 Annex B by more than 0.5 % near the top bands (it meets "
+        "0.5 % from 2 000 Hz); the FFT weighting (the default) meets it at any rate", in.fs));
 
   // Weight the channels two at a time (one complex FFT carries two real
   // signals); z is paired with its own Wf weighting for MSDV.
