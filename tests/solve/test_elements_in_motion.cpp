@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "roughride/error.hpp"
+#include "roughride/solve/modal.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "test_util.hpp"
 
@@ -212,6 +213,12 @@ channels:
     worst = std::max(worst, std::abs(tr.y[i][0] - th));
   }
   EXPECT_LT(worst, 1e-6 * th0);
+  // A model with no tyres and no internal states linearises (UBSan once
+  // flagged the zero-size tyre blocks): the same frequency and damping.
+  const ModalResult modes = modal_analysis(model);
+  ASSERT_EQ(modes.modes.size(), 1u);
+  EXPECT_NEAR(modes.modes[0].undamped_hz, wn / (2 * M_PI), 1e-9 * wn);
+  EXPECT_NEAR(modes.modes[0].damping_ratio, zeta, 1e-9);
   // Moment at t = 0 (at rest, θ0): k·θ0 in magnitude.
   EXPECT_NEAR(std::abs(tr.y[0][1]), k * th0, 1e-9 * k * th0);
 }
