@@ -102,12 +102,10 @@ TEST(BuiltinSimulation, MiniBajaTimeDomainSigmaMatchesTheSpectralAnalysis) {
   opt.speed = v;
   opt.rate = 400;
   for (const auto& n : names) opt.channels.push_back(m.find_channel(n));
-  std::vector<double> sum(names.size(), 0.0), sum2(names.size(), 0.0);
-  double count = 0;
+  std::vector<RunningStatistics> record(names.size());
   const SimulationSummary s = simulate(m, &road, opt, [&](double t, double, std::span<const double> y) {
-    if (t < 5.0) return;
-    count += 1;
-    for (std::size_t k = 0; k < names.size(); ++k) sum[k] += y[k], sum2[k] += y[k] * y[k];
+    if (t < 5.0) return;  // past the start transient
+    for (std::size_t k = 0; k < names.size(); ++k) record[k].add(y[k]);
   });
   for (const auto& tire : s.tires) ASSERT_EQ(tire.lift_off_share, 0.0);
   SpectralOptions o;
@@ -118,8 +116,7 @@ TEST(BuiltinSimulation, MiniBajaTimeDomainSigmaMatchesTheSpectralAnalysis) {
   input.coherence.kind = CoherenceModel::Kind::full;
   const SpectralResult r = spectral_analysis(m, input, o);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    const double mean = sum[k] / count;
-    const double sim = std::sqrt(sum2[k] / count - mean * mean);
+    const double sim = record[k].result().std;
     double spec = -1;
     for (const auto& ch : r.channels)
       if (ch.name == names[k]) spec = ch.rms;
