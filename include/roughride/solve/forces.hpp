@@ -74,8 +74,6 @@ double stored_energy(const Model& model, const Workspace& ws);
 // Kinetic + stored + gravitational energy (J) at state y (z' = y[n..2n)),
 // with ws evaluated at y; gravity's potential is −Q_gravityᵀ·z.
 double mechanical_energy(const Model& model, const Workspace& ws, const double* y);
-// Power the road puts into the vehicle (W): Σ tyre load × road elevation rate.
-double road_power(const Model& model, const Workspace& ws);
 
 // The road elevation (relative to the contact's reference) and its rate under
 // each tyre at travelled distance `distance`, into the workspace.

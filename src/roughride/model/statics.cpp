@@ -58,6 +58,13 @@ Eigen::VectorXd newton_step(const Eigen::MatrixXd& k, const Eigen::VectorXd& r, 
   return step;
 }
 
+// Every tyre's radial stiffness in contact (N/m), from the point law's tangent.
+Eigen::VectorXd contact_stiffness(const Model& model) {
+  Eigen::VectorXd kt(Eigen::Index(model.tires.size()));
+  for (Eigen::Index i = 0; i < kt.size(); ++i) kt[i] = -point_tire_contact_tangent(model.tires[std::size_t(i)]).dload_dh;
+  return kt;
+}
+
 }  // namespace
 
 Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z) {
@@ -65,8 +72,7 @@ Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z) 
   Eigen::VectorXd kd(d.size());
   for (Eigen::Index i = 0; i < d.size(); ++i) static_force(model, model.elements[std::size_t(i)], d[i], &kd[i]);
   Eigen::MatrixXd k = model.element_rows.transpose() * kd.asDiagonal() * model.element_rows;
-  Eigen::VectorXd kt(model.tire_rows.rows());
-  for (Eigen::Index i = 0; i < kt.size(); ++i) kt[i] = model.tires[std::size_t(i)].stiffness;
+  const Eigen::VectorXd kt = contact_stiffness(model);
   k += model.tire_rows.transpose() * kt.asDiagonal() * model.tire_rows;
   return k;
 }
@@ -81,8 +87,7 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
   Eigen::VectorXd z = Eigen::VectorXd::Zero(model.dof());
   {
     const Residual at_design = residual(model, z, road);
-    Eigen::VectorXd kt(model.tire_rows.rows());
-    for (Eigen::Index i = 0; i < kt.size(); ++i) kt[i] = model.tires[std::size_t(i)].stiffness;
+    const Eigen::VectorXd kt = contact_stiffness(model);
     // Residual with unclamped (linear) tyres: the contact force k·(road − wheel) at z = 0.
     const Eigen::VectorXd r_contact = at_design.r - model.tire_rows.transpose() * at_design.load +
                                       model.tire_rows.transpose() * kt.cwiseProduct(road);

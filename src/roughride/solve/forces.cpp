@@ -141,8 +141,6 @@ double mechanical_energy(const Model& model, const Workspace& ws, const double* 
   return 0.5 * zd.dot(model.mass * zd) + stored_energy(model, ws) - model.gravity_force.dot(z);
 }
 
-double road_power(const Model& model, const Workspace& ws) { return ws.tire_load.dot(ws.road_rate); }
-
 void compute_jacobian(const Model& model, const RoadContact& contact, double speed, const double* y, Workspace& ws,
                       double* jacobian) {
   const int n = model.dof();
@@ -164,7 +162,7 @@ void compute_jacobian(const Model& model, const RoadContact& contact, double spe
   jac.block(n, n, n, n).noalias() = -model.mass_inverse * ws.damping;
 
   // Internal states: their force on the bodies and their own rates.
-  Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n), s(y + 2 * n, ni);
+  Eigen::Map<const Eigen::VectorXd> s(y + 2 * n, ni);
   for (std::size_t i = 0; i < model.elements.size(); ++i) {
     const ForceElement& e = model.elements[i];
     if (e.internal_state < 0) continue;
