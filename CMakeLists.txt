@@ -17,6 +17,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(NLopt REQUIRED)
 
 # KissFFT: header-only C++ template (kissfft.hh) used in double precision.
 find_path(KISSFFT_INCLUDE_DIR kissfft.hh PATH_SUFFIXES kissfft REQUIRED)
@@ -65,7 +66,7 @@ target_include_directories(roughride_lib
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${KISSFFT_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR})
 target_link_libraries(roughride_lib
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp muparser::muparser ${SUNDIALS_LIBRARIES})
+  PRIVATE yaml-cpp muparser::muparser NLopt::nlopt ${SUNDIALS_LIBRARIES})
 set_target_properties(roughride_lib PROPERTIES OUTPUT_NAME roughride)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)

@@ -3,7 +3,12 @@
 
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace roughride::test {
@@ -25,6 +30,21 @@ inline CliRun run_cli(const std::string& args, bool with_stderr = true) {
   const int raw = ::pclose(p);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+// A folder of this test process for files a CLI test writes and reads:
+// <gtest temp>/roughride-<tag>-<pid>, created on first use.
+inline std::filesystem::path cli_temp_dir(const std::string& tag) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / ("roughride-" + tag + "-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Writes `text` (bytes as they are) to dir/name; returns the path.
+inline std::string write_test_file(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
 }
 
 }  // namespace roughride::test

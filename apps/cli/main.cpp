@@ -12,6 +12,7 @@
 namespace roughride::cli {
 void register_sweep_verb(CLI::App& app);      // sweep (verb_sweep.cpp)
 void register_coastdown_verb(CLI::App& app);  // coastdown (verb_coastdown.cpp)
+void register_calibrate_verb(CLI::App& app);  // calibrate (verb_calibrate.cpp)
 }
 
 int main(int argc, char** argv) {
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   register_impact_verb(app);
   register_sweep_verb(app);
   register_coastdown_verb(app);
+  register_calibrate_verb(app);
 
   try {
     app.parse(argc, argv);

@@ -17,16 +17,10 @@ using roughride::test::run_cli;
 namespace {
 const std::string kPublished = std::string(ROUGHRIDE_DATA_DIR) + "/coastdown/published_means.csv";
 
-std::filesystem::path temp_dir() {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("roughride-coastdown-cli-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path temp_dir() { return roughride::test::cli_temp_dir("coastdown-cli"); }
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto path = temp_dir() / name;
-  std::ofstream(path) << text;
-  return path.string();
+  return roughride::test::write_test_file(temp_dir(), name, text);
 }
 }  // namespace
 

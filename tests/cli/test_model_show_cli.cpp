@@ -15,11 +15,7 @@ using roughride::test::run_cli;
 
 namespace {
 
-std::filesystem::path temp_dir() {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("roughride-show-cli-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path temp_dir() { return roughride::test::cli_temp_dir("show-cli"); }
 
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -29,9 +25,7 @@ std::string read_file(const std::filesystem::path& p) {
 }
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto p = temp_dir() / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
+  return roughride::test::write_test_file(temp_dir(), name, text);
 }
 
 }  // namespace

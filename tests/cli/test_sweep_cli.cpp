@@ -15,11 +15,7 @@
 using roughride::test::run_cli;
 
 namespace {
-std::filesystem::path temp_dir() {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("roughride-sweep-cli-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path temp_dir() { return roughride::test::cli_temp_dir("sweep-cli"); }
 const std::string kRoad = "quarter-car --road iso8608:C --length 120 --seed 7 --speed 50";
 }  // namespace
 

@@ -65,5 +65,13 @@ SignalComparison compare_pointwise(std::span<const double> measured, std::span<c
 // Frequency (same unit as f) of the largest value of `value` within
 // [lo, hi], parabola-refined; NaN when the band holds no point.
 double spectral_peak(std::span<const double> f, std::span<const double> value, double lo, double hi);
+// A peak frequency that moves continuously with the spectrum's values (for
+// objectives an optimiser follows): the centroid of the contiguous bins
+// around the largest value in [lo, hi] that exceed half of it, each weighted
+// by its excess over that half. For a symmetric peak, its centre. NaN when
+// the band holds no positive value.
+double spectral_peak_centroid(std::span<const double> f, std::span<const double> value, double lo, double hi);
+// The Welch segment (samples) compare_spectra uses for n samples at fs Hz.
+std::size_t comparison_segment(std::size_t n, double fs, const CompareOptions& opt = {});
 
 }  // namespace roughride

@@ -39,6 +39,34 @@ double spectral_peak(std::span<const double> f, std::span<const double> v, doubl
   return f[best] + p * (f[best + 1] - f[best - 1]) / 2;
 }
 
+std::size_t comparison_segment(std::size_t n, double fs, const CompareOptions& opt) {
+  const std::size_t seg = opt.segment_s > 0 ? std::size_t(std::lround(opt.segment_s * fs))
+                          : opt.segment     ? opt.segment
+                                            : auto_segment(n, fs, opt.band_lo_hz);
+  return std::clamp<std::size_t>(seg, std::min<std::size_t>(n, 16), n);
+}
+
+double spectral_peak_centroid(std::span<const double> f, std::span<const double> v, double lo, double hi) {
+  std::size_t best = f.size();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f[i] >= lo && f[i] <= hi && (best == f.size() || v[i] > v[best])) best = i;
+  if (best == f.size() || !(v[best] > 0)) return kNaN;
+  // The bins around the maximum above half of it, each weighted by its
+  // excess: a bin enters and leaves the sum with weight zero, so the
+  // estimate has no jumps as the spectrum changes.
+  const double half = 0.5 * v[best];
+  double sw = 0, swf = 0;
+  for (std::size_t i = best; i < f.size() && f[i] <= hi && v[i] > half; ++i) {
+    sw += v[i] - half;
+    swf += (v[i] - half) * f[i];
+  }
+  for (std::size_t i = best; i-- > 0 && f[i] >= lo && v[i] > half;) {
+    sw += v[i] - half;
+    swf += (v[i] - half) * f[i];
+  }
+  return swf / sw;
+}
+
 SpectralComparison compare_spectra(std::span<const double> zeta, double fs_m, std::span<const double> eta,
                                    double fs_s, const CompareOptions& opt) {
   if (zeta.size() < 16 || eta.size() < 16) throw InputError("", 0, "", "need at least 16 samples to compare spectra");
@@ -49,12 +77,7 @@ SpectralComparison compare_spectra(std::span<const double> zeta, double fs_m, st
   c.band_hi_hz = std::min(opt.band_hi_hz, 0.5 * std::min(fs_m, fs_s));
   if (!(c.band_hi_hz > c.band_lo_hz))
     throw InputError("", 0, "--band", fmt::format("band starts above the Nyquist frequency {} Hz", c.band_hi_hz));
-  const auto segment = [&](std::size_t n, double fs) {
-    std::size_t seg = opt.segment_s > 0 ? std::size_t(std::lround(opt.segment_s * fs))
-                      : opt.segment     ? opt.segment
-                                        : auto_segment(n, fs, c.band_lo_hz);
-    return std::clamp<std::size_t>(seg, std::min<std::size_t>(n, 16), n);
-  };
+  const auto segment = [&](std::size_t n, double fs) { return comparison_segment(n, fs, opt); };
   c.measured_segment = segment(zeta.size(), fs_m);
   c.simulated_segment = segment(eta.size(), fs_s);
   const Spectrum pm = welch_psd(zeta, fs_m, c.measured_segment);
