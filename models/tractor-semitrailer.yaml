@@ -110,10 +110,10 @@ parameters:
   # the belts' spin, the driveline turning in neutral) as an equivalent mass.
   CdA: 6.5                # m²
   rho_air: 1.2            # kg/m³
-  crr: 0.0077             # the fleet's mean; per axle group below
-  crr_steer: 0.0078
-  crr_drive: 0.0082
-  crr_trailer: 0.0072
+  crr: 0.0077             # the fleet's mean; per axle group below, in proportion to it
+  crr_steer: crr * 0.0078 / 0.0077   # 0.0078 (so that fitting crr scales every group)
+  crr_drive: crr * 0.0082 / 0.0077   # 0.0082
+  crr_trailer: crr * 0.0072 / 0.0077 # 0.0072
   driveline_drag: 300     # N
   rotating_mass: 2000     # kg, Σ J/r²
   # Tyres: the rigid-ring truck set (models.md §7, representative).

@@ -115,6 +115,22 @@ double parse_duration(const std::string& text, const std::string& option) {
   throw InputError("", 0, option, fmt::format("unknown duration unit '{}' (use h, min or s)", unit));
 }
 
+void add_report_longitudinal_options(CLI::App* cmd, ReportLongitudinalOptions& o) {
+  cmd->add_option("--longitudinal", o.longitudinal,
+                  "constant (the speed held) or cruise (a PI controller holds it against the road load: adds the fuel "
+                  "per segment, on the profile and on the profile smoothed over 30 m, and their difference)")
+      ->capture_default_str();
+  cmd->add_option("--bsfc", o.bsfc, "Cruise: the engine's brake-specific fuel consumption, g/kWh")->capture_default_str();
+}
+
+void apply_report_longitudinal_options(const ReportLongitudinalOptions& o, SimulationOptions& sim) {
+  sim.longitudinal = parse_longitudinal(o.longitudinal);
+  if (sim.longitudinal == LongitudinalMode::coastdown)
+    throw InputError("", 0, "--longitudinal", "a report runs at constant speed or cruising (use simulate for a coastdown)");
+  if (!(o.bsfc > 0) || !std::isfinite(o.bsfc)) throw InputError("", 0, "--bsfc", "must be a positive number of g/kWh");
+  sim.bsfc = o.bsfc;
+}
+
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 }  // namespace roughride::cli

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "roughride/solve/simulate.hpp"
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +34,16 @@ std::pair<double, double> parse_range(const std::string& text, const std::string
 std::vector<std::string> split_list(const std::string& text, char sep = ',');
 // Duration such as "8h", "30min", "90s", "3600" (seconds) -> s.
 double parse_duration(const std::string& text, const std::string& option);
+
+// --longitudinal constant|cruise and --bsfc of the report verbs (impact,
+// sweep): registered on `cmd`, then checked and applied to `sim` (a
+// coastdown is refused: a report runs at a held speed).
+struct ReportLongitudinalOptions {
+  std::string longitudinal = "constant";
+  double bsfc = 200;  // g/kWh
+};
+void add_report_longitudinal_options(CLI::App* cmd, ReportLongitudinalOptions& o);
+void apply_report_longitudinal_options(const ReportLongitudinalOptions& o, SimulationOptions& sim);
 
 // Prints exactly one JSON object on stdout.
 void print_json(const nlohmann::json& j);

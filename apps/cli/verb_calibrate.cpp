@@ -74,6 +74,7 @@ void run_calibrate(const CalibrateArgs& a) {
     o.length = run.length;
     o.dx = run.dx;
     o.seed = run.seed;
+    o.add = run.add;
     return load_road_for(model, o);
   });
 

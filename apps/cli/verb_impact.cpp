@@ -16,10 +16,10 @@ namespace {
 
 struct ImpactArgs {
   std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch;
-  std::string longitudinal = "constant";
+  ReportLongitudinalOptions forward;
   std::vector<std::string> sets;
   RoadCliOptions road;
-  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3, bsfc = 200;
+  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3;
   bool json = false, quiet = false;
 };
 
@@ -95,11 +95,7 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
   cmd->add_option("--solver", a->solver, "dopri5, rk4 or implicit")->capture_default_str();
-  cmd->add_option("--longitudinal", a->longitudinal,
-                  "constant (the speed held) or cruise (a PI controller holds it against the road load: adds the fuel "
-                  "per segment, on the profile and on the profile smoothed over 30 m, and their difference)")
-      ->capture_default_str();
-  cmd->add_option("--bsfc", a->bsfc, "Cruise: the engine's brake-specific fuel consumption, g/kWh")->capture_default_str();
+  add_report_longitudinal_options(cmd, a->forward);
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
   cmd->add_option("--sn-exponent", a->sn_exponent,
                   "Fatigue of every tyre load and element force (rainflow, Miner): Basquin S-N exponent m "
@@ -121,11 +117,7 @@ void register_impact_verb(CLI::App& app) {
     sim.speed = parse_speed(a->speed);
     sim.rate = a->rate;
     sim.solver = parse_solver(a->solver);
-    sim.longitudinal = parse_longitudinal(a->longitudinal);
-    if (sim.longitudinal == LongitudinalMode::coastdown)
-      throw InputError("", 0, "--longitudinal", "impact runs at constant speed or cruising (use simulate for a coastdown)");
-    if (!(a->bsfc > 0) || !std::isfinite(a->bsfc)) throw InputError("", 0, "--bsfc", "must be a positive number of g/kWh");
-    sim.bsfc = a->bsfc;
+    apply_report_longitudinal_options(a->forward, sim);
     sim.distance = a->road.length;  // 0: the whole profile
     if (a->rate < 250) throw InputError("", 0, "--rate", "ISO 2631-1 weighting needs a rate of at least 250 Hz");
     if (!(a->segment >= 0)) throw InputError("", 0, "--segment", "segment length must not be negative");
@@ -191,7 +183,7 @@ void register_impact_verb(CLI::App& app) {
                                  f.fuel_smooth_l_per_100km, f.fuel_roughness_l_per_100km);
       std::cout << fmt::format("{:>{}} {:>10.2f} {:>10.2f} {:>10.3f}\n", "total", seg_w, r.total.fuel_l_per_100km,
                                r.total.fuel_smooth_l_per_100km, r.total.fuel_roughness_l_per_100km);
-      std::cout << "fuel in L/100 km cruising at " << a->bsfc
+      std::cout << "fuel in L/100 km cruising at " << a->forward.bsfc
                 << " g/kWh; smoothed: the profile averaged over 30 m (grades kept); roughness: the difference.\n";
     }
     std::cout << "\nIRI in m/km; a_w (Wk) in m/s²; VDV in m/s^1.75 over the segment; A(8) in m/s² for the exposure, EU "

@@ -20,6 +20,7 @@ struct SweepArgs {
   std::string model, speed, speeds, road_classes, seeds, solver = "dopri5", exposure = "8h", output;
   std::vector<std::string> sets, vary, cases;
   RoadCliOptions road;
+  ReportLongitudinalOptions forward;
   double rate = 1000, damage_exponent = 4, sn_exponent = 3;
   int jobs = 0;
   bool json = false;
@@ -184,6 +185,7 @@ void register_sweep_verb(CLI::App& app) {
   cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
   cmd->add_option("--solver", a->solver, "dopri5, rk4 or implicit")->capture_default_str();
+  add_report_longitudinal_options(cmd, a->forward);
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
   cmd->add_option("--sn-exponent", a->sn_exponent, "Basquin S-N exponent of the fatigue sums")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Also write the results as CSV (one row per case)");
@@ -215,6 +217,7 @@ void register_sweep_verb(CLI::App& app) {
     opt.base = parse_set_options(a->sets);
     opt.simulation.rate = a->rate;
     opt.simulation.solver = parse_solver(a->solver);
+    apply_report_longitudinal_options(a->forward, opt.simulation);
     opt.simulation.distance = a->road.length;  // 0: the whole profile
     opt.impact.exposure_s = parse_duration(a->exposure, "--exposure");
     opt.impact.damage_exponent = a->damage_exponent;

@@ -128,3 +128,24 @@ TEST(SweepCli, BadInputExitsTwoNamingTheOptionAndLeavesNoFile) {
   for (const char* opt : {"--vary", "--case", "--speeds", "--road-classes", "--seeds", "--jobs", "--exposure"})
     EXPECT_NE(help.out.find(opt), std::string::npos) << opt;
 }
+
+TEST(SweepCli, CruiseAddsTheFuelFiguresOfThePlainImpactRun) {
+  const std::string road = "truck-trailer-9dof --road iso8608:C --length 200 --seed 3 --speed 60";
+  const auto sweep = run_cli("sweep " + road + " --longitudinal cruise --road-classes B --json", false);
+  ASSERT_EQ(sweep.status, 0) << sweep.out;
+  const auto j = nlohmann::json::parse(sweep.out);
+  ASSERT_EQ(j["results"].size(), 2u);
+  const auto impact = run_cli("impact " + road + " --longitudinal cruise --segment 0 --json", false);
+  ASSERT_EQ(impact.status, 0) << impact.out;
+  const auto fuel = nlohmann::json::parse(impact.out)["total"]["fuel"];
+  const auto& f = j["results"][0]["figures"];
+  EXPECT_EQ(f["fuel_l_per_100km"].get<double>(), fuel["l_per_100km"].get<double>());
+  EXPECT_EQ(f["fuel_roughness_l_per_100km"].get<double>(), fuel["roughness_l_per_100km"].get<double>());
+  // The smoother class costs less fuel for its roughness.
+  EXPECT_LT(j["results"][1]["figures"]["fuel_roughness_l_per_100km"].get<double>(),
+            f["fuel_roughness_l_per_100km"].get<double>());
+  // A coastdown is refused: a report holds its speed.
+  const auto coast = run_cli("sweep " + road + " --longitudinal coastdown");
+  EXPECT_EQ(coast.status, 2) << coast.out;
+  EXPECT_NE(coast.out.find("--longitudinal"), std::string::npos) << coast.out;
+}

@@ -54,6 +54,7 @@ struct CalibrationRun {
   double length = 0;         // m, for generator specs (0: the generator's default)
   double dx = 0.05;          // m, for generator specs
   std::uint64_t seed = 1;    // for generator specs
+  std::vector<std::string> add;  // road features (`--add`: ramp, step, bump, …)
   double speed = 0;          // m/s: the constant speed, or the coastdown's initial speed
   LongitudinalMode longitudinal = LongitudinalMode::constant;
   double wind = 0;           // m/s, head wind (coastdown)

@@ -81,6 +81,8 @@ struct SweepResult {
 // "av_health" (√((1.4·a_wx)² + (1.4·a_wy)² + a_wz²)), "a8_av" (av_health·√(T/8 h)),
 // "a8" (EU highest-axis A(8)), "vdv" (seat z), "dlc" (worst tyre),
 // "lift_off_share", "min_tire_load_N", "road_damage_factor", "energy_per_km_J",
+// when cruising "fuel_l_per_100km" and "fuel_roughness_l_per_100km" (the
+// fuel on the profile, and its excess over the profile smoothed over 30 m),
 // "iri_<track>" (m/km) per road track.
 std::vector<SweepFigure> headline_figures(const ImpactReport& report);
 

@@ -244,13 +244,14 @@ void StudyReader::read_runs(const YAML::Node& n, CalibrationStudy& s) const {
     const std::string field = "runs." + r.name;
     r.where = where(kv.first);
     const YAML::Node m = kv.second;
-    check_keys(m, field, {"road", "length", "dx", "seed", "speed_kmh", "longitudinal", "wind_kmh", "distance", "rate"});
+    check_keys(m, field, {"road", "length", "dx", "seed", "add", "speed_kmh", "longitudinal", "wind_kmh", "distance", "rate"});
     r.road = resolve(text(m["road"], field + ".road"));
     r.length = number_or(m, "length", field, 0);
     r.dx = number_or(m, "dx", field, r.dx);
     const double seed = number_or(m, "seed", field, 1);
     if (!(seed >= 0 && seed < 4e9) || seed != std::floor(seed)) fail(m["seed"], field + ".seed", "expected a whole number ≥ 0");
     r.seed = std::uint64_t(seed);
+    if (m["add"].IsDefined()) r.add = texts(m["add"], field + ".add");
     if (!m["speed_kmh"].IsDefined()) fail(m, field + ".speed_kmh", "missing: the (initial) speed in km/h");
     const double kmh = number(m["speed_kmh"], field + ".speed_kmh");
     if (!(kmh > 0 && kmh <= 1000)) fail(m["speed_kmh"], field + ".speed_kmh", "expected 0 < speed ≤ 1000 km/h");

@@ -24,6 +24,10 @@ std::vector<SweepFigure> headline_figures(const ImpactReport& r) {
         {"dlc", t.dlc}, {"lift_off_share", t.lift_off_share}, {"min_tire_load_N", t.min_tire_load},
         {"road_damage_factor", t.road_damage_factor}, {"energy_per_km_J", t.energy_per_km}})
     f.push_back({key, value});
+  if (t.fuel_l_per_100km >= 0) {  // cruising: the fuel and the share the roughness costs
+    f.push_back({"fuel_l_per_100km", t.fuel_l_per_100km});
+    f.push_back({"fuel_roughness_l_per_100km", t.fuel_roughness_l_per_100km});
+  }
   for (std::size_t i = 0; i < r.tracks.size() && i < t.iri.size(); ++i) f.push_back({"iri_" + r.tracks[i], t.iri[i]});
   return f;
 }
