@@ -28,6 +28,14 @@ std::vector<double> sos_filter(const SosFilter& filter, std::span<const double> 
 // (squared magnitude response, no phase shift).
 std::vector<double> sos_filtfilt(const SosFilter& filter, std::span<const double> x);
 
+// Zero-phase low-pass of a signal on a uniform distance grid of step dx (m)
+// at the cut-off wavenumber k_cut (cycles/m): butterworth(order, lowpass,
+// k_cut, k_cut, 1/dx) applied by sos_filtfilt, so the magnitude response is
+// 1/(1 + (tan(π k dx)/tan(π k_cut dx))^(2·order)) (−6 dB at k_cut) and the
+// phase is zero. Throws InputError (field "lowpass_wavenumber") unless
+// 0 < k_cut < 1/(2 dx).
+std::vector<double> lowpass_wavenumber(std::span<const double> x, double dx, double k_cut, int order = 4);
+
 // Centred moving average over `window` samples (shrinking at the ends).
 std::vector<double> moving_average(std::span<const double> x, std::size_t window);
 // Least-squares straight line through x against the sample index, in the

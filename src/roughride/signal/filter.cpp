@@ -180,6 +180,16 @@ std::vector<double> sos_filtfilt(const SosFilter& filter, std::span<const double
   return std::vector<double>(ext.begin() + std::ptrdiff_t(pad), ext.begin() + std::ptrdiff_t(pad + n));
 }
 
+std::vector<double> lowpass_wavenumber(std::span<const double> x, double dx, double k_cut, int order) {
+  if (!(dx > 0) || !std::isfinite(dx)) throw InputError("", 0, "dx", "distance step must be positive");
+  if (!(k_cut > 0 && k_cut < 0.5 / dx))
+    throw InputError("", 0, "lowpass_wavenumber",
+                     fmt::format("cut-off {} cycles/m must lie between 0 and the Nyquist wavenumber {} cycles/m "
+                                 "(step {} m)",
+                                 k_cut, 0.5 / dx, dx));
+  return sos_filtfilt(butterworth(order, FilterBand::lowpass, k_cut, k_cut, 1.0 / dx), x);
+}
+
 std::vector<double> moving_average(std::span<const double> x, std::size_t window) {
   const std::size_t n = x.size();
   std::vector<double> y(n);
