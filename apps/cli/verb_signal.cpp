@@ -25,7 +25,7 @@ const std::map<std::string, std::function<void(SignalRun&)>>& operations() {
       {"psd", signal_spectrum},      {"periodogram", signal_spectrum}, {"spectrum", signal_spectrum},
       {"bands", signal_bands},       {"smooth", signal_smooth},     {"integrate", signal_integrate},
       {"resample", signal_resample}, {"distance", signal_distance}, {"average", signal_average},
-      {"fatigue", signal_fatigue}};
+      {"fatigue", signal_fatigue},   {"refine", signal_refine}};
   return ops;
 }
 
@@ -56,6 +56,17 @@ void run_signal(const SignalOptions& o) {
       steps.push_back(fmt::format("band-pass {}-{} Hz, order {}, zero-phase", lo, hi, o.order));
     }
     x = sos_filtfilt(f, x);
+  }
+  // The distance-domain low-pass: distance applies it after the conversion
+  // and average to every run; other operations need a distance-domain file.
+  if (o.lowpass_wavenumber && o.operation != "distance" && o.operation != "average") {
+    if (any_filter) throw InputError("", 0, "--lowpass-wavenumber", "give one of --lowpass, --lowpass-wavenumber");
+    if (ch.abscissa != "x")
+      throw InputError(o.file, 0, "--lowpass-wavenumber",
+                       "a wavenumber low-pass needs a distance-domain file (an evenly spaced 'x' column, e.g. the "
+                       "output of `signal distance`), or the distance operation");
+    x = lowpass_wavenumber(x, 1.0 / fs, *o.lowpass_wavenumber, o.order);
+    steps.push_back(fmt::format("low-pass {} cycles/m, order {}, zero-phase", *o.lowpass_wavenumber, o.order));
   }
   const std::size_t n = x.size();
   const std::vector<double> t = ch.axis();
@@ -102,13 +113,22 @@ void register_signal_verbs(CLI::App& app) {
         "  integrate    acceleration -> velocity -> displacement, drift control by detrend and\n"
         "               zero-phase high-pass (--drift-hz, --drift-order) before and after each step\n"
         "  resample     to --to-rate HZ (anti-alias low-pass when reducing the rate; linear interpolation)\n"
-        "  distance     time -> distance through a polynomial (--degree) fitted to --marks FILE (t,x);\n"
-        "               output on a uniform distance grid (--dx)\n"
+        "  distance     time -> distance through a polynomial (--degree, default 2) fitted to --marks FILE\n"
+        "               (t,x); output on a uniform distance grid (--dx), low-passed at --lowpass-wavenumber\n"
+        "  refine       peak-alignment of a distance-domain FILE to --reference REF (another run, or a\n"
+        "               simulated response on the same road): windowed cross-correlation (--window-length,\n"
+        "               --window-step, --max-lag, --min-correlation), shift polynomial (--degree, default 5),\n"
+        "               FILE resampled at x + shift(x); output x, COL, shift. Exit 2 when the run does not\n"
+        "               correlate with the reference\n"
         "  average      mean and spread of this file and --runs FILE2,FILE3 aligned on --align t|COL\n"
         "  fatigue      rainflow cycle count (ASTM E1049) and Palmgren-Miner damage with a Basquin S-N\n"
         "               curve of exponent --sn-exponent (default 3, welded steel); pseudo-damage sum n*S^m\n"
         "               and the damage-equivalent range at --n-equivalent cycles (default: the count)\n"
-        "Filters (--lowpass, --highpass, --bandpass, --detrend) pre-process the signal for any operation.\n"
+        "Filters (--lowpass, --highpass, --bandpass, --detrend) pre-process the signal for any operation;\n"
+        "--lowpass-wavenumber K (cycles/m) is the distance-domain low-pass: after the conversion (distance),\n"
+        "on every run (average), on run and reference (refine), or on any distance-domain file.\n"
+        "Study pipeline (docs/signal.md): distance --marks M --dx 0.01 --lowpass-wavenumber 2, then refine\n"
+        "--reference REF, then average --runs; give the low-pass once (each use filters again).\n"
         "-o FILE writes the operation's result as CSV (written whole or not at all); --json prints one\n"
         "JSON object. Input: CSV with a header, '#' comments; time from a 't' column or --rate; a file\n"
         "with an evenly spaced 'x' column and no time (the output of `distance`) is read in the distance\n"
@@ -116,9 +136,9 @@ void register_signal_verbs(CLI::App& app) {
         "Example: roughride signal run.csv --column seat_az psd --segment 8s -o psd.csv");
     sub->add_option("file", o->file, "CSV time series")->required();
     sub->add_option("operation", o->operation, "stats | filter | pdf | psd | periodogram | spectrum | bands | smooth | "
-                                               "integrate | resample | distance | average | fatigue")
+                                               "integrate | resample | distance | refine | average | fatigue")
         ->check(CLI::IsMember({"stats", "filter", "pdf", "psd", "periodogram", "spectrum", "bands", "smooth",
-                               "integrate", "resample", "distance", "average", "fatigue"}));
+                               "integrate", "resample", "distance", "average", "fatigue", "refine"}));
     sub->add_option("--column,-c", o->column, "column name (or 1-based number)")->required();
     sub->add_option("--rate", o->rate, "sampling rate in Hz when the file has no 't' column (overrides it)");
     sub->add_option("-o,--output", o->output, "write the result as CSV");
@@ -141,8 +161,19 @@ void register_signal_verbs(CLI::App& app) {
     sub->add_option("--drift-order", o->drift_order, "integrate: high-pass order per pass")->capture_default_str();
     sub->add_option("--to-rate", o->to_rate, "resample: new rate, Hz");
     sub->add_option("--marks", o->marks, "distance: CSV of timing marks with columns t (s) and x (m)");
-    sub->add_option("--degree", o->degree, "distance: polynomial degree")->capture_default_str();
+    sub->add_option("--degree", o->degree,
+                    "distance: t -> x polynomial degree (default 2); refine: shift polynomial degree (default 5)");
     sub->add_option("--dx", o->dx, "distance: output step, m (default: mean distance per sample)");
+    sub->add_option("--lowpass-wavenumber", o->lowpass_wavenumber,
+                    "zero-phase Butterworth low-pass in the distance domain, cycles/m (order --order per pass)");
+    sub->add_option("--reference", o->reference, "refine: distance-domain CSV (x and the column) to align to");
+    sub->add_option("--ref-column", o->ref_column, "refine: the reference's column (default: --column)");
+    sub->add_option("--window-length", o->window_length, "refine: correlation window, m")->capture_default_str();
+    sub->add_option("--window-step", o->window_step, "refine: spacing of window centres, m (default half a window)");
+    sub->add_option("--max-lag", o->max_lag, "refine: largest shift searched either way, m")->capture_default_str();
+    sub->add_option("--min-correlation", o->min_correlation,
+                    "refine: windows with a lower peak correlation are dropped")
+        ->capture_default_str();
     sub->add_option("--runs", o->runs, "average: the other runs, FILE2,FILE3,...");
     sub->add_option("--align", o->align,
                     "average: common abscissa, 't' or a column such as 'x' (default: the file's own, t or x)");

@@ -67,8 +67,13 @@ struct SignalOptions {
   int drift_order = 2;
   std::optional<double> to_rate;
   std::string marks, runs, band = "0.5:80";
-  int degree = 2;
+  std::optional<int> degree;  // distance: t -> x polynomial (2); refine: shift polynomial (5)
   double dx = 0, step = 0;
+  // distance-domain low-pass (distance, refine, average, any op on an 'x' file)
+  std::optional<double> lowpass_wavenumber;  // cycles/m
+  // refine
+  std::string reference, ref_column;
+  double window_length = 20, window_step = 0, max_lag = 0.5, min_correlation = 0.5;
   std::string align;  // "": the file's abscissa (t, or x for a distance-domain file)
   double sn_exponent = 3, hysteresis = 0, n_equivalent = 0;
 };
@@ -99,5 +104,14 @@ void signal_resample(SignalRun& r);
 void signal_distance(SignalRun& r);
 void signal_average(SignalRun& r);
 void signal_fatigue(SignalRun& r);
+// verb_signal_position.cpp
+void signal_refine(SignalRun& r);
+// Reads FILE's distance column ('x', evenly spaced) and `column`, low-passed
+// at --lowpass-wavenumber when given; InputError for a time-domain file.
+struct DistanceChannel {
+  std::vector<double> x, value;
+  double dx = 0;
+};
+DistanceChannel load_distance_channel(const std::string& file, const std::string& column, const SignalOptions& o);
 
 }  // namespace roughride::cli

@@ -10,7 +10,9 @@
 #include "cli_common.hpp"
 #include "roughride/error.hpp"
 #include "roughride/assess/fatigue.hpp"
+#include "roughride/signal/filter.hpp"
 #include "roughride/signal/integrate.hpp"
+#include "roughride/signal/position_pipeline.hpp"
 #include "roughride/signal/resample.hpp"
 #include "roughride/signal/smoothing.hpp"
 
@@ -73,10 +75,19 @@ void signal_resample(SignalRun& r) {
 void signal_distance(SignalRun& r) {
   auto& [o, ch, x, t, fs, n, human, any_filter, j] = r;
   if (o.marks.empty()) throw InputError("", 0, "--marks", "distance needs --marks FILE (columns t and x)");
+  if (ch.abscissa != "t") throw InputError(o.file, 0, "t", "distance needs a time series (a 't' column or --rate)");
   const CsvTable mk = read_csv_table(o.marks);
   const std::string xname = mk.find("x") >= 0 ? "x" : "distance";
-  const auto fit = fit_distance_polynomial(mk.column("t"), mk.column(xname), o.degree);
-  const auto ds = time_to_distance(t, x, fit, o.dx);
+  // The library pipeline (position_pipeline.hpp) without a reference:
+  // t -> x polynomial, then the optional distance-domain low-pass.
+  PositionOptions po;
+  po.degree = o.degree.value_or(2);
+  po.dx = o.dx;
+  po.lowpass_wavenumber = o.lowpass_wavenumber.value_or(0.0);
+  po.lowpass_order = o.order;
+  const PositionSeries p = measured_to_position(TimeRun{t, x}, TimingMarks{mk.column("t"), mk.column(xname)}, po);
+  const DistanceFit& fit = p.fit;
+  const DistanceSeries& ds = p.series;
   j["degree"] = fit.degree;
   j["coefficients"] = fit.coefficients;
   j["t_mid"] = fit.t_mid;
@@ -88,11 +99,15 @@ void signal_distance(SignalRun& r) {
   j["samples_out"] = ds.x.size();
   j["start_m"] = ds.x.front();
   j["end_m"] = ds.x.back();
+  j["lowpass_wavenumber"] = p.lowpass_wavenumber;
   if (human) {
     std::cout << fmt::format("  distance polynomial of degree {} through {} marks: residual rms {:.4g} m, max {:.4g} m\n",
                              fit.degree, mk.rows(), fit.rms_residual, fit.max_residual);
     std::cout << fmt::format("  {} samples from {:.3f} m to {:.3f} m, step {:.5g} m; speed {:.3f} to {:.3f} m/s\n",
                              ds.x.size(), ds.x.front(), ds.x.back(), ds.dx, fit.speed(t.front()), fit.speed(t.back()));
+    if (p.lowpass_wavenumber > 0)
+      std::cout << fmt::format("  low-pass {:g} cycles/m (Butterworth order {} per pass, zero-phase)\n",
+                               p.lowpass_wavenumber, p.lowpass_order);
   }
   if (!o.output.empty()) write_columns(o.output, {"x", o.column}, {ds.x, ds.value});
 }
@@ -106,8 +121,22 @@ void signal_average(SignalRun& r) {
   std::vector<std::string> files = {o.file};
   for (const auto& f : split_list(o.runs)) files.push_back(f);
   if (files.size() < 2) throw InputError("", 0, "--runs", "average needs the other runs: --runs FILE2,FILE3");
+  if (o.lowpass_wavenumber) {
+    if (r.any_filter) throw InputError("", 0, "--lowpass-wavenumber", "give one of --lowpass, --lowpass-wavenumber");
+    if (align != "x" || r.ch.abscissa != "x")
+      throw InputError(o.file, 0, "--lowpass-wavenumber",
+                       "averaging with a wavenumber low-pass needs distance-domain runs aligned on x");
+  }
   for (std::size_t k = 0; k < files.size(); ++k) {
     if (k > 0 && r.any_filter) throw InputError("", 0, "--lowpass", "filters are not applied to averaged runs");
+    if (o.lowpass_wavenumber) {
+      // Every run low-passed on its own grid (load_distance_channel).
+      DistanceChannel c = k == 0 ? DistanceChannel{r.t, r.x, 1.0 / r.fs} : load_distance_channel(files[k], o.column, o);
+      if (k == 0) c.value = lowpass_wavenumber(c.value, c.dx, *o.lowpass_wavenumber, o.order);
+      axes.push_back(std::move(c.x));
+      vals.push_back(std::move(c.value));
+      continue;
+    }
     if (k == 0) {
       vals.push_back(r.x);
       axes.push_back(align == r.ch.abscissa ? r.t : r.ch.table.column(align));
@@ -134,12 +163,16 @@ void signal_average(SignalRun& r) {
   r.j["files"] = files;
   r.j["align"] = align;
   r.j["step"] = step;
+  r.j["lowpass_wavenumber"] = o.lowpass_wavenumber.value_or(0.0);
   r.j["samples_out"] = avg.axis.size();
   r.j["mean_stats"] = stats_json(compute_statistics(avg.mean));
   r.j["max_std_between_runs"] = spread;
   if (r.human) {
     std::cout << fmt::format("  average of {} runs on '{}' from {:.6g} to {:.6g} (step {:.6g}), {} samples\n", avg.runs,
                              align, avg.axis.front(), avg.axis.back(), step, avg.axis.size());
+    if (o.lowpass_wavenumber)
+      std::cout << fmt::format("  each run low-passed at {:g} cycles/m (order {} per pass, zero-phase)\n",
+                               *o.lowpass_wavenumber, o.order);
     std::cout << fmt::format("  largest standard deviation between runs: {:.6g}\n", spread);
     print_stats_table(compute_statistics(avg.mean));
   }

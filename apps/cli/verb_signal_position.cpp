@@ -1,0 +1,116 @@
+// signal refine: peak-alignment of a distance-domain run to a reference
+// (roughride/signal/position_refine.hpp), and the distance-domain reader
+// shared with `signal average`.
+#include "verb_signal_common.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "roughride/error.hpp"
+#include "roughride/signal/align.hpp"
+#include "roughride/signal/filter.hpp"
+#include "roughride/signal/position_refine.hpp"
+
+namespace roughride::cli {
+
+using nlohmann::json;
+
+DistanceChannel load_distance_channel(const std::string& file, const std::string& column, const SignalOptions& o) {
+  const CsvTable table = read_csv_table(file);
+  const Abscissa a = table_abscissa(table, std::nullopt);
+  if (a.name != "x")
+    throw InputError(file, 0, "x",
+                     "needs a distance-domain file: an evenly spaced 'x' column (m) and no time column, e.g. the "
+                     "output of `signal distance`");
+  DistanceChannel c;
+  c.x = table.column("x");
+  c.value = table.column(column);
+  c.dx = 1.0 / a.sampling.fs;
+  if (o.lowpass_wavenumber) c.value = lowpass_wavenumber(c.value, c.dx, *o.lowpass_wavenumber, o.order);
+  return c;
+}
+
+void signal_refine(SignalRun& r) {
+  const SignalOptions& o = r.o;
+  if (r.ch.abscissa != "x")
+    throw InputError(o.file, 0, "x",
+                     "refine needs a distance-domain file: an evenly spaced 'x' column (m) and no time column, e.g. "
+                     "the output of `signal distance`");
+  if (o.reference.empty()) throw InputError("", 0, "--reference", "refine needs --reference FILE (x and the column)");
+  const std::string ref_column = o.ref_column.empty() ? o.column : o.ref_column;
+  // The run was low-passed with the other pre-processing (verb_signal.cpp);
+  // the reference gets the same wavenumber low-pass here.
+  const DistanceChannel ref = load_distance_channel(o.reference, ref_column, o);
+  DistanceSeries run{r.t, r.x, 1.0 / r.fs};
+  DistanceSeries reference{ref.x, ref.value, ref.dx};
+  RefineOptions ro;
+  ro.window = o.window_length;
+  ro.step = o.window_step;
+  ro.max_lag = o.max_lag;
+  ro.min_correlation = o.min_correlation;
+  ro.degree = o.degree.value_or(5);
+  PositionRefinement p;
+  try {
+    p = refine_position(run, reference, ro);
+  } catch (const InputError& e) {
+    // Name the options, not the library's fields.
+    const std::string f = e.field();
+    const std::string opt = f == "window"            ? "--window-length"
+                            : f == "step"            ? "--window-step"
+                            : f == "max_lag"         ? "--max-lag"
+                            : f == "min_correlation" ? "--min-correlation"
+                            : f == "degree"          ? "--degree"
+                            : f == "reference"       ? "--reference"
+                                                     : f;
+    throw InputError(f == "reference" ? o.reference : (f == "run" ? o.file : ""), 0, opt, e.detail());
+  }
+  json windows = json::array();
+  for (const auto& w : p.windows)
+    windows.push_back({{"centre_m", w.centre},
+                       {"lag_m", w.lag},
+                       {"correlation", w.correlation},
+                       {"residual_m", w.residual},
+                       {"status", window_status_name(w.status)}});
+  std::vector<double> shift(p.series.x.size());
+  for (std::size_t i = 0; i < shift.size(); ++i) shift[i] = p.shift(p.series.x[i]);
+  const auto [smin, smax] = std::minmax_element(shift.begin(), shift.end());
+  r.j["reference"] = o.reference;
+  r.j["reference_column"] = ref_column;
+  r.j["lowpass_wavenumber"] = o.lowpass_wavenumber.value_or(0.0);
+  r.j["window_m"] = ro.window;
+  r.j["max_lag_m"] = ro.max_lag;
+  r.j["min_correlation"] = ro.min_correlation;
+  r.j["degree"] = p.degree;
+  r.j["coefficients"] = p.coefficients;
+  r.j["x_mid"] = p.x_mid;
+  r.j["x_scale"] = p.x_scale;
+  r.j["fit_from_m"] = p.x_lo;
+  r.j["fit_to_m"] = p.x_hi;
+  r.j["windows"] = windows;
+  r.j["windows_used"] = p.windows_used;
+  r.j["rms_residual_m"] = p.rms_residual;
+  r.j["max_residual_m"] = p.max_residual;
+  r.j["shift_min_m"] = *smin;
+  r.j["shift_max_m"] = *smax;
+  r.j["correlation_before"] = p.correlation_before;
+  r.j["correlation_after"] = p.correlation_after;
+  r.j["samples_out"] = p.series.x.size();
+  if (r.human) {
+    std::cout << fmt::format("  reference {} '{}'{}\n", o.reference, ref_column,
+                             o.lowpass_wavenumber ? fmt::format(", low-passed at {:g} cycles/m", *o.lowpass_wavenumber)
+                                                  : std::string());
+    std::cout << fmt::format("  {} of {} windows of {:g} m kept (peak correlation >= {:g}, lag within +-{:g} m)\n",
+                             p.windows_used, p.windows.size(), ro.window, ro.min_correlation, ro.max_lag);
+    std::cout << fmt::format("  shift polynomial of degree {} from {:.3f} to {:.3f} m: {:.4g} to {:.4g} m; "
+                             "residual rms {:.3g} m, max {:.3g} m\n",
+                             p.degree, p.x_lo, p.x_hi, *smin, *smax, p.rms_residual, p.max_residual);
+    std::cout << fmt::format("  correlation with the reference {:.4f} before, {:.4f} after; {} samples\n",
+                             p.correlation_before, p.correlation_after, p.series.x.size());
+  }
+  if (!o.output.empty()) write_columns(o.output, {"x", o.column, "shift"}, {p.series.x, p.series.value, shift});
+}
+
+}  // namespace roughride::cli
