@@ -13,6 +13,7 @@
 #include "roughride/signal/align.hpp"
 #include "roughride/signal/filter.hpp"
 #include "roughride/signal/position_refine.hpp"
+#include "roughride/signal/resample.hpp"
 
 namespace roughride::cli {
 
@@ -33,6 +34,46 @@ DistanceChannel load_distance_channel(const std::string& file, const std::string
   return c;
 }
 
+namespace {
+
+// The reference: any CSV with an increasing 'x' column (m), a distance-domain
+// file or a simulation's output (t, x, channels at varying speed). For the
+// wavenumber low-pass a non-uniform x is first interpolated onto a uniform
+// grid of the run's step.
+DistanceSeries load_reference(const std::string& file, const std::string& column, double dx,
+                              const SignalOptions& o, std::vector<std::string>& notes) {
+  const CsvTable table = read_csv_table(file);
+  if (table.find("x") < 0)
+    throw InputError(file, 0, "x", "the reference needs a distance column 'x' (m), e.g. `signal distance` or "
+                                   "`simulate` output");
+  DistanceSeries s;
+  s.x = table.column("x");
+  s.value = table.column(column);
+  if (s.x.size() < 2) throw InputError(file, 0, "x", "the reference has fewer than two rows");
+  bool uniform = true;
+  const double mean = (s.x.back() - s.x.front()) / double(s.x.size() - 1);
+  for (std::size_t i = 1; i < s.x.size(); ++i) {
+    if (!(s.x[i] > s.x[i - 1]))
+      throw InputError(file, table.lines[i], "x", fmt::format("distance does not increase ({} after {})", s.x[i],
+                                                              s.x[i - 1]));
+    uniform = uniform && std::abs(s.x[i] - s.x[i - 1] - mean) <= 0.01 * mean;
+  }
+  s.dx = uniform ? mean : dx;
+  if (o.lowpass_wavenumber) {
+    if (!uniform) {
+      std::vector<double> grid;
+      for (double x = s.x.front(); x <= s.x.back() + 1e-9 * dx; x += dx) grid.push_back(x);
+      s.value = interpolate_linear(s.x, s.value, grid);
+      s.x = std::move(grid);
+      notes.push_back(fmt::format("reference interpolated onto a uniform {:g} m grid for the low-pass", dx));
+    }
+    s.value = lowpass_wavenumber(s.value, s.dx, *o.lowpass_wavenumber, o.order);
+  }
+  return s;
+}
+
+}  // namespace
+
 void signal_refine(SignalRun& r) {
   const SignalOptions& o = r.o;
   if (r.ch.abscissa != "x")
@@ -43,9 +84,9 @@ void signal_refine(SignalRun& r) {
   const std::string ref_column = o.ref_column.empty() ? o.column : o.ref_column;
   // The run was low-passed with the other pre-processing (verb_signal.cpp);
   // the reference gets the same wavenumber low-pass here.
-  const DistanceChannel ref = load_distance_channel(o.reference, ref_column, o);
+  std::vector<std::string> notes;
+  const DistanceSeries reference = load_reference(o.reference, ref_column, 1.0 / r.fs, o, notes);
   DistanceSeries run{r.t, r.x, 1.0 / r.fs};
-  DistanceSeries reference{ref.x, ref.value, ref.dx};
   RefineOptions ro;
   ro.window = o.window_length;
   ro.step = o.window_step;
@@ -79,6 +120,7 @@ void signal_refine(SignalRun& r) {
   const auto [smin, smax] = std::minmax_element(shift.begin(), shift.end());
   r.j["reference"] = o.reference;
   r.j["reference_column"] = ref_column;
+  r.j["notes"] = notes;
   r.j["lowpass_wavenumber"] = o.lowpass_wavenumber.value_or(0.0);
   r.j["window_m"] = ro.window;
   r.j["max_lag_m"] = ro.max_lag;
@@ -102,6 +144,7 @@ void signal_refine(SignalRun& r) {
     std::cout << fmt::format("  reference {} '{}'{}\n", o.reference, ref_column,
                              o.lowpass_wavenumber ? fmt::format(", low-passed at {:g} cycles/m", *o.lowpass_wavenumber)
                                                   : std::string());
+    for (const auto& n : notes) std::cout << "  note: " << n << "\n";
     std::cout << fmt::format("  {} of {} windows of {:g} m kept (peak correlation >= {:g}, lag within +-{:g} m)\n",
                              p.windows_used, p.windows.size(), ro.window, ro.min_correlation, ro.max_lag);
     std::cout << fmt::format("  shift polynomial of degree {} from {:.3f} to {:.3f} m: {:.4g} to {:.4g} m; "

@@ -107,6 +107,36 @@ TEST(SignalRefineCli, DistanceThenRefineRemovesAMarkLatency) {
   std::remove(refined.c_str());
 }
 
+TEST(SignalRefineCli, ASimulationOutputServesAsReference) {
+  // `simulate`'s layout: t, x (at the coastdown's varying speed), channels.
+  const Files f = write_study_files(-0.003);
+  const std::string dist = temp_path("run_x3.csv"), sim = temp_path("sim.csv");
+  {
+    std::ofstream o(sim);
+    o.precision(10);
+    o << "t,x,seat.az\n";
+    for (double t = 0; t <= t_of_x(200) + 0.2; t += 1e-3) {
+      const double x = v0 * t - 0.5 * decel * t * t;
+      o << t << "," << x << "," << g(x) << "\n";
+    }
+  }
+  ASSERT_EQ(run("signal " + f.run + " -c az distance --marks " + f.marks + " --dx 0.01 -o " + dist).status, 0);
+  const CliRun r = run("signal " + dist + " -c az refine --reference " + sim +
+                       " --ref-column seat.az --lowpass-wavenumber 2 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["notes"].size(), 1u);
+  EXPECT_NE(j["notes"][0].get<std::string>().find("uniform"), std::string::npos);
+  // Marks 3 ms early: s = +v(x)·0.003.
+  for (const auto& w : j["windows"]) {
+    EXPECT_EQ(w["status"], "used");
+    EXPECT_NEAR(w["lag_m"].get<double>(), v_of_x(w["centre_m"].get<double>()) * 0.003, 1.5e-3) << w.dump();
+  }
+  remove_all(f);
+  std::remove(dist.c_str());
+  std::remove(sim.c_str());
+}
+
 TEST(SignalRefineCli, AverageLowPassesEveryRunAtTheWavenumber) {
   // Two distance-domain runs: 0.5 cycles/m (amplitude 1) passes, 8 cycles/m
   // (amplitude 1) is cut to its closed-form gain ~1e-5.

@@ -212,3 +212,21 @@ TEST(PositionRefine, NormalisedCorrelationOfShiftedCopies) {
   const std::vector<double> flat(200, 3.0);
   EXPECT_EQ(normalised_correlation(a, flat, 0), 0.0);
 }
+
+TEST(PositionRefine, AReferenceOnNonUniformDistancesIsInterpolated) {
+  // As a simulation at falling speed writes it: steps from 2.1 to 1.4 cm.
+  const Response g(13);
+  const DistanceSeries run = on_grid(0, dx, 20001, [&](double y) { return g(y - 0.025); });
+  DistanceSeries ref;
+  for (double x = -1; x < 201; x += 0.021 - 0.007 * (x + 1) / 202) {
+    ref.x.push_back(x);
+    ref.value.push_back(g(x));
+  }
+  RefineOptions o;
+  o.degree = 1;
+  const PositionRefinement p = refine_position(run, ref, o);
+  ASSERT_TRUE(p.refined);
+  for (double x = p.x_lo; x <= p.x_hi; x += 5) EXPECT_NEAR(p.shift(x), 0.025, 0.05 * dx) << x;
+  std::swap(ref.x[10], ref.x[11]);
+  EXPECT_EQ(test::expect_input_error([&] { refine_position(run, ref, o); }).field(), "reference");
+}

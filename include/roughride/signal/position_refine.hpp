@@ -79,11 +79,13 @@ struct PositionRefinement {
   double shift(double x) const;     // m, s(x)
 };
 
-// run and reference on uniform distance grids (any steps, overlapping spans);
-// the correlation is taken on the run's grid (the reference interpolated
-// onto it). Throws InputError for bad options (window shorter than 8 samples
-// or longer than the common span, max_lag under one sample, degree < 0),
-// grids that are not uniform and increasing, and — unless require = false —
+// run on a uniform distance grid; reference on any increasing distances
+// (e.g. a simulation's x column at varying speed), overlapping the run. The
+// correlation is taken on the run's grid, the reference interpolated
+// (linearly) onto it. Throws InputError for bad options (window shorter than
+// 8 samples or longer than the common span, max_lag under one sample, degree
+// outside 0..12), a run grid that is not uniform, a reference distance that
+// does not increase, and — unless require = false —
 // when fewer than degree + 2 windows are kept ("the run does not correlate
 // with the reference"), so an unrelated run is never silently aligned.
 PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeries& reference,

@@ -27,6 +27,16 @@ double grid_step(const DistanceSeries& s, const char* which) {
   return dx;
 }
 
+// A reference needs only an increasing distance (it is interpolated).
+void check_increasing(const DistanceSeries& s, const char* which) {
+  if (s.x.size() != s.value.size())
+    throw InputError("", 0, which, "distance and values differ in length");
+  if (s.x.size() < 2) throw InputError("", 0, which, "needs at least two samples");
+  for (std::size_t i = 1; i < s.x.size(); ++i)
+    if (!(s.x[i] > s.x[i - 1]))
+      throw InputError("", 0, which, fmt::format("distance does not increase at x = {} m (sample {})", s.x[i], i));
+}
+
 // Pearson correlation of the window a (already centred, sum of squares aa)
 // with b[0 .. a.size()).
 double window_correlation(std::span<const double> a, double aa, const double* b) {
@@ -133,7 +143,7 @@ double normalised_correlation(std::span<const double> a, std::span<const double>
 PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeries& reference,
                                    const RefineOptions& o) {
   const double dx = grid_step(run, "run");
-  grid_step(reference, "reference");
+  check_increasing(reference, "reference");
   if (o.degree < 0 || o.degree > 12) throw InputError("", 0, "degree", "shift polynomial degree must be 0 to 12");
   if (!(o.max_lag >= dx) || !std::isfinite(o.max_lag))
     throw InputError("", 0, "max_lag", fmt::format("max lag {} m must be at least one sample ({} m)", o.max_lag, dx));
