@@ -19,6 +19,17 @@
 // low-pass". The reference is used as given (filter it the same way with
 // lowpass_wavenumber when it is not already).
 //
+// Example (one section, five runs, refined onto the simulated response):
+//
+//   PositionOptions o;                      // degree 2, dx 1 cm, 2 cycles/m
+//   o.refine.window = 20; o.refine.max_lag = 0.5; o.refine.degree = 5;
+//   DistanceSeries sim{x_sim, seat_az_sim, 0};  // any increasing x
+//   std::vector<PositionSeries> runs;
+//   for (const auto& [run, marks] : measured)
+//     runs.push_back(measured_to_position(run, marks, o, &sim));
+//   const RunAverage mean = average_runs(runs);  // on the first run's dx
+//   // runs[k].refinement->windows, ->rms_residual: per-run diagnostics
+//
 // Units: t in s, x and dx in m, wavenumbers in cycles/m, values in the
 // signal's own unit (m/s² for accelerations). Pure functions: arrays in,
 // numbers out; bad input throws InputError.
