@@ -118,3 +118,43 @@ TEST(CalibrateCli, MalformedStudiesExit2WithFileLineAndField) {
     EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
   }
 }
+
+TEST(CalibrateCli, RunsAlignedOntoTheFirstBeforeAveragingAndLowPassedAlike) {
+  make_measurement();
+  // A second run whose positions are 0.3 m off (a late timing mark): averaged
+  // as it is, it smears the mean; aligned onto the first, it does not.
+  std::ifstream in(temp_dir() / "measured.csv");
+  std::ostringstream shifted;
+  std::string line;
+  std::getline(in, line);
+  shifted << line << "\n";
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string t, x, rest;
+    std::getline(cells, t, ',');
+    std::getline(cells, x, ',');
+    std::getline(cells, rest);
+    shifted << t << "," << std::stod(x) + 0.3 << "," << rest << "\n";
+  }
+  write_file("measured-late.csv", shifted.str());
+  const auto r2_at_truth = [&](const std::string& options) {
+    const std::string study = write_file("align.yaml", std::string(R"(model: quarter-car
+set: {cs: 1300}
+parameters:
+  ks: {min: 8000, max: 40000, initial: 24000}
+runs:
+  rough: {road: road.csv, speed_kmh: 50, rate: 200}
+terms:
+  - {kind: acceleration_r2, run: rough, channel: body.az, measured: [measured.csv, measured-late.csv], skip: 20)") +
+                                                                 options + "}\n");
+    const auto r = run_cli("calibrate " + study + " --evaluate-only --json", false);
+    EXPECT_EQ(r.status, 0) << r.out;
+    return nlohmann::json::parse(r.out)["terms"][0]["initial_detail"]["r2"].get<double>();
+  };
+  const double smeared = r2_at_truth("");
+  const double aligned = r2_at_truth(", align_runs: true, align_window: 10");
+  const double lowpassed = r2_at_truth(", align_runs: true, align_window: 10, lowpass_wavenumber: 2");
+  EXPECT_LT(smeared, 0.95);
+  EXPECT_GT(aligned, 0.999);
+  EXPECT_GT(lowpassed, 0.999);
+}

@@ -83,6 +83,7 @@ struct CalibrationTerm {
   std::string channel;      // model channel (r2, frequency)
   MeasuredSignal measured;  // r2, frequency (from files)
   double skip = 0;          // r2: metres of the run ignored before comparing (lead-in)
+  double lowpass_wavenumber = 0;  // r2: cycles/m, both signals low-passed on position (the study: 2); 0: none
   double band_lo = 0.5, band_hi = 30;  // frequency: Hz
   double segment_s = 0;     // frequency: Welch segment, s (0: compare_spectra's automatic choice)
   double measured_value = 0;  // frequency: Hz (when given, not from files); e_kg: J/kg

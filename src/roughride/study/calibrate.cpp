@@ -17,6 +17,7 @@
 #include "roughride/error.hpp"
 #include "roughride/model/description.hpp"
 #include "roughride/signal/compare.hpp"
+#include "roughride/signal/filter.hpp"
 #include "roughride/signal/resample.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/study/calibrate.hpp"
@@ -94,7 +95,18 @@ CalibrationTermValue r2_term(const CalibrationTerm& t, const RunRecord& rec, int
                      fmt::format("{}: the measurement covers {} samples of the run's {:.1f}–{:.1f} m (past skip); "
                                  "at least 16 are needed",
                                  t.label, x.size(), from, to));
-  const std::vector<double> eta = interpolate_linear(rec.x, sim, x);
+  std::vector<double> eta = interpolate_linear(rec.x, sim, x);
+  if (t.lowpass_wavenumber > 0) {
+    // Filtered as the measurement was: on its uniform grid. The lead-in
+    // (skip) keeps the filter's start-up out of the comparison.
+    std::vector<double> xs;
+    for (double xm : t.measured.x)
+      if (xm >= rec.x.front() && xm <= to) xs.push_back(xm);
+    const double dx = (t.measured.x.back() - t.measured.x.front()) / double(t.measured.x.size() - 1);
+    const std::vector<double> whole = lowpass_wavenumber(interpolate_linear(rec.x, sim, xs), dx, t.lowpass_wavenumber);
+    const std::size_t offset = xs.size() - x.size();  // xs ⊇ x, same tail
+    eta.assign(whole.begin() + std::ptrdiff_t(offset), whole.end());
+  }
   const SignalComparison c = compare_pointwise(zeta, eta);
   return {1.0 - c.r2, c.r2, 0.0};
 }

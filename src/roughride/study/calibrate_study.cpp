@@ -16,6 +16,8 @@
 
 #include "roughride/assess/coastdown.hpp"
 #include "roughride/error.hpp"
+#include "roughride/signal/filter.hpp"
+#include "roughride/signal/position_refine.hpp"
 #include "roughride/signal/resample.hpp"
 #include "roughride/signal/timeseries.hpp"
 #include "roughride/study/calibrate.hpp"
@@ -330,10 +332,47 @@ MeasuredSignal StudyReader::read_measured(const YAML::Node& n, const std::string
     if (a.size() < 2) throw InputError(paths.front(), 0, column, "fewer than two samples");
     step = (a.back() - a.front()) / double(a.size() - 1);
   }
+  if (const YAML::Node al = n["align_runs"]; al.IsDefined() && text(al, field + ".align_runs") == "true") {
+    // The study's peak-alignment refinement: every run after the first
+    // brought onto the first by a smooth shift of its positions
+    // (signal/position_refine.hpp), before the runs are averaged.
+    RefineOptions ro;
+    ro.window = number_or(n, "align_window", field, ro.window);
+    ro.max_lag = number_or(n, "align_max_lag", field, ro.max_lag);
+    const double deg = number_or(n, "align_degree", field, ro.degree);
+    if (!(deg >= 0 && deg <= 12) || deg != std::floor(deg)) fail(n["align_degree"], field + ".align_degree", "expected 0 to 12");
+    ro.degree = int(deg);
+    const auto uniform = [&](std::size_t k) {
+      DistanceSeries d;
+      d.dx = step;
+      for (double x = axes[k].front(); x <= axes[k].back() + 1e-9 * step; x += step) d.x.push_back(x);
+      d.value = interpolate_linear(axes[k], values[k], d.x);
+      return d;
+    };
+    const DistanceSeries reference = uniform(0);
+    for (std::size_t k = 1; k < axes.size(); ++k) {
+      try {
+        DistanceSeries refined = refine_position(uniform(k), reference, ro).series;
+        axes[k] = std::move(refined.x);
+        values[k] = std::move(refined.value);
+      } catch (const InputError& e) {
+        fail(n["align_runs"], field + ".align_runs", fmt::format("{} (run {}): {}", paths[k], k + 1, e.detail()));
+      }
+    }
+  } else if (al.IsDefined() && text(al, field + ".align_runs") != "false") {
+    fail(al, field + ".align_runs", "expected true or false");
+  }
   RunAverage avg = average_runs(axes, values, step);
   out.x = std::move(avg.axis);
   out.value = std::move(avg.mean);
   out.runs = avg.runs;
+  if (const double k = number_or(n, "lowpass_wavenumber", field, 0); k > 0) {
+    try {
+      out.value = lowpass_wavenumber(out.value, step, k);
+    } catch (const InputError& e) {
+      fail(n["lowpass_wavenumber"], field + ".lowpass_wavenumber", e.detail());
+    }
+  }
   return out;
 }
 
@@ -350,11 +389,12 @@ CalibrationTerm StudyReader::read_term(const YAML::Node& n, const std::string& f
   else fail(n["kind"], field + ".kind", fmt::format("'{}' (expected acceleration_r2, natural_frequency, e_kg or wheel_loads)", kind));
   switch (t.kind) {
     case CalibrationTermKind::acceleration_r2:
-      check_keys(n, field, {"kind", "weight", "run", "channel", "column", "measured", "marks", "degree", "dx", "skip"});
+      check_keys(n, field, {"kind", "weight", "run", "channel", "column", "measured", "marks", "degree", "dx", "skip",
+                            "lowpass_wavenumber", "align_runs", "align_window", "align_max_lag", "align_degree"});
       break;
     case CalibrationTermKind::natural_frequency:
       check_keys(n, field, {"kind", "weight", "run", "channel", "column", "measured", "measured_hz", "marks", "degree",
-                            "dx", "band", "segment_s"});
+                            "dx", "band", "segment_s", "align_runs", "align_window", "align_max_lag", "align_degree"});
       break;
     case CalibrationTermKind::e_kg:
       check_keys(n, field, {"kind", "weight", "run", "measured", "timing", "section", "direction"});
@@ -388,6 +428,8 @@ CalibrationTerm StudyReader::read_term(const YAML::Node& n, const std::string& f
       t.measured = read_measured(n, field, run, column);
     }
     t.skip = number_or(n, "skip", field, 0);
+    t.lowpass_wavenumber = number_or(n, "lowpass_wavenumber", field, 0);
+    if (!(t.lowpass_wavenumber >= 0)) fail(n["lowpass_wavenumber"], field + ".lowpass_wavenumber", "expected ≥ 0 cycles/m");
     if (!(t.skip >= 0)) fail(n["skip"], field + ".skip", "expected ≥ 0 m");
     if (const YAML::Node b = n["band"]; b.IsDefined()) {
       if (!b.IsSequence() || b.size() != 2) fail(b, field + ".band", "expected [low, high] in Hz");
