@@ -175,6 +175,9 @@ points:
   fifth_wheel:   {body: frame, position: [x_fifth_wheel, 0, 1.2]}
   frame_front:   {body: frame, position: [x1, 0, 1.0]}
   frame_rear:    {body: frame, position: [x3, 0, 1.0]}
+  frame_front_sensor: {body: frame, position: [x1, 0, 1.1]}
+  frame_rear_sensor:  {body: frame, position: [x3, 0, 1.1]}
+  steer_axle_sensor:  {body: a1, position: [x1, 0, 0.6]}
 joints:
   # The fifth wheel: the trailer's kingpin follows the frame's point in z
   # (pitch and roll free; no stiffness).
@@ -273,6 +276,17 @@ channels:
   rear_axle.az:   {quantity: acceleration, point: a3_centre, axis: z}
   frame_front.az: {quantity: acceleration, point: frame_front, axis: z}
   frame_rear.az:  {quantity: acceleration, point: frame_rear, axis: z}
+  # The study's triaxial accelerometers (front and rear of the frame, the
+  # steer axle), on the rails' top flange and the axle's spring seat, 0.1 m
+  # above the bodies' reference height (REPRESENTATIVE positions): x and y
+  # are what the bodies' pitch and roll give there (the frame and axles
+  # have no fore-aft or lateral DOF), without the forward motion's own
+  # deceleration.
+  frame_front.ax: {quantity: acceleration, point: frame_front_sensor, axis: x}
+  frame_front.ay: {quantity: acceleration, point: frame_front_sensor, axis: y}
+  frame_rear.ax:  {quantity: acceleration, point: frame_rear_sensor, axis: x}
+  frame_rear.ay:  {quantity: acceleration, point: frame_rear_sensor, axis: y}
+  front_axle.ay:  {quantity: acceleration, point: steer_axle_sensor, axis: y}
   cab.aroll:      {quantity: acceleration, body: cab, dof: roll}
   cab.apitch:     {quantity: acceleration, body: cab, dof: pitch}
   trailer.az:     {quantity: acceleration, body: trailer, dof: z}
