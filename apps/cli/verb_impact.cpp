@@ -64,7 +64,9 @@ nlohmann::json impact_figures_json(const ImpactFigures& f, const std::vector<std
                                   {"min_tire_load", f.min_tire_load}}},
                       {"seat_axes", seat_axes_json(f)},
                       {"road_damage_factor", f.road_damage_factor},
-                      {"energy_per_km_J", f.energy_per_km}};
+                      {"energy_per_km_J", f.energy_per_km},
+                      {"wear", {{"dampers_j_per_km", f.dampers_per_km}, {"tires_j_per_km", f.tires_per_km},
+                                {"friction_j_per_km", f.friction_per_km}}}};
   if (f.hri >= 0) j["hri"] = f.hri;
   if (f.fuel_l_per_100km >= 0)
     j["fuel"] = {{"l_per_100km", f.fuel_l_per_100km}, {"smooth_l_per_100km", f.fuel_smooth_l_per_100km},
@@ -186,6 +188,15 @@ void register_impact_verb(CLI::App& app) {
       std::cout << "fuel in L/100 km cruising at " << a->forward.bsfc
                 << " g/kWh; smoothed: the profile averaged over 30 m (grades kept); roughness: the difference.\n";
     }
+    // Wear indicators: the dissipated energy by where the heat goes.
+    std::cout << fmt::format("\n{:>{}} {:>10} {:>10} {:>10}\n", "segment m", seg_w, "dampers", "tyres", "friction");
+    const auto wear_row = [&](const ImpactFigures& f, const std::string& name) {
+      std::cout << fmt::format("{:>{}} {:>10.1f} {:>10.1f} {:>10.1f}\n", name, seg_w, f.dampers_per_km / 1e3,
+                               f.tires_per_km / 1e3, f.friction_per_km / 1e3);
+    };
+    for (const auto& f : r.segments) wear_row(f, label(f));
+    wear_row(r.total, "total");
+    std::cout << "wear: the energy dissipated, kJ/km, in dampers, in tyres (damping, sidewalls) and in dry friction.\n";
     std::cout << "\nIRI in m/km; a_w (Wk) in m/s²; VDV in m/s^1.75 over the segment; A(8) in m/s² for the exposure, EU "
                  "2002/44/EC action 0.5 / limit 1.15;\nDLC = σ(tyre load)/static load of the worst tyre; lift % = share "
                  "of time a tyre is off the road; damage = E[(P/P_static)^"

@@ -80,6 +80,8 @@ struct ImpactFigures {
   double min_tire_load = 0;             // N, lowest over the tyres
   double road_damage_factor = 0;        // highest E[(P/P_static)^n] over the tyres
   double energy_per_km = 0;             // J/km dissipated in dampers, friction and tyres
+  // Wear indicators: energy_per_km by where the heat goes (J/km; they sum to it).
+  double dampers_per_km = 0, friction_per_km = 0, tires_per_km = 0;
   // Cruising (SimulationOptions::longitudinal = cruise), else −1: the fuel
   // over the segment at the run's BSFC (L/100 km), the same on the smoothed
   // profile (the road's grades kept, its roughness under 30 m removed), and

@@ -69,6 +69,7 @@ struct SegmentAccumulators {
   DissipationAccumulator energy;
   SeatSums seat;
   double drive_energy = 0;  // J, cruise: the drive's work (sampled sum)
+  DissipationSplit heat;    // J/s summed over samples: the split of `energy` by where it goes
   SegmentAccumulators(const std::vector<double>& static_loads, double dt, double exponent) : energy(dt) {
     RoadDamageOptions ro;
     ro.exponent = exponent;
@@ -221,7 +222,13 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       for (std::size_t a = 0; a < kSeatAxes; ++a)
         if (column[a] >= 0) record[a].push_back(raw[a]);
     }
-    const double p = dissipated_power(model, ws);
+    const DissipationSplit split = dissipated_power_split(model, ws);
+    const double p = split.dampers + split.friction + split.tires;
+    for (DissipationSplit* h : {&acc[k].heat, &whole->heat}) {
+      h->dampers += split.dampers;
+      h->friction += split.friction;
+      h->tires += split.tires;
+    }
     for (std::size_t e = 0; e < model.elements.size(); ++e) element_fatigue[e].add(ws.element_force[Eigen::Index(e)]);
     for (std::size_t i = 0; i < model.tires.size(); ++i) {
       const double load = ws.tire_load[Eigen::Index(i)];
@@ -316,6 +323,13 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       f.road_damage_factor = std::max(f.road_damage_factor, d.damage_factor);
     }
     f.energy_per_km = a.energy.result(opt.speed).energy_per_km_J;
+    // The wear indicators: energy_per_km shared out as the heat was.
+    const double heat = a.heat.dampers + a.heat.friction + a.heat.tires;
+    if (heat > 0) {
+      f.dampers_per_km = f.energy_per_km * a.heat.dampers / heat;
+      f.friction_per_km = f.energy_per_km * a.heat.friction / heat;
+      f.tires_per_km = f.energy_per_km * a.heat.tires / heat;
+    }
     if (cruising) f.fuel_l_per_100km = fuel_per_100km(a.drive_energy, f.end_m - f.start_m);
   };
 
