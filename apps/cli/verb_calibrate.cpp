@@ -2,6 +2,7 @@
 // with NLopt (study/calibrate.hpp, docs/calibrate.md) and writes the model
 // file with the fitted values; progress on stderr, the report on stdout.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/study/calibrate.hpp"
 
@@ -93,8 +95,17 @@ void run_calibrate(const CalibrateArgs& a) {
     return;
   }
 
+  // On a terminal a bar (evaluations against the budget); in a log one line
+  // per evaluation with its values.
+  ProgressBar bar("roughride calibrate", a.quiet);
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  const int budget = study.max_evaluations * (is_global(study.algorithm) && study.polish ? 2 : 1) + 1;
   const auto progress = [&](const CalibrationProgress& p) {
     if (a.quiet) return;
+    if (terminal) {
+      bar.update(double(p.evaluation) / budget, fmt::format("{} evaluations, best {:.6g}", p.evaluation, p.best));
+      return;
+    }
     std::string values;
     for (std::size_t i = 0; i < study.parameters.size(); ++i)
       values += fmt::format(" {}={:.6g}", study.parameters[i].name, (*p.values)[i]);
@@ -105,6 +116,7 @@ void run_calibrate(const CalibrateArgs& a) {
                                p.best, values);
   };
   const CalibrationResult r = calibrate(study, roads, progress);
+  bar.finish();
 
   AtomicOutputFile out(output);
   out.stream() << calibrated_model_text(study, r);

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <iostream>
+#include <optional>
 #include <memory>
 
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "roughride/study/impact.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/load.hpp"
@@ -135,9 +137,13 @@ void register_impact_verb(CLI::App& app) {
     opt.seat_y = a->seat_y;
     opt.seat_roll = a->seat_roll;
     opt.seat_pitch = a->seat_pitch;
-    if (!a->quiet && road.length() > 5000)
-      opt.progress = [](double share) { std::cerr << fmt::format("roughride: simulating… {:.0f} %\n", 100 * share); };
+    std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
+    if (road.length() > 5000) {
+      bar.emplace("roughride impact", a->quiet);
+      opt.progress = [&bar](double share) { bar->update(share); };
+    }
     const ImpactReport r = assess_impact(model, road, sim, opt);
+    if (bar) bar->finish();
 
     if (a->json) {
       nlohmann::json segments = nlohmann::json::array();

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/study/sweep.hpp"
@@ -23,7 +24,7 @@ struct SweepArgs {
   ReportLongitudinalOptions forward;
   double rate = 1000, damage_exponent = 4, sn_exponent = 3;
   int jobs = 0;
-  bool json = false;
+  bool json = false, quiet = false;
 };
 
 std::vector<std::uint64_t> parse_seed_list(const std::string& text) {
@@ -189,6 +190,7 @@ void register_sweep_verb(CLI::App& app) {
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
   cmd->add_option("--sn-exponent", a->sn_exponent, "Basquin S-N exponent of the fatigue sums")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Also write the results as CSV (one row per case)");
+  cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object with a `results` array");
   cmd->callback([a] {
     SweepPlan plan;
@@ -230,7 +232,13 @@ void register_sweep_verb(CLI::App& app) {
       o.seed = seed;
       return load_road_for(m, o);
     };
-    const std::vector<SweepResult> results = run_sweep(build_sweep_cases(plan), opt);
+    const std::vector<SweepCase> cases = build_sweep_cases(plan);
+    ProgressBar bar("roughride sweep", a->quiet || cases.size() < 2);
+    opt.progress = [&bar](std::size_t done, std::size_t total) {
+      bar.update(double(done) / double(total), fmt::format("{} of {} cases", done, total));
+    };
+    const std::vector<SweepResult> results = run_sweep(cases, opt);
+    bar.finish();
 
     if (!a->output.empty()) write_csv(results, a->output);
     if (a->json) {

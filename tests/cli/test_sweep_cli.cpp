@@ -149,3 +149,16 @@ TEST(SweepCli, CruiseAddsTheFuelFiguresOfThePlainImpactRun) {
   EXPECT_EQ(coast.status, 2) << coast.out;
   EXPECT_NE(coast.out.find("--longitudinal"), std::string::npos) << coast.out;
 }
+
+TEST(SweepCli, ProgressLinesOnStderrUnlessQuiet) {
+  // stderr is a pipe here: plain lines (a terminal would get one redrawn bar).
+  const std::string args = "sweep quarter-car --road iso8608:C --length 60 --seed 7 --speeds 40,50,60 --json";
+  const auto loud = run_cli(args);  // stdout and stderr
+  ASSERT_EQ(loud.status, 0) << loud.out;
+  EXPECT_NE(loud.out.find("roughride sweep: 33 %"), std::string::npos) << loud.out;
+  EXPECT_NE(loud.out.find("roughride sweep: 100 %"), std::string::npos) << loud.out;
+  EXPECT_NE(loud.out.find("3 of 3 cases"), std::string::npos) << loud.out;
+  const auto quiet = run_cli(args + " --quiet");
+  ASSERT_EQ(quiet.status, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find("roughride sweep"), std::string::npos) << quiet.out;
+}

@@ -58,6 +58,9 @@ struct SweepOptions {
   ImpactOptions impact;             // segment_length is forced to 0 (headline totals only); progress unused
   SweepRoadLoader load_road;        // required
   int jobs = 0;                     // worker threads; 0 = std::thread::hardware_concurrency()
+  // Called after each case with the number done and the total, from the
+  // worker that finished it (so possibly from several threads).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 // One headline figure of a case.

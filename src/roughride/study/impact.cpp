@@ -244,7 +244,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     whole->drive_energy += ws.drive_power * dt;
     if (options.progress && t >= next_progress * total_time) {
       options.progress(t / total_time);
-      next_progress += 0.1;
+      next_progress += 0.01;
     }
   });
   for (; current < nseg; ++current) segment_begin[current + 1] = samples;

@@ -134,7 +134,7 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
   impact.segment_length = 0;
   impact.progress = nullptr;
   std::vector<std::exception_ptr> errors(cases.size());
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
   const auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
       try {
@@ -144,6 +144,7 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
       } catch (...) {
         errors[i] = std::current_exception();
       }
+      if (options.progress) options.progress(done.fetch_add(1) + 1, cases.size());
     }
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
