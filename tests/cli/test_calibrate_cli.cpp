@@ -158,3 +158,12 @@ terms:
   EXPECT_GT(aligned, 0.999);
   EXPECT_GT(lowpassed, 0.999);
 }
+
+TEST(CalibrateCli, ParametersAndRunsListedTwiceAreRefused) {
+  make_measurement();
+  std::string text = kStudy;
+  text.replace(text.find("  cs: {min: 300"), 0, "  ks: {min: 9000, max: 30000}\n");
+  const auto r = run_cli("calibrate " + write_file("twice.yaml", text) + " --quiet");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("twice.yaml:4: field 'parameters.ks': is listed twice"), std::string::npos) << r.out;
+}

@@ -152,8 +152,12 @@ CalibrationStudy StudyReader::read(const std::string& text_in) {
   s.model = resolve(text(root["model"], "model"));
   if (const YAML::Node set = root["set"]; set.IsDefined()) {
     if (!set.IsMap()) fail(set, "set", "expected a mapping NAME: VALUE");
-    for (const auto& kv : set)
-      s.fixed.emplace_back(kv.first.as<std::string>(), number(kv.second, "set." + kv.first.as<std::string>()));
+    for (const auto& kv : set) {
+      const std::string name = kv.first.as<std::string>();
+      if (std::any_of(s.fixed.begin(), s.fixed.end(), [&](const auto& f) { return f.first == name; }))
+        fail(kv.first, "set." + name, "is listed twice");
+      s.fixed.emplace_back(name, number(kv.second, "set." + name));
+    }
   }
   if (const YAML::Node a = root["algorithm"]; a.IsDefined()) {
     try {
@@ -234,6 +238,8 @@ void StudyReader::read_parameters(const YAML::Node& n, CalibrationStudy& s, cons
            fmt::format("the initial value {:g} lies outside [{:g}, {:g}]", p.initial, p.lower, p.upper));
     if (std::any_of(s.fixed.begin(), s.fixed.end(), [&](const auto& f) { return f.first == p.name; }))
       fail(kv.first, field, "is both fitted and fixed under `set`");
+    if (std::any_of(s.parameters.begin(), s.parameters.end(), [&](const auto& q) { return q.name == p.name; }))
+      fail(kv.first, field, "is listed twice");
     s.parameters.push_back(p);
   }
 }
@@ -245,6 +251,8 @@ void StudyReader::read_runs(const YAML::Node& n, CalibrationStudy& s) const {
     r.name = kv.first.as<std::string>();
     const std::string field = "runs." + r.name;
     r.where = where(kv.first);
+    if (std::any_of(s.runs.begin(), s.runs.end(), [&](const CalibrationRun& q) { return q.name == r.name; }))
+      fail(kv.first, field, "is listed twice");
     const YAML::Node m = kv.second;
     check_keys(m, field, {"road", "length", "dx", "seed", "add", "speed_kmh", "longitudinal", "wind_kmh", "distance", "rate"});
     r.road = resolve(text(m["road"], field + ".road"));
