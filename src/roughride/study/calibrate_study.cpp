@@ -21,6 +21,7 @@
 #include "roughride/signal/resample.hpp"
 #include "roughride/signal/timeseries.hpp"
 #include "roughride/study/calibrate.hpp"
+#include "study_yaml.hpp"
 
 namespace roughride {
 
@@ -48,101 +49,23 @@ constexpr AlgorithmName kAlgorithms[] = {
     {CalibrationAlgorithm::direct, "direct", true},
 };
 
-// Reads one study file. Every failure names the file, the node's line and
-// its dotted field.
-class StudyReader {
+// Reads one calibration study file (the generic readers: study_yaml.hpp).
+class StudyReader : public detail::StudyYamlReader {
  public:
-  StudyReader(std::string file) : file_(std::move(file)) {
-    const std::filesystem::path p(file_);
-    dir_ = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  }
-
+  using StudyYamlReader::StudyYamlReader;
   CalibrationStudy read(const std::string& text);
 
  private:
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& field, const std::string& msg) const {
-    throw InputError(file_, n.IsDefined() ? int(n.Mark().line) + 1 : 0, field, msg);
-  }
-  std::string where(const YAML::Node& n) const { return fmt::format("{}:{}", file_, int(n.Mark().line) + 1); }
-  void check_keys(const YAML::Node& map, const std::string& field, std::initializer_list<const char*> allowed) const;
-  double number(const YAML::Node& n, const std::string& field) const;
-  double number_or(const YAML::Node& map, const char* key, const std::string& field, double fallback) const;
-  std::string text(const YAML::Node& n, const std::string& field) const;
-  std::vector<std::string> texts(const YAML::Node& n, const std::string& field) const;
-  // A path in the study, relative to the study's folder when it names a file there.
-  std::string resolve(const std::string& path) const {
-    std::error_code ec;
-    const std::filesystem::path p = dir_ / path;
-    return std::filesystem::path(path).is_relative() && std::filesystem::is_regular_file(p, ec) ? p.string() : path;
-  }
-
   void read_parameters(const YAML::Node& n, CalibrationStudy& s, const Model& model) const;
   void read_runs(const YAML::Node& n, CalibrationStudy& s) const;
   CalibrationTerm read_term(const YAML::Node& n, const std::string& field, const CalibrationStudy& s,
                             const Model& model) const;
   MeasuredSignal read_measured(const YAML::Node& n, const std::string& field, const CalibrationRun* run,
                                const std::string& column) const;
-
-  std::string file_;
-  std::filesystem::path dir_;
 };
 
-void StudyReader::check_keys(const YAML::Node& map, const std::string& field,
-                             std::initializer_list<const char*> allowed) const {
-  if (!map.IsMap()) fail(map, field, "expected a mapping");
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      fail(kv.first, field.empty() ? key : field + "." + key, fmt::format("unknown key '{}' (expected: {})", key, list));
-    }
-  }
-}
-
-double StudyReader::number(const YAML::Node& n, const std::string& field) const {
-  if (!n.IsScalar()) fail(n, field, "expected a number");
-  const std::string& s = n.Scalar();
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v)) fail(n, field, fmt::format("'{}' is not a finite number", s));
-  return v;
-}
-
-double StudyReader::number_or(const YAML::Node& map, const char* key, const std::string& field,
-                              double fallback) const {
-  const YAML::Node n = map[key];
-  return n.IsDefined() && !n.IsNull() ? number(n, field + "." + key) : fallback;
-}
-
-std::string StudyReader::text(const YAML::Node& n, const std::string& field) const {
-  if (!n.IsDefined() || n.IsNull()) fail(n, field, "missing");
-  if (!n.IsScalar() || n.Scalar().empty()) fail(n, field, "expected a text value");
-  return n.Scalar();
-}
-
-std::vector<std::string> StudyReader::texts(const YAML::Node& n, const std::string& field) const {
-  if (n.IsSequence()) {
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(text(n[i], fmt::format("{}[{}]", field, i)));
-    if (out.empty()) fail(n, field, "empty list");
-    return out;
-  }
-  return {text(n, field)};
-}
-
 CalibrationStudy StudyReader::read(const std::string& text_in) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text_in);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = load(text_in);
   if (!root.IsMap()) throw InputError(file_, 0, "", "a calibration study is a YAML mapping (docs/calibrate.md)");
   check_keys(root, "",
              {"model", "set", "parameters", "runs", "terms", "algorithm", "polish", "max_evaluations", "x_tolerance",
