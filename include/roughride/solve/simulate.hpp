@@ -24,6 +24,8 @@ enum class SolverKind {
   dopri5,    // adaptive Dormand–Prince 5(4), dense output (MATLAB ode45's method and error norm)
   rk4,       // classical fixed-step Runge–Kutta
   implicit,  // SUNDIALS CVODE, variable-order BDF with Newton iteration (stiff models)
+  exact,     // linear models with point tyres: the exact solution between road knots (matrix exponential),
+             // dopri5 from the first tyre lift-off on (constant speed)
 };
 SolverKind parse_solver(const std::string& name);  // throws InputError
 const char* solver_name(SolverKind kind);
@@ -111,6 +113,8 @@ struct SimulationSummary {
   std::size_t steps = 0, rejected_steps = 0, rhs_evaluations = 0;
   StaticState initial_static;            // equilibrium on the road under the tyres at t = 0
   LongitudinalSummary longitudinal;      // constant speed: v_initial = v_final = speed, no causes
+  std::string solver;                    // the solver that ran ("exact, then dopri5 from …" when it switched)
+  double exact_until = 0;                // s: how far the exact solver went (exact only)
 };
 
 // Called for every output sample: t (s), x (m, the front tyre's position on

@@ -1,4 +1,5 @@
 #include "roughride/solve/simulate.hpp"
+#include "exact.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -25,7 +26,8 @@ SolverKind parse_solver(const std::string& name) {
   if (name == "dopri5" || name == "ode45") return SolverKind::dopri5;
   if (name == "rk4") return SolverKind::rk4;
   if (name == "implicit" || name == "bdf" || name == "cvode") return SolverKind::implicit;
-  throw InputError("", 0, "--solver", fmt::format("unknown solver '{}' (dopri5, rk4, implicit)", name));
+  if (name == "exact") return SolverKind::exact;
+  throw InputError("", 0, "--solver", fmt::format("unknown solver '{}' (dopri5, rk4, implicit, exact)", name));
 }
 
 LongitudinalMode parse_longitudinal(const std::string& name) {
@@ -52,6 +54,7 @@ const char* solver_name(SolverKind kind) {
     case SolverKind::dopri5: return "dopri5";
     case SolverKind::rk4: return "rk4";
     case SolverKind::implicit: return "implicit";
+    case SolverKind::exact: return "exact";
   }
   return "?";
 }
@@ -204,6 +207,8 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   const auto output_time = [&](std::size_t k) { return std::min(double(k) / opt.rate, duration); };
 
   if (opt.longitudinal != LongitudinalMode::constant) {
+    if (opt.solver == SolverKind::exact)
+      throw InputError("", 0, "--solver", "exact stepping runs at constant speed: use dopri5 for a coastdown or cruise");
     detail::simulate_forward(model, contact, road, opt, y0, bound, sink, summary);
     return summary;
   }
@@ -217,37 +222,110 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   Eigen::VectorXd out(model.state_size());
   recorder.record(0.0, y0.data());
 
-  switch (opt.solver) {
-    case SolverKind::dopri5: {
-      detail::Dopri5 integrator(model.state_size(), opt.rtol, opt.atol, max_step);
-      integrator.start(rhs, 0.0, y0, duration);
-      const double h_fixed = opt.step > 0 ? opt.step : std::min(road_step, max_step);
-      for (std::size_t k = 1; k < samples; ++k) {
-        const double tk = output_time(k);
-        while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
-          if (opt.fixed_step) {
-            integrator.fixed_step(rhs, std::min(h_fixed, duration - integrator.t()));
-          } else {
-            // Steps end on road knots; their last stages read the slope
-            // before the knot, the next step starts with the slope after it.
-            const double knot = next_road_knot(model, contact, opt.speed, integrator.t(), integrator.y()[distance_index]);
-            ws.knot_side = -1;
-            const bool ok = integrator.step(rhs, knot);
-            ws.knot_side = +1;
-            if (!ok)
-              throw NumericalError(fmt::format(
-                  "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
-                  "(try --solver implicit)", integrator.t()));
-            if (integrator.landed_on_barrier()) integrator.refresh_derivative(rhs);
-          }
-          check_state(integrator.y(), n, integrator.t(), bound);
+  // dopri5 from (t_start, y_start), recording the outputs from index
+  // k_first on: the default solver, and the exact solver's fallback.
+  const auto run_dopri5 = [&](double t_start, const Eigen::VectorXd& y_start, std::size_t k_first) {
+    detail::Dopri5 integrator(model.state_size(), opt.rtol, opt.atol, max_step);
+    integrator.start(rhs, t_start, y_start, duration);
+    const double h_fixed = opt.step > 0 ? opt.step : std::min(road_step, max_step);
+    for (std::size_t k = k_first; k < samples; ++k) {
+      const double tk = output_time(k);
+      while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
+        if (opt.fixed_step) {
+          integrator.fixed_step(rhs, std::min(h_fixed, duration - integrator.t()));
+        } else {
+          // Steps end on road knots; their last stages read the slope
+          // before the knot, the next step starts with the slope after it.
+          const double knot = next_road_knot(model, contact, opt.speed, integrator.t(), integrator.y()[distance_index]);
+          ws.knot_side = -1;
+          const bool ok = integrator.step(rhs, knot);
+          ws.knot_side = +1;
+          if (!ok)
+            throw NumericalError(fmt::format(
+                "dopri5: step size underflow at t = {:.6g} s; the integration diverges or the model is too stiff "
+                "(try --solver implicit)", integrator.t()));
+          if (integrator.landed_on_barrier()) integrator.refresh_derivative(rhs);
         }
-        integrator.interpolate(tk, out.data());
-        recorder.record(tk, out.data());
+        check_state(integrator.y(), n, integrator.t(), bound);
       }
-      summary.steps = std::size_t(integrator.steps());
-      summary.rejected_steps = std::size_t(integrator.rejected());
-      summary.rhs_evaluations = std::size_t(integrator.evaluations());
+      integrator.interpolate(tk, out.data());
+      recorder.record(tk, out.data());
+    }
+    summary.steps += std::size_t(integrator.steps());
+    summary.rejected_steps += std::size_t(integrator.rejected());
+    summary.rhs_evaluations += std::size_t(integrator.evaluations());
+  };
+
+  summary.solver = solver_name(opt.solver);
+  switch (opt.solver) {
+    case SolverKind::dopri5:
+      run_dopri5(0.0, y0, 1);
+      break;
+    case SolverKind::exact: {
+      std::string why;
+      if (!detail::exact_stepping_applies(model, &why))
+        throw InputError("", 0, "--solver",
+                         "exact stepping needs a model that is linear while its tyres touch the road: " + why +
+                             " (use dopri5)");
+      detail::ExactStepper exact(model, opt.speed);
+      const int N = exact.size();
+      Eigen::VectorXd offset = Eigen::VectorXd::Zero(N);  // the flat-road static state of the linearisation
+      offset.head(n) = model.static_state.z;
+      offset.tail(model.internal_states) = model.static_state.internal;
+      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_end, yk = y0;
+      const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
+        yk.head(N) = xs + offset;
+        yk[distance_index] = opt.speed * t;
+      };
+      const auto road_at = [&](double t) {
+        ws.knot_side = +1;  // the slope after a knot: the one the next step sees
+        sample_road(model, contact, opt.speed, opt.speed * t, ws);
+        r = ws.road_elevation;
+        rate = ws.road_rate;
+      };
+      // Steps end on every knot (at most one road interval, or one output
+      // interval on a flat road, past the last), so the input is linear
+      // within each; outputs inside a step are the cubic Hermite
+      // interpolant of its two exact ends (error ~ (ω·h)⁴/384 of the
+      // response at ω: 1e-6 for a 10 Hz wheel hop over 2 ms).
+      const double h_cap = road ? road_step : output_interval;
+      double t = 0;
+      std::size_t k = 1;
+      road_at(t);
+      bool lifted = false;
+      while (k < samples) {
+        const double tb = std::min({next_road_knot(model, contact, opt.speed, t, opt.speed * t), t + h_cap, duration});
+        const double h = tb - t;
+        exact.step(h, x, r, rate, xb);
+        r_end = r + rate * h;
+        if (!exact.in_contact(xb, r_end, rate)) {
+          lifted = true;  // a tyre leaves the linear regime in (t, tb]: dopri5 from t on
+          break;
+        }
+        exact.derivative(x, r, rate, fa);
+        exact.derivative(xb, r_end, rate, fb);
+        for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
+          const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
+          const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+          const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+          xk = h00 * x + (h10 * h) * fa + h01 * xb + (h11 * h) * fb;
+          full_state(xk, tk);
+          check_state(yk, n, tk, bound);
+          recorder.record(tk, yk.data());
+        }
+        x.swap(xb);
+        t = tb;
+        road_at(t);
+        ++summary.steps;
+      }
+      if (lifted) {
+        full_state(x, t);
+        summary.solver = "exact, then dopri5 from a tyre's lift-off";
+        summary.exact_until = t;
+        run_dopri5(t, yk, k);
+      } else {
+        summary.exact_until = duration;
+      }
       break;
     }
     case SolverKind::rk4: {

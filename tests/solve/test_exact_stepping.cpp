@@ -1,0 +1,112 @@
+// The exact solver (solve/exact.hpp): a linear model stepped by the matrix
+// exponential between road knots equals dopri5 at tight tolerance, on a
+// random road and on a sine road's closed form; a bump that lifts a wheel
+// hands over to dopri5 at the lift-off and still equals dopri5's run; a
+// nonlinear model is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "roughride/error.hpp"
+#include "roughride/road/generate.hpp"
+#include "roughride/road/psd.hpp"
+#include "roughride/solve/simulate.hpp"
+#include "test_util.hpp"
+
+using namespace roughride;
+
+namespace {
+struct RunOutput {
+  std::vector<double> t;
+  std::vector<std::vector<double>> v;
+  SimulationSummary summary;
+};
+
+RunOutput run(const Model& m, const RoadProfile* road, SolverKind solver, double speed, double rtol = 1e-10) {
+  SimulationOptions o;
+  o.solver = solver;
+  o.speed = speed;
+  o.rate = 500;
+  o.rtol = rtol;
+  o.atol = 1e-12;
+  RunOutput r;
+  r.summary = simulate(m, road, o, [&](double t, double, std::span<const double> v) {
+    r.t.push_back(t);
+    r.v.emplace_back(v.begin(), v.end());
+  });
+  return r;
+}
+
+// Largest difference per channel relative to the channel's r.m.s.
+double worst_relative_difference(const RunOutput& a, const RunOutput& b) {
+  EXPECT_EQ(a.t.size(), b.t.size());
+  double worst = 0;
+  for (std::size_t c = 0; c < a.v.front().size(); ++c) {
+    double rms = 0, diff = 0;
+    for (std::size_t i = 0; i < a.t.size(); ++i) {
+      rms += a.v[i][c] * a.v[i][c];
+      diff = std::max(diff, std::abs(a.v[i][c] - b.v[i][c]));
+    }
+    rms = std::sqrt(rms / double(a.t.size()));
+    if (rms > 0) worst = std::max(worst, diff / rms);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(ExactStepping, TruckOnARandomRoadEqualsDopri5) {
+  const Model m = load_model("truck-trailer-9dof");
+  GenerateOptions g;
+  g.length = 300;
+  g.seed = 4;
+  const RoadProfile road = generate_profile(parse_psd_spec("iso8608:C"), g);
+  const RunOutput exact = run(m, &road, SolverKind::exact, 90 / 3.6);
+  const RunOutput reference = run(m, &road, SolverKind::dopri5, 90 / 3.6);
+  EXPECT_EQ(exact.summary.solver, "exact");
+  EXPECT_LT(worst_relative_difference(exact, reference), 1e-5);
+}
+
+TEST(ExactStepping, QuarterCarOnASineRoadMatchesTheClosedForm) {
+  // The steady state of the 2-DOF quarter car at 4 Hz (test_impact.cpp's
+  // closed form): body acceleration amplitude ω²·|Zs|.
+  const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000, amp = 0.005, f = 4.0, wavelength = 5.0;
+  const double w = 2 * M_PI * f;
+  const Model m = load_model("quarter-car");
+  const RoadProfile road = test::make_road(300.0, 0.05, [&](double x) { return amp * std::sin(2 * M_PI * x / wavelength); });
+  const std::complex<double> jw(0, w);
+  const auto a11 = -ms * w * w + jw * cs + ks, a12 = -(jw * cs + ks), a22 = -mu * w * w + jw * cs + ks + kt;
+  const double body_amp = w * w * std::abs(-a12 * kt * amp / (a11 * a22 - a12 * a12));
+  const RunOutput exact = run(m, &road, SolverKind::exact, f * wavelength);
+  const int c = m.find_channel("body.az");
+  double peak = 0;
+  for (std::size_t i = exact.t.size() / 2; i < exact.t.size(); ++i) peak = std::max(peak, std::abs(exact.v[i][std::size_t(c)]));
+  // The road is sampled every 5 cm (64 points a wavelength): its linear
+  // interpolation loses (π/64)²/6 ≈ 4e-4 of the sine's amplitude.
+  EXPECT_NEAR(peak, body_amp, 2e-3 * body_amp);
+}
+
+TEST(ExactStepping, LiftOffHandsOverToDopri5AndEqualsIt) {
+  const Model m = load_model("quarter-car");
+  const RoadProfile road = test::make_road(120.0, 0.02, [](double x) {
+    return x > 50 && x < 50.4 ? 0.12 * std::sin(M_PI * (x - 50) / 0.4) : 0.0;  // a sharp 12 cm bump
+  });
+  const RunOutput exact = run(m, &road, SolverKind::exact, 60 / 3.6);
+  const RunOutput reference = run(m, &road, SolverKind::dopri5, 60 / 3.6);
+  ASSERT_GT(reference.summary.tires[0].lift_off_events, 0);
+  EXPECT_EQ(exact.summary.solver, "exact, then dopri5 from a tyre's lift-off");
+  EXPECT_GT(exact.summary.exact_until, 50 / (60 / 3.6) - 0.1);  // exact up to the bump
+  EXPECT_LT(worst_relative_difference(exact, reference), 1e-4);
+  EXPECT_EQ(exact.summary.tires[0].lift_off_events, reference.summary.tires[0].lift_off_events);
+}
+
+TEST(ExactStepping, NonlinearModelsAndForwardRunsAreRefused) {
+  const Model tatra = load_model("tatra-815");  // dry friction
+  const RoadProfile road = test::make_road(50.0, 0.05, [](double) { return 0.0; });
+  EXPECT_THROW(run(tatra, &road, SolverKind::exact, 10), InputError);
+  SimulationOptions o;
+  o.solver = SolverKind::exact;
+  o.speed = 10;
+  o.longitudinal = LongitudinalMode::coastdown;
+  EXPECT_THROW(simulate(load_model("quarter-car"), &road, o), InputError);
+}
