@@ -76,9 +76,10 @@ struct TireContactSummary {
 // the causes sum to e_kg): aero, rolling, driveline (work against them),
 // grade (the vehicle's potential energy gained), vibration (the vibratory
 // kinetic and stored energy gained), dampers, tires, friction (heat), drive
-// (work of the drive: none in neutral). residual = e_kg − Σ causes: the
-// integration error, and the part of the tyres' laws that is not exactly
-// conservative (docs/engine.md).
+// (work of the drive, negative: none in neutral), enveloping (the work the
+// vehicle loses to the road through the tandem-cam enveloping law's
+// non-conservative slope). residual = e_kg − Σ causes: the integration
+// error, and a footprint tyre's law on curved terrain (docs/engine.md).
 struct LongitudinalSummary {
   LongitudinalMode mode = LongitudinalMode::constant;
   double v_initial = 0, v_final = 0;  // m/s

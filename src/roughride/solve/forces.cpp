@@ -104,8 +104,32 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
   return c;
 }
 
+namespace {
+// sample_series with its knot rule widened to next_road_knot's: a tyre
+// within 1e-6 of an interval of a knot is on it (run.hpp), so that `side`
+// picks the interval it reads there. A step whose end was predicted onto a
+// knot (a run whose speed is a state lands a few 1e-9 of an interval off
+// it) must not start the next step with the slope of the interval it has
+// left; nor, at the profile's start, with the flat run-in's zero slope
+// (sample_series gives 0 for s ≤ 0 whatever the side). Elevations are
+// interpolated at s itself, on whichever interval is read.
+RoadPoint sample_line(const std::vector<double>& z, double dx, double s, int side) {
+  constexpr double tol = 1e-6;
+  const std::size_t n = z.size();
+  if (n == 0) return {0.0, 0.0};
+  const double u = s / dx;
+  if (n == 1 || u <= -tol || (u <= 0.0 && side < 0)) return {z.front(), 0.0};
+  std::size_t i = u > 0 ? std::size_t(u) : 0;
+  if (side > 0 && double(i + 1) - u < tol) ++i;
+  if (side < 0 && i > 0 && u - double(i) < tol) --i;
+  if (i >= n - 1) return {z.back(), 0.0};
+  return {z[i] + (u - double(i)) * (z[i + 1] - z[i]), (z[i + 1] - z[i]) / dx};
+}
+}  // namespace
+
 void sample_road(const Model& model, const RoadContact& contact, double speed, double distance, Workspace& ws) {
   if (!contact.road) return;  // flat: the workspace's zeros
+  const double dx = contact.road->dx;
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Eigen::Index k = Eigen::Index(i);
     const double s = distance - model.tires[i].offset;
@@ -113,15 +137,15 @@ void sample_road(const Model& model, const RoadContact& contact, double speed, d
     if (e >= 0) {
       // Enveloping: the cams' effective height (already relative to the
       // reference) and the tangent of their plane's slope β.
-      const EffectiveRoad& eff = contact.effective_roads[std::size_t(e)];
-      const RoadPoint h = sample_series(eff.height, eff.dx, s, ws.knot_side);
+      const EffectiveRoad& eff = contact.effective_roads[std::size_t(e)];  // eff.dx = dx
+      const RoadPoint h = sample_line(eff.height, eff.dx, s, ws.knot_side);
       ws.road_elevation[k] = h.elevation;
       ws.road_slope[k] = h.slope;
       ws.road_rate[k] = h.slope * speed;
-      ws.contact_slope[k] = std::tan(sample_series(eff.slope, eff.dx, s, ws.knot_side).elevation);
+      ws.contact_slope[k] = std::tan(sample_line(eff.slope, eff.dx, s, ws.knot_side).elevation);
       continue;
     }
-    const RoadPoint p = sample_series(*contact.tire_line[i], contact.road->dx, s, ws.knot_side);
+    const RoadPoint p = sample_line(*contact.tire_line[i], dx, s, ws.knot_side);
     ws.road_elevation[k] = p.elevation - contact.reference_elevation;
     ws.road_slope[k] = p.slope;
     ws.road_rate[k] = p.slope * speed;

@@ -70,9 +70,30 @@ double ForwardMotion::road_force(const Workspace& ws) const {
     // A point tyre's normal on the sloped road (its horizontal part is not in
     // tire_longitudinal_force: at constant speed the drive takes it up).
     if (model_.tires[i].kind == TireKind::point) f -= ws.tire_load[k] * ws.road_slope[k];
-    if (model_.tires_horizontal) f += ws.tire_longitudinal_force[k];
+    // The contact law's own horizontal force (footprint, enveloping: the
+    // tilted normal). Not the slip force: its law takes the slip velocity
+    // as the contact point's relative to the moving frame (the wheel's spin
+    // includes the rolling v/r), so the forward motion is no part of its
+    // work, which its series spring and damper account for; with it here
+    // the run gained ∫F_slip·v, a fluctuation that left the rigid-ring
+    // tractor-semitrailer's account ±0.03 % open within a run.
+    if (model_.tires_horizontal && ws.tire_load[k] > 0)
+      f += ws.tire_longitudinal_force[k] - ws.tire_longitudinal_state[k];
   }
   return f;
+}
+
+double ForwardMotion::enveloping_power(const Workspace& ws) const {
+  double p = 0;
+  for (std::size_t i = 0; i < model_.tires.size(); ++i) {
+    if (model_.tires[i].kind != TireKind::enveloping) continue;
+    const Eigen::Index k = Eigen::Index(i);
+    const double n = ws.tire_load[k];
+    if (!(n > 0)) continue;
+    const double u = model_.tires_horizontal ? ws.tire_longitudinal_velocity[k] : 0.0;
+    p += n * (ws.contact_slope[k] * (ws.speed + u) - ws.road_slope[k] * ws.speed);
+  }
+  return p;
 }
 
 void ForwardMotion::derivative(const double* y, Workspace& ws, double* dydt) const {
@@ -97,6 +118,7 @@ void ForwardMotion::derivative(const double* y, Workspace& ws, double* dydt) con
   dydt[work_index(friction)] = heat.friction;
   dydt[work_index(tires)] = heat.tires;
   dydt[work_index(drive)] = f_drive * speed;
+  dydt[work_index(enveloping)] = enveloping_power(ws);
   ws.drive_power = f_drive * speed;
   if (cruise_.active) dydt[integral_index()] = cruise_.set_speed - v;
 }

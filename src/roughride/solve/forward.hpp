@@ -10,19 +10,21 @@
 // equations give
 //     M·z̈ + m_x·v̇ = F             (the vibration model's own equations)
 //     m_xᵀ·z̈ + M_eff·v̇ = F_road − F_aero − F_rolling − F_driveline
-// with F_road the sum of every tyre's horizontal force on the ground (the
-// footprint's and the enveloping road's tilted normal, slip forces, and for
-// a point tyre −N·slope: its normal on the road's slope, which is what makes
+// with F_road the sum of every tyre's horizontal contact force on the
+// ground (the footprint's and the enveloping road's tilted normal, and for a
+// point tyre −N·slope: its normal on the road's slope, which is what makes
 // the work the road input does on the vertical motion come out of the
-// forward kinetic energy). Solved by the Schur complement
-// s = M_eff − m_xᵀ·M⁻¹·m_x, once per run: v̇ = (F_ext − m_xᵀ·M⁻¹·F)/s,
-// z̈ = M⁻¹·F − (M⁻¹·m_x)·v̇. A model whose fore-aft DOFs carry most of its
+// forward kinetic energy). Not the slip forces: their law takes the slip
+// velocity relative to the moving frame, so they do no work on v. Solved
+// by the Schur complement s = M_eff − m_xᵀ·M⁻¹·m_x, once per run:
+// v̇ = (F_ext − m_xᵀ·M⁻¹·F)/s, z̈ = M⁻¹·F − (M⁻¹·m_x)·v̇. A model whose fore-aft DOFs carry most of its
 // mass (s < M_eff/2: its body is free fore-aft) has its forward motion in
 // those DOFs already and is refused.
 //
 // The state is the vibration model's [z, ż, internal, distance], then v − v0,
 // then the works (J) of the drag, rolling resistance and driveline, the
-// heat of the dampers, dry friction and tyres and the work of the drive,
+// heat of the dampers, dry friction and tyres, the work of the drive and of
+// the enveloping law's non-conservative slope (enveloping_power),
 // integrated with the motion so that the energy split is as accurate as the
 // integration; then, cruising, the controller's integral.
 #pragma once
@@ -37,7 +39,9 @@ namespace roughride::detail {
 class ForwardMotion {
  public:
   // Works integrated as states, in this order after v.
-  enum Work { aero, rolling, driveline, dampers, friction, tires, drive, works };
+  // `enveloping`: the work the vehicle does on the road through the
+  // tandem-cam enveloping law's non-conservative slope (enveloping_power).
+  enum Work { aero, rolling, driveline, dampers, friction, tires, drive, enveloping, works };
 
   // The cruise controller (LongitudinalMode::cruise): a drive force at the
   // wheels F = kp·(v_set − v) + ki·∫(v_set − v)dt, its integral a state
@@ -87,6 +91,16 @@ class ForwardMotion {
   double driveline_force(double v) const;
   // Σ of the tyres' horizontal forces on the vehicle (N, forward positive).
   double road_force(const Workspace& ws) const;
+  // Power the vehicle loses to the road through the enveloping tyres'
+  // contact law (W): the contact force is normal to the cams' plane of slope
+  // tan β = (f − r)/l_s, but the height it acts on is the cams' mean
+  // w = (f + r)/2, whose slope dw/ds differs from tan β on short waves. The
+  // road's vertical push does N·(dw/ds)·v on the vibration, its horizontal
+  // component −N·tan β does −N·tan β·(v + u) (u: the contact point's fore-aft
+  // speed relative to the frame) on the vehicle: the difference
+  // N·(tan β·(v + u) − dw/ds·v) is neither stored nor dissipated. Only
+  // enveloping tyres: a point tyre's −N·slope is its height's own slope.
+  double enveloping_power(const Workspace& ws) const;
 
  private:
   const Model& model_;

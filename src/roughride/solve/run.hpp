@@ -145,6 +145,18 @@ inline double next_road_knot(const Model& model, const RoadContact& contact, dou
   return next;
 }
 
+// Whether some tyre is on a knot of its profile (within next_road_knot's
+// 1e-6 of an interval) at travelled distance x.
+inline bool on_road_knot(const Model& model, const RoadContact& contact, double x) {
+  if (!contact.road) return false;
+  const double dx = contact.road->dx, last = std::round(contact.road->length() / dx);
+  for (const Tire& tire : model.tires) {
+    const double u = (x - tire.offset) / dx, knot = std::round(u);
+    if (knot >= 0 && knot <= last && std::abs(u - knot) < 1e-6) return true;
+  }
+  return false;
+}
+
 inline double divergence_bound(const RoadContact& contact) {
   double span = 0;
   if (contact.road)

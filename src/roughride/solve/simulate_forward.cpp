@@ -114,7 +114,11 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
       if (!ok)
         throw NumericalError(fmt::format("dopri5: step size underflow at t = {:.6g} s; the integration diverges or "
                                          "the model is too stiff", integrator.t()));
-      if (integrator.landed_on_barrier()) integrator.refresh_derivative(rhs);
+      // A step ending on a knot, shortened to it or not (the step limit can
+      // end a step within the knot tolerance of it), starts the next one with
+      // the derivative on the knot's far side, not its last stage's.
+      if (integrator.landed_on_barrier() || on_road_knot(model, contact, integrator.y()[distance_index]))
+        integrator.refresh_derivative(rhs);
     });
     summary.steps = std::size_t(integrator.steps());
     summary.rejected_steps = std::size_t(integrator.rejected());
@@ -163,7 +167,8 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
               {"dampers", y1[forward.work_index(W::dampers)] / m},
               {"tires", y1[forward.work_index(W::tires)] / m},
               {"friction", y1[forward.work_index(W::friction)] / m},
-              {"drive", -y1[forward.work_index(W::drive)] / m}};
+              {"drive", -y1[forward.work_index(W::drive)] / m},
+              {"enveloping", y1[forward.work_index(W::enveloping)] / m}};
   if (cruise.active) {
     L.drive_energy = y1[forward.work_index(W::drive)];
     L.drive_power_mean = t_end > 0 ? L.drive_energy / t_end : 0.0;
