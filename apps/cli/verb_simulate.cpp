@@ -18,7 +18,7 @@ namespace roughride::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string model, speed, solver = "dopri5", channels, output, longitudinal = "constant";
+  std::string model, speed, solver = "dopri5", channels, output, longitudinal = "constant", drive;
   std::vector<std::string> sets;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
@@ -49,6 +49,15 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   opt.wind = a.wind_kmh / 3.6;
   if (!(a.bsfc > 0) || !std::isfinite(a.bsfc)) throw InputError("", 0, "--bsfc", "must be a positive number of g/kWh");
   opt.bsfc = a.bsfc;
+  if (opt.longitudinal == LongitudinalMode::drive) {
+    if (a.drive.empty())
+      throw InputError("", 0, "--drive",
+                       "--longitudinal drive needs --drive FILE (a CSV: t in s or x in m, and force in N, torque in "
+                       "N·m or power in W)");
+    opt.drive = read_drive_history(a.drive);
+  } else if (!a.drive.empty()) {
+    throw InputError("", 0, "--drive", "--drive is the history of --longitudinal drive");
+  }
   opt.speed = speed;
   opt.rate = a.rate;
   opt.rtol = a.rtol;
@@ -129,6 +138,13 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                                         {"drive_force_mean_n", l.drive_force_mean},
                                         {"speed_deviation_max_kmh", l.speed_deviation_max * 3.6},
                                         {"bsfc_g_per_kwh", opt.bsfc}, {"fuel_l_per_100km", l.fuel_l_per_100km}};
+    if (opt.longitudinal == LongitudinalMode::drive)
+      json["longitudinal"]["drive"] = {
+          {"source", opt.drive.source}, {"quantity", drive_quantity_name(opt.drive.quantity)},
+          {"abscissa", opt.drive.abscissa == DriveHistory::Abscissa::time ? "t" : "x"},
+          {"drive_energy_j", l.drive_energy}, {"traction_energy_j", l.traction_energy},
+          {"drive_power_mean_w", l.drive_power_mean}, {"drive_force_mean_n", l.drive_force_mean},
+          {"bsfc_g_per_kwh", opt.bsfc}, {"fuel_l_per_100km", l.fuel_l_per_100km}};
   }
   std::string text;
   if (!several) {
@@ -146,6 +162,13 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                             "at {:g} g/kWh\n",
                             l.drive_energy / 1e3, l.drive_power_mean / 1e3, l.drive_force_mean,
                             l.speed_deviation_max * 3.6, l.fuel_l_per_100km, opt.bsfc);
+      if (opt.longitudinal == LongitudinalMode::drive)
+        text += fmt::format("drive ({} against {}): {:.1f} kJ net, {:.1f} kJ of traction, mean {:.1f} kW ({:.0f} N); "
+                            "fuel {:.2f} L/100 km at {:g} g/kWh\n",
+                            drive_quantity_name(opt.drive.quantity),
+                            opt.drive.abscissa == DriveHistory::Abscissa::time ? "t" : "x", l.drive_energy / 1e3,
+                            l.traction_energy / 1e3, l.drive_power_mean / 1e3, l.drive_force_mean,
+                            l.fuel_l_per_100km, opt.bsfc);
     }
     text += fmt::format("{:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "channel", "mean", "rms", "std", "min", "max");
   }
@@ -178,12 +201,17 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--step", a->step, "Fixed step of rk4, s (default: 1/rate, at most one road sample interval)");
   cmd->add_option("--longitudinal", a->longitudinal,
                   "Forward motion: constant (held at --speed), coastdown (from --speed in neutral, slowed by the "
-                  "model's road_load, the grades and the unevenness; ends at the road's end or when stopped) or "
+                  "model's road_load, the grades and the unevenness; ends at the road's end or when stopped), "
                   "cruise (--speed held by a PI controller on the drive force; reports the drive's work, power and "
-                  "fuel)")
+                  "fuel) or drive (from --speed, pushed by the history of --drive, slowed as a coastdown)")
       ->capture_default_str();
-  cmd->add_option("--wind", a->wind_kmh, "Head wind along the road, km/h (negative: tail wind; coastdown, cruise)");
-  cmd->add_option("--bsfc", a->bsfc, "Cruise: the engine's brake-specific fuel consumption, g/kWh (constant)")
+  cmd->add_option("--drive", a->drive,
+                  "Drive: a CSV history of the drive at the wheels, column t (s) or x (m travelled) and one of force "
+                  "(N, total at the wheels), torque (N·m, total at the driven wheels, over the model's "
+                  "road_load.drive_radius) or power (W, over max(v, 0.5 m/s)); linear between rows, held beyond the "
+                  "ends; fuel from its positive work at --bsfc");
+  cmd->add_option("--wind", a->wind_kmh, "Head wind along the road, km/h (negative: tail wind; coastdown, cruise, drive)");
+  cmd->add_option("--bsfc", a->bsfc, "Cruise, drive: the engine's brake-specific fuel consumption, g/kWh (constant)")
       ->capture_default_str();
   cmd->add_option("--duration", a->duration, "Simulated time, s (default: until the front axle reaches the end)");
   cmd->add_option("--distance", a->distance,

@@ -136,6 +136,8 @@ struct RoadLoad {
   double driveline_drag = 0;            // N at the wheels while moving (bearings, gearbox in neutral)
   double driveline_viscous = 0;         // N·s/m: the part of the rotating parts' losses that grows with speed
   double rotating_mass = 0;             // kg, Σ J/r² of the wheels and driveline turning with the road speed
+  double drive_radius = 0;              // m, the driven tyres' effective rolling radius: a drive torque
+                                        // history's force is torque / drive_radius (0: not given)
 };
 
 struct TireDesc {

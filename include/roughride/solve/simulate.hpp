@@ -36,10 +36,38 @@ const char* solver_name(SolverKind kind);
 // `cruise`: holds `speed` with a PI controller on the drive force at the
 // wheels (kp = M_eff/2 s, ki = kp/10 s: a 2 s speed response and a 10 s
 // integral, started in balance with the level road's resistance), and
-// reports the drive's work and power and the fuel it takes.
-enum class LongitudinalMode { constant, coastdown, cruise };
+// reports the drive's work and power and the fuel it takes. `drive`: from
+// `speed`, pushed by a given history of the drive at the wheels
+// (SimulationOptions::drive), with the road load and the road as in a
+// coastdown; reports as cruise does.
+enum class LongitudinalMode { constant, coastdown, cruise, drive };
 LongitudinalMode parse_longitudinal(const std::string& name);  // throws InputError
 const char* longitudinal_name(LongitudinalMode mode);
+
+// The drive of LongitudinalMode::drive: the force, torque or power at the
+// driven wheels against time or travelled distance, linear between samples
+// and held beyond the ends. force: N, total at the wheels. torque: N·m,
+// total at the driven wheels, divided by the model's road_load.drive_radius
+// (m, the driven tyres' effective rolling radius; required). power: W, the
+// force P / max(v, stop_speed). Positive drives the vehicle forward.
+struct DriveHistory {
+  enum class Abscissa { time, distance };     // t (s from the start) or x (m travelled by the front tyre)
+  enum class Quantity { force, torque, power };
+  Abscissa abscissa = Abscissa::time;
+  Quantity quantity = Quantity::force;
+  std::vector<double> at;     // s or m, strictly increasing, at least one
+  std::vector<double> value;  // N, N·m or W, one per `at`
+  std::string source;         // where it came from, for messages
+};
+// A CSV file (signal/timeseries.hpp CsvTable) with a column `t` (s) or `x`
+// (m) and one of `force`, `torque`, `power`; other columns are refused.
+// Throws InputError naming the file, line and column.
+DriveHistory read_drive_history(const std::string& path);
+DriveHistory parse_drive_history(const std::string& text, const std::string& source);
+// Checks a history given as arrays (sizes, finite values, increasing
+// abscissa); throws InputError naming its source and the sample.
+void validate_drive_history(const DriveHistory& drive);
+const char* drive_quantity_name(DriveHistory::Quantity quantity);
 
 struct SimulationOptions {
   SolverKind solver = SolverKind::dopri5;
@@ -48,6 +76,7 @@ struct SimulationOptions {
   double stop_speed = 0.5; // m/s, a coastdown ends when the vehicle has slowed below it
   double bsfc = 200;       // g/kWh, cruise: the engine's brake-specific fuel consumption (constant)
   double fuel_density = 0.835;  // kg/L, cruise: diesel (EN 590: 0.820–0.845)
+  DriveHistory drive;           // LongitudinalMode::drive: the drive at the wheels
   double speed = 0;       // m/s, constant forward speed, or the initial speed of a coastdown (> 0)
   double rate = 1000;     // Hz, output sample rate
   double rtol = 1e-3;     // relative tolerance (dopri5, implicit)
@@ -89,11 +118,14 @@ struct LongitudinalSummary {
   std::vector<std::pair<std::string, double>> causes;  // J/kg, in the order above
   double residual = 0;                // J/kg
   bool stopped = false;               // slowed below stop_speed before the end of the road
-  // Cruise: the drive's work at the wheels (J), its mean power (W) and
-  // force (N), the speed's largest deviation from the set speed (m/s), and
-  // the fuel at the given BSFC (L/100 km; the driveline's losses are the
-  // road load's, so the drive's work is the engine's).
+  // Cruise and drive: the drive's work at the wheels (J), its mean power (W)
+  // and force (N), the speed's largest deviation from the set speed (m/s,
+  // cruise), and the fuel at the given BSFC (L/100 km; the driveline's
+  // losses are the road load's, so the drive's work is the engine's). A
+  // drive history's fuel is that of its positive work (traction_energy: no
+  // fuel is won back while it brakes); cruise's of its net work.
   double drive_energy = 0, drive_power_mean = 0, drive_force_mean = 0, speed_deviation_max = 0;
+  double traction_energy = 0;  // J, the drive's positive work (drive)
   double fuel_l_per_100km = 0;
 };
 

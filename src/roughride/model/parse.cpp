@@ -90,7 +90,8 @@ ModelDescription Parser::parse(const std::string& text) {
 RoadLoad Parser::parse_road_load(const YAML::Node& n) {
   const std::string path = "road_load";
   if (!n.IsMap()) fail(n, path, "must be a mapping");
-  check_keys(n, path, {"CdA", "rho_air", "crr", "crr_speed", "driveline_drag", "driveline_viscous", "rotating_mass"});
+  check_keys(n, path,
+             {"CdA", "rho_air", "crr", "crr_speed", "driveline_drag", "driveline_viscous", "rotating_mass", "drive_radius"});
   auto read = [&](const char* key, double fallback) {
     const double v = optional_number(n, key, path, fallback);
     if (v < 0) fail(n[key], path + "." + key, "must not be negative");
@@ -104,6 +105,9 @@ RoadLoad Parser::parse_road_load(const YAML::Node& n) {
   r.driveline_drag = read("driveline_drag", 0.0);
   r.driveline_viscous = read("driveline_viscous", 0.0);
   r.rotating_mass = read("rotating_mass", 0.0);
+  r.drive_radius = read("drive_radius", 0.0);
+  if (n["drive_radius"] && !(r.drive_radius > 0))
+    fail(n["drive_radius"], path + ".drive_radius", "must be positive (the driven tyres' rolling radius, m)");
   return r;
 }
 

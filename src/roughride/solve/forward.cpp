@@ -2,15 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/signal/timeseries.hpp"
 
 namespace roughride::detail {
 
 ForwardMotion::ForwardMotion(const Model& model, const RoadContact& contact, double wind, double initial_speed,
-                             Cruise cruise)
-    : model_(model), contact_(contact), wind_(wind), initial_speed_(initial_speed), cruise_(cruise),
+                             Cruise cruise, Drive drive)
+    : model_(model), contact_(contact), wind_(wind), initial_speed_(initial_speed), cruise_(cruise), drive_(drive),
       speed_index_(model.state_size()) {
   // Mass carried fore-aft by each independent coordinate: Nᵀ·M_full·e_x,
   // e_x the full coordinates that are x translations.
@@ -53,8 +58,35 @@ double ForwardMotion::driveline_force(double v) const {
 }
 
 double ForwardMotion::drive_force(const double* y) const {
-  if (!cruise_.active) return 0.0;
-  return cruise_.kp * (cruise_.set_speed - speed(y)) + cruise_.ki * y[integral_index()];
+  if (cruise_.active) return cruise_.kp * (cruise_.set_speed - speed(y)) + cruise_.ki * y[integral_index()];
+  if (!drive_.history) return 0.0;
+  const DriveHistory& h = *drive_.history;
+  const double a = drive_by_time() ? y[clock_index()] : y[speed_index_ - 1];  // t, or the travelled distance
+  // Linear between samples, held beyond the ends.
+  const auto next = std::upper_bound(h.at.begin(), h.at.end(), a);
+  double value;
+  if (next == h.at.begin()) value = h.value.front();
+  else if (next == h.at.end()) value = h.value.back();
+  else {
+    const std::size_t i = std::size_t(next - h.at.begin());
+    const double w = (a - h.at[i - 1]) / (h.at[i] - h.at[i - 1]);
+    value = h.value[i - 1] + w * (h.value[i] - h.value[i - 1]);
+  }
+  switch (h.quantity) {
+    case DriveHistory::Quantity::force: return value;
+    case DriveHistory::Quantity::torque: return value / drive_.radius;
+    case DriveHistory::Quantity::power: return value / std::max(speed(y), drive_.stop_speed);
+  }
+  return 0.0;
+}
+
+double ForwardMotion::next_drive_sample(const double* y) const {
+  if (!drive_.history) return std::numeric_limits<double>::infinity();
+  const std::vector<double>& at = drive_.history->at;
+  const double a = drive_by_time() ? y[clock_index()] : y[speed_index_ - 1];
+  // Samples within 1e-9 (relative) count as reached, as road knots do.
+  const auto next = std::upper_bound(at.begin(), at.end(), a + 1e-9 * std::max(1.0, std::abs(a)));
+  return next == at.end() ? std::numeric_limits<double>::infinity() : *next - a;
 }
 
 double ForwardMotion::balanced_integral(const Eigen::VectorXd& static_loads) const {
@@ -121,6 +153,10 @@ void ForwardMotion::derivative(const double* y, Workspace& ws, double* dydt) con
   dydt[work_index(enveloping)] = enveloping_power(ws);
   ws.drive_power = f_drive * speed;
   if (cruise_.active) dydt[integral_index()] = cruise_.set_speed - v;
+  if (drive_.history) {
+    dydt[clock_index()] = 1.0;
+    dydt[traction_index()] = std::max(f_drive * speed, 0.0);
+  }
 }
 
 double ForwardMotion::vibration_kinetic_energy(const double* y) const {
@@ -130,3 +166,103 @@ double ForwardMotion::vibration_kinetic_energy(const double* y) const {
 }
 
 }  // namespace roughride::detail
+
+// The drive history of LongitudinalMode::drive (simulate.hpp DriveHistory).
+namespace roughride {
+namespace {
+const char* abscissa_name(DriveHistory::Abscissa a) { return a == DriveHistory::Abscissa::time ? "t" : "x"; }
+
+// The header's line: the first that is neither blank nor a comment.
+int header_line(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') return n;
+  }
+  return 0;
+}
+}  // namespace
+
+const char* drive_quantity_name(DriveHistory::Quantity quantity) {
+  switch (quantity) {
+    case DriveHistory::Quantity::force: return "force";
+    case DriveHistory::Quantity::torque: return "torque";
+    case DriveHistory::Quantity::power: return "power";
+  }
+  return "force";
+}
+
+void validate_drive_history(const DriveHistory& d) {
+  const std::string a = abscissa_name(d.abscissa), q = drive_quantity_name(d.quantity);
+  if (d.at.empty()) throw InputError(d.source, 0, a, "a drive history needs at least one sample");
+  if (d.value.size() != d.at.size())
+    throw InputError(d.source, 0, q,
+                     fmt::format("{} values for {} samples of {}: give one per sample", d.value.size(), d.at.size(), a));
+  for (std::size_t i = 0; i < d.at.size(); ++i) {
+    if (!std::isfinite(d.at[i])) throw InputError(d.source, 0, a, fmt::format("sample {} is not a finite number", i + 1));
+    if (!std::isfinite(d.value[i])) throw InputError(d.source, 0, q, fmt::format("sample {} is not a finite number", i + 1));
+    if (i > 0 && !(d.at[i] > d.at[i - 1]))
+      throw InputError(d.source, 0, a,
+                       fmt::format("sample {} ({:g}) does not follow sample {} ({:g}): {} must increase", i + 1, d.at[i],
+                                   i, d.at[i - 1], a));
+  }
+}
+
+DriveHistory parse_drive_history(const std::string& text, const std::string& source) {
+  const CsvTable table = parse_csv_table(text, source);
+  const int header = header_line(text);
+  DriveHistory d;
+  d.source = source;
+  int abscissa = -1, quantity = -1;
+  for (std::size_t i = 0; i < table.names.size(); ++i) {
+    const std::string& name = table.names[i];
+    if (name == "t" || name == "x") {
+      if (abscissa >= 0)
+        throw InputError(source, header, name, "a drive history has one abscissa: a column t (s) or x (m), not both");
+      abscissa = int(i);
+      d.abscissa = name == "t" ? DriveHistory::Abscissa::time : DriveHistory::Abscissa::distance;
+    } else if (name == "force" || name == "torque" || name == "power") {
+      if (quantity >= 0)
+        throw InputError(source, header, name,
+                         fmt::format("a drive history has one of force, torque and power (also '{}')",
+                                     table.names[std::size_t(quantity)]));
+      quantity = int(i);
+      d.quantity = name == "force" ? DriveHistory::Quantity::force
+                   : name == "torque" ? DriveHistory::Quantity::torque
+                                      : DriveHistory::Quantity::power;
+    } else {
+      throw InputError(source, header, name,
+                       fmt::format("unknown column '{}': a drive history has a column t (s) or x (m) and one of "
+                                   "force (N), torque (N·m) or power (W)", name));
+    }
+  }
+  if (abscissa < 0) throw InputError(source, header, "t", "a drive history needs a column t (s) or x (m)");
+  if (quantity < 0)
+    throw InputError(source, header, "force", "a drive history needs a column force (N), torque (N·m) or power (W)");
+  if (table.rows() == 0) throw InputError(source, header, table.names[std::size_t(abscissa)], "no samples below the header");
+  d.at = table.columns[std::size_t(abscissa)];
+  d.value = table.columns[std::size_t(quantity)];
+  const std::string& a = table.names[std::size_t(abscissa)];
+  for (std::size_t r = 0; r < d.at.size(); ++r) {
+    const int line = table.lines[r];
+    if (!std::isfinite(d.at[r])) throw InputError(source, line, a, "not a finite number");
+    if (!std::isfinite(d.value[r]))
+      throw InputError(source, line, table.names[std::size_t(quantity)], "not a finite number");
+    if (r > 0 && !(d.at[r] > d.at[r - 1]))
+      throw InputError(source, line, a,
+                       fmt::format("{:g} does not follow {:g} (line {}): {} must increase", d.at[r], d.at[r - 1],
+                                   table.lines[r - 1], a));
+  }
+  return d;
+}
+
+DriveHistory read_drive_history(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "--drive", "cannot open the drive history");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_drive_history(text.str(), path);
+}
+
+}  // namespace roughride

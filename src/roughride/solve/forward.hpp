@@ -26,13 +26,15 @@
 // heat of the dampers, dry friction and tyres, the work of the drive and of
 // the enveloping law's non-conservative slope (enveloping_power),
 // integrated with the motion so that the energy split is as accurate as the
-// integration; then, cruising, the controller's integral.
+// integration; then, cruising, the controller's integral, or with a drive
+// history its clock and positive work.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "roughride/model/model.hpp"
 #include "roughride/solve/forces.hpp"
+#include "roughride/solve/simulate.hpp"
 
 namespace roughride::detail {
 
@@ -54,19 +56,35 @@ class ForwardMotion {
     double ki = 0;         // N per m
   };
 
+  // A drive history (LongitudinalMode::drive, simulate.hpp DriveHistory):
+  // its clock is a state (rate 1) after the works, then the drive's
+  // positive work (the traction that burns fuel).
+  struct Drive {
+    const DriveHistory* history = nullptr;  // null: no drive history
+    double radius = 0;                      // m, torque → force (road_load.drive_radius)
+    double stop_speed = 0.5;                // m/s, power → force at no less than this speed
+  };
+
   // Throws InputError when the model's fore-aft DOFs carry most of its mass.
   // The speed state is the change from the initial speed v0, v − v0, so
   // that the solver's relative tolerance bears on what changes (a coastdown
   // loses a few % of its speed: a tolerance relative to v itself would leave
   // E_kg = (v0² − v²)/2 to the difference of two large, loose numbers).
   ForwardMotion(const Model& model, const RoadContact& contact, double wind, double initial_speed,
-                Cruise cruise);
+                Cruise cruise, Drive drive);
 
-  int state_size() const { return speed_index_ + 1 + works + (cruise_.active ? 1 : 0); }
-  int integral_index() const { return speed_index_ + 1 + works; }
+  int state_size() const { return speed_index_ + 1 + works + (cruise_.active ? 1 : 0) + (drive_.history ? 2 : 0); }
+  int integral_index() const { return speed_index_ + 1 + works; }  // cruise
+  int clock_index() const { return speed_index_ + 1 + works; }     // drive: t
+  int traction_index() const { return speed_index_ + 2 + works; }  // drive: ∫max(F·v, 0) dt
   const Cruise& cruise() const { return cruise_; }
-  // The drive force at state y (N, 0 unless cruising).
+  // The drive force at state y (N, 0 in a coastdown).
   double drive_force(const double* y) const;
+  // The distance (m) or time (s) from state y to the drive history's next
+  // sample, where its slope changes (infinity: none ahead), and whether
+  // that abscissa is a time.
+  double next_drive_sample(const double* y) const;
+  bool drive_by_time() const { return drive_.history && drive_.history->abscissa == DriveHistory::Abscissa::time; }
   // The integral state that makes the controller's force equal the
   // resistances on a level smooth road at its set speed under static loads.
   double balanced_integral(const Eigen::VectorXd& static_loads) const;
@@ -108,6 +126,7 @@ class ForwardMotion {
   double wind_;
   double initial_speed_;
   Cruise cruise_;
+  Drive drive_;
   int speed_index_;
   Eigen::VectorXd coupling_;       // m_x, kg per unit of each independent coordinate
   Eigen::VectorXd coupling_acc_;   // M⁻¹·m_x

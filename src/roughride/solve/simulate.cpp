@@ -32,16 +32,16 @@ LongitudinalMode parse_longitudinal(const std::string& name) {
   if (name == "constant") return LongitudinalMode::constant;
   if (name == "coastdown") return LongitudinalMode::coastdown;
   if (name == "cruise") return LongitudinalMode::cruise;
-  if (name == "drive")
-    throw InputError("", 0, "--longitudinal", "'drive' is not available yet (constant, coastdown, cruise)");
+  if (name == "drive") return LongitudinalMode::drive;
   throw InputError("", 0, "--longitudinal",
-                   fmt::format("unknown longitudinal mode '{}' (constant, coastdown, cruise)", name));
+                   fmt::format("unknown longitudinal mode '{}' (constant, coastdown, cruise, drive)", name));
 }
 
 const char* longitudinal_name(LongitudinalMode mode) {
   switch (mode) {
     case LongitudinalMode::coastdown: return "coastdown";
     case LongitudinalMode::cruise: return "cruise";
+    case LongitudinalMode::drive: return "drive";
     case LongitudinalMode::constant: break;
   }
   return "constant";

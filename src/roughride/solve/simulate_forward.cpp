@@ -10,9 +10,10 @@
 
 namespace roughride::detail {
 
-// A run whose speed is a state (forward.hpp): from opt.speed until the front
-// tyre has covered the road (or opt.distance), the vehicle has slowed below
-// opt.stop_speed, or opt.duration has passed. dopri5 or rk4; no steps end on
+// A run whose speed is a state (forward.hpp): coastdown, cruise or a drive
+// history, from opt.speed until the front tyre has covered the road (or
+// opt.distance), the vehicle has slowed below opt.stop_speed, or
+// opt.duration has passed. dopri5 or rk4; no steps end on
 // road knots (their times depend on the speed to come), so dopri5's step is
 // held to one road interval at the initial speed and its error control
 // resolves the slope's jumps.
@@ -21,7 +22,7 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
                       const DetailedSampleSink& sink, SimulationSummary& summary) {
   if (opt.solver == SolverKind::implicit)
     throw InputError("", 0, "--solver",
-                     "the implicit solver does not run a coastdown or cruise yet: use dopri5 or rk4");
+                     "the implicit solver does not run a coastdown, cruise or drive yet: use dopri5 or rk4");
   if (!road && !(opt.duration > 0) && !(opt.distance > 0))
     throw InputError("", 0, "--duration", "nothing to simulate: give a road, a distance or a duration");
   detail::ForwardMotion::Cruise cruise;
@@ -29,7 +30,20 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
     const double m_eff = model.total_mass + model.road_load.rotating_mass;
     cruise = {true, opt.speed, m_eff / 2.0, m_eff / 20.0};
   }
-  const detail::ForwardMotion forward(model, contact, opt.wind, opt.speed, cruise);
+  detail::ForwardMotion::Drive drive;
+  const bool driven = opt.longitudinal == LongitudinalMode::drive;
+  if (driven) {
+    if (opt.drive.at.empty())
+      throw InputError("", 0, "--drive", "the drive mode needs a drive history (--drive FILE: t or x, and force, torque or power)");
+    validate_drive_history(opt.drive);
+    if (opt.drive.quantity == DriveHistory::Quantity::torque && !(model.road_load.drive_radius > 0))
+      throw InputError(model.source, 0, "road_load.drive_radius",
+                       fmt::format("model '{}': a torque history needs the driven tyres' rolling radius, "
+                                   "road_load.drive_radius (m), to turn it into a force at the wheels",
+                                   model.name));
+    drive = {&opt.drive, model.road_load.drive_radius, opt.stop_speed};
+  }
+  const detail::ForwardMotion forward(model, contact, opt.wind, opt.speed, cruise, drive);
   const int size = forward.state_size(), n = model.dof();
   const int distance_index = model.state_size() - 1, v_index = forward.speed_index();
   Eigen::VectorXd y0 = Eigen::VectorXd::Zero(size);
@@ -105,9 +119,16 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
       const double* y = integrator.y().data();
       const double gap = next_road_knot(model, contact, 1.0, 0.0, y[distance_index]);
       const double v = forward.speed(y), a = ws.forward_acceleration;
-      const double knot = std::isfinite(gap)
-                              ? integrator.t() + 2 * gap / (v + std::sqrt(std::max(v * v + 2 * a * gap, 0.0)))
-                              : std::numeric_limits<double>::infinity();
+      const auto arrival = [&](double ahead) {  // when the front tyre has covered `ahead` m more
+        return std::isfinite(ahead) ? integrator.t() + 2 * ahead / (v + std::sqrt(std::max(v * v + 2 * a * ahead, 0.0)))
+                                    : std::numeric_limits<double>::infinity();
+      };
+      double knot = arrival(gap);
+      // A drive history's samples, where its slope changes, end steps too.
+      if (driven) {
+        const double ahead = forward.next_drive_sample(y);
+        knot = std::min(knot, forward.drive_by_time() ? integrator.t() + ahead : arrival(ahead));
+      }
       ws.knot_side = -1;
       const bool ok = integrator.step(rhs, knot);
       ws.knot_side = +1;
@@ -169,12 +190,15 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
               {"friction", y1[forward.work_index(W::friction)] / m},
               {"drive", -y1[forward.work_index(W::drive)] / m},
               {"enveloping", y1[forward.work_index(W::enveloping)] / m}};
-  if (cruise.active) {
+  if (cruise.active || driven) {
     L.drive_energy = y1[forward.work_index(W::drive)];
     L.drive_power_mean = t_end > 0 ? L.drive_energy / t_end : 0.0;
     L.drive_force_mean = L.distance > 0 ? L.drive_energy / L.distance : 0.0;
-    L.speed_deviation_max = deviation;
-    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(L.drive_energy, opt) * 1e5 / L.distance : 0.0;
+    L.speed_deviation_max = cruise.active ? deviation : 0.0;
+    // A drive history's fuel: its positive work only (braking wins none back).
+    L.traction_energy = driven ? y1[forward.traction_index()] : std::max(L.drive_energy, 0.0);
+    const double fuelled = driven ? L.traction_energy : L.drive_energy;
+    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(fuelled, opt) * 1e5 / L.distance : 0.0;
   }
   double sum = 0;
   for (const auto& c : L.causes) sum += c.second;
