@@ -67,7 +67,8 @@ target_include_directories(roughride_lib
 target_link_libraries(roughride_lib
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp muparser::muparser NLopt::nlopt ${SUNDIALS_LIBRARIES})
-set_target_properties(roughride_lib PROPERTIES OUTPUT_NAME roughride)
+# Position-independent so that the Python extension module (python/) can link it.
+set_target_properties(roughride_lib PROPERTIES OUTPUT_NAME roughride POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(roughride ${CLI_SOURCES})
@@ -104,4 +105,76 @@ if(BENCH_SOURCES)
   add_executable(roughride_bench ${BENCH_SOURCES})
   target_link_libraries(roughride_bench PRIVATE roughride_lib benchmark::benchmark benchmark::benchmark_main)
   set_target_properties(roughride_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+# ---- Python package (python/, docs/python.md) --------------------------------
+# roughride._core (pybind11) beside python/roughride/*.py in build/python/roughride;
+# importable with PYTHONPATH=build/python. Debian's numpy, pytest and pybind11 live
+# under /usr/bin/python3 (not a pyenv or venv python that may be first on PATH):
+# it is the default interpreter, overridable with -DPython3_EXECUTABLE=....
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the roughride Python package")
+endif()
+set(ROUGHRIDE_PYTHON_DEFAULT OFF)
+if(NOT ROUGHRIDE_SANITIZE AND NOT ROUGHRIDE_FUZZ)
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(ROUGHRIDE_PYTHON_DEFAULT ON)
+    endif()
+  endif()
+endif()
+option(ROUGHRIDE_PYTHON "Build the Python package (needs pybind11 and Python 3 headers)" ${ROUGHRIDE_PYTHON_DEFAULT})
+if(ROUGHRIDE_PYTHON AND NOT ROUGHRIDE_PYTHON_DEFAULT)
+  find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
+if(NOT ROUGHRIDE_PYTHON)
+  message(STATUS "roughride: Python package not built (pybind11-dev and python3-dev not found, or a sanitizer/fuzz "
+                 "build); scripts/install-deps.sh installs them")
+else()
+  message(STATUS "roughride: Python package for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+  set(ROUGHRIDE_PY_DIR ${CMAKE_BINARY_DIR}/python/roughride)
+  file(GLOB PY_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/src/*.cpp)
+  # The CLI's road and speed conventions (load_road_for, parse_speed) are
+  # compiled in as they are, so that Python runs get the CLI's defaults.
+  pybind11_add_module(roughride_python MODULE ${PY_BINDING_SOURCES} ${CMAKE_SOURCE_DIR}/apps/cli/cli_common.cpp)
+  target_include_directories(roughride_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/cli ${CMAKE_SOURCE_DIR}/python/src)
+  target_link_libraries(roughride_python PRIVATE roughride_lib CLI11::CLI11)
+  set_target_properties(roughride_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${ROUGHRIDE_PY_DIR})
+  file(GLOB PY_PACKAGE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/roughride/*.py
+       ${CMAKE_SOURCE_DIR}/python/roughride/*.pyi ${CMAKE_SOURCE_DIR}/python/roughride/py.typed)
+  add_custom_target(roughride_python_files ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${ROUGHRIDE_PY_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PY_PACKAGE_FILES} ${ROUGHRIDE_PY_DIR}
+    DEPENDS ${PY_PACKAGE_FILES}
+    COMMENT "Python package files into ${ROUGHRIDE_PY_DIR}")
+  add_dependencies(roughride_python roughride_python_files)
+
+  # `make install` / `cmake --install build [--prefix P]`: the package into the
+  # interpreter's site-packages under the prefix, as a path relative to it
+  # (Debian's python3 and the default /usr/local: /usr/local/lib/python3.X/dist-packages).
+  if(NOT DEFINED ROUGHRIDE_PYTHON_INSTALL_DIR)
+    execute_process(
+      COMMAND ${Python3_EXECUTABLE} -c
+              "import sysconfig; n = sysconfig.get_scheme_names(); s = 'posix_local' if 'posix_local' in n else 'posix_prefix'; p = sysconfig.get_path('platlib', s, vars={'platbase': '', 'base': ''}).lstrip('/'); print(p[len('local/'):] if s == 'posix_local' and p.startswith('local/') else p)"
+      OUTPUT_VARIABLE _rr_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(ROUGHRIDE_PYTHON_INSTALL_DIR ${_rr_site} CACHE STRING
+        "Where `make install` puts the roughride Python package, relative to CMAKE_INSTALL_PREFIX")
+  endif()
+  install(TARGETS roughride_python LIBRARY DESTINATION ${ROUGHRIDE_PYTHON_INSTALL_DIR}/roughride COMPONENT python)
+  install(FILES ${PY_PACKAGE_FILES} DESTINATION ${ROUGHRIDE_PYTHON_INSTALL_DIR}/roughride COMPONENT python)
+
+  # pytest (python/tests): the package against the CLI, run by `make test`.
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _rr_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(_rr_pytest EQUAL 0)
+    add_test(NAME python.pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ROUGHRIDE_BIN=$<TARGET_FILE:roughride>;ROUGHRIDE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  else()
+    message(STATUS "roughride: python3-pytest not found for ${Python3_EXECUTABLE}: the Python tests are not registered")
+  endif()
 endif()

@@ -1,0 +1,207 @@
+"""roughride: ride dynamics over road profiles, from Python.
+
+The C++ library bound with pybind11 (``roughride._core``); this package holds no
+physics, only argument handling and result containers. Every function is a CLI
+verb with the CLI's defaults, numpy arrays in and out (docs/python.md)::
+
+    import roughride
+    m = roughride.load_model("quarter-car", set={"ks": 20000})
+    r = roughride.simulate(m, road="iso8608:C", length=300, seed=5, speed=60)
+    r["body.az"], r.t            # numpy arrays owning the simulation's buffers
+
+Bad input raises :class:`InputError` (a ``ValueError``) with ``file``,
+``line`` and ``field``; untrustworthy numbers :class:`NumericalError` (an
+``ArithmeticError``).
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Mapping
+from typing import Any, Iterator, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._core import (  # noqa: F401  (re-exported)
+    InputError,
+    Mode,
+    Model,
+    NumericalError,
+    Road,
+    analyze,
+    compare,
+    generate,
+    iri,
+    iso2631,
+    load_model,
+    load_road,
+    model_text,
+    models,
+    modes,
+    psd,
+    read_profile,
+    stats,
+    weighting,
+    weighting_response,
+)
+
+__version__ = _core.__version__
+
+__all__ = [
+    "InputError", "NumericalError", "Model", "Mode", "Road", "SimulationResult",
+    "load_model", "models", "model_text", "modes", "simulate", "spectral", "frf", "impact",
+    "read_profile", "load_road", "generate", "iri", "analyze",
+    "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
+]
+
+InputError.__module__ = "roughride"
+NumericalError.__module__ = "roughride"
+
+RoadLike = Union[str, "os.PathLike[str]", Road, np.ndarray, Sequence[float]]
+
+
+class SimulationResult(Mapping):
+    """One simulation run: the time base, the front tyre's position and every
+    reported channel as numpy arrays, with names and units.
+
+    ``r["body.az"]`` is a channel (a float64 array that owns the simulation's
+    buffer: no copy was made), ``r.t`` the time in s, ``r.x`` the front tyre's
+    position on the profile in m, ``r.units["body.az"]`` its unit,
+    ``r.summary`` the object ``roughride simulate --json`` prints (per-channel
+    statistics, tyre contact, solver counters). ``r.to_pandas()`` gives a
+    DataFrame indexed by t when pandas is installed. Iterating gives the
+    channel names.
+    """
+
+    __slots__ = ("t", "x", "names", "units", "quantities", "summary", "_values")
+
+    def __init__(self, run: dict):
+        self.t: np.ndarray = run["t"]
+        self.x: np.ndarray = run["x"]
+        self.names: list[str] = list(run["names"])
+        self.units: dict[str, str] = dict(zip(run["names"], run["units"]))
+        self.quantities: dict[str, str] = dict(zip(run["names"], run["quantities"]))
+        self.summary: dict[str, Any] = run["summary"]
+        self._values: dict[str, np.ndarray] = dict(zip(run["names"], run["values"]))
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name in ("t", "x") and name not in self._values:
+            return getattr(self, name)
+        try:
+            return self._values[name]
+        except KeyError:
+            raise KeyError(f"no channel {name!r} in this run (channels: {', '.join(self.names)})") from None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names)
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    @property
+    def speed_kmh(self) -> float:
+        return float(self.summary["speed_kmh"])
+
+    @property
+    def stats(self) -> dict[str, dict[str, float]]:
+        """Per channel: mean, rms, std, min, max over the run."""
+        return self.summary["channels"]
+
+    def to_pandas(self):
+        """The channels as a pandas DataFrame indexed by t (with an x column);
+        raises ImportError when pandas is not installed."""
+        import pandas as pd  # optional dependency
+
+        data = {"x": self.x}
+        data.update(self._values)
+        return pd.DataFrame(data, index=pd.Index(self.t, name="t"), copy=False)
+
+    def __repr__(self) -> str:
+        return (f"<roughride.SimulationResult {self.summary['model']} at {self.speed_kmh:g} km/h: "
+                f"{len(self.t)} samples, channels {', '.join(self.names)}>")
+
+
+def _road_kwargs(road, kw: dict) -> tuple[Any, dict]:
+    # A plain sequence of numbers is an array road.
+    if not isinstance(road, (str, os.PathLike, Road, np.ndarray)):
+        road = np.asarray(road, dtype=float)
+    return road, kw
+
+
+def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Union[float, str]]], *,
+             length: float = 0.0, dx: float = 0.05, seed: int = 1, tracks: int = 0, coherence: str = "",
+             track_width: float = 0.0, units: str = "", strict: bool = False, same_track: bool = False,
+             add: Sequence[str] = (), rate: float = 1000.0, solver: str = "dopri5", rtol: float = 1e-3,
+             atol: float = 1e-6, step: float = 0.0, duration: float = 0.0, distance: float = 0.0,
+             channels: Union[None, str, Sequence[str]] = None, longitudinal: str = "constant",
+             wind: float = 0.0, bsfc: float = 200.0):
+    """Time-domain response of `model` driven over `road` (``roughride simulate``).
+
+    road: a generator spec ("iso8608:C", "hac:...", "flat"), a profile file
+    path, a :class:`Road`, or an array of elevations in m (1-D: one track;
+    2-D: rows left, right) sampled every `dx` m. speed: km/h as a number, or a
+    string such as "90kmh" / "25m/s"; a list gives one run per speed (a list
+    of results). length: the length of a generated road and, for any road, the
+    distance to travel (0: the whole profile), as the CLI's --length. The
+    other keywords are the CLI's options of the same names (wind in km/h).
+    Returns a :class:`SimulationResult` (a list of them for several speeds).
+    """
+    road, _ = _road_kwargs(road, {})
+    runs = _core.simulate(model, road, speed, length=length, dx=dx, seed=seed, tracks=tracks,
+                          coherence=coherence, track_width=track_width, units=units, strict=strict,
+                          same_track=same_track, add=list(add), rate=rate, solver=solver, rtol=rtol,
+                          atol=atol, step=step, duration=duration, distance=distance, channels=channels,
+                          longitudinal=longitudinal, wind=wind, bsfc=bsfc)
+    results = [SimulationResult(r) for r in runs]
+    for r in results:
+        for tyre, s in r.summary["tires"].items():
+            if s["lift_off_events"] > 0:
+                warnings.warn(f"tyre '{tyre}' lost contact {s['lift_off_events']} time(s), "
+                              f"{100 * s['lift_off_share']:.2f} % of the time at {r.speed_kmh:g} km/h",
+                              RuntimeWarning, stacklevel=2)
+    several = isinstance(speed, (list, tuple, np.ndarray)) or (isinstance(speed, str) and "," in speed)
+    return results if several else results[0]
+
+
+def spectral(model: Model, road_psd: str, speed: Union[float, str, Sequence[Union[float, str]]], *,
+             band: Union[str, tuple[float, float]] = "0.1:80", points: int = 2000, coherence: str = "none",
+             track_width: float = 0.0, channels: Union[None, str, Sequence[str]] = None,
+             seat: Union[None, str] = None, keep_psd: bool = True):
+    """Frequency-domain analysis of the linearised model on a random road
+    (``roughride spectral``). Returns the dict ``spectral --json`` prints, plus
+    ``frequency_hz`` (the grid, an array) and each channel's ``psd`` (an
+    array, unit²/Hz); a list of them for several speeds."""
+    runs = _core.spectral(model, road_psd, speed, band=band, points=points, coherence=coherence,
+                          track_width=track_width, channels=channels, seat=seat, keep_psd=keep_psd)
+    several = isinstance(speed, (list, tuple, np.ndarray)) or (isinstance(speed, str) and "," in speed)
+    return runs if several else runs[0]
+
+
+def frf(model: Model, channel: str, input: str, speed: Union[None, float, str] = None, *,
+        band: Union[str, tuple[float, float]] = "0.1:80", points: int = 2000) -> dict:
+    """Frequency response of `channel` per metre of road (``roughride frf``):
+    at tyre `input` alone, or with input="road" under every tyre with the
+    wheelbase delays at `speed`. Returns frequency_hz, response (complex),
+    magnitude, phase_deg (arrays), unit and the peak."""
+    return _core.frf(model, channel, input, speed, band=band, points=points)
+
+
+def impact(model: Model, road: RoadLike, speed: Union[float, str], *, length: float = 0.0, dx: float = 0.05,
+           seed: int = 1, tracks: int = 0, coherence: str = "", track_width: float = 0.0, units: str = "",
+           strict: bool = False, same_track: bool = False, add: Sequence[str] = (), segment: float = 100.0,
+           exposure: Union[str, float] = "8h", rate: float = 1000.0, solver: str = "dopri5",
+           longitudinal: str = "constant", bsfc: float = 200.0, damage_exponent: float = 4.0,
+           sn_exponent: float = 3.0, seat_z: str = "", seat_x: str = "", seat_y: str = "",
+           seat_roll: str = "", seat_pitch: str = "") -> dict:
+    """The road-impact report (``roughride impact``): the dict ``impact --json``
+    prints (segments, total, tyres, fatigue). `road` as in :func:`simulate`;
+    exposure in s or as "8h", "90min"."""
+    road, _ = _road_kwargs(road, {})
+    return _core.impact(model, road, speed, length=length, dx=dx, seed=seed, tracks=tracks,
+                        coherence=coherence, track_width=track_width, units=units, strict=strict,
+                        same_track=same_track, add=list(add), segment=segment, exposure=exposure, rate=rate,
+                        solver=solver, longitudinal=longitudinal, bsfc=bsfc, damage_exponent=damage_exponent,
+                        sn_exponent=sn_exponent, seat_z=seat_z, seat_x=seat_x, seat_y=seat_y,
+                        seat_roll=seat_roll, seat_pitch=seat_pitch)

@@ -1,0 +1,249 @@
+#include "common.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cli_common.hpp"
+#include "roughride/error.hpp"
+#include "roughride/road/generate.hpp"
+#include "roughride/road/load.hpp"
+#include "roughride/road/two_track.hpp"
+#include "roughride/solve/spectral.hpp"
+
+namespace roughride::python {
+
+std::span<const double> span_of(const ArrayIn& a, const std::string& field) {
+  if (a.ndim() != 1)
+    throw InputError("", 0, field, fmt::format("expected a one-dimensional array, got {} dimensions", a.ndim()));
+  return {a.data(), static_cast<std::size_t>(a.shape(0))};
+}
+
+std::span<const double> optional_span(const std::optional<ArrayIn>& a, const std::string& field) {
+  return a ? span_of(*a, field) : std::span<const double>{};
+}
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list out;
+      for (const auto& v : j) out.append(to_python(v));
+      return out;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict out;
+      for (auto it = j.begin(); it != j.end(); ++it) out[py::str(it.key())] = to_python(it.value());
+      return out;
+    }
+    default: return py::none();
+  }
+}
+
+namespace {
+std::string number_text(py::handle value) {
+  // The shortest text that reads back as the same double: the CLI's parser
+  // sees exactly the number given.
+  return fmt::format("{}", value.cast<double>());
+}
+bool is_sequence(py::handle h) { return py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h); }
+}  // namespace
+
+double parse_speed_arg(py::handle speed, const std::string& field) {
+  if (py::isinstance<py::str>(speed)) return cli::parse_speed(speed.cast<std::string>(), field);
+  if (is_sequence(speed)) throw InputError("", 0, field, "one speed expected here, got a sequence");
+  return cli::parse_speed(number_text(speed), field);
+}
+
+std::vector<double> parse_speed_list_arg(py::handle speed, const std::string& field) {
+  if (py::isinstance<py::str>(speed)) return cli::parse_speed_list(speed.cast<std::string>(), field);
+  if (is_sequence(speed) || py::isinstance<py::array>(speed)) {
+    std::vector<double> out;
+    for (py::handle v : speed) out.push_back(parse_speed_arg(v, field));
+    if (out.empty()) throw InputError("", 0, field, "no speed given");
+    return out;
+  }
+  return {parse_speed_arg(speed, field)};
+}
+
+std::pair<double, double> parse_band_arg(py::handle band, const std::string& field) {
+  if (py::isinstance<py::str>(band)) return cli::parse_range(band.cast<std::string>(), field);
+  if (!is_sequence(band) || py::len(band) != 2) throw InputError("", 0, field, "expected (min, max) or 'min:max'");
+  const auto seq = py::reinterpret_borrow<py::sequence>(band);
+  return cli::parse_range(number_text(seq[0]) + ":" + number_text(seq[1]), field);
+}
+
+double parse_duration_arg(py::handle value, const std::string& field) {
+  if (py::isinstance<py::str>(value)) return cli::parse_duration(value.cast<std::string>(), field);
+  return cli::parse_duration(number_text(value), field);
+}
+
+std::vector<int> channel_indices(const Model& model, py::handle channels, const std::string& field) {
+  std::vector<std::string> names;
+  if (channels.is_none()) return {};
+  if (py::isinstance<py::str>(channels))
+    names = cli::split_list(channels.cast<std::string>());
+  else
+    for (py::handle c : channels) names.push_back(c.cast<std::string>());
+  std::vector<int> out;
+  for (const auto& name : names) {
+    const int i = model.find_channel(name);
+    if (i < 0) {
+      std::string all;
+      for (const auto& ch : model.channels) all += (all.empty() ? "" : ", ") + ch.name;
+      throw InputError("", 0, field, fmt::format("model '{}' has no channel '{}' (channels: {})", model.name, name, all));
+    }
+    out.push_back(i);
+  }
+  return out;
+}
+
+nlohmann::json stats_json(const Statistics& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"ra", s.ra},       {"rq", s.rq},
+          {"variance", s.variance}, {"std", s.std}, {"rms", s.rms}, {"skewness", s.skewness},
+          {"kurtosis", s.kurtosis}, {"min", s.min}, {"max", s.max}, {"range", s.range}};
+}
+
+RoadProfile profile_from_array(const ArrayIn& z, double dx, double x0, const std::vector<std::string>& names) {
+  if (!(dx > 0) || !std::isfinite(dx)) throw InputError("", 0, "dx", "the sample interval of an array road must be positive");
+  if (z.ndim() != 1 && z.ndim() != 2)
+    throw InputError("", 0, "road", fmt::format("an array road has one track (1-D) or tracks × samples (2-D), got {} dimensions", z.ndim()));
+  RoadProfile road;
+  road.source = "<array>";
+  road.dx = dx;
+  road.x0 = x0;
+  const std::size_t tracks = z.ndim() == 1 ? 1 : std::size_t(z.shape(0));
+  const std::size_t n = z.ndim() == 1 ? std::size_t(z.shape(0)) : std::size_t(z.shape(1));
+  if (tracks < 1 || tracks > 2) throw InputError("", 0, "road", fmt::format("an array road has 1 or 2 tracks, got {}", tracks));
+  if (n < 2) throw InputError("", 0, "road", "an array road needs at least 2 samples");
+  if (!names.empty() && names.size() != tracks)
+    throw InputError("", 0, "names", fmt::format("{} track names for {} tracks", names.size(), tracks));
+  road.track_names = names.empty() ? (tracks == 1 ? std::vector<std::string>{"z"} : std::vector<std::string>{"left", "right"})
+                                   : names;
+  const double* p = z.data();
+  for (std::size_t t = 0; t < tracks; ++t) {
+    // The profile owns its samples (RoadProfile::tracks are std::vector): the
+    // one copy of an array road.
+    road.tracks.emplace_back(p + t * n, p + (t + 1) * n);
+    for (double v : road.tracks.back())
+      if (!std::isfinite(v)) throw InputError("", 0, "road", "the array holds a value that is not finite");
+  }
+  return road;
+}
+
+const RoadProfile& road_for_model(const Model& model, py::handle road, const RoadArgs& args,
+                                  std::optional<RoadProfile>& storage) {
+  cli::RoadCliOptions o;
+  o.length = args.length;
+  o.dx = args.dx;
+  o.track_width = args.track_width;
+  o.seed = args.seed;
+  o.tracks = args.tracks;
+  o.coherence = args.coherence;
+  o.units = args.units;
+  o.strict = args.strict;
+  o.same_track = args.same_track;
+  o.add = args.add;
+  const py::object fspath = py::module_::import("os").attr("fspath");
+  if (py::isinstance<py::str>(road) || py::hasattr(road, "__fspath__")) {
+    o.road = fspath(road).cast<std::string>();
+    storage = cli::load_road_for(model, o);
+    return *storage;
+  }
+  // A profile already in memory (a Road, or an array): the checks and
+  // placement load_road_for applies to a file, without reading one.
+  const RoadProfile* given = nullptr;
+  if (py::isinstance<RoadProfile>(road)) {
+    given = road.cast<const RoadProfile*>();
+    if (!args.add.empty()) {
+      storage = *given;
+      given = &*storage;
+    }
+  } else {
+    storage = profile_from_array(road.cast<ArrayIn>(), args.dx, 0.0, {});
+    given = &*storage;
+  }
+  if (!args.add.empty())
+    for (const auto& spec : args.add) apply_feature(*storage, parse_feature(spec));
+  bool named = false, unnamed = false;
+  for (const auto& t : model.tires) (t.track.empty() ? unnamed : named) = true;
+  const bool surface = std::any_of(model.tires.begin(), model.tires.end(), [](const Tire& t) { return t.track == "surface"; });
+  if (surface) {
+    if (!storage) {
+      storage = *given;
+      given = &*storage;
+    }
+    double width = args.track_width > 0 ? args.track_width : 1.8;
+    if (!(args.track_width > 0) && model_track_width(model) > 0) width = model_track_width(model);
+    assume_track_offsets(*storage, width);
+  }
+  if (given->track_names.size() >= 2 && unnamed)
+    py::module_::import("warnings").attr("warn")(
+        fmt::format("the model's tyres name no track; on this two-track road they read the '{}' track",
+                    given->track_names.front()));
+  if (given->track_names.size() == 1 && named) {
+    if (args.tracks == 1 || args.same_track)
+      py::module_::import("warnings").attr("warn")("one-track road: the left and right tyres all read the same profile");
+    else
+      throw InputError(given->source, 0, "road",
+                       fmt::format("model '{}' runs on a left and a right track but this road has one; give a "
+                                   "two-track road (a 2-row array, a Road of tracks left, right), or same_track=True "
+                                   "to let both sides read it",
+                                   model.name));
+  }
+  return *given;
+}
+
+namespace {
+PyObject* input_error_type = nullptr;
+PyObject* numerical_error_type = nullptr;
+
+// The CLI's option names ("--speed", "--seat-z") as the Python keywords
+// that carry them ("speed", "seat_z"); model-file fields are kept.
+std::string python_field(const std::string& field) {
+  if (field.rfind("--", 0) != 0) return field;
+  std::string out = field.substr(2);
+  std::replace(out.begin(), out.end(), '-', '_');
+  return out;
+}
+}  // namespace
+
+void register_errors(py::module_& m) {
+  input_error_type = PyErr_NewExceptionWithDoc(
+      "roughride.InputError",
+      "Bad input (model file, profile, argument). Attributes: file (str, '' when none), line (int, 1-based, 0 "
+      "when unknown), field (str: a dotted model-file path such as 'elements.susp.stiffness', or the keyword "
+      "argument), detail (the message without its location).",
+      PyExc_ValueError, nullptr);
+  numerical_error_type = PyErr_NewExceptionWithDoc(
+      "roughride.NumericalError",
+      "The input parsed but the numbers cannot be trusted (a diverging integration, a singular matrix).",
+      PyExc_ArithmeticError, nullptr);
+  m.attr("InputError") = py::handle(input_error_type);
+  m.attr("NumericalError") = py::handle(numerical_error_type);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      const std::string field = python_field(e.field());
+      // The message with the Python field name, as InputError formats it.
+      const InputError renamed(e.file(), e.line(), field, e.detail());
+      py::object exc = py::reinterpret_borrow<py::object>(input_error_type)(renamed.what());
+      exc.attr("file") = e.file();
+      exc.attr("line") = e.line();
+      exc.attr("field") = field;
+      exc.attr("detail") = e.detail();
+      PyErr_SetObject(input_error_type, exc.ptr());
+    } catch (const NumericalError& e) {
+      PyErr_SetString(numerical_error_type, e.what());
+    }
+  });
+}
+
+}  // namespace roughride::python

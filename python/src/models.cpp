@@ -1,0 +1,136 @@
+// load_model, models, modes: the compiled Model as a read-only Python object.
+#include <pybind11/eigen.h>
+
+#include "common.hpp"
+#include "roughride/error.hpp"
+#include "roughride/model/builtin.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/solve/modal.hpp"
+
+namespace roughride::python {
+
+namespace {
+ParameterOverrides overrides_from(py::handle set) {
+  ParameterOverrides out;
+  if (set.is_none()) return out;
+  if (!py::isinstance<py::dict>(set)) throw InputError("", 0, "set", "expected a dict {name: value}");
+  for (auto kv : py::reinterpret_borrow<py::dict>(set)) {
+    const std::string name = py::str(kv.first);
+    double value = 0;
+    try {
+      value = kv.second.cast<double>();
+    } catch (const py::cast_error&) {
+      throw InputError("", 0, "set", "the value of '" + name + "' is not a number");
+    }
+    out.emplace_back(name, value);
+  }
+  return out;
+}
+}  // namespace
+
+void register_models(py::module_& m) {
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model",
+                                            "A compiled vehicle model (immutable). Made by load_model().")
+      .def_property_readonly("name", [](const Model& x) { return x.name; })
+      .def_property_readonly("description", [](const Model& x) { return x.description; })
+      .def_property_readonly("source", [](const Model& x) { return x.source; }, "The file it came from")
+      .def_property_readonly("dof", &Model::dof, "Number of independent coordinates")
+      .def_property_readonly("dof_names", [](const Model& x) { return x.dof_names; })
+      .def_property_readonly("body_names", [](const Model& x) { return x.body_names; })
+      .def_property_readonly("total_mass", [](const Model& x) { return x.total_mass; }, "kg")
+      .def_property_readonly("gravity", [](const Model& x) { return x.gravity; }, "m/s²")
+      .def_property_readonly("parameters",
+                             [](const Model& x) {
+                               py::dict d;
+                               for (const auto& [k, v] : x.parameters) d[py::str(k)] = v;
+                               return d;
+                             },
+                             "The parameters after overrides: {name: value}")
+      .def_property_readonly("channels",
+                             [](const Model& x) {
+                               std::vector<std::string> out;
+                               for (const auto& c : x.channels) out.push_back(c.name);
+                               return out;
+                             },
+                             "Output channel names, in model order")
+      .def_property_readonly("channel_units",
+                             [](const Model& x) {
+                               py::dict d;
+                               for (const auto& c : x.channels) d[py::str(c.name)] = c.unit;
+                               return d;
+                             })
+      .def_property_readonly("channel_quantities",
+                             [](const Model& x) {
+                               py::dict d;
+                               for (const auto& c : x.channels) d[py::str(c.name)] = channel_quantity_name(c.quantity);
+                               return d;
+                             })
+      .def_property_readonly("tires", [](const Model& x) { return x.tire_names; }, "Tyre names")
+      .def_property_readonly("tire_tracks",
+                             [](const Model& x) {
+                               py::dict d;
+                               for (std::size_t i = 0; i < x.tires.size(); ++i)
+                                 d[py::str(x.tire_names[i])] = x.tires[i].track;
+                               return d;
+                             })
+      .def_property_readonly("elements", [](const Model& x) { return x.element_names; }, "Force element names")
+      .def_property_readonly("static_tire_loads",
+                             [](const Model& x) {
+                               py::dict d;
+                               for (std::size_t i = 0; i < x.tire_names.size(); ++i)
+                                 d[py::str(x.tire_names[i])] = x.static_state.tire_load[Eigen::Index(i)];
+                               return d;
+                             },
+                             "N, static equilibrium on a flat road")
+      .def_property_readonly("mass_matrix", [](const Model& x) { return x.mass; }, "kg (independent coordinates; a copy)")
+      .def("__repr__", [](const Model& x) {
+        return "<roughride.Model '" + x.name + "': " + std::to_string(x.dof()) + " DOF, " +
+               std::to_string(x.channels.size()) + " channels, " + std::to_string(x.tires.size()) + " tyres>";
+      });
+
+  m.def(
+      "load_model",
+      [](const std::string& model, py::object set) {
+        const ParameterOverrides o = overrides_from(set);
+        py::gil_scoped_release unlocked;
+        return std::make_shared<Model>(load_model(model, o));
+      },
+      py::arg("model"), py::arg("set") = py::none(),
+      "A built-in model name or a model file, parsed and compiled with parameter overrides `set`.");
+
+  m.def("models", [] {
+    std::vector<std::string> out;
+    for (const auto& f : builtin_model_files()) out.push_back(f.name);
+    return out;
+  }, "The built-in model names.");
+  m.def("model_text", [](const std::string& name) {
+    const BuiltinModelFile* f = find_builtin_model(name);
+    if (!f) throw InputError("", 0, "model", "no built-in model '" + name + "'");
+    return f->text;
+  }, py::arg("name"), "The YAML source of a built-in model (`roughride model show`).");
+
+  py::class_<Mode>(m, "Mode", "A natural mode about static equilibrium.")
+      .def_readonly("index", &Mode::index, "1-based, in order of undamped frequency")
+      .def_readonly("undamped_hz", &Mode::undamped_hz)
+      .def_readonly("damped_hz", &Mode::damped_hz, "0 for an overdamped mode")
+      .def_readonly("damping_ratio", &Mode::damping_ratio)
+      .def_readonly("dominant", &Mode::dominant, "The full coordinate holding most of its kinetic energy")
+      .def_readonly("shape", &Mode::shape, "Mass-normalised shape in full coordinates (a copy)")
+      .def("__repr__", [](const Mode& x) {
+        return "<Mode " + std::to_string(x.index) + ": " + std::to_string(x.undamped_hz) + " Hz, zeta " +
+               std::to_string(x.damping_ratio) + ", " + x.dominant + ">";
+      });
+  m.def(
+      "modes",
+      [](const Model& model) {
+        ModalResult r;
+        {
+          py::gil_scoped_release unlocked;
+          r = modal_analysis(model);
+        }
+        return r.modes;
+      },
+      py::arg("model"), "Natural frequencies, damping ratios and mode shapes (`roughride modes`).");
+}
+
+}  // namespace roughride::python

@@ -1,0 +1,269 @@
+// Signals: ISO 2631-1 weighting and evaluation (`roughride vibration`), Welch
+// PSD (`roughride signal FILE psd`), statistics, and `roughride compare`.
+// Arrays in are read in place (float64, contiguous); arrays out own their
+// C++ buffers.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "cli_common.hpp"
+#include "common.hpp"
+#include "roughride/assess/third_octave.hpp"
+#include "roughride/assess/vibration.hpp"
+#include "roughride/assess/weighting.hpp"
+#include "roughride/error.hpp"
+#include "roughride/signal/compare.hpp"
+#include "roughride/signal/spectrum.hpp"
+#include "roughride/signal/statistics.hpp"
+
+namespace roughride::python {
+
+namespace {
+
+void check_rate(double fs, const std::string& field) {
+  if (!(fs > 0) || !std::isfinite(fs)) throw InputError("", 0, field, "the sample rate must be a positive number (Hz)");
+}
+
+WeightingMethod parse_method(const std::string& method) {
+  if (method == "fft") return WeightingMethod::fft;
+  if (method == "iir") return WeightingMethod::iir;
+  throw InputError("", 0, "method", fmt::format("unknown method '{}' (fft or iir)", method));
+}
+
+// `signal … psd`'s segment: the CLI's default (about 8 segments, a power of
+// two) or samples as a number or "1024", or seconds as "4s".
+std::size_t segment_arg(py::handle segment, double fs, std::size_t n) {
+  if (segment.is_none()) {
+    std::size_t seg = 16;
+    while (seg * 2 <= n / 8) seg *= 2;
+    return std::min(seg, n);
+  }
+  const std::string text = py::isinstance<py::str>(segment) ? segment.cast<std::string>()
+                                                            : fmt::format("{}", segment.cast<double>());
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const std::string unit(end);
+  if (end == text.c_str() || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s"))
+    throw InputError("", 0, "segment", fmt::format("'{}' is not a segment length (samples, or seconds as '4s')", text));
+  const std::size_t seg = unit == "s" ? std::size_t(std::lround(v * fs)) : std::size_t(std::lround(v));
+  if (seg < 4) throw InputError("", 0, "segment", "segment must hold at least 4 samples");
+  return std::min(seg, n);
+}
+
+nlohmann::json axis_json(const AxisVibration& a) {
+  return {{"weighting", std::string(weighting_name(a.weighting))},
+          {"aw", a.aw},
+          {"vdv", a.vdv},
+          {"mtvv", a.mtvv},
+          {"mtvv_exponential", a.mtvv_exponential},
+          {"crest_factor", a.crest_factor},
+          {"peak", a.peak},
+          {"mtvv_ratio", a.mtvv_ratio},
+          {"vdv_ratio", a.vdv_ratio},
+          {"mtvv_flag", a.mtvv_flag},
+          {"vdv_flag", a.vdv_flag},
+          {"crest_flag", a.crest_flag},
+          {"additional_method_needed", a.mtvv_flag || a.vdv_flag}};
+}
+
+}  // namespace
+
+void register_signals(py::module_& m) {
+  m.def(
+      "weighting",
+      [](const ArrayIn& a, double fs, const std::string& w, const std::string& method, bool remove_mean) {
+        check_rate(fs, "fs");
+        const auto x = span_of(a, "a");
+        const Weighting weighting = parse_weighting(w, "w");
+        const WeightingMethod how = parse_method(method);
+        std::vector<double> out;
+        {
+          py::gil_scoped_release unlocked;
+          out = apply_weighting(x, fs, weighting, how, remove_mean);
+        }
+        return owned_array(std::move(out));
+      },
+      py::arg("a"), py::arg("fs"), py::arg("w") = "Wk", py::arg("method") = "fft", py::arg("remove_mean") = true,
+      "ISO 2631-1 frequency-weighted signal (Wk, Wd, Wf, Wc, We, Wj, Wb), same length and rate.");
+
+  m.def(
+      "weighting_response",
+      [](const std::string& w, const ArrayIn& f) {
+        const Weighting weighting = parse_weighting(w, "w");
+        const auto fr = span_of(f, "f");
+        std::vector<std::complex<double>> out(fr.size());
+        for (std::size_t i = 0; i < fr.size(); ++i) out[i] = weighting_response(weighting, fr[i]);
+        return owned_array(std::move(out));
+      },
+      py::arg("w"), py::arg("f"), "The analog weighting W(j2πf) at frequencies f (Hz), complex.");
+
+  m.def(
+      "iso2631",
+      [](const ArrayIn& z, double fs, std::optional<ArrayIn> x, std::optional<ArrayIn> y, std::optional<ArrayIn> rx,
+         std::optional<ArrayIn> ry, std::optional<ArrayIn> rz, py::object exposure, double tau,
+         const std::string& method, const std::string& z_weighting, const std::string& a8_form, bool keep_mean) {
+        check_rate(fs, "fs");
+        VibrationOptions opt;
+        opt.exposure_s = parse_duration_arg(exposure, "exposure");
+        opt.tau_s = tau;
+        opt.remove_mean = !keep_mean;
+        opt.z_weighting = parse_weighting(z_weighting, "z_weighting");
+        opt.method = parse_method(method);
+        if (a8_form == "highest-axis")
+          opt.a8_form = A8Form::highest_axis;
+        else if (a8_form == "vibration-total-value")
+          opt.a8_form = A8Form::vibration_total_value;
+        else
+          throw InputError("", 0, "a8_form",
+                           fmt::format("unknown A(8) form '{}' (highest-axis or vibration-total-value)", a8_form));
+        WholeBodyInput in;
+        in.fs = fs;
+        in.z = span_of(z, "z");
+        in.x = optional_span(x, "x");
+        in.y = optional_span(y, "y");
+        in.rx = optional_span(rx, "rx");
+        in.ry = optional_span(ry, "ry");
+        in.rz = optional_span(rz, "rz");
+        for (const auto& [s, name] : {std::pair{in.x, "x"}, {in.y, "y"}, {in.rx, "rx"}, {in.ry, "ry"}, {in.rz, "rz"}})
+          if (!s.empty() && s.size() != in.z.size())
+            throw InputError("", 0, name, fmt::format("{} samples, z has {}", s.size(), in.z.size()));
+        WholeBodyVibration r;
+        {
+          py::gil_scoped_release unlocked;
+          r = evaluate_whole_body(in, opt);
+        }
+        nlohmann::json axes = nlohmann::json::object();
+        for (const auto& a : r.axes) axes[a.axis] = axis_json(a);
+        const auto& eu = r.eu;
+        using nlohmann::json;
+        json j = {{"samples", in.z.size()},
+                  {"rate_hz", fs},
+                  {"duration_s", r.duration_s},
+                  {"exposure_s", r.exposure_s},
+                  {"weighting_method", method},
+                  {"tau_s", opt.tau_s},
+                  {"axes", axes},
+                  {"av_health", r.av_health},
+                  {"av_comfort", r.av_comfort},
+                  {"a8", r.a8},
+                  {"a8_form", a8_form_name(r.a8_form)},
+                  {"a8_highest_axis", r.a8_highest_axis},
+                  {"a8_vibration_total_value", r.a8_vibration_total_value},
+                  {"eu_directive",
+                   {{"a8", eu.a8},
+                    {"a8_form", a8_form_name(r.a8_form)},
+                    {"dominant_axis", eu.dominant_axis},
+                    {"action_value", EuDirectiveCheck::kActionA8},
+                    {"limit_value", EuDirectiveCheck::kLimitA8},
+                    {"action_exceeded", eu.action_exceeded},
+                    {"limit_exceeded", eu.limit_exceeded},
+                    {"vdv", eu.vdv},
+                    {"vdv_action_value", EuDirectiveCheck::kActionVdv},
+                    {"vdv_limit_value", EuDirectiveCheck::kLimitVdv},
+                    {"vdv_action_exceeded", eu.vdv_action_exceeded},
+                    {"vdv_limit_exceeded", eu.vdv_limit_exceeded}}},
+                  {"comfort", r.comfort},
+                  {"comfort_reactions", r.comfort_reactions},
+                  {"health_guidance", {{"aw", r.health_aw}, {"zone", r.health_zone}, {"zone_limits", {0.45, 0.9}}}},
+                  {"msdv_z", r.msdv_z ? json(*r.msdv_z) : json(nullptr)},
+                  {"warnings", r.warnings}};
+        return to_python(j);
+      },
+      py::arg("z"), py::arg("fs"), py::arg("x") = py::none(), py::arg("y") = py::none(), py::arg("rx") = py::none(),
+      py::arg("ry") = py::none(), py::arg("rz") = py::none(), py::arg("exposure") = "8h", py::arg("tau") = 1.0,
+      py::arg("method") = "fft", py::arg("z_weighting") = "Wk", py::arg("a8_form") = "highest-axis",
+      py::arg("keep_mean") = false,
+      "`roughride vibration --json`: whole-body vibration per ISO 2631-1 of seat accelerations at fs Hz.");
+
+  m.def(
+      "psd",
+      [](const ArrayIn& a, double fs, py::object segment) {
+        check_rate(fs, "fs");
+        const auto x = span_of(a, "x");
+        const std::size_t seg = segment_arg(segment, fs, x.size());
+        Spectrum s;
+        {
+          py::gil_scoped_release unlocked;
+          s = welch_psd(x, fs, seg);
+        }
+        const double df = s.frequency.size() > 1 ? s.frequency[1] - s.frequency[0] : 0.0;
+        py::dict out;
+        out["segment"] = seg;
+        out["window"] = "hann";
+        out["overlap"] = 0.5;
+        out["frequency_resolution_hz"] = df;
+        out["peak_hz"] = spectral_peak(s.frequency, s.value, df * 0.5, fs / 2);
+        out["rms"] = band_rms(s.frequency, s.value, 0.0, fs / 2);
+        out["frequency_hz"] = owned_array(std::move(s.frequency));
+        out["psd"] = owned_array(std::move(s.value));
+        return out;
+      },
+      py::arg("x"), py::arg("fs"), py::arg("segment") = py::none(),
+      "`roughride signal FILE psd --json`: Welch PSD (Hann, 50 % overlap), one-sided, unit²/Hz.");
+
+  m.def(
+      "stats",
+      [](const ArrayIn& a) { return to_python(stats_json(compute_statistics(span_of(a, "x")))); }, py::arg("x"),
+      "`roughride signal FILE stats`: mean, Ra, Rq, variance, std, RMS, skewness, kurtosis, min, max, range.");
+
+  m.def(
+      "compare",
+      [](const ArrayIn& measured, const ArrayIn& simulated, double fs, py::object band, py::object segment) {
+        check_rate(fs, "fs");
+        const auto ms = span_of(measured, "measured"), ss = span_of(simulated, "simulated");
+        if (ms.size() != ss.size())
+          throw InputError("", 0, "simulated",
+                           fmt::format("{} samples against {} measured (give signals on one time base)", ss.size(),
+                                       ms.size()));
+        CompareOptions copt;
+        std::tie(copt.band_lo_hz, copt.band_hi_hz) = parse_band_arg(band, "band");
+        if (!segment.is_none()) {
+          const std::string text = py::isinstance<py::str>(segment) ? segment.cast<std::string>()
+                                                                    : fmt::format("{}", segment.cast<double>());
+          char* end = nullptr;
+          const double v = std::strtod(text.c_str(), &end);
+          const std::string unit(end);
+          if (end == text.c_str() || !(v > 0) || !(unit.empty() || unit == "s"))
+            throw InputError("", 0, "segment", fmt::format("'{}' is not a segment length (samples, or seconds as 8s)", text));
+          if (unit == "s")
+            copt.segment_s = v;
+          else
+            copt.segment = std::size_t(std::lround(v));
+        }
+        SignalComparison r;
+        {
+          py::gil_scoped_release unlocked;
+          r = compare_pointwise(ms, ss);
+          r.spectral = compare_spectra(ms, fs, ss, fs, copt);
+        }
+        const auto& sp = r.spectral;
+        nlohmann::json bands = nlohmann::json::array();
+        for (const auto& b : sp.bands)
+          bands.push_back({{"fc", b.center_hz}, {"nominal", b.nominal_hz}, {"measured_rms", b.measured_rms},
+                           {"simulated_rms", b.simulated_rms}, {"ratio", b.ratio}});
+        return to_python({{"samples", r.samples},
+                          {"measured", stats_json(r.measured)},
+                          {"simulated", stats_json(r.simulated)},
+                          {"rms_difference_pct", r.rms_difference_pct},
+                          {"rms_of_difference_pct", r.rms_of_difference_pct},
+                          {"r2", r.r2},
+                          {"correlation", r.correlation},
+                          {"psd",
+                           {{"band_hz", {sp.band_lo_hz, sp.band_hi_hz}},
+                            {"measured_rms", sp.measured_band_rms},
+                            {"simulated_rms", sp.simulated_band_rms},
+                            {"level_ratio", sp.level_ratio},
+                            {"measured_segment", sp.measured_segment},
+                            {"simulated_segment", sp.simulated_segment},
+                            {"bands", bands}}},
+                          {"peak_frequency",
+                           {{"measured_hz", sp.measured_peak_hz},
+                            {"simulated_hz", sp.simulated_peak_hz},
+                            {"relative_error", sp.peak_relative_error}}}});
+      },
+      py::arg("measured"), py::arg("simulated"), py::arg("fs"), py::arg("band") = "0.5:30",
+      py::arg("segment") = py::none(),
+      "`roughride compare` of one channel on one time base: statistics, RMS difference, R², PSD bands, peaks.");
+}
+
+}  // namespace roughride::python

@@ -1,0 +1,295 @@
+// simulate and impact: `roughride simulate` and `roughride impact` with numpy
+// arrays out. The time series are collected straight into std::vectors that
+// the returned arrays then own (no copy); the JSON-shaped summaries are the
+// CLI's --json objects.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "cli_common.hpp"
+#include "common.hpp"
+#include "roughride/assess/weighting.hpp"
+#include "roughride/error.hpp"
+#include "roughride/solve/simulate.hpp"
+#include "roughride/study/impact.hpp"
+
+namespace roughride::python {
+
+namespace {
+
+struct SimArgs {
+  double rate = 1000, rtol = 1e-3, atol = 1e-6, step = 0, duration = 0, distance = 0, wind_kmh = 0, bsfc = 200;
+  std::string solver = "dopri5", longitudinal = "constant";
+};
+
+// The run's summary: the object `roughride simulate --json` prints.
+nlohmann::json summary_json(const Model& model, const SimulationOptions& opt, const SimulationSummary& s,
+                            double compute_s, double wind_kmh) {
+  nlohmann::json channels = nlohmann::json::object();
+  for (std::size_t k = 0; k < s.channels.size(); ++k) {
+    const Statistics& st = s.channel_stats[k];
+    const std::string& name = model.channels[std::size_t(s.channels[k])].name;
+    for (double v : {st.mean, st.rms, st.std, st.min, st.max})
+      if (!std::isfinite(v))
+        throw NumericalError(fmt::format("channel '{}' at {:g} km/h is not finite: the response diverged", name,
+                                         opt.speed * 3.6));
+    channels[name] = {{"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max}};
+  }
+  nlohmann::json tires = nlohmann::json::object();
+  for (std::size_t i = 0; i < model.tires.size(); ++i)
+    tires[model.tire_names[i]] = {{"static_load", s.tires[i].static_load}, {"min_load", s.tires[i].min_load},
+                                  {"lift_off_share", s.tires[i].lift_off_share},
+                                  {"lift_off_events", s.tires[i].lift_off_events}};
+  nlohmann::json json = {{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
+                         {"samples", s.samples}, {"channels", channels}, {"tires", tires},
+                         {"solver", solver_name(opt.solver)}, {"steps", s.steps},
+                         {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
+                         {"compute_time_s", compute_s}};
+  const LongitudinalSummary& l = s.longitudinal;
+  if (opt.longitudinal != LongitudinalMode::constant) {
+    nlohmann::json causes = nlohmann::json::object();
+    for (const auto& [cause, value] : l.causes) causes[cause] = value;
+    json["longitudinal"] = {{"mode", longitudinal_name(l.mode)}, {"v_initial_kmh", l.v_initial * 3.6},
+                            {"v_final_kmh", l.v_final * 3.6}, {"distance_m", l.distance}, {"e_kg", l.e_kg},
+                            {"energy_j_per_kg", causes}, {"residual_j_per_kg", l.residual},
+                            {"effective_mass_kg", l.effective_mass}, {"stopped", l.stopped},
+                            {"wind_kmh", wind_kmh}};
+    if (opt.longitudinal == LongitudinalMode::cruise)
+      json["longitudinal"]["cruise"] = {{"drive_energy_j", l.drive_energy}, {"drive_power_mean_w", l.drive_power_mean},
+                                        {"drive_force_mean_n", l.drive_force_mean},
+                                        {"speed_deviation_max_kmh", l.speed_deviation_max * 3.6},
+                                        {"bsfc_g_per_kwh", opt.bsfc}, {"fuel_l_per_100km", l.fuel_l_per_100km}};
+  }
+  return json;
+}
+
+// One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
+py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a, const std::vector<int>& channels,
+                  double speed, double road_length) {
+  SimulationOptions opt;
+  opt.solver = parse_solver(a.solver);
+  opt.longitudinal = parse_longitudinal(a.longitudinal);
+  opt.wind = a.wind_kmh / 3.6;
+  if (!(a.bsfc > 0) || !std::isfinite(a.bsfc)) throw InputError("", 0, "bsfc", "must be a positive number of g/kWh");
+  opt.bsfc = a.bsfc;
+  opt.speed = speed;
+  opt.rate = a.rate;
+  opt.rtol = a.rtol;
+  opt.atol = a.atol;
+  opt.step = a.step;
+  opt.duration = a.duration;
+  opt.distance = a.distance > 0 ? a.distance : road_length;
+  opt.channels = channels;
+
+  std::vector<int> ids = channels;
+  if (ids.empty())
+    for (std::size_t i = 0; i < model.channels.size(); ++i) ids.push_back(int(i));
+  // Reserve what the run will write (the buffers then never move).
+  std::size_t expected = 0;
+  if (opt.rate > 0 && std::isfinite(opt.rate) && opt.rate < 1e7) {
+    double seconds = opt.duration > 0 ? opt.duration
+                                      : (opt.distance > 0 ? opt.distance : road.length()) / std::max(speed, 1e-9);
+    if (opt.longitudinal == LongitudinalMode::coastdown) seconds = 0;  // unknown: grow as needed
+    if (seconds * opt.rate < 2e8) expected = std::size_t(seconds * opt.rate) + 2;
+  }
+  std::vector<double> t, x;
+  std::vector<std::vector<double>> values(ids.size());
+  t.reserve(expected);
+  x.reserve(expected);
+  for (auto& v : values) v.reserve(expected);
+  const SampleSink sink = [&](double ti, double xi, std::span<const double> vals) {
+    t.push_back(ti);
+    x.push_back(xi);
+    for (std::size_t k = 0; k < vals.size(); ++k) values[k].push_back(vals[k]);
+  };
+  SimulationSummary s;
+  double compute_s = 0;
+  {
+    py::gil_scoped_release unlocked;
+    const auto started = std::chrono::steady_clock::now();
+    s = simulate(model, &road, opt, sink);
+    compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
+  py::dict out;
+  out["summary"] = to_python(summary_json(model, opt, s, compute_s, a.wind_kmh));
+  std::vector<std::string> names, units, quantities;
+  for (int i : ids) {
+    names.push_back(model.channels[std::size_t(i)].name);
+    units.push_back(model.channels[std::size_t(i)].unit);
+    quantities.push_back(channel_quantity_name(model.channels[std::size_t(i)].quantity));
+  }
+  out["t"] = owned_array(std::move(t));
+  out["x"] = owned_array(std::move(x));
+  py::list arrays;
+  for (auto& v : values) arrays.append(owned_array(std::move(v)));
+  out["names"] = names;
+  out["units"] = units;
+  out["quantities"] = quantities;
+  out["values"] = arrays;
+  return out;
+}
+
+RoadArgs road_args(double length, double dx, std::uint64_t seed, int tracks, const std::string& coherence,
+                   double track_width, const std::string& units, bool strict, bool same_track,
+                   const std::vector<std::string>& add) {
+  RoadArgs r;
+  r.length = length;
+  r.dx = dx;
+  r.seed = seed;
+  r.tracks = tracks;
+  r.coherence = coherence;
+  r.track_width = track_width;
+  r.units = units;
+  r.strict = strict;
+  r.same_track = same_track;
+  r.add = add;
+  return r;
+}
+
+// ---- impact (the CLI's JSON, verb_impact.cpp) ----------------------------------
+nlohmann::json fatigue_json(const ImpactReport& r, double sn_exponent) {
+  nlohmann::json tires = nlohmann::json::object(), elements = nlohmann::json::object();
+  for (const auto& f : r.fatigue)
+    (f.kind == "tire" ? tires : elements)[f.name] = {{"cycles", f.result.cycles},
+                                                     {"max_range_N", f.result.max_range},
+                                                     {"pseudo_damage", f.result.pseudo_damage},
+                                                     {"equivalent_range_N", f.result.equivalent_range},
+                                                     {"n_equivalent", f.result.n_equivalent}};
+  return {{"sn_exponent", sn_exponent}, {"tires", tires}, {"elements", elements}};
+}
+
+nlohmann::json seat_axes_json(const ImpactFigures& f) {
+  nlohmann::json axes = nlohmann::json::object();
+  for (const auto& a : f.seat_axes)
+    axes[a.axis] = {{"channel", a.channel}, {"weighting", std::string(weighting_name(a.weighting))},
+                    {"rms", a.rms}, {"aw", a.aw}, {"vdv", a.vdv}};
+  return axes;
+}
+
+nlohmann::json impact_figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
+  nlohmann::json iri = nlohmann::json::object();
+  for (std::size_t i = 0; i < tracks.size() && i < f.iri.size(); ++i) iri[tracks[i]] = f.iri[i];
+  nlohmann::json j = {{"start_m", f.start_m},
+                      {"end_m", f.end_m},
+                      {"duration_s", f.duration_s},
+                      {"iri", iri},
+                      {"seat", {{"aw", f.aw}, {"av", f.av}, {"vdv", f.vdv}, {"a8", f.a8}, {"av_comfort", f.av_comfort},
+                                {"av_health", f.av_health}, {"a8_av", f.a8_av},
+                                {"comfort", f.comfort},
+                                {"eu_directive", {{"a8", f.a8}, {"action_exceeded", f.eu_action_exceeded},
+                                                  {"limit_exceeded", f.eu_limit_exceeded}}}}},
+                      {"safety", {{"dlc", f.dlc}, {"worst_tire", f.worst_tire}, {"lift_off_share", f.lift_off_share},
+                                  {"min_tire_load", f.min_tire_load}}},
+                      {"seat_axes", seat_axes_json(f)},
+                      {"road_damage_factor", f.road_damage_factor},
+                      {"energy_per_km_J", f.energy_per_km}};
+  if (f.hri >= 0) j["hri"] = f.hri;
+  if (f.fuel_l_per_100km >= 0)
+    j["fuel"] = {{"l_per_100km", f.fuel_l_per_100km}, {"smooth_l_per_100km", f.fuel_smooth_l_per_100km},
+                 {"roughness_l_per_100km", f.fuel_roughness_l_per_100km}};
+  return j;
+}
+
+}  // namespace
+
+void register_simulate(py::module_& m) {
+  m.def(
+      "simulate",
+      [](const Model& model, py::object road, py::object speed, double length, double dx, std::uint64_t seed,
+         int tracks, const std::string& coherence, double track_width, const std::string& units, bool strict,
+         bool same_track, const std::vector<std::string>& add, double rate, const std::string& solver, double rtol,
+         double atol, double step, double duration, double distance, py::object channels,
+         const std::string& longitudinal, double wind, double bsfc) {
+        const std::vector<int> ids = channel_indices(model, channels, "channels");
+        const std::vector<double> speeds = parse_speed_list_arg(speed);
+        std::optional<RoadProfile> storage;
+        const RoadProfile& profile = road_for_model(
+            model, road, road_args(length, dx, seed, tracks, coherence, track_width, units, strict, same_track, add),
+            storage);
+        SimArgs a;
+        a.rate = rate;
+        a.solver = solver;
+        a.rtol = rtol;
+        a.atol = atol;
+        a.step = step;
+        a.duration = duration;
+        a.distance = distance;
+        a.longitudinal = longitudinal;
+        a.wind_kmh = wind;
+        a.bsfc = bsfc;
+        py::list runs;
+        for (double v : speeds) runs.append(run_once(model, profile, a, ids, v, length));
+        return runs;
+      },
+      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
+      py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
+      py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
+      py::arg("add") = std::vector<std::string>{}, py::arg("rate") = 1000.0, py::arg("solver") = "dopri5",
+      py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("step") = 0.0, py::arg("duration") = 0.0,
+      py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
+      py::arg("wind") = 0.0, py::arg("bsfc") = 200.0,
+      "Low-level `roughride simulate`: a list of run dicts, one per speed (roughride.simulate wraps it).");
+
+  m.def(
+      "impact",
+      [](const Model& model, py::object road, py::object speed, double length, double dx, std::uint64_t seed,
+         int tracks, const std::string& coherence, double track_width, const std::string& units, bool strict,
+         bool same_track, const std::vector<std::string>& add, double segment, py::object exposure, double rate,
+         const std::string& solver, const std::string& longitudinal, double bsfc, double damage_exponent,
+         double sn_exponent, const std::string& seat_z, const std::string& seat_x, const std::string& seat_y,
+         const std::string& seat_roll, const std::string& seat_pitch) {
+        std::optional<RoadProfile> storage;
+        const RoadProfile& profile = road_for_model(
+            model, road, road_args(length, dx, seed, tracks, coherence, track_width, units, strict, same_track, add),
+            storage);
+        SimulationOptions sim;
+        sim.speed = parse_speed_arg(speed);
+        sim.rate = rate;
+        sim.solver = parse_solver(solver);
+        cli::ReportLongitudinalOptions forward;
+        forward.longitudinal = longitudinal;
+        forward.bsfc = bsfc;
+        cli::apply_report_longitudinal_options(forward, sim);
+        sim.distance = length;
+        if (rate < 250) throw InputError("", 0, "rate", "ISO 2631-1 weighting needs a rate of at least 250 Hz");
+        if (!(segment >= 0)) throw InputError("", 0, "segment", "segment length must not be negative");
+        if (segment > 0) cli::check_count((length > 0 ? length : profile.length()) / segment, "segment", "segments");
+        ImpactOptions opt;
+        opt.segment_length = segment;
+        opt.exposure_s = parse_duration_arg(exposure, "exposure");
+        opt.damage_exponent = damage_exponent;
+        opt.sn_exponent = sn_exponent;
+        opt.seat_z = seat_z;
+        opt.seat_x = seat_x;
+        opt.seat_y = seat_y;
+        opt.seat_roll = seat_roll;
+        opt.seat_pitch = seat_pitch;
+        ImpactReport r;
+        {
+          py::gil_scoped_release unlocked;
+          r = assess_impact(model, profile, sim, opt);
+        }
+        nlohmann::json segments = nlohmann::json::array();
+        for (const auto& f : r.segments) segments.push_back(impact_figures_json(f, r.tracks));
+        nlohmann::json tires = nlohmann::json::object();
+        for (std::size_t i = 0; i < r.tire_names.size(); ++i)
+          tires[r.tire_names[i]] = {{"dlc", r.tire_dlc[i]}, {"lift_off_share", r.tire_lift_off_share[i]},
+                                    {"road_damage_factor", r.tire_damage_factor[i]}};
+        return to_python({{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", segment},
+                          {"exposure_s", opt.exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
+                          {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
+                          {"fatigue", fatigue_json(r, sn_exponent)}});
+      },
+      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
+      py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
+      py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
+      py::arg("add") = std::vector<std::string>{}, py::arg("segment") = 100.0, py::arg("exposure") = "8h",
+      py::arg("rate") = 1000.0, py::arg("solver") = "dopri5", py::arg("longitudinal") = "constant",
+      py::arg("bsfc") = 200.0, py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0,
+      py::arg("seat_z") = "", py::arg("seat_x") = "", py::arg("seat_y") = "", py::arg("seat_roll") = "",
+      py::arg("seat_pitch") = "",
+      "`roughride impact`: the road-impact report as the dict `impact --json` prints.");
+}
+
+}  // namespace roughride::python

@@ -1,0 +1,51 @@
+"""Roads: generate, read_profile, iri, analyze against `roughride road`."""
+
+import numpy as np
+import pytest
+
+import roughride
+from conftest import same_json
+
+
+def test_generate_equals_the_cli_file(cli, tmp_path):
+    out = tmp_path / "road.csv"
+    cli.run("road", "generate", "--psd", "iso8608:D", "--length", "300", "--dx", "0.1", "--tracks", "2",
+            "--coherence", "parametric:class=D", "--seed", "7", "-o", out)
+    road = roughride.generate("iso8608:D", length=300, dx=0.1, tracks=2, coherence="parametric:class=D", seed=7)
+    assert road.track_names == ["left", "right"] and road.dx == 0.1
+    names, rows = cli.csv(out)
+    assert names == ["x", "left", "right"]
+    np.testing.assert_allclose(road.x, rows[:, 0], atol=1e-9)
+    for k, name in enumerate(road.track_names):
+        np.testing.assert_allclose(road[name], rows[:, 1 + k], rtol=1e-8, atol=1e-12)
+    back = roughride.read_profile(out)
+    assert back.samples == road.samples
+    np.testing.assert_allclose(back["left"], road["left"], rtol=1e-8, atol=1e-12)
+
+
+def test_analyze_and_iri_equal_the_cli(cli, tmp_path):
+    out = tmp_path / "road.csv"
+    cli.run("road", "generate", "--psd", "iso8608:C", "--length", "400", "--seed", "2", "-o", out)
+    j = cli.json("road", "analyze", out, "--segment", "100")
+    road = roughride.read_profile(out)
+    a = roughride.analyze(road, segment=100)
+    same_json(a, j)
+    assert roughride.iri(road) == j["tracks"]["z"]["iri"]
+    # An array is read in place; the same number.
+    assert roughride.iri(road["z"], dx=road.dx) == j["tracks"]["z"]["iri"]
+    segs = roughride.iri(road, segment=100)
+    np.testing.assert_array_equal(segs["iri"], [s["iri"]["z"] for s in j["segments"]])
+    # A path or a generator spec is read as the CLI reads FILE.
+    same_json(roughride.analyze(out, segment=100), j)
+
+
+def test_road_from_array_roundtrip(tmp_path):
+    z = np.sin(np.linspace(0, 20, 501)) * 0.01
+    road = roughride.Road(z, dx=0.1)
+    assert road.samples == 501 and road.length == pytest.approx(50)
+    np.testing.assert_array_equal(road["z"], z)
+    road.write(tmp_path / "r.csv")
+    back = roughride.read_profile(tmp_path / "r.csv")
+    np.testing.assert_allclose(back["z"], z, atol=1e-12)
+    two = roughride.Road(np.vstack([z, -z]), dx=0.1)
+    assert two.track_names == ["left", "right"]

@@ -1,0 +1,62 @@
+"""Signals: weighting, iso2631, psd, stats, compare against the CLI on the same data."""
+
+import numpy as np
+import pytest
+
+import roughride
+from conftest import same_json
+
+
+@pytest.fixture(scope="module")
+def run_csv(cli, tmp_path_factory):
+    path = tmp_path_factory.mktemp("sig") / "run.csv"
+    cli.run("simulate", "quarter-car", "--road", "iso8608:C", "--length", "400", "--speed", "70", "-o", path)
+    names, rows = cli.csv(path)
+    return path, {n: np.ascontiguousarray(rows[:, k]) for k, n in enumerate(names)}
+
+
+def test_iso2631_equals_vibration(cli, run_csv):
+    path, cols = run_csv
+    j = cli.json("vibration", path, "--z", "body.az", "--exposure", "4h")
+    r = roughride.iso2631(cols["body.az"], fs=1000, exposure="4h")
+    same_json(r, j, rel=1e-12, skip=("file",))
+    assert r["exposure_s"] == 4 * 3600
+    r2 = roughride.iso2631(cols["body.az"], fs=1000, x=cols["wheel.az"], exposure=14400.0, a8_form="vibration-total-value")
+    j2 = cli.json("vibration", path, "--z", "body.az", "--x", "wheel.az", "--exposure", "4h", "--a8-form",
+                  "vibration-total-value")
+    same_json(r2, j2, rel=1e-12, skip=("file",))
+
+
+def test_weighting_equals_vibration_output(cli, run_csv, tmp_path):
+    path, cols = run_csv
+    out = tmp_path / "w.csv"
+    cli.run("vibration", path, "--z", "body.az", "-o", out)
+    names, rows = cli.csv(out)
+    w = roughride.weighting(cols["body.az"], 1000, "Wk")
+    assert not w.flags.owndata and type(w.base).__name__ == "PyCapsule"
+    np.testing.assert_allclose(w, rows[:, names.index("z_w")], rtol=1e-8, atol=1e-9 * np.max(np.abs(w)))
+    h = roughride.weighting_response("Wk", np.array([1.0, 8.0]))
+    assert abs(h[1]) == pytest.approx(1.0, abs=0.1)
+
+
+def test_psd_and_stats_equal_signal(cli, run_csv):
+    path, cols = run_csv
+    j = cli.json("signal", path, "psd", "--column", "body.az")
+    r = roughride.psd(cols["body.az"], fs=1000)
+    for k in ("segment", "frequency_resolution_hz", "peak_hz", "rms"):
+        assert r[k] == pytest.approx(j[k], rel=1e-12), k
+    np.testing.assert_allclose(r["psd"], j["psd"], rtol=1e-12)
+    js = cli.json("signal", path, "stats", "--column", "body.az")
+    same_json(roughride.stats(cols["body.az"]), js["stats"], rel=1e-12)
+
+
+def test_compare_equals_the_cli(cli, run_csv, tmp_path):
+    path, cols = run_csv
+    other = tmp_path / "sim.csv"
+    cli.run("simulate", "quarter-car", "--set", "cs=1400", "--road", "iso8608:C", "--length", "400", "--speed", "70",
+            "-o", other)
+    names, rows = cli.csv(other)
+    sim = np.ascontiguousarray(rows[:, names.index("body.az")])
+    j = cli.json("compare", path, other, "--column", "body.az")
+    r = roughride.compare(cols["body.az"], sim, fs=1000)
+    same_json(r, j["channels"]["body.az"], rel=1e-12, skip=("measured_column", "simulated_column"))
