@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_BUILD_TYPE ?= Release
 
-.PHONY: all deps configure build run test test-sanitize fuzz bench clean
+.PHONY: all deps configure build run test test-sanitize fuzz bench clean install
 
 all: build
 
@@ -22,6 +22,12 @@ run: build
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The Python package (docs/python.md) into the interpreter's site-packages
+# under PREFIX (default /usr/local: Debian's /usr/local/lib/python3.X/dist-packages).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 # ASan + UBSan (no recovery: any UB fails) in a separate build folder; the
 # whole test suite, CLI tests included, runs on the instrumented binaries.
