@@ -35,4 +35,6 @@ class CMakeBuild(build_ext):
         shutil.copyfile(built[0], target)
 
 
-setup(ext_modules=[Extension("roughride._core", sources=[])], cmdclass={"build_ext": CMakeBuild})
+setup(ext_modules=[Extension("roughride._core", sources=[])], cmdclass={"build_ext": CMakeBuild},
+      # setuptools' own folders inside the CMake build folder (ignored by git), not beside it.
+      options={"build": {"build_base": "build/setuptools"}, "egg_info": {"egg_base": "build"}})

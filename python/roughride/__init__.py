@@ -101,6 +101,11 @@ class SimulationResult(Mapping):
         return len(self.names)
 
     @property
+    def channels(self) -> dict[str, np.ndarray]:
+        """{name: array} of the reported channels, in model order (the arrays themselves, not copies)."""
+        return dict(self._values)
+
+    @property
     def speed_kmh(self) -> float:
         return float(self.summary["speed_kmh"])
 

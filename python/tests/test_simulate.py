@@ -46,7 +46,7 @@ def test_arrays_own_the_cpp_buffers(contract_run):
         assert type(a.base).__name__ == "PyCapsule"  # the C++ vector it took over
         assert a.flags.c_contiguous and a.flags.writeable
     # The same buffer every time (no copy on access).
-    assert r["body.az"] is r["body.az"]
+    assert r["body.az"] is r["body.az"] and r.channels["body.az"] is r["body.az"]
     assert r["body.az"].ctypes.data == r._values["body.az"].ctypes.data
 
 
