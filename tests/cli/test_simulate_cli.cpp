@@ -280,9 +280,10 @@ TEST(SimulateCli, CoastdownJsonHasTheLongitudinalBlockOfTheInterface) {
     sum += l.at("energy_j_per_kg").at(cause).get<double>();
   sum += l.at("energy_j_per_kg").at("vibration").get<double>();
   EXPECT_NEAR(sum, l.at("e_kg").get<double>(), 1e-3 * l.at("e_kg").get<double>());
-  // A mode that is not there yet, and the implicit solver, are refused with exit 2.
+  // The drive mode without its history is refused with exit 2; the implicit
+  // solver runs a coastdown (tests/solve/test_forward_implicit.cpp).
   EXPECT_EQ(run_cli("simulate quarter-car --road flat --length 50 --speed 30 --longitudinal drive").status, 2);
   EXPECT_EQ(run_cli("simulate quarter-car --road flat --length 50 --speed 30 --longitudinal coastdown --solver implicit")
                 .status,
-            2);
+            0);
 }

@@ -1,6 +1,12 @@
+#include <cvode/cvode.h>
 #include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "dopri5.hpp"
@@ -9,6 +15,116 @@
 #include "run.hpp"
 
 namespace roughride::detail {
+namespace {
+
+// CVODE (BDF, Newton with a dense difference-quotient Jacobian: the forward
+// motion's rows are not in compute_jacobian) one step at a time, with the
+// interface the forward loop uses: steps that stop on a barrier (a road
+// knot, a drive sample), dense output over the last step (CVodeGetDky).
+// Between a step's start and its barrier evaluations in the first half read
+// the slope after the start's knot, those in the second half the slope
+// before the barrier's (as the constant-speed run's side_split).
+class CvodeStepper {
+ public:
+  using Rhs = std::function<void(const double* y, double* dydt, int side)>;
+  CvodeStepper(int n, double rtol, double atol, double max_step, Rhs rhs) : n_(n), rhs_(std::move(rhs)), y_(n) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw NumericalError("cannot create a SUNDIALS context");
+    v_ = N_VNew_Serial(n, ctx_);
+    tmp_ = N_VNew_Serial(n, ctx_);
+    mem_ = CVodeCreate(CV_BDF, ctx_);
+    if (!mem_) throw NumericalError("cannot create the CVODE solver");
+    CVodeSetErrHandlerFn(mem_, [](int, const char* m, const char* f, char* msg, void* u) {
+      static_cast<CvodeStepper*>(u)->error_ = fmt::format("{} in {}: {}", m, f, msg);
+    }, this);
+    rtol_ = rtol, atol_ = atol, max_step_ = max_step;
+  }
+  ~CvodeStepper() {
+    if (mem_) CVodeFree(&mem_);
+    if (ls_) SUNLinSolFree(ls_);
+    if (a_) SUNMatDestroy(a_);
+    if (tmp_) N_VDestroy(tmp_);
+    if (v_) N_VDestroy(v_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  CvodeStepper(const CvodeStepper&) = delete;
+  CvodeStepper& operator=(const CvodeStepper&) = delete;
+
+  void start(double t0, const Eigen::VectorXd& y0, double t_end) {
+    t_ = t0, t_end_ = t_end, y_ = y0;
+    std::copy(y0.data(), y0.data() + n_, N_VGetArrayPointer(v_));
+    check(CVodeInit(mem_, &CvodeStepper::f, t0, v_), "CVodeInit");
+    check(CVodeSStolerances(mem_, rtol_, atol_), "CVodeSStolerances");
+    check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+    a_ = SUNDenseMatrix(n_, n_, ctx_);
+    ls_ = SUNLinSol_Dense(v_, a_, ctx_);
+    check(CVodeSetLinearSolver(mem_, ls_, a_), "CVodeSetLinearSolver");
+    check(CVodeSetMaxStep(mem_, max_step_), "CVodeSetMaxStep");
+    check(CVodeSetMaxNumSteps(mem_, 100000000L), "CVodeSetMaxNumSteps");
+    // As at constant speed (simulate.cpp): a jump of the right-hand side on
+    // a knot is resolved by CVODE's order reduction, which needs more than
+    // its default 7 error-test failures on one step.
+    check(CVodeSetMaxErrTestFails(mem_, 20), "CVodeSetMaxErrTestFails");
+  }
+  // One step, stopping at `barrier` if it would pass it.
+  bool step(double barrier) {
+    const double stop = std::min(barrier, t_end_);
+    if (stop != stop_) {
+      check(CVodeSetStopTime(mem_, stop), "CVodeSetStopTime");
+      stop_ = stop;
+      split_ = 0.5 * (t_ + stop);
+    }
+    sunrealtype reached = t_;
+    const int flag = CVode(mem_, t_end_, v_, &reached, CV_ONE_STEP);
+    if (flag < 0)
+      throw NumericalError(fmt::format("implicit solver (CVODE BDF) stopped at t = {:.6g} s ({}){}; --solver dopri5 "
+                                       "steps through discontinuities", t_, CVodeGetReturnFlagName(flag),
+                                       error_.empty() ? "" : ": " + error_));
+    t_ = reached;
+    std::copy(N_VGetArrayPointer(v_), N_VGetArrayPointer(v_) + n_, y_.data());
+    return true;
+  }
+  void interpolate(double t, double* out) {
+    check(CVodeGetDky(mem_, std::clamp(t, t_prev(), t_), 0, tmp_), "CVodeGetDky");
+    std::copy(N_VGetArrayPointer(tmp_), N_VGetArrayPointer(tmp_) + n_, out);
+  }
+  double t() const { return t_; }
+  const Eigen::VectorXd& y() const { return y_; }
+  long counter(int (*get)(void*, long*)) const {
+    long v = 0;
+    get(mem_, &v);
+    return v;
+  }
+
+ private:
+  static int f(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* s = static_cast<CvodeStepper*>(user);
+    s->rhs_(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), t > s->split_ ? -1 : +1);
+    return 0;
+  }
+  double t_prev() const {
+    sunrealtype h = 0;
+    CVodeGetLastStep(mem_, &h);
+    return t_ - h;
+  }
+  void check(int flag, const char* what) const {
+    if (flag < 0)
+      throw NumericalError(fmt::format("implicit solver failed ({}: {}){}", what, CVodeGetReturnFlagName(flag),
+                                       error_.empty() ? "" : ": " + error_));
+  }
+  int n_;
+  Rhs rhs_;
+  Eigen::VectorXd y_;
+  double rtol_ = 0, atol_ = 0, max_step_ = 0, t_ = 0, t_end_ = 0;
+  double stop_ = std::numeric_limits<double>::quiet_NaN(), split_ = -std::numeric_limits<double>::infinity();
+  std::string error_;
+  SUNContext ctx_ = nullptr;
+  N_Vector v_ = nullptr, tmp_ = nullptr;
+  SUNMatrix a_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  void* mem_ = nullptr;
+};
+
+}  // namespace
 
 // A run whose speed is a state (forward.hpp): coastdown, cruise or a drive
 // history, from opt.speed until the front tyre has covered the road (or
@@ -20,9 +136,6 @@ namespace roughride::detail {
 void simulate_forward(const Model& model, const RoadContact& contact, const RoadProfile* road,
                       const SimulationOptions& opt, const Eigen::VectorXd& y_static, double bound,
                       const DetailedSampleSink& sink, SimulationSummary& summary) {
-  if (opt.solver == SolverKind::implicit)
-    throw InputError("", 0, "--solver",
-                     "the implicit solver does not run a coastdown, cruise or drive yet: use dopri5 or rk4");
   if (!road && !(opt.duration > 0) && !(opt.distance > 0))
     throw InputError("", 0, "--duration", "nothing to simulate: give a road, a distance or a duration");
   detail::ForwardMotion::Cruise cruise;
@@ -102,6 +215,25 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
     integrator.interpolate(t_end, out.data());
     if (std::abs(double(k - 1) / opt.rate - t_end) > 1e-12 * std::max(1.0, t_end)) recorder.record(t_end, out.data());
   };
+  // As at constant speed, steps end on the next road knot, its time
+  // predicted from the speed and deceleration at the step's start (a point
+  // tyre's −N·slope makes v̇ jump there); a step that falls short leaves a
+  // sliver that the next step closes. ws holds the last evaluation.
+  auto next_barrier = [&](double t_now, const double* y) {
+    const double gap = next_road_knot(model, contact, 1.0, 0.0, y[distance_index]);
+    const double v = forward.speed(y), a = ws.forward_acceleration;
+    const auto arrival = [&](double ahead) {  // when the front tyre has covered `ahead` m more
+      return std::isfinite(ahead) ? t_now + 2 * ahead / (v + std::sqrt(std::max(v * v + 2 * a * ahead, 0.0)))
+                                  : std::numeric_limits<double>::infinity();
+    };
+    double knot = arrival(gap);
+    // A drive history's samples, where its slope changes, end steps too.
+    if (driven) {
+      const double ahead = forward.next_drive_sample(y);
+      knot = std::min(knot, forward.drive_by_time() ? t_now + ahead : arrival(ahead));
+    }
+    return knot;
+  };
   if (opt.solver == SolverKind::dopri5) {
     // At most a third of a road interval (at the initial speed) per step:
     // with one step per interval the forward speed, whose rate jumps at
@@ -112,23 +244,7 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
     detail::Dopri5 integrator(size, opt.rtol, opt.atol, max_step);
     integrator.start(rhs, 0.0, y0, t_max);
     advance(integrator, [&] {
-      // As at constant speed, steps end on the next road knot, its time
-      // predicted from the speed and deceleration at the step's start (a
-      // point tyre's −N·slope makes v̇ jump there). A step that falls short
-      // leaves a sliver that the next step closes.
-      const double* y = integrator.y().data();
-      const double gap = next_road_knot(model, contact, 1.0, 0.0, y[distance_index]);
-      const double v = forward.speed(y), a = ws.forward_acceleration;
-      const auto arrival = [&](double ahead) {  // when the front tyre has covered `ahead` m more
-        return std::isfinite(ahead) ? integrator.t() + 2 * ahead / (v + std::sqrt(std::max(v * v + 2 * a * ahead, 0.0)))
-                                    : std::numeric_limits<double>::infinity();
-      };
-      double knot = arrival(gap);
-      // A drive history's samples, where its slope changes, end steps too.
-      if (driven) {
-        const double ahead = forward.next_drive_sample(y);
-        knot = std::min(knot, forward.drive_by_time() ? integrator.t() + ahead : arrival(ahead));
-      }
+      const double knot = next_barrier(integrator.t(), integrator.y().data());
       ws.knot_side = -1;
       const bool ok = integrator.step(rhs, knot);
       ws.knot_side = +1;
@@ -144,6 +260,25 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
     summary.steps = std::size_t(integrator.steps());
     summary.rejected_steps = std::size_t(integrator.rejected());
     summary.rhs_evaluations = std::size_t(integrator.evaluations());
+  } else if (opt.solver == SolverKind::implicit) {
+    // The output interval or a road interval, whichever is longer, as the
+    // largest step (simulate.cpp's choice at constant speed).
+    const double max_step = opt.max_step > 0 ? opt.max_step : std::max(road_step, 1.0 / opt.rate);
+    CvodeStepper integrator(size, opt.rtol, opt.atol, max_step, [&](const double* y, double* dydt, int side) {
+      ws.knot_side = side;
+      forward.derivative(y, ws, dydt);
+    });
+    integrator.start(0.0, y0, t_max);
+    advance(integrator, [&] {
+      const double barrier = next_barrier(integrator.t(), integrator.y().data());
+      integrator.step(barrier);
+      ws.knot_side = +1;
+      forward.derivative(integrator.y().data(), ws, out.data());  // ws at the step's end, for the next barrier
+    });
+    summary.steps = std::size_t(integrator.counter(CVodeGetNumSteps));
+    summary.rejected_steps = std::size_t(integrator.counter(CVodeGetNumErrTestFails) +
+                                         integrator.counter(CVodeGetNumNonlinSolvConvFails));
+    summary.rhs_evaluations = std::size_t(integrator.counter(CVodeGetNumRhsEvals));
   } else {
     double h = opt.step;
     if (!(h > 0)) {
