@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "progress.hpp"
 #include "roughride/study/impact.hpp"
+#include "roughride/study/impact_json.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/load.hpp"
 
@@ -28,52 +29,6 @@ struct ImpactArgs {
 // "IRI" on a one-track road, "IRI left"/"IRI right" on two.
 std::string iri_label(const std::vector<std::string>& tracks, std::size_t i) {
   return tracks.size() == 1 ? "IRI" : "IRI " + tracks[i];
-}
-
-nlohmann::json fatigue_json(const ImpactReport& r, double sn_exponent) {
-  nlohmann::json tires = nlohmann::json::object(), elements = nlohmann::json::object();
-  for (const auto& f : r.fatigue)
-    (f.kind == "tire" ? tires : elements)[f.name] = {{"cycles", f.result.cycles},
-                                                     {"max_range_N", f.result.max_range},
-                                                     {"pseudo_damage", f.result.pseudo_damage},
-                                                     {"equivalent_range_N", f.result.equivalent_range},
-                                                     {"n_equivalent", f.result.n_equivalent}};
-  return {{"sn_exponent", sn_exponent}, {"tires", tires}, {"elements", elements}};
-}
-
-// Per seat axis: the channel, its weighting, unweighted and weighted r.m.s.
-nlohmann::json seat_axes_json(const ImpactFigures& f) {
-  nlohmann::json axes = nlohmann::json::object();
-  for (const auto& a : f.seat_axes)
-    axes[a.axis] = {{"channel", a.channel}, {"weighting", std::string(weighting_name(a.weighting))},
-                    {"rms", a.rms}, {"aw", a.aw}, {"vdv", a.vdv}};
-  return axes;
-}
-
-nlohmann::json impact_figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
-  nlohmann::json iri = nlohmann::json::object();
-  for (std::size_t i = 0; i < tracks.size() && i < f.iri.size(); ++i) iri[tracks[i]] = f.iri[i];
-  nlohmann::json j = {{"start_m", f.start_m},
-                      {"end_m", f.end_m},
-                      {"duration_s", f.duration_s},
-                      {"iri", iri},
-                      {"seat", {{"aw", f.aw}, {"av", f.av}, {"vdv", f.vdv}, {"a8", f.a8}, {"av_comfort", f.av_comfort},
-                                {"av_health", f.av_health}, {"a8_av", f.a8_av},
-                                {"comfort", f.comfort},
-                                {"eu_directive", {{"a8", f.a8}, {"action_exceeded", f.eu_action_exceeded},
-                                                  {"limit_exceeded", f.eu_limit_exceeded}}}}},
-                      {"safety", {{"dlc", f.dlc}, {"worst_tire", f.worst_tire}, {"lift_off_share", f.lift_off_share},
-                                  {"min_tire_load", f.min_tire_load}}},
-                      {"seat_axes", seat_axes_json(f)},
-                      {"road_damage_factor", f.road_damage_factor},
-                      {"energy_per_km_J", f.energy_per_km},
-                      {"wear", {{"dampers_j_per_km", f.dampers_per_km}, {"tires_j_per_km", f.tires_per_km},
-                                {"friction_j_per_km", f.friction_per_km}}}};
-  if (f.hri >= 0) j["hri"] = f.hri;
-  if (f.fuel_l_per_100km >= 0)
-    j["fuel"] = {{"l_per_100km", f.fuel_l_per_100km}, {"smooth_l_per_100km", f.fuel_smooth_l_per_100km},
-                 {"roughness_l_per_100km", f.fuel_roughness_l_per_100km}};
-  return j;
 }
 
 std::string eu_word(const ImpactFigures& f) {
@@ -146,16 +101,7 @@ void register_impact_verb(CLI::App& app) {
     if (bar) bar->finish();
 
     if (a->json) {
-      nlohmann::json segments = nlohmann::json::array();
-      for (const auto& f : r.segments) segments.push_back(impact_figures_json(f, r.tracks));
-      nlohmann::json tires = nlohmann::json::object();
-      for (std::size_t i = 0; i < r.tire_names.size(); ++i)
-        tires[r.tire_names[i]] = {{"dlc", r.tire_dlc[i]}, {"lift_off_share", r.tire_lift_off_share[i]},
-                                  {"road_damage_factor", r.tire_damage_factor[i]}};
-      print_json({{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", a->segment},
-                  {"exposure_s", opt.exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
-                  {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
-                  {"fatigue", fatigue_json(r, a->sn_exponent)}});
+      print_json(impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent));
       return;
     }
     std::cout << fmt::format("Road impact: {} at {:.0f} km/h over {} ({:.0f} m), exposure {:.1f} h, seat {}\n\n", r.model,

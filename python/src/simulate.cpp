@@ -13,6 +13,7 @@
 #include "roughride/error.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "roughride/study/impact.hpp"
+#include "roughride/study/impact_json.hpp"
 
 namespace roughride::python {
 
@@ -147,50 +148,6 @@ RoadArgs road_args(double length, double dx, std::uint64_t seed, int tracks, con
   return r;
 }
 
-// ---- impact (the CLI's JSON, verb_impact.cpp) ----------------------------------
-nlohmann::json fatigue_json(const ImpactReport& r, double sn_exponent) {
-  nlohmann::json tires = nlohmann::json::object(), elements = nlohmann::json::object();
-  for (const auto& f : r.fatigue)
-    (f.kind == "tire" ? tires : elements)[f.name] = {{"cycles", f.result.cycles},
-                                                     {"max_range_N", f.result.max_range},
-                                                     {"pseudo_damage", f.result.pseudo_damage},
-                                                     {"equivalent_range_N", f.result.equivalent_range},
-                                                     {"n_equivalent", f.result.n_equivalent}};
-  return {{"sn_exponent", sn_exponent}, {"tires", tires}, {"elements", elements}};
-}
-
-nlohmann::json seat_axes_json(const ImpactFigures& f) {
-  nlohmann::json axes = nlohmann::json::object();
-  for (const auto& a : f.seat_axes)
-    axes[a.axis] = {{"channel", a.channel}, {"weighting", std::string(weighting_name(a.weighting))},
-                    {"rms", a.rms}, {"aw", a.aw}, {"vdv", a.vdv}};
-  return axes;
-}
-
-nlohmann::json impact_figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
-  nlohmann::json iri = nlohmann::json::object();
-  for (std::size_t i = 0; i < tracks.size() && i < f.iri.size(); ++i) iri[tracks[i]] = f.iri[i];
-  nlohmann::json j = {{"start_m", f.start_m},
-                      {"end_m", f.end_m},
-                      {"duration_s", f.duration_s},
-                      {"iri", iri},
-                      {"seat", {{"aw", f.aw}, {"av", f.av}, {"vdv", f.vdv}, {"a8", f.a8}, {"av_comfort", f.av_comfort},
-                                {"av_health", f.av_health}, {"a8_av", f.a8_av},
-                                {"comfort", f.comfort},
-                                {"eu_directive", {{"a8", f.a8}, {"action_exceeded", f.eu_action_exceeded},
-                                                  {"limit_exceeded", f.eu_limit_exceeded}}}}},
-                      {"safety", {{"dlc", f.dlc}, {"worst_tire", f.worst_tire}, {"lift_off_share", f.lift_off_share},
-                                  {"min_tire_load", f.min_tire_load}}},
-                      {"seat_axes", seat_axes_json(f)},
-                      {"road_damage_factor", f.road_damage_factor},
-                      {"energy_per_km_J", f.energy_per_km}};
-  if (f.hri >= 0) j["hri"] = f.hri;
-  if (f.fuel_l_per_100km >= 0)
-    j["fuel"] = {{"l_per_100km", f.fuel_l_per_100km}, {"smooth_l_per_100km", f.fuel_smooth_l_per_100km},
-                 {"roughness_l_per_100km", f.fuel_roughness_l_per_100km}};
-  return j;
-}
-
 }  // namespace
 
 void register_simulate(py::module_& m) {
@@ -270,16 +227,7 @@ void register_simulate(py::module_& m) {
           py::gil_scoped_release unlocked;
           r = assess_impact(model, profile, sim, opt);
         }
-        nlohmann::json segments = nlohmann::json::array();
-        for (const auto& f : r.segments) segments.push_back(impact_figures_json(f, r.tracks));
-        nlohmann::json tires = nlohmann::json::object();
-        for (std::size_t i = 0; i < r.tire_names.size(); ++i)
-          tires[r.tire_names[i]] = {{"dlc", r.tire_dlc[i]}, {"lift_off_share", r.tire_lift_off_share[i]},
-                                    {"road_damage_factor", r.tire_damage_factor[i]}};
-        return to_python({{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", segment},
-                          {"exposure_s", opt.exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
-                          {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
-                          {"fatigue", fatigue_json(r, sn_exponent)}});
+        return to_python(impact_report_json(r, segment, opt.exposure_s, sn_exponent));
       },
       py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
       py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
