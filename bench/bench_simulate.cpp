@@ -39,5 +39,6 @@ void BM_TruckClassB(benchmark::State& state, roughride::SolverKind solver) {
 BENCHMARK_CAPTURE(BM_TruckClassB, dopri5, roughride::SolverKind::dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TruckClassB, rk4, roughride::SolverKind::rk4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TruckClassB, implicit, roughride::SolverKind::implicit)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TruckClassB, exact, roughride::SolverKind::exact)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -121,7 +121,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                                   {"lift_off_events", s.tires[i].lift_off_events}};
   nlohmann::json json = {{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
                          {"samples", s.samples}, {"channels", channels}, {"tires", tires},
-                         {"solver", solver_name(opt.solver)}, {"steps", s.steps},
+                         {"solver", s.solver}, {"steps", s.steps},
                          {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
                          {"compute_time_s", compute_s}};
   const LongitudinalSummary& l = s.longitudinal;
@@ -150,7 +150,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   if (!several) {
     text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
                         model.name, opt.speed * 3.6, road.source, l.distance, s.duration, s.samples,
-                        solver_name(opt.solver), s.steps);
+                        s.solver, s.steps);
     if (opt.longitudinal != LongitudinalMode::constant) {
       text += fmt::format("{}: {:.2f} -> {:.2f} km/h over {:.1f} m{}; E_kg {:.3f} J/kg =", longitudinal_name(l.mode),
                           l.v_initial * 3.6, l.v_final * 3.6, l.distance, l.stopped ? " (stopped)" : "", l.e_kg);
@@ -194,7 +194,8 @@ void register_simulate_verb(CLI::App& app) {
                   "Forward speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s), 0.01 to 1000 km/h")
       ->required();
   cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "dopri5 (adaptive Dormand-Prince 5(4)), rk4 (fixed step) or implicit (CVODE BDF)")
+  cmd->add_option("--solver", a->solver, "dopri5 (adaptive Dormand-Prince 5(4)), rk4 (fixed step), implicit (CVODE BDF) or exact (linear models with "
+                  "point tyres, constant speed: the exact solution between road knots; dopri5 from a tyre's lift-off on)")
       ->capture_default_str();
   cmd->add_option("--rtol", a->rtol, "Relative tolerance (dopri5, implicit)")->capture_default_str();
   cmd->add_option("--atol", a->atol, "Absolute tolerance (dopri5, implicit)")->capture_default_str();

@@ -44,7 +44,7 @@ nlohmann::json summary_json(const Model& model, const SimulationOptions& opt, co
                                   {"lift_off_events", s.tires[i].lift_off_events}};
   nlohmann::json json = {{"model", model.name}, {"speed_kmh", opt.speed * 3.6}, {"duration_s", s.duration},
                          {"samples", s.samples}, {"channels", channels}, {"tires", tires},
-                         {"solver", solver_name(opt.solver)}, {"steps", s.steps},
+                         {"solver", s.solver}, {"steps", s.steps},
                          {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
                          {"compute_time_s", compute_s}};
   const LongitudinalSummary& l = s.longitudinal;

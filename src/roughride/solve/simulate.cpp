@@ -170,6 +170,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   if (road && (road->samples() == 0 || !(road->dx > 0))) throw InputError(road->source, 0, "", "the road profile is empty");
 
   SimulationSummary summary;
+  summary.solver = solver_name(opt.solver);
   summary.channels = opt.channels;
   if (summary.channels.empty())
     for (std::size_t i = 0; i < model.channels.size(); ++i) summary.channels.push_back(int(i));
@@ -256,7 +257,6 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
     summary.rhs_evaluations += std::size_t(integrator.evaluations());
   };
 
-  summary.solver = solver_name(opt.solver);
   switch (opt.solver) {
     case SolverKind::dopri5:
       run_dopri5(0.0, y0, 1);
