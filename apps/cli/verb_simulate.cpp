@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "roughride/solve/simulate_json.hpp"
+#include "roughride/study/unevenness.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/model/model.hpp"
@@ -23,7 +24,7 @@ struct SimulateArgs {
   std::vector<std::string> sets;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
-  bool json = false;
+  bool json = false, unevenness = false;
 };
 
 std::vector<int> select_channels(const Model& m, const std::string& list) {
@@ -107,6 +108,12 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
 
   nlohmann::json json = simulation_summary_json(model, opt, s, compute_s);
   const LongitudinalSummary& l = s.longitudinal;
+  std::optional<UnevennessCost> uneven;
+  if (a.unevenness) {
+    uneven = unevenness_cost(model, road, opt, l);
+    json["longitudinal"]["unevenness"] = {{"e_kg_smooth", uneven->smooth.e_kg}, {"e_kg", uneven->e_kg},
+                                          {"share", uneven->share}, {"drive_energy_j", uneven->drive_energy}};
+  }
   std::string text;
   if (!several) {
     text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
@@ -118,6 +125,13 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
       for (const auto& [cause, value] : l.causes)
         if (value != 0) text += fmt::format(" {} {:.3f}", cause, value);
       text += fmt::format(" (residual {:.2g})\n", l.residual);
+      if (uneven)
+        text += fmt::format("unevenness: E_kg {:.3f} J/kg on the profile smoothed over 30 m, so {:.3f} J/kg ({:.2f} %) "
+                            "is the unevenness's{}\n",
+                            uneven->smooth.e_kg, uneven->e_kg, 100 * uneven->share,
+                            opt.longitudinal == LongitudinalMode::coastdown
+                                ? ""
+                                : fmt::format("; the drive's work {:+.1f} kJ", uneven->drive_energy / 1e3));
       if (opt.longitudinal == LongitudinalMode::cruise)
         text += fmt::format("drive: {:.1f} kJ, mean {:.1f} kW ({:.0f} N), speed within {:.3f} km/h; fuel {:.2f} L/100 km "
                             "at {:g} g/kWh\n",
@@ -181,6 +195,9 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->add_flag("--unevenness", a->unevenness,
+                "Forward runs: also run on the profile smoothed over 30 m (grades kept) and report the E_kg and drive "
+                "work the unevenness costs (JSON longitudinal.unevenness)");
   cmd->footer(
       "Several speeds (--speed 15,30,50) run one simulation each: one table with a km/h column, and with --json\n"
       "{\"results\": [...]} (one object per speed, as `spectral`); -o takes a single speed.");

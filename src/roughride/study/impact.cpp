@@ -1,4 +1,5 @@
 #include "roughride/study/impact.hpp"
+#include "roughride/road/smoothing.hpp"
 
 #include <fmt/format.h>
 
@@ -108,31 +109,6 @@ void check_report_finite(const ImpactReport& r) {
       throw NumericalError(fmt::format("the fatigue sums of {} '{}' are not finite", f.kind, f.name));
 }
 
-}  // namespace
-
-namespace {
-// The smoothed profile the roughness's fuel is measured against: each track
-// averaged over a centred 30 m window (prefix sums; the window shrinks at the
-// ends). It keeps the grades and the long waves a truck's speed follows and
-// removes the 1.3–30 m band the IRI measures. A moving average is written
-// here because it is three lines over prefix sums.
-constexpr double kSmoothingWindow = 30.0;  // m
-
-RoadProfile smoothed_profile(const RoadProfile& road, double window) {
-  RoadProfile out = road;
-  const std::size_t half = std::size_t(std::max(0.0, std::round(0.5 * window / road.dx)));
-  for (auto& track : out.tracks) {
-    const std::size_t n = track.size();
-    std::vector<double> prefix(n + 1, 0.0);
-    for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + track[i];
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t lo = i > half ? i - half : 0, hi = std::min(n, i + half + 1);
-      track[i] = (prefix[hi] - prefix[lo]) / double(hi - lo);
-    }
-  }
-  out.source = road.source + " (smoothed over 30 m)";
-  return out;
-}
 }  // namespace
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,
@@ -273,7 +249,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   std::vector<double> smooth_energy(nseg, 0.0);
   double smooth_total = 0;
   if (cruising) {
-    const RoadProfile smooth = smoothed_profile(road, kSmoothingWindow);
+    const RoadProfile smooth = smoothed_profile(road, kRoughnessSmoothingWindow);
     SimulationOptions so = opt;
     so.channels = {opt.channels.front()};
     simulate_detailed(model, &smooth, so, [&](double, double x, std::span<const double>, const Workspace& ws) {
