@@ -32,6 +32,7 @@
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/signal/timeseries.hpp"
+#include "roughride/solve/simulate.hpp"
 
 namespace fuzz {
 
@@ -150,6 +151,16 @@ inline void coastdown(const std::uint8_t* data, std::size_t size) {
       const roughride::CoastdownTable t = roughride::parse_coastdown_table(text, "fuzz.csv", res);
       (void)roughride::analyze_coastdown(t, res);
     });
+}
+
+// Drive histories (simulate --drive): parse, then the checks a binding's
+// arrays also get.
+inline void drive(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  expect_input_errors_only([&] {
+    const roughride::DriveHistory d = roughride::parse_drive_history(text, "fuzz.csv");
+    roughride::validate_drive_history(d);
+  });
 }
 
 // Road and PSD spec strings. Line 1: the road (or PSD) spec; line 2: a

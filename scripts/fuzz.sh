@@ -38,6 +38,7 @@ seed() {  # seed directories of a harness
     fuzz_timeseries) echo fuzz/corpus/timeseries ;;
     fuzz_specs) echo fuzz/corpus/specs ;;
     fuzz_coastdown) echo fuzz/corpus/coastdown tests/data/coastdown ;;
+    fuzz_drive) echo fuzz/corpus/drive ;;
   esac
 }
 
