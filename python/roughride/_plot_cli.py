@@ -1,0 +1,425 @@
+"""``python -m roughride.plot``: roughride's figures from the CLI's output files.
+
+The command line of :mod:`roughride.plot` (the C++ ``roughride plot`` verb
+forwards its options here unchanged). Bad input prints a message naming the
+file on stderr and returns 2, writing nothing; a missing matplotlib returns 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from typing import Optional, Sequence
+
+import numpy as np
+
+import roughride
+
+KINDS = ("time", "psd", "third-octave", "density", "frf", "speed", "segments", "profile-psd", "coherence",
+         "modes")
+SERIES_KINDS = ("time", "psd", "third-octave", "density")
+PROFILE_SUFFIXES = (".erd", ".crg", ".txt", ".dat")
+
+# Units of channels by their name's last part, for a CSV read without --model (axis labels only).
+SUFFIX_UNITS = {
+    "az": "m/s^2", "ax": "m/s^2", "ay": "m/s^2", "travel": "m", "deflection": "m", "velocity": "m/s",
+    "force": "N", "load": "N", "z": "m", "pitch": "rad", "roll": "rad", "roll_deg": "deg",
+}
+
+EPILOG = """\
+kinds and their INPUT:
+  time          a `roughride simulate -o` CSV (t,x,<channels>); --road ROAD [--length --seed] adds the road panel
+  psd           time-series CSV(s): Welch PSD of --channels (default: the accelerations)
+  third-octave  a time-series CSV: one-third-octave r.m.s. of one channel against the ISO 2631 (1978)
+                boundaries for --exposure hours (default 1,8)
+  density       time-series CSV(s): probability densities of --channels on shared bins (--bins, --range LO:HI)
+  frf           the CSV `roughride frf -o` writes (f,magnitude,phase_deg) or `frf --json` output; several overlay
+  speed         a `roughride sweep --json` file: --figures (default aw_z) against speed
+  segments      a `roughride impact --json` file: --figures (default iri,aw,dlc,road_damage_factor,
+                energy_per_km_J) per segment
+  profile-psd   a road profile (.csv, .erd, .crg, .txt/.dat) or a generator spec with --length/--seed
+  coherence     a two-track profile (--target SPEC), or the CSV `roughride road coherence -o` writes
+  modes         a model name or model file: --count mode shapes
+Without --kind the kind is inferred where the input says it (sweep/impact/frf JSON, the coherence and
+FRF CSVs, profile files, models); a time-series CSV needs --kind. Output: .png or .svg from -o's suffix.
+Exit status: 0 written, 2 bad input or options (nothing written), 1 matplotlib missing.
+"""
+
+
+class Failure(Exception):
+    """A message for stderr: exit status 2."""
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m roughride.plot",
+        description="Draw a figure of roughride results (docs/figures.md).",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s), or a model for --kind modes")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="figure to write: .png or .svg")
+    p.add_argument("--kind", choices=KINDS, help="the figure (inferred when the input says it)")
+    p.add_argument("--channels", metavar="A,B", help="channels of a time-series CSV")
+    p.add_argument("--title", help="figure title")
+    p.add_argument("--road", metavar="ROAD", help="time: the road of the run (profile file or generator spec)")
+    p.add_argument("--seed", type=int, default=1, help="seed of a generated --road / profile spec (default 1)")
+    p.add_argument("--length", type=float, default=0.0, metavar="M", help="length of a generated road, m")
+    p.add_argument("--exposure", default="1,8", metavar="H[,H2]",
+                   help="third-octave: exposure times in hours (1/60 to 24; '90min', '8h' read too)")
+    p.add_argument("--bins", type=int, default=50, help="density: number of shared bins (default 50)")
+    p.add_argument("--range", metavar="LO:HI", help="density: the bins' range")
+    p.add_argument("--target", metavar="SPEC", help="coherence: the model's coherence beside the estimate")
+    p.add_argument("--model", metavar="MODEL", help="model of a CSV's channels (their units)")
+    p.add_argument("--count", type=int, default=6, help="modes: how many (default 6)")
+    p.add_argument("--dpi", type=int, default=100, help="PNG resolution (default 100)")
+    p.add_argument("--figures", metavar="A,B", help="speed, segments: the figures or measures to draw")
+    return p
+
+
+# ----------------------------------------------------------------------------- reading
+
+def _context(path: str, e: BaseException) -> str:
+    if isinstance(e, roughride.InputError):
+        text = str(e)
+        return text if (e.file and e.file in text) else f"{path}: {text}"
+    text = str(e) if not isinstance(e, KeyError) else f"no {e.args[0]!r}"
+    return text if text.startswith(path + ":") else f"{path}: {text}"
+
+
+def read_csv(path: str) -> tuple[list[str], np.ndarray]:
+    """A CSV with a header line ('#' comments before it skipped): (names, rows × columns)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().splitlines()
+    except (OSError, UnicodeDecodeError) as e:
+        raise Failure(f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+    head = next((i for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")), None)
+    if head is None:
+        raise Failure(f"{path}: empty file (no header line)")
+    names = [s.strip() for s in lines[head].split(",")]
+    if any(not n for n in names) or len(set(names)) != len(names):
+        raise Failure(f"{path}:{head + 1}: bad header {lines[head]!r} (comma-separated unique column names)")
+    try:
+        float(names[0])
+        raise Failure(f"{path}:{head + 1}: no header line (the first line holds numbers)")
+    except ValueError:
+        pass
+    try:
+        data = np.loadtxt(path, delimiter=",", comments="#", skiprows=head + 1, ndmin=2, encoding="utf-8")
+    except ValueError:
+        data = None
+    if data is None or data.shape[1] != len(names):
+        for i in range(head + 1, len(lines)):      # find the bad line for the message
+            ln = lines[i].split("#", 1)[0].strip()
+            if not ln:
+                continue
+            cells = ln.split(",")
+            if len(cells) != len(names):
+                raise Failure(f"{path}:{i + 1}: {len(cells)} fields, the header has {len(names)}")
+            for name, c in zip(names, cells):
+                try:
+                    float(c)
+                except ValueError:
+                    raise Failure(f"{path}:{i + 1}: field {name}: not a number: {c.strip()!r}") from None
+        raise Failure(f"{path}: malformed CSV")
+    if data.shape[0] == 0:
+        raise Failure(f"{path}: no data rows")
+    return names, data
+
+
+def _read_json(path: str):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except OSError as e:
+        raise Failure(f"{path}: cannot read: {e.strerror or e}") from None
+    except (ValueError, UnicodeDecodeError) as e:
+        where = f":{e.lineno}" if isinstance(e, json.JSONDecodeError) else ""
+        raise Failure(f"{path}{where}: not JSON: {getattr(e, 'msg', e)}") from None
+
+
+def _is_json(path: str) -> bool:
+    if path.lower().endswith(".json"):
+        return True
+    try:
+        with open(path, "rb") as f:
+            return f.read(64).lstrip()[:1] in (b"{", b"[")
+    except OSError:
+        return False
+
+
+def _header(path: str) -> list[str]:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            for ln in f:
+                if ln.strip() and not ln.lstrip().startswith("#"):
+                    return [s.strip() for s in ln.split(",")]
+    except OSError as e:
+        raise Failure(f"{path}: cannot read: {e.strerror or e}") from None
+    return []
+
+
+def infer_kind(path: str) -> str:
+    """The figure an input file implies; Failure naming the candidates otherwise."""
+    if not os.path.exists(path):
+        if path in roughride.models():
+            return "modes"
+        if ":" in path:
+            return "profile-psd"
+        raise Failure(f"{path}: no such file")
+    low = path.lower()
+    if low.endswith((".yaml", ".yml")):
+        return "modes"
+    if _is_json(path):
+        d = _read_json(path)
+        if isinstance(d, dict):
+            if "results" in d:
+                return "speed"
+            if "segments" in d:
+                return "segments"
+            if "magnitude" in d and "frequency_hz" in d:
+                return "frf"
+            if "n" in d and "coherence" in d:
+                return "coherence"
+        raise Failure(f"{path}: a JSON file of no known kind: say --kind speed, segments or frf")
+    if low.endswith(PROFILE_SUFFIXES):
+        return "profile-psd"
+    names = _header(path)
+    if names[:2] == ["n", "coherence"]:
+        return "coherence"
+    if names[:3] == ["f", "magnitude", "phase_deg"]:
+        return "frf"
+    if names[:1] == ["x"] and names[1:] in (["z"], ["left", "right"]):
+        return "profile-psd"
+    if names[:1] == ["t"]:
+        raise Failure(f"{path}: a time series fits --kind {', '.join(SERIES_KINDS)}: say which")
+    raise Failure(f"{path}: cannot tell the figure from the file: say --kind "
+                  f"({', '.join(KINDS)})")
+
+
+class _Series:
+    """A time-series CSV (t[,x],<channels>)."""
+
+    def __init__(self, path: str, units: dict):
+        self.path = path
+        names, data = read_csv(path)
+        if names[0] != "t":
+            raise Failure(f"{path}:1: the first column is {names[0]!r}, not t (a time series: t,x,<channels>)")
+        self.columns = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)}
+        self.channels = [n for n in names if n not in ("t", "x")]
+        if not self.channels:
+            raise Failure(f"{path}:1: no channel columns beside t and x")
+        self.units = {c: units.get(c, SUFFIX_UNITS.get(c.rsplit(".", 1)[-1], "")) for c in self.channels}
+        try:
+            from .plot import _fs_of
+            self.fs = _fs_of(self.columns["t"])
+        except ValueError as e:
+            raise Failure(f"{path}: {e}") from None
+
+    def pick(self, wanted: list[str], default_acc: bool) -> list[str]:
+        for c in wanted:
+            if c not in self.columns or c in ("t", "x"):
+                raise Failure(f"{self.path}: no channel {c!r} (channels: {', '.join(self.channels)})")
+        if wanted:
+            return wanted
+        if default_acc:
+            acc = [c for c in self.channels if self.units.get(c) == "m/s^2"]
+            return acc or self.channels
+        return self.channels
+
+    def mapping(self, channels: list[str]) -> dict:
+        m = {"t": self.columns["t"]}
+        if "x" in self.columns:
+            m["x"] = self.columns["x"]
+        m.update({c: self.columns[c] for c in channels})
+        m["units"] = {c: self.units[c] for c in channels}
+        return m
+
+
+def _hours(text: str) -> list[float]:
+    out = []
+    for part in (s.strip() for s in text.split(",") if s.strip()):
+        try:
+            if part.endswith("min"):
+                out.append(float(part[:-3]) / 60)
+            elif part.endswith("h"):
+                out.append(float(part[:-1]))
+            elif part.endswith("s"):
+                out.append(float(part[:-1]) / 3600)
+            else:
+                out.append(float(part))
+        except ValueError:
+            raise Failure(f"--exposure: not a time in hours: {part!r}") from None
+    if not out:
+        raise Failure("--exposure: no exposure time")
+    return out
+
+
+def _range(text: Optional[str]):
+    if not text:
+        return None
+    try:
+        lo, hi = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise Failure(f"--range: {text!r} is not LO:HI") from None
+    if not hi > lo:
+        raise Failure(f"--range: {text!r}: HI must exceed LO")
+    return lo, hi
+
+
+def _units(args) -> dict:
+    if not args.model:
+        return {}
+    try:
+        return dict(roughride.load_model(args.model).channel_units)
+    except roughride.InputError as e:
+        raise Failure(_context(args.model, e)) from None
+
+
+def _load_profile(path: str, args) -> "roughride.Road":
+    if os.path.exists(path):
+        return roughride.read_profile(path)
+    kw = {"seed": args.seed}
+    if args.length:
+        kw["length"] = args.length
+    return roughride.load_road(path, **kw)
+
+
+# ----------------------------------------------------------------------------- figures
+
+def _figure(kind: str, args):
+    import roughride.plot as rp
+
+    inputs = list(args.inputs)
+    wanted = [c for c in (args.channels or "").split(",") if c]
+    figures = [c for c in (args.figures or "").split(",") if c]
+    title = args.title
+    current = inputs[0]
+    try:
+        if kind in SERIES_KINDS:
+            units = _units(args)
+            series = [_Series(p, units) for p in inputs]
+            if kind == "time":
+                if len(series) != 1:
+                    raise Failure("--kind time takes one CSV")
+                s = series[0]
+                road = None
+                if args.road:
+                    current = args.road
+                    road = _load_profile(args.road, args)
+                    current = s.path
+                return rp.time_history(s.mapping(s.pick(wanted, False)), None, road, title=title)
+            if kind == "third-octave":
+                if len(series) != 1:
+                    raise Failure("--kind third-octave takes one CSV")
+                s = series[0]
+                chans = s.pick(wanted, True)
+                if wanted and len(wanted) != 1:
+                    raise Failure("--kind third-octave draws one channel: give one in --channels")
+                c = chans[0]
+                return rp.third_octave(s.columns[c], c, fs=s.fs, exposures=_hours(args.exposure), title=title)
+            signals, rates, sunits = {}, {}, {}
+            for s in series:
+                current = s.path
+                for c in s.pick(wanted, kind == "psd"):
+                    label = c if len(series) == 1 else f"{os.path.basename(s.path)}: {c}"
+                    signals[label], rates[label], sunits[label] = s.columns[c], s.fs, s.units[c]
+            if kind == "psd":
+                return rp.acceleration_psd(signals, fs=rates, units=sunits, title=title)
+            us = set(sunits.values())
+            chans = {label.rsplit(": ", 1)[-1] for label in signals}
+            name = chans.pop() if len(chans) == 1 else "value"
+            xlabel = f"{name} ({rp.unit_text(us.pop())})" if len(us) == 1 else name
+            return rp.densities(signals, bins=args.bins, range=_range(args.range), xlabel=xlabel, title=title)
+        if kind == "frf":
+            data = []
+            for p in inputs:
+                current = p
+                if _is_json(p):
+                    d = _read_json(p)
+                    if not isinstance(d, dict) or not {"frequency_hz", "magnitude", "phase_deg"} <= set(d):
+                        raise Failure(f"{p}: not `roughride frf --json` output (frequency_hz, magnitude, phase_deg)")
+                else:
+                    names, rows = read_csv(p)
+                    if names[:3] != ["f", "magnitude", "phase_deg"]:
+                        raise Failure(f"{p}:1: header {','.join(names)}: expected f,magnitude,phase_deg")
+                    d = {"frequency_hz": rows[:, 0], "magnitude": rows[:, 1], "phase_deg": rows[:, 2],
+                         "channel": os.path.splitext(os.path.basename(p))[0]}
+                data.append(d)
+            return rp.frf(data, title=title)
+        if kind in ("speed", "segments"):
+            if len(inputs) != 1:
+                raise Failure(f"--kind {kind} takes one JSON file")
+            d = _read_json(inputs[0])
+            key = "results" if kind == "speed" else "segments"
+            if not isinstance(d, dict) or key not in d:
+                raise Failure(f"{inputs[0]}: no {key!r}: not `roughride {'sweep' if kind == 'speed' else 'impact'}"
+                              f" --json` output")
+            if kind == "speed":
+                return rp.rms_vs_speed(d, figures or ("aw_z",), title=title)
+            return rp.impact_segments(d, figures or ("iri", "aw", "dlc", "road_damage_factor", "energy_per_km_J"),
+                                      title=title)
+        if kind == "profile-psd":
+            road = _load_profile(inputs[0], args)
+            return rp.profile_psd(road, track=wanted or None, title=title)
+        if kind == "coherence":
+            p = inputs[0]
+            if os.path.exists(p) and not p.lower().endswith(PROFILE_SUFFIXES) and _header(p)[:2] == ["n", "coherence"]:
+                names, rows = read_csv(p)
+                d = {"n": rows[:, 0], "coherence": rows[:, 1],
+                     "target": rows[:, names.index("target")] if "target" in names else None}
+                return rp.coherence(d, args.target, title=title)
+            road = _load_profile(p, args)
+            if len(road.track_names) != 2:
+                raise Failure(f"{p}: coherence needs a two-track profile (x,left,right); it has "
+                              f"{', '.join(road.track_names)}")
+            return rp.coherence(road, args.target, title=title)
+        if kind == "modes":
+            model = roughride.load_model(inputs[0])
+            if not hasattr(model, "sketch"):
+                raise Failure("--kind modes needs a roughride whose Model has .sketch (rebuild the package)")
+            return rp.mode_shapes(model, count=args.count, title=title)
+    except Failure:
+        raise
+    except (roughride.InputError, ValueError, KeyError, TypeError, IndexError, OSError) as e:
+        raise Failure(_context(current, e)) from None
+    raise Failure(f"unknown kind {kind!r}")
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:          # --help (0) or a usage error (2)
+        return int(e.code or 0)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        print("roughride plot: matplotlib is missing: apt-get install python3-matplotlib", file=sys.stderr)
+        return 1
+    import roughride.plot as rp
+    try:
+        suffix = os.path.splitext(args.output)[1].lower()
+        if suffix not in (".png", ".svg"):
+            raise Failure(f"{args.output}: unknown figure format {suffix or '(no suffix)'}: use .png or .svg")
+        if args.kind:
+            kind = args.kind
+        else:
+            kinds = {infer_kind(p) for p in args.inputs}
+            if len(kinds) != 1:
+                raise Failure(f"the inputs imply different figures ({', '.join(sorted(kinds))}): say --kind")
+            kind = kinds.pop()
+        fig = _figure(kind, args)
+        rp.save(fig, args.output, dpi=args.dpi)
+    except Failure as e:
+        print(f"roughride plot: {e}", file=sys.stderr)
+        return 2
+    except ImportError as e:
+        print(f"roughride plot: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"roughride plot: {args.output}: cannot write: {e.strerror or e}", file=sys.stderr)
+        return 2
+    print(f"roughride plot: wrote {args.output}", file=sys.stderr)
+    return 0
