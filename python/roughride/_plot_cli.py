@@ -324,6 +324,10 @@ def _figure(kind: str, args):
                 current = s.path
                 for c in s.pick(wanted, kind == "psd"):
                     label = c if len(series) == 1 else f"{os.path.basename(s.path)}: {c}"
+                    k = 2
+                    while label in signals:          # the same file twice
+                        label = f"{os.path.basename(s.path)} ({k}): {c}"
+                        k += 1
                     signals[label], rates[label], sunits[label] = s.columns[c], s.fs, s.units[c]
             if kind == "psd":
                 return rp.acceleration_psd(signals, fs=rates, units=sunits, title=title)
@@ -389,6 +393,11 @@ def _figure(kind: str, args):
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = _parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    for i in range(len(argv) - 1):      # --range -3:3: a negative bound is a value, not an option
+        if argv[i] == "--range" and argv[i + 1][:1] == "-":
+            argv[i:i + 2] = [f"--range={argv[i + 1]}", ""]
+    argv = [a for a in argv if a != ""]
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:          # --help (0) or a usage error (2)

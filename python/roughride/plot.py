@@ -161,6 +161,9 @@ class _Run:
             self.names = list(result.names)
             self.units = dict(result.units)
             self.values = result.channels
+            sm = result.summary
+            # the rate the run was sampled at, exactly: samples over its duration
+            self.rate = (sm["samples"] - 1) / sm["duration_s"] if sm.get("duration_s") else None
         elif isinstance(result, Mapping):
             if "t" not in result:
                 raise ValueError("the run has no 't' (time) column")
@@ -169,6 +172,7 @@ class _Run:
             self.units = dict(result.get("units") or {})
             self.names = [k for k in result if k not in ("t", "x", "units")]
             self.values = {k: np.asarray(result[k], dtype=float) for k in self.names}
+            self.rate = None
         else:
             raise TypeError(f"expected a SimulationResult or a mapping of arrays, not {type(result).__name__}")
 
@@ -316,7 +320,7 @@ def _psd_curves(data, channels, fs, units=None) -> list[tuple[str, np.ndarray, n
         return [("PSD", np.asarray(data["frequency_hz"]), np.asarray(data["psd"]), (units or {}).get("PSD", ""))]
     if isinstance(data, roughride.SimulationResult) or (isinstance(data, Mapping) and "t" in data):
         run = _Run(data)
-        rate = _fs_of(run.t)
+        rate = run.rate or _fs_of(run.t)
         names = run.pick(channels) if channels else run.acceleration_channels()
         for c in names:
             p = roughride.psd(np.ascontiguousarray(run.values[c], dtype=float), rate)
@@ -674,7 +678,8 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
     nrows = math.ceil(len(chosen) / ncols)
     panel_h = max(1.2, min(2.4, WIDTH / ncols * (height + 2 * amp + abs(ground)) / (length + 2 * amp) + 0.7))
     fig = _new_figure(min(0.6 + panel_h * nrows, 9.8))
-    axs = _axes(fig, nrows, ncols, sharex=True, sharey=True)
+    axs = _axes(fig, nrows, ncols)
+    xs_all, zs_all = [x, np.array([x.min(), x.max()])], [z, np.array([ground])]
     for k, ax in enumerate(axs.flat):
         if k >= len(chosen):
             ax.set_visible(False)
@@ -685,6 +690,8 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
         peak = float(np.max(np.abs(np.concatenate([dz, dxl])))) or 1.0
         s = amp / peak
         xd, zd = x + s * dxl, z + s * dz
+        xs_all.append(xd)
+        zs_all.append(zd)
         ax.axhline(ground, color="0.4", lw=0.8)
         for b in sorted(set(body.tolist()) - {-1}):
             idx = np.where(body == b)[0]
@@ -698,6 +705,12 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
             ax.plot(xd[i], zd[i], "o", mfc="none", mec="k", ms=6, gid=f"tyre:{names[i][5:]}")
         ax.set_title(f"mode {m.index}: {m.undamped_hz:.2f} Hz, ζ = {m.damping_ratio:.2f}, {m.dominant}",
                      fontsize=FONT)
+    # the same limits in every panel, equal scales on x and z
+    xa, za = np.concatenate(xs_all), np.concatenate(zs_all)
+    pad = 0.05 * max(np.ptp(xa), np.ptp(za))
+    for ax in axs.flat:
+        ax.set_xlim(xa.min() - pad, xa.max() + pad)
+        ax.set_ylim(za.min() - pad, za.max() + pad)
         ax.set_aspect("equal", adjustable="datalim")
     for ax in axs[-1, :]:
         ax.set_xlabel("x (m)", fontsize=FONT)
