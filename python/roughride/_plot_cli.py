@@ -31,9 +31,10 @@ SUFFIX_UNITS = {
 EPILOG = """\
 kinds and their INPUT:
   time          a `roughride simulate -o` CSV (t,x,<channels>); --road ROAD [--length --seed] adds the road panel
-  psd           time-series CSV(s): Welch PSD of --channels (default: the accelerations)
-  third-octave  a time-series CSV: one-third-octave r.m.s. of one channel against the ISO 2631 (1978)
-                boundaries for --exposure hours (default 1,8)
+  psd           time-series CSV(s): Welch PSD of --channels (default: the accelerations); or the PSD CSV
+                `roughride spectral -o` writes (f, CHANNEL[@RUN]...)
+  third-octave  a time-series CSV or a `spectral -o` PSD CSV: one-third-octave r.m.s. of one channel against
+                the ISO 2631 (1978) boundaries for --exposure hours (default 1,8)
   density       time-series CSV(s): probability densities of --channels on shared bins (--bins, --range LO:HI)
   frf           the CSV `roughride frf -o` writes (f,magnitude,phase_deg) or `frf --json` output; several overlay
   speed         a `roughride sweep --json` file: --figures (default aw_z) against speed
@@ -192,6 +193,8 @@ def infer_kind(path: str) -> str:
         return "frf"
     if names[:1] == ["x"] and names[1:] in (["z"], ["left", "right"]):
         return "profile-psd"
+    if names[:1] == ["f"]:
+        raise Failure(f"{path}: a PSD CSV fits --kind psd or third-octave: say which")
     if names[:1] == ["t"]:
         raise Failure(f"{path}: a time series fits --kind {', '.join(SERIES_KINDS)}: say which")
     raise Failure(f"{path}: cannot tell the figure from the file: say --kind "
@@ -288,6 +291,36 @@ def _load_profile(path: str, args) -> "roughride.Road":
 
 # ----------------------------------------------------------------------------- figures
 
+def _spectral_csv(kind: str, inputs: list, wanted: list, args):
+    """The PSD CSV `roughride spectral -o` writes: f, then CHANNEL or CHANNEL@RUN columns (unit²/Hz)."""
+    import roughride.plot as rp
+
+    if len(inputs) != 1:
+        raise Failure(f"--kind {kind} takes one PSD CSV")
+    path = inputs[0]
+    names, rows = read_csv(path)
+    units = _units(args)
+    chans = {}
+    for i, col in enumerate(names[1:], start=1):
+        base = col.split("@", 1)[0]
+        chans[col] = {"psd": np.ascontiguousarray(rows[:, i]),
+                      "unit": units.get(base, SUFFIX_UNITS.get(base.rsplit(".", 1)[-1], ""))}
+    spectrum = {"frequency_hz": np.ascontiguousarray(rows[:, 0]), "channels": chans}
+    chosen = []
+    for w in wanted:
+        match = [c for c in chans if c == w or c.split("@", 1)[0] == w]
+        if not match:
+            raise Failure(f"{path}: no channel {w!r} (columns: {', '.join(chans)})")
+        chosen += match
+    if kind == "psd":
+        return rp.acceleration_psd(spectrum, chosen or None, title=args.title)
+    if not chosen:
+        chosen = [c for c in chans if chans[c]["unit"] == "m/s^2"][:1] or list(chans)[:1]
+    if len(chosen) != 1:
+        raise Failure(f"{path}: --kind third-octave draws one column: choose one of {', '.join(chosen)}")
+    return rp.third_octave(spectrum, chosen[0], exposures=_hours(args.exposure), title=args.title)
+
+
 def _figure(kind: str, args):
     import roughride.plot as rp
 
@@ -297,6 +330,8 @@ def _figure(kind: str, args):
     title = args.title
     current = inputs[0]
     try:
+        if kind in ("psd", "third-octave") and _header(inputs[0])[:1] == ["f"]:
+            return _spectral_csv(kind, inputs, wanted, args)
         if kind in SERIES_KINDS:
             units = _units(args)
             series = [_Series(p, units) for p in inputs]

@@ -588,9 +588,12 @@ def impact_segments(report: Mapping, measures=("iri", "aw", "dlc", "road_damage_
         series = ({k: [v[k] for v in values] for k in values[0]} if isinstance(values[0], Mapping)
                   else {None: values})
         totals = total if isinstance(total, Mapping) else {None: total}
+        several = len(series) > 1
+        drawn = []
         for i, (track, vals) in enumerate(series.items()):
             y = np.array([np.nan if v is None else float(v) for v in vals])
-            label = track if track is not None else None
+            drawn.append(y)
+            label = track if several else None
             gid = f"segments:{name}" + (f":{track}" if track else "")
             if contiguous:
                 ax.stairs(y, np.append(starts, ends[-1]), color=f"C{i}", lw=1.1, label=label, gid=gid,
@@ -599,8 +602,15 @@ def impact_segments(report: Mapping, measures=("iri", "aw", "dlc", "road_damage_
                 ax.hlines(y, starts, ends, color=f"C{i}", lw=1.1, label=label, gid=gid)
             t = totals.get(track) if totals else None
             if t is not None:
+                drawn.append(np.array([float(t)]))
                 ax.axhline(float(t), ls="--", lw=0.9, color=f"C{i}", gid=f"total:{name}" + (f":{track}" if track else ""),
-                           label=f"whole road{' ' + track if track else ''}")
+                           label=f"whole road{' ' + track if several else ''}")
+        allv = np.concatenate(drawn)
+        allv = allv[np.isfinite(allv)]
+        if allv.size:
+            lo, hi = float(allv.min()), float(allv.max())
+            pad = 0.12 * (hi - lo) if hi > lo else 0.05 * abs(hi) or 0.05
+            ax.set_ylim(lo - pad, hi + 1.8 * pad)
         ax.set_ylabel(_label(FIGURE_NAMES.get(name, name), FIGURE_UNITS.get(name.split(".")[-1])), fontsize=FONT)
         _legend(ax, loc="upper right", ncols=3)
     axs[-1].set_xlabel("distance (km)" if km else "distance (m)", fontsize=FONT)

@@ -92,6 +92,8 @@ def files(tmp_path_factory, cli):
     cli.run("simulate", "quarter-car", "--road", d / "road.csv", "--length", 120, "--speed", 60, "-o", d / "run.csv")
     cli.run("road", "coherence", d / "two.csv", "--target", "paper-fit", "-o", d / "coh.csv")
     cli.run("frf", "quarter-car", "--input", "tire", "--channel", "body.az", "--points", 200, "-o", d / "frf.csv")
+    cli.run("spectral", "truck-trailer-9dof", "--road-psd", "powerlaw:class=B", "--speed", "40,70", "--points", 200,
+            "-o", d / "spec.csv")
     (d / "impact.json").write_text(cli.run("impact", "quarter-car", "--road", "iso8608:C", "--length", 400,
                                            "--speed", 60, "--segment", 100, "--json").stdout)
     (d / "sweep.json").write_text(cli.run("sweep", "quarter-car", "--road", "iso8608:C", "--length", 200,
@@ -423,6 +425,7 @@ def test_cli_writes_figures_from_cli_outputs(files, tmp_path, capsys):
         ([f"{f}/coh.csv"], "coh.png"),                                          # inferred: coherence
         ([f"{f}/frf.csv"], "frf.png"),                                          # inferred: frf
         ([f"{f}/two.csv", "--title", "two tracks"], "profile.png"),            # inferred: profile-psd
+        (["--kind", "psd", f"{f}/spec.csv", "--channels", "seat.az"], "spec.png"),  # spectral -o: f,CH@RUN
     ]
     if HAS_BANDS:
         cases.append((["--kind", "third-octave", f"{f}/run.csv", "--exposure", "1,8h"], "third.png"))
@@ -436,6 +439,26 @@ def test_cli_writes_figures_from_cli_outputs(files, tmp_path, capsys):
         assert target.stat().st_size > 5000, out
     err = capsys.readouterr().err
     assert "wrote" in err
+
+
+def test_cli_psd_of_the_spectral_csv(files, cli, tmp_path, monkeypatch):
+    seen = {}
+    real = rp.acceleration_psd
+
+    def spy(data, channels=None, **kw):
+        fig = real(data, channels, **kw)
+        seen["fig"] = fig
+        return fig
+
+    monkeypatch.setattr(rp, "acceleration_psd", spy)
+    assert rp.main(["--kind", "psd", str(files / "spec.csv"), "--channels", "seat.az",
+                    "-o", str(tmp_path / "s.png")]) == 0
+    names, rows = cli.csv(files / "spec.csv")
+    for run in ("40kmh", "70kmh"):
+        f, p = line(seen["fig"], f"psd:seat.az@{run}")
+        np.testing.assert_array_equal(f, rows[:, 0])
+        np.testing.assert_array_equal(p, rows[:, names.index(f"seat.az@{run}")])
+    assert "(m/s²)²/Hz" in seen["fig"].axes[0].get_ylabel()
 
 
 def test_cli_time_panel_uses_the_model_units(files, tmp_path, monkeypatch):
