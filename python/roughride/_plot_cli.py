@@ -36,7 +36,8 @@ kinds and their INPUT:
   third-octave  a time-series CSV or a `spectral -o` PSD CSV: one-third-octave r.m.s. of one channel against
                 the ISO 2631 (1978) boundaries for --exposure hours (default 1,8)
   density       time-series CSV(s): probability densities of --channels on shared bins (--bins, --range LO:HI)
-  frf           the CSV `roughride frf -o` writes (f,magnitude,phase_deg) or `frf --json` output; several overlay
+  frf           the CSV `roughride frf -o` writes (f,magnitude,phase_deg; --model M --channels C for the
+                unit) or `frf --json` output; several overlay
   speed         a `roughride sweep --json` file: --figures (default aw_z) against speed
   segments      a `roughride impact --json` file: --figures (default iri,aw,dlc,road_damage_factor,
                 energy_per_km_J) per segment
@@ -385,6 +386,11 @@ def _figure(kind: str, args):
                         raise Failure(f"{p}:1: header {','.join(names)}: expected f,magnitude,phase_deg")
                     d = {"frequency_hz": rows[:, 0], "magnitude": rows[:, 1], "phase_deg": rows[:, 2],
                          "channel": os.path.splitext(os.path.basename(p))[0]}
+                    units = _units(args)      # --model with the one channel of --channels: its unit per metre
+                    if len(wanted) == 1 and wanted[0] in units:
+                        d["unit"] = f"{units[wanted[0]]}/m"
+                    elif len(wanted) == 1 and args.model:
+                        raise Failure(f"{args.model}: no channel {wanted[0]!r}")
                 data.append(d)
             return rp.frf(data, title=title)
         if kind in ("speed", "segments"):
