@@ -94,7 +94,7 @@ def main(names):
     for name in names or FIGURES:
         try:
             fig = FIGURES[name]()
-        except AttributeError as e:          # a binding this build lacks
+        except (AttributeError, NotImplementedError) as e:   # a binding this build lacks
             print(f"skipped {name}: {e}", file=sys.stderr)
             continue
         path = os.path.join(HERE, f"{name}.png")

@@ -422,8 +422,6 @@ def _figure(kind: str, args):
             return rp.coherence(road, args.target, title=title)
         if kind == "modes":
             model = roughride.load_model(inputs[0])
-            if not hasattr(model, "sketch"):
-                raise Failure("--kind modes needs a roughride whose Model has .sketch (rebuild the package)")
             return rp.mode_shapes(model, count=args.count, title=title)
     except Failure:
         raise
@@ -444,7 +442,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except SystemExit as e:          # --help (0) or a usage error (2)
         return int(e.code or 0)
     try:
-        import matplotlib  # noqa: F401
+        import matplotlib
+        matplotlib.use("Agg")
     except ImportError:
         print("roughride plot: matplotlib is missing: apt-get install python3-matplotlib", file=sys.stderr)
         return 1
@@ -465,7 +464,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except Failure as e:
         print(f"roughride plot: {e}", file=sys.stderr)
         return 2
-    except ImportError as e:
+    except (ImportError, NotImplementedError) as e:
         print(f"roughride plot: {e}", file=sys.stderr)
         return 1
     except OSError as e:

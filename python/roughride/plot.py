@@ -136,6 +136,14 @@ def _as_list(x) -> list:
     return list(x)
 
 
+def _lib(name: str):
+    """roughride.NAME, or NotImplementedError when this build of the package predates it."""
+    f = getattr(roughride, name, None)
+    if f is None:
+        raise NotImplementedError(f"roughride.{name} is missing from this roughride build (rebuild the package)")
+    return f
+
+
 def _road(road) -> "roughride.Road":
     if isinstance(road, roughride.Road):
         return road
@@ -398,7 +406,7 @@ def third_octave(data, channel=None, *, fs=None, exposures=(1, 8),
     channel by default), a SimulationResult (channel default: the first
     acceleration), or a signal array with `fs`."""
     label, f, p, unit = _one_psd(data, channel, fs)
-    bands = roughride.third_octave(f, p)
+    bands = _lib("third_octave")(f, p)
     fig = _new_figure(4.3)
     ax = _axes(fig)[0, 0]
     lower, upper, rms = (np.asarray(bands[k], dtype=float) for k in ("lower_hz", "upper_hz", "rms"))
@@ -407,7 +415,7 @@ def third_octave(data, channel=None, *, fs=None, exposures=(1, 8),
     colours = {e: f"C{i + 1}" for i, e in enumerate(exposures)}
     for kind in kinds:
         for e in exposures:
-            b = roughride.iso2631_1978(exposure_h=float(e), kind=kind)
+            b = _lib("iso2631_1978")(exposure_h=float(e), kind=kind)
             ax.loglog(np.asarray(b["nominal_hz"]), np.asarray(b["rms"]), KIND_STYLES.get(kind, "-"), lw=1.0,
                       color=colours[e], gid=f"iso2631_1978:{kind}:{e:g}",
                       label=f"{KIND_NAMES.get(kind, kind)}, {e:g} h")
@@ -627,7 +635,7 @@ def coherence(data, target=None, *, title: Optional[str] = None):
     Road (computed by ``roughride.track_coherence(road, target=target)``);
     the model's target coherence dashed when present."""
     if isinstance(data, (roughride.Road, str, os.PathLike)):
-        data = roughride.track_coherence(_road(data), target=target)
+        data = _lib("track_coherence")(_road(data), target=target)
     n = np.asarray(data["n"], dtype=float)
     g = np.asarray(data["coherence"], dtype=float)
     keep = n > 0
@@ -657,6 +665,8 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
     shape``, ``sketch["longitudinal"] @ shape`` from ``model.sketch``),
     largest displacement `scale` m (default 8 % of the vehicle's length),
     tyres as marks at their wheel points with a line to the ground."""
+    if not hasattr(model, "sketch"):
+        raise NotImplementedError("Model.sketch is missing from this roughride build (rebuild the package)")
     sketch = model.sketch
     all_modes = None
     if modes is None:
