@@ -18,9 +18,8 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from collections.abc import Mapping
-from typing import Any, Iterable, Optional, Sequence, Union
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
@@ -31,169 +30,11 @@ __all__ = [
     "rms_vs_speed", "impact_segments", "coherence", "mode_shapes", "save", "main",
 ]
 
-WIDTH = 6.5            # in: A4 text width
-FONT = 9               # pt: axis labels, legends
-TICK = 8               # pt: tick labels
-TITLE = 10             # pt
-
-MATPLOTLIB_MISSING = "roughride.plot needs matplotlib: apt-get install python3-matplotlib"
-
-_UMASK = os.umask(0o022)   # read once at import: files are written with the usual permissions
-os.umask(_UMASK)
-
-# ISO 8608 road classes: the class bounds of Gd(n0) in m³ at n0 = 0.1 cycles/m,
-# waviness w = 2, from /work/shared/spec/roads.md §1 (the standard's table; the
-# same one the library classifies with). None: the class is open on that side.
-ISO8608_N0 = 0.1
-ISO8608_W = 2.0
-ISO8608_CLASSES = [
-    ("A", None, 32e-6), ("B", 32e-6, 128e-6), ("C", 128e-6, 512e-6), ("D", 512e-6, 2048e-6),
-    ("E", 2048e-6, 8192e-6), ("F", 8192e-6, 32768e-6), ("G", 32768e-6, 131072e-6),
-    ("H", 131072e-6, None),
-]
-
-# Units of the headline figures of `sweep` and of the `impact` measures (labels only).
-FIGURE_UNITS = {
-    "aw": "m/s^2", "aw_z": "m/s^2", "aw_x": "m/s^2", "aw_y": "m/s^2", "a8": "m/s^2", "a8_av": "m/s^2",
-    "av": "m/s^2", "av_health": "m/s^2", "av_comfort": "m/s^2", "vdv": "m/s^1.75", "dlc": "-",
-    "lift_off_share": "-", "min_tire_load": "N", "min_tire_load_N": "N", "road_damage_factor": "-",
-    "energy_per_km_J": "J/km", "iri": "m/km", "iri_z": "m/km", "iri_left": "m/km", "iri_right": "m/km",
-    "duration_s": "s", "rms": "m/s^2",
-}
-FIGURE_NAMES = {
-    "aw": "a_w", "aw_z": "a_w,z", "aw_x": "a_w,x", "aw_y": "a_w,y", "a8": "A(8)", "a8_av": "A(8) from a_v",
-    "av": "a_v", "av_health": "a_v (health)", "av_comfort": "a_v (comfort)", "vdv": "VDV", "dlc": "DLC",
-    "lift_off_share": "lift-off share", "min_tire_load": "min. tyre load", "min_tire_load_N": "min. tyre load",
-    "road_damage_factor": "road damage factor", "energy_per_km_J": "energy dissipated", "iri": "IRI",
-    "iri_z": "IRI", "iri_left": "IRI left", "iri_right": "IRI right",
-}
-
-KIND_NAMES = {
-    "fatigue_decreased_proficiency": "fatigue-decreased proficiency",
-    "reduced_comfort": "reduced comfort",
-    "exposure_limit": "exposure limit",
-}
-KIND_STYLES = {"reduced_comfort": ":", "fatigue_decreased_proficiency": "-", "exposure_limit": "--"}
-
-
-# ----------------------------------------------------------------------------- helpers
-
-def _new_figure(height: float, width: float = WIDTH):
-    try:
-        from matplotlib.figure import Figure
-    except ImportError as e:  # pragma: no cover - depends on the installation
-        raise ImportError(MATPLOTLIB_MISSING) from e
-    return Figure(figsize=(width, height), dpi=100, layout="constrained")
-
-
-def _axes(fig, nrows: int = 1, ncols: int = 1, sharex: bool = False, **kw) -> np.ndarray:
-    axs = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False, **kw)
-    for ax in axs.flat:
-        ax.tick_params(labelsize=TICK)
-        ax.grid(True, which="major", lw=0.5, alpha=0.5)
-    return axs
-
-
-def unit_text(unit: Optional[str]) -> str:
-    """A unit as printed on an axis: m/s^2 -> m/s², '' or None -> –."""
-    if not unit or unit == "-":
-        return "–"
-    u = str(unit)
-    for a, b in (("^-1", "⁻¹"), ("^-2", "⁻²"), ("^2", "²"), ("^3", "³")):
-        u = u.replace(a, b)
-    if "^" in u:
-        head, _, exp = u.partition("^")
-        u = f"{head}$^{{{exp}}}$"
-    return u
-
-
-def _label(name: str, unit: Optional[str]) -> str:
-    return f"{name} ({unit_text(unit)})"
-
-
-def _squared(unit: Optional[str]) -> str:
-    u = unit_text(unit)
-    if u == "–":
-        return "1"
-    return f"({u})²" if "/" in u or " " in u else f"{u}²"
-
-
-def _title(fig, title: Optional[str]) -> None:
-    if title:
-        fig.suptitle(title, fontsize=TITLE)
-
-
-def _legend(ax, **kw) -> None:
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=TICK, **kw)
-
-
-def _as_list(x) -> list:
-    if x is None:
-        return []
-    if isinstance(x, str):
-        return [s for s in x.split(",") if s]
-    return list(x)
-
-
-def _lib(name: str):
-    """roughride.NAME, or NotImplementedError when this build of the package predates it."""
-    f = getattr(roughride, name, None)
-    if f is None:
-        raise NotImplementedError(f"roughride.{name} is missing from this roughride build (rebuild the package)")
-    return f
-
-
-def _road(road) -> "roughride.Road":
-    if isinstance(road, roughride.Road):
-        return road
-    if isinstance(road, (str, os.PathLike)):
-        return roughride.load_road(os.fspath(road))
-    raise TypeError(f"road must be a roughride.Road or a profile file, not {type(road).__name__}")
-
-
-def _fs_of(t: np.ndarray) -> float:
-    t = np.asarray(t, dtype=float)
-    if t.size < 2 or not t[-1] > t[0]:
-        raise ValueError("the time column needs at least two increasing samples")
-    return (t.size - 1) / (t[-1] - t[0])
-
-
-class _Run:
-    """A SimulationResult, or a Mapping with t (x, units) and channel arrays, read the same way."""
-
-    def __init__(self, result):
-        if isinstance(result, roughride.SimulationResult):
-            self.t = np.asarray(result.t)
-            self.x = np.asarray(result.x)
-            self.names = list(result.names)
-            self.units = dict(result.units)
-            self.values = result.channels
-            sm = result.summary
-            # the rate the run was sampled at, exactly: samples over its duration
-            self.rate = (sm["samples"] - 1) / sm["duration_s"] if sm.get("duration_s") else None
-        elif isinstance(result, Mapping):
-            if "t" not in result:
-                raise ValueError("the run has no 't' (time) column")
-            self.t = np.asarray(result["t"], dtype=float)
-            self.x = np.asarray(result["x"], dtype=float) if "x" in result else None
-            self.units = dict(result.get("units") or {})
-            self.names = [k for k in result if k not in ("t", "x", "units")]
-            self.values = {k: np.asarray(result[k], dtype=float) for k in self.names}
-            self.rate = None
-        else:
-            raise TypeError(f"expected a SimulationResult or a mapping of arrays, not {type(result).__name__}")
-
-    def pick(self, channels) -> list[str]:
-        chosen = _as_list(channels) or list(self.names)
-        for c in chosen:
-            if c not in self.values:
-                raise ValueError(f"no channel {c!r} in this run (channels: {', '.join(self.names)})")
-        return chosen
-
-    def acceleration_channels(self) -> list[str]:
-        acc = [c for c in self.names if self.units.get(c) == "m/s^2"]
-        return acc or list(self.names)
+from ._plot_base import (  # noqa: F401  (save and unit_text are public)
+    FIGURE_NAMES, FIGURE_UNITS, FONT, ISO8608_CLASSES, ISO8608_N0, ISO8608_W, KIND_NAMES, KIND_STYLES,
+    TICK, WIDTH, _as_list, _axes, _fs_of, _label, _legend, _lib, _new_figure, _road,
+    _Run, _squared, _title, save, unit_text,
+)
 
 
 # ----------------------------------------------------------------------------- 1. time history
@@ -611,7 +452,8 @@ def impact_segments(report: Mapping, measures=("iri", "aw", "dlc", "road_damage_
             t = totals.get(track) if totals else None
             if t is not None:
                 drawn.append(np.array([float(t)]))
-                ax.axhline(float(t), ls="--", lw=0.9, color=f"C{i}", gid=f"total:{name}" + (f":{track}" if track else ""),
+                ax.axhline(float(t), ls="--", lw=0.9, color=f"C{i}",
+                           gid=f"total:{name}" + (f":{track}" if track else ""),
                            label=f"whole road{' ' + track if several else ''}")
         allv = np.concatenate(drawn)
         allv = allv[np.isfinite(allv)]
@@ -738,32 +580,6 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
         ax.set_ylabel("z (m)", fontsize=FONT)
     _title(fig, title if title is not None else f"{model.name}: mode shapes (largest displacement {amp:.2g} m)")
     return fig
-
-
-# ----------------------------------------------------------------------------- saving
-
-def save(fig, path: Union[str, "os.PathLike[str]"], dpi: int = 100) -> str:
-    """Writes `fig` as .png or .svg (from the suffix) atomically: to a
-    temporary file in the same folder, then renamed over `path`. Returns the
-    path; ValueError for another suffix."""
-    path = os.fspath(path)
-    fmt = os.path.splitext(path)[1].lower().lstrip(".")
-    if fmt not in ("png", "svg"):
-        raise ValueError(f"{path}: unknown figure format {('.' + fmt) if fmt else '(no suffix)'}: use .png or .svg")
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format=fmt, dpi=dpi, metadata={"Date": None} if fmt == "svg" else None)
-        os.chmod(tmp, 0o666 & ~_UMASK)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

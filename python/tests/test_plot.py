@@ -84,7 +84,8 @@ def spectrum():
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory, cli):
-    """CLI outputs to draw from: simulate CSV, impact and sweep JSON, a two-track road, its coherence CSV, an FRF CSV."""
+    """CLI outputs to draw from: simulate CSV, impact and sweep JSON, a two-track road and its coherence CSV,
+    FRF and spectral PSD CSVs."""
     d = tmp_path_factory.mktemp("cli")
     cli.run("road", "generate", "--psd", "iso8608:C", "--length", 200, "--seed", 4, "--tracks", 2,
             "--coherence", "paper-fit", "-o", d / "two.csv")
@@ -416,7 +417,8 @@ def test_save_refuses_an_unknown_suffix(run, tmp_path):
 def test_cli_writes_figures_from_cli_outputs(files, tmp_path, capsys):
     f = str(files)
     cases = [
-        (["--kind", "time", f"{f}/run.csv", "--road", f"{f}/road.csv", "--channels", "body.az,susp.travel"], "time.png"),
+        (["--kind", "time", f"{f}/run.csv", "--road", f"{f}/road.csv", "--channels", "body.az,susp.travel"],
+         "time.png"),
         (["--kind", "psd", f"{f}/run.csv", "--model", "quarter-car"], "psd.svg"),
         (["--kind", "density", f"{f}/run.csv", f"{f}/run.csv", "--channels", "body.az", "--bins", "30",
           "--range", "-3:3"], "density.png"),
@@ -529,3 +531,18 @@ def test_module_help():
     assert p.returncode == 0
     for k in ("--kind", "third-octave", "profile-psd", "coherence", "--exposure", "--range"):
         assert k in p.stdout
+
+
+def test_figures_draw_in_threads(run, tmp_path):
+    """No pyplot state: figures made and saved concurrently come out whole and identical."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def draw(i):
+        fig = rp.densities({"body": run["body.az"], "wheel": run["wheel.az"]}, bins=30)
+        return rp.save(fig, tmp_path / f"d{i}.png")
+
+    with ThreadPoolExecutor(4) as pool:
+        paths = list(pool.map(draw, range(4)))
+    images = [imread(p) for p in paths]
+    for img in images[1:]:
+        np.testing.assert_array_equal(img, images[0])
