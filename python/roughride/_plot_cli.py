@@ -46,7 +46,7 @@ kinds and their INPUT:
   modes         a model name or model file: --count mode shapes
 Without --kind the kind is inferred where the input says it (sweep/impact/frf JSON, the coherence and
 FRF CSVs, profile files, models); a time-series CSV needs --kind. Output: .png or .svg from -o's suffix.
-Exit status: 0 written, 2 bad input or options (nothing written), 1 matplotlib missing.
+Exit status: 0 written, 2 bad input or options (nothing written), 1 matplotlib (or a binding) missing.
 """
 
 
