@@ -13,6 +13,7 @@
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/study/sweep.hpp"
+#include "roughride/study/sweep_json.hpp"
 
 namespace roughride::cli {
 namespace {
@@ -96,27 +97,6 @@ void write_csv(const std::vector<SweepResult>& results, const std::string& path)
     out << '\n';
   }
   file.commit();
-}
-
-nlohmann::json results_json(const std::vector<SweepResult>& results) {
-  nlohmann::json arr = nlohmann::json::array();
-  for (const auto& r : results) {
-    nlohmann::json params = nlohmann::json::object(), figures = nlohmann::json::object(),
-                   change = nlohmann::json::object();
-    for (const auto& [name, value] : r.parameters) params[name] = value;
-    for (std::size_t i = 0; i < r.figures.size(); ++i) {
-      figures[r.figures[i].key] = r.figures[i].value;
-      change[r.figures[i].key] = r.change[i] ? nlohmann::json(*r.change[i]) : nlohmann::json(nullptr);
-    }
-    nlohmann::json axes = nlohmann::json::object();
-    for (const auto& a : r.report.total.seat_axes)
-      axes[a.axis] = {{"channel", a.channel}, {"weighting", std::string(weighting_name(a.weighting))},
-                      {"rms", a.rms}, {"aw", a.aw}, {"vdv", a.vdv}};
-    arr.push_back({{"case", r.spec.name}, {"speed_kmh", r.spec.speed * 3.6}, {"road", r.spec.road},
-                   {"seed", r.spec.seed}, {"parameters", params}, {"seat_axes", axes},
-                   {"worst_tire", r.report.total.worst_tire}, {"figures", figures}, {"change", change}});
-  }
-  return arr;
 }
 
 void print_table(const std::vector<SweepResult>& results, const std::string& model, double exposure_s) {
@@ -242,8 +222,7 @@ void register_sweep_verb(CLI::App& app) {
 
     if (!a->output.empty()) write_csv(results, a->output);
     if (a->json) {
-      print_json({{"model", results.front().report.model}, {"nominal", results.front().spec.name},
-                  {"exposure_s", opt.impact.exposure_s}, {"results", results_json(results)}});
+      print_json(sweep_json(results, opt.impact.exposure_s));
       return;
     }
     print_table(results, results.front().report.model, opt.impact.exposure_s);

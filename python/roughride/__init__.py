@@ -35,6 +35,8 @@ from ._core import (  # noqa: F401  (re-exported)
     generate,
     iri,
     iso2631,
+    iso2631_1978,
+    iso2631_1978_durations,
     load_model,
     load_road,
     model_text,
@@ -43,6 +45,9 @@ from ._core import (  # noqa: F401  (re-exported)
     psd,
     read_profile,
     stats,
+    sweep,
+    third_octave,
+    track_coherence,
     weighting,
     weighting_response,
 )
@@ -54,6 +59,7 @@ __all__ = [
     "load_model", "models", "model_text", "modes", "simulate", "spectral", "frf", "impact",
     "read_profile", "load_road", "generate", "iri", "analyze",
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
+    "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",
 ]
 
 InputError.__module__ = "roughride"

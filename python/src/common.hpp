@@ -61,6 +61,8 @@ double parse_duration_arg(py::handle value, const std::string& field);
 std::vector<int> channel_indices(const Model& model, py::handle channels, const std::string& field);
 
 nlohmann::json stats_json(const Statistics& s);
+// A `set` argument: None or {name: number} -> overrides (InputError otherwise).
+ParameterOverrides overrides_from(py::handle set);
 
 // The ROAD of a run of `model`, as the CLI's --road and its options make it:
 // a generator spec or a profile path (str or os.PathLike), a Road, or an
@@ -87,5 +89,6 @@ void register_simulate(py::module_& m);
 void register_spectral(py::module_& m);
 void register_roads(py::module_& m);
 void register_signals(py::module_& m);
+void register_sweep(py::module_& m);
 
 }  // namespace roughride::python

@@ -9,7 +9,6 @@
 
 namespace roughride::python {
 
-namespace {
 ParameterOverrides overrides_from(py::handle set) {
   ParameterOverrides out;
   if (set.is_none()) return out;
@@ -26,7 +25,6 @@ ParameterOverrides overrides_from(py::handle set) {
   }
   return out;
 }
-}  // namespace
 
 void register_models(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model",
@@ -83,6 +81,39 @@ void register_models(py::module_& m) {
                              },
                              "N, static equilibrium on a flat road")
       .def_property_readonly("mass_matrix", [](const Model& x) { return x.mass; }, "kg (independent coordinates; a copy)")
+      .def_property_readonly(
+          "sketch",
+          [](const Model& x) {
+            // The drawing geometry (Model::sketch_points): positions and the
+            // displacement rows over the full coordinates (a Mode's shape).
+            const Eigen::Index n = Eigen::Index(x.sketch_points.size()), nf = x.sketch_rows.cols();
+            std::vector<std::string> names;
+            std::vector<int> body;
+            Eigen::MatrixXd position(n, 3), longitudinal(n, nf), lateral(n, nf), vertical(n, nf);
+            for (Eigen::Index i = 0; i < n; ++i) {
+              const auto& p = x.sketch_points[std::size_t(i)];
+              names.push_back(p.name);
+              body.push_back(p.body);
+              position.row(i) = p.position.transpose();
+              longitudinal.row(i) = x.sketch_rows.row(3 * i);
+              lateral.row(i) = x.sketch_rows.row(3 * i + 1);
+              vertical.row(i) = x.sketch_rows.row(3 * i + 2);
+            }
+            py::dict d;
+            d["points"] = names;
+            d["body"] = body;
+            d["body_names"] = x.body_names;
+            d["tires"] = x.tire_names;
+            d["position"] = position;
+            d["longitudinal"] = longitudinal;
+            d["lateral"] = lateral;
+            d["vertical"] = vertical;
+            return d;
+          },
+          "Geometry for side views: points (each body's '<body>.cg', the points on bodies, 'tire:<name>' wheel "
+          "points), body (index per point), body_names, tires, position (P×3, m, x forward, y left, z up) and "
+          "longitudinal, lateral, vertical (P×n_full: a point's displacement = row · q, q in full coordinates "
+          "as Mode.shape)")
       .def("__repr__", [](const Model& x) {
         return "<roughride.Model '" + x.name + "': " + std::to_string(x.dof()) + " DOF, " +
                std::to_string(x.channels.size()) + " channels, " + std::to_string(x.tires.size()) + " tyres>";

@@ -11,5 +11,6 @@ PYBIND11_MODULE(_core, m) {
   rp::register_simulate(m);
   rp::register_spectral(m);
   rp::register_signals(m);
+  rp::register_sweep(m);
   m.attr("__version__") = roughride::kVersion;
 }

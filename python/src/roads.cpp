@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "common.hpp"
+#include "roughride/signal/spectrum.hpp"
+#include "roughride/road/two_track.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/analysis.hpp"
 #include "roughride/road/formats.hpp"
@@ -276,6 +278,41 @@ void register_roads(py::module_& m) {
       },
       py::arg("road"), py::arg("segment") = 0.0, py::arg("detrend") = true, py::arg("dx") = 0.0,
       "`roughride road analyze --json`: IRI, statistics, ISO 8608 class per track, MRI/HRI, segments.");
+
+  m.def(
+      "track_coherence",
+      [](const RoadProfile& road, std::size_t segment, std::optional<std::string> target, double track_width) {
+        if (road.tracks.size() < 2)
+          throw InputError(road.source, 0, "tracks", "the coherence needs a profile of two tracks (left, right)");
+        if (track_width == 0) track_width = 1.8;
+        if (!(track_width > 0) || !std::isfinite(track_width))
+          throw InputError("", 0, "track_width", "track width must be a positive number of metres");
+        const std::size_t seg = segment > 0 ? segment : default_coherence_segment(road.samples(), road.dx);
+        std::optional<CoherenceModel> model;
+        if (target) model = parse_coherence(*target, track_width);
+        Spectrum c;
+        {
+          py::gil_scoped_release unlocked;
+          c = roughride::track_coherence(road, seg);
+        }
+        py::dict out;
+        if (model) {
+          std::vector<double> g;
+          g.reserve(c.frequency.size());
+          for (double n : c.frequency) g.push_back(model->gamma2(n));
+          out["target"] = owned_array(std::move(g));
+        } else {
+          out["target"] = py::none();
+        }
+        out["n"] = owned_array(std::move(c.frequency));
+        out["coherence"] = owned_array(std::move(c.value));
+        out["segment"] = seg;
+        return out;
+      },
+      py::arg("road"), py::arg("segment") = 0, py::arg("target") = py::none(), py::arg("track_width") = 0.0,
+      "`roughride road coherence`: the Welch magnitude-squared coherence of the left and right tracks against "
+      "spatial frequency n (cycles/m), with `target` (a coherence spec: paper-fit, parametric:class=C, …) "
+      "evaluated on the same n; segment in samples (0: automatic).");
 }
 
 }  // namespace roughride::python

@@ -264,6 +264,79 @@ void register_signals(py::module_& m) {
       py::arg("measured"), py::arg("simulated"), py::arg("fs"), py::arg("band") = "0.5:30",
       py::arg("segment") = py::none(),
       "`roughride compare` of one channel on one time base: statistics, RMS difference, R², PSD bands, peaks.");
+
+  m.def(
+      "third_octave",
+      [](const ArrayIn& frequency, const ArrayIn& psd, double f_min, double f_max) {
+        const auto f = span_of(frequency, "frequency");
+        const auto p = span_of(psd, "psd");
+        if (f.size() != p.size() || f.size() < 2)
+          throw InputError("", 0, "psd", "frequency and psd need the same length (at least 2)");
+        for (std::size_t i = 1; i < f.size(); ++i)
+          if (!(f[i] > f[i - 1])) throw InputError("", 0, "frequency", "frequencies must ascend");
+        if (!(f_min > 0) || !(f_max > f_min)) throw InputError("", 0, "f_min", "need 0 < f_min < f_max (Hz)");
+        const auto bands = third_octave_bands(f_min, f_max);
+        std::vector<double> rms = third_octave_rms(f, p, bands);
+        std::vector<double> centre, nominal, lower, upper;
+        for (const auto& b : bands) {
+          centre.push_back(b.center_hz);
+          nominal.push_back(b.nominal_hz);
+          lower.push_back(b.lower_hz);
+          upper.push_back(b.upper_hz);
+        }
+        py::dict out;
+        out["center_hz"] = owned_array(std::move(centre));
+        out["nominal_hz"] = owned_array(std::move(nominal));
+        out["lower_hz"] = owned_array(std::move(lower));
+        out["upper_hz"] = owned_array(std::move(upper));
+        out["rms"] = owned_array(std::move(rms));
+        return out;
+      },
+      py::arg("frequency"), py::arg("psd"), py::arg("f_min") = 0.5, py::arg("f_max") = 80.0,
+      "One-third-octave band r.m.s. (base-10 bands whose centres lie in [f_min, f_max], Hz) from a one-sided PSD "
+      "(unit²/Hz on ascending frequencies, Hz; linear between points): center_hz, nominal_hz, lower_hz, upper_hz, "
+      "rms (unit).");
+
+  m.def(
+      "iso2631_1978",
+      [](double exposure_h, const std::string& kind) {
+        Boundary1978 k;
+        if (kind == "fatigue_decreased_proficiency" || kind == "fdp")
+          k = Boundary1978::fatigue_decreased_proficiency;
+        else if (kind == "reduced_comfort")
+          k = Boundary1978::reduced_comfort;
+        else if (kind == "exposure_limit")
+          k = Boundary1978::exposure_limit;
+        else
+          throw InputError("", 0, "kind",
+                           fmt::format("unknown boundary '{}' (fatigue_decreased_proficiency, reduced_comfort, "
+                                       "exposure_limit)", kind));
+        std::vector<double> f, v;
+        for (const auto& p : iso2631_1978_table()) {
+          f.push_back(p.nominal_hz);
+          v.push_back(*iso2631_1978_boundary(p.nominal_hz, exposure_h, k));
+        }
+        py::dict out;
+        out["nominal_hz"] = owned_array(std::move(f));
+        out["rms"] = owned_array(std::move(v));
+        out["exposure_h"] = exposure_h;
+        out["kind"] = kind == "fdp" ? std::string("fatigue_decreased_proficiency") : kind;
+        return out;
+      },
+      py::arg("exposure_h") = 8.0, py::arg("kind") = "fatigue_decreased_proficiency",
+      "ISO 2631 (1978) vertical boundary per one-third-octave band, 1–80 Hz: nominal_hz and rms (m/s²) for an "
+      "exposure of exposure_h hours (1/60 … 24, interpolated between the tabulated times); kind "
+      "fatigue_decreased_proficiency, reduced_comfort (÷3.15) or exposure_limit (×2). Data as in "
+      "docs/science (not verified against the printed standard).");
+
+  m.def(
+      "iso2631_1978_durations",
+      [] {
+        std::vector<double> h;
+        for (const auto& d : iso2631_1978_durations()) h.push_back(d.hours);
+        return h;
+      },
+      "The exposure times (hours) the ISO 2631 (1978) boundaries are tabulated for: 1 min … 24 h.");
 }
 
 }  // namespace roughride::python

@@ -65,6 +65,26 @@ TEST(ThirdOctave, Boundaries1978AreTheTable) {
   EXPECT_NEAR(*iso2631_1978_boundary(5, 8, Boundary1978::reduced_comfort), 0.1, 1e-12);
   EXPECT_NEAR(*iso2631_1978_boundary(2, 8, Boundary1978::exposure_limit), 0.9, 1e-12);
   EXPECT_FALSE(iso2631_1978_boundary(0.5, 8).has_value());
-  EXPECT_THROW(iso2631_1978_boundary(5, 2.5), InputError);
+  EXPECT_THROW(iso2631_1978_boundary(5, 25.0), InputError);
+  EXPECT_THROW(iso2631_1978_boundary(5, 0.5 / 60), InputError);
+  EXPECT_EQ(iso2631_1978_durations().size(), 9u);
   EXPECT_EQ(iso2631_1978_table().size(), 20u);
+}
+
+// Between tabulated exposure times the flat level follows a straight line on
+// log–log axes: at the geometric mean of 4 h and 8 h it is the geometric mean
+// of their levels; at a tabulated time it is the table's value.
+TEST(ThirdOctave, Boundaries1978InterpolateLogLog) {
+  EXPECT_NEAR(*iso2631_1978_boundary(5, 4), 0.53, 1e-12);
+  EXPECT_NEAR(*iso2631_1978_boundary(5, 2.5), 0.71, 1e-12);
+  EXPECT_NEAR(*iso2631_1978_boundary(5, 24), 0.14, 1e-12);
+  EXPECT_NEAR(*iso2631_1978_boundary(5, 1.0 / 60), 2.80, 1e-12);
+  EXPECT_NEAR(*iso2631_1978_boundary(5, std::sqrt(32.0)), std::sqrt(0.53 * 0.315), 1e-12);
+  // Monotone: a longer exposure never allows more.
+  double previous = 1e9;
+  for (double h = 1.0 / 60; h <= 24; h *= 1.1) {
+    const double v = *iso2631_1978_boundary(2, h);
+    EXPECT_LE(v, previous * (1 + 1e-12));
+    previous = v;
+  }
 }

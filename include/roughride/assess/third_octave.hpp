@@ -49,16 +49,18 @@ struct Boundary1978Point {
 };
 // The 8 h table, 1 … 80 Hz.
 std::span<const Boundary1978Point> iso2631_1978_table();
-// Exposure durations the data covers, in hours, with the flat 4–8 Hz level
-// of the fatigue-decreased proficiency boundary (m/s²): {1, 1.18}, {8, 0.315}.
+// The exposure times the standard tabulates, in hours (1 min, 16 min, 25 min,
+// 1, 2.5, 4, 8, 16, 24 h), with the flat 4–8 Hz level of the
+// fatigue-decreased proficiency boundary (m/s²): 1 h 1.18, 8 h 0.315, ….
 struct Boundary1978Duration {
   double hours;
   double flat_level;
 };
 std::span<const Boundary1978Duration> iso2631_1978_durations();
 // Boundary at a band (nominal or exact centre, matched within 3 %) for an
-// exposure of `exposure_h` hours (must be one of iso2631_1978_durations(),
-// otherwise InputError). nullopt for bands outside 1–80 Hz.
+// exposure of `exposure_h` hours, 1/60 to 24 (between the tabulated times the
+// flat level is interpolated log–log, as read off the standard's
+// exposure-time figure; outside, InputError). nullopt for bands outside 1–80 Hz.
 std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h,
                                             Boundary1978 kind = Boundary1978::fatigue_decreased_proficiency);
 

@@ -146,6 +146,19 @@ struct Model {
   // Equilibrium on a flat road at zero elevation.
   StaticState static_state;
 
+  // Geometry for drawing (side views of mode shapes): each body's CG
+  // ("<body>.cg"), every point on a body, and each tyre's wheel point
+  // ("tire:<name>", in tyre order), with the point's displacement as rows over
+  // the full coordinates, the space of a Mode's shape: 3 rows per point
+  // (x, y, z), displacement = row · q (small motions).
+  struct SketchPoint {
+    std::string name;
+    int body = -1;  // index into body_names
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, vehicle frame
+  };
+  std::vector<SketchPoint> sketch_points;
+  RowMatrix sketch_rows;  // (3·points) × full coordinates
+
   int dof() const { return int(mass.rows()); }
   int state_size() const { return 2 * dof() + internal_states + 1; }  // z, z', internal, travelled distance
   int find_channel(const std::string& name) const;

@@ -20,7 +20,39 @@ const std::array<Boundary1978Point, 20> kFdp8h = {{
     {25, 1.0},    {31.5, 1.25}, {40, 1.6},   {50, 2.0},    {63, 2.5},    {80, 3.15},
 }};
 
-const std::array<Boundary1978Duration, 2> kDurations = {{{1.0, 1.18}, {8.0, 0.315}}};
+// Flat 4–8 Hz level of the fatigue-decreased proficiency boundary per
+// exposure time the 1978 standard tabulates (1 min … 24 h). 1 h and 8 h are
+// human-vibration.md §3; the others are the standard's table as it is
+// commonly reproduced (e.g. in Griffin's Handbook of Human Vibration), not
+// verified against the printed standard. Between them the standard reads the
+// level off its exposure-time figure: log–log linear interpolation here.
+const std::array<Boundary1978Duration, 9> kDurations = {{{1.0 / 60.0, 2.80},
+                                                         {16.0 / 60.0, 2.12},
+                                                         {25.0 / 60.0, 1.80},
+                                                         {1.0, 1.18},
+                                                         {2.5, 0.71},
+                                                         {4.0, 0.53},
+                                                         {8.0, 0.315},
+                                                         {16.0, 0.212},
+                                                         {24.0, 0.14}}};
+
+// The flat level at `hours`, interpolated log–log between tabulated times.
+double flat_level_at(double hours) {
+  const double lo = kDurations.front().hours, hi = kDurations.back().hours;
+  if (!(hours >= lo * (1 - 1e-9) && hours <= hi * (1 + 1e-9)))
+    throw InputError("", 0, "exposure",
+                     fmt::format("the 1978 boundaries cover exposures of 1 min to 24 h (got {} h)", hours));
+  for (std::size_t i = 0; i + 1 < kDurations.size(); ++i) {
+    const auto& a = kDurations[i];
+    const auto& b = kDurations[i + 1];
+    if (std::abs(hours - a.hours) <= 1e-9 * a.hours) return a.flat_level;
+    if (hours < b.hours) {
+      const double s = std::log(hours / a.hours) / std::log(b.hours / a.hours);
+      return a.flat_level * std::pow(b.flat_level / a.flat_level, s);
+    }
+  }
+  return kDurations.back().flat_level;
+}
 
 }  // namespace
 
@@ -81,16 +113,11 @@ std::span<const Boundary1978Point> iso2631_1978_table() { return kFdp8h; }
 std::span<const Boundary1978Duration> iso2631_1978_durations() { return kDurations; }
 
 std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h, Boundary1978 kind) {
-  const Boundary1978Duration* dur = nullptr;
-  for (const auto& d : kDurations)
-    if (std::abs(d.hours - exposure_h) < 1e-9 * d.hours) dur = &d;
-  if (!dur)
-    throw InputError("", 0, "exposure",
-                     fmt::format("the 1978 boundary data cover 1 h and 8 h only (got {} h)", exposure_h));
+  const double flat = flat_level_at(exposure_h);
   for (const auto& p : kFdp8h) {
     if (std::abs(band_hz / p.nominal_hz - 1.0) > 0.03) continue;
     // Other durations keep the shape of the 8 h curve (human-vibration.md §3).
-    double v = p.fdp_8h * dur->flat_level / 0.315;
+    double v = p.fdp_8h * flat / 0.315;
     if (kind == Boundary1978::reduced_comfort) v /= 3.15;
     if (kind == Boundary1978::exposure_limit) v *= 2.0;
     return v;

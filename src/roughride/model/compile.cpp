@@ -71,6 +71,7 @@ class Compiler {
     build_elements();
     build_tires();
     build_channels();
+    build_sketch();
     check_support();
     try {
       m_.static_state = solve_static(m_);
@@ -319,6 +320,21 @@ class Compiler {
       m_.element_names.push_back(e.name);
       m_.element_types.push_back(e.type);
     }
+  }
+
+  void build_sketch() {
+    std::vector<Model::SketchPoint> pts;
+    for (std::size_t b = 0; b < d_.bodies.size(); ++b) pts.push_back({d_.bodies[b].name + ".cg", int(b), d_.bodies[b].position});
+    for (std::size_t p = 0; p < d_.points.size(); ++p)
+      if (point_body_[p] >= 0) pts.push_back({d_.points[p].name, point_body_[p], point_position_[p]});
+    for (const TireDesc& t : d_.tires) {
+      const int p = point_index_.at(t.point);
+      pts.push_back({"tire:" + t.name, point_body_[std::size_t(p)], point_position_[std::size_t(p)]});
+    }
+    m_.sketch_rows.resize(Eigen::Index(3 * pts.size()), nf_);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      m_.sketch_rows.middleRows(Eigen::Index(3 * i), 3) = point_jacobian(pts[i].body, pts[i].position);
+    m_.sketch_points = std::move(pts);
   }
 
   void build_tires() {
