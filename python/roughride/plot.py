@@ -252,7 +252,7 @@ def third_octave(data, channel=None, *, fs=None, exposures=(1, 8),
     ax = _axes(fig)[0, 0]
     lower, upper, rms = (np.asarray(bands[k], dtype=float) for k in ("lower_hz", "upper_hz", "rms"))
     ax.bar(lower, rms, width=upper - lower, align="edge", color="C0", alpha=0.55, edgecolor="C0", lw=0.6,
-           label=f"{label}, one-third-octave r.m.s.", gid="bands")
+           label=f"{label}, band r.m.s.", gid="bands")
     colours = {e: f"C{i + 1}" for i, e in enumerate(exposures)}
     for kind in kinds:
         for e in exposures:
@@ -262,10 +262,13 @@ def third_octave(data, channel=None, *, fs=None, exposures=(1, 8),
                       label=f"{KIND_NAMES.get(kind, kind)}, {e:g} h")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlim(0.8, 100)
+    ax.set_xlim(min(0.8, float(lower[0]) / 1.1) if lower.size else 0.8, 100)
+    ticks = [0.5, 1, 2, 4, 8, 16, 31.5, 63]
+    ax.set_xticks([t for t in ticks if t >= ax.get_xlim()[0]])
+    ax.set_xticklabels([f"{t:g}" for t in ticks if t >= ax.get_xlim()[0]])
     ax.set_xlabel("frequency, one-third-octave band (Hz)", fontsize=FONT)
     ax.set_ylabel(f"r.m.s. acceleration ({unit_text(unit or 'm/s^2')})", fontsize=FONT)
-    _legend(ax, loc="lower right", ncols=2)
+    _legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2)
     _title(fig, title)
     return fig
 
@@ -560,7 +563,9 @@ def mode_shapes(model, modes=None, *, count: int = 6, scale: Optional[float] = N
             idx = idx[np.argsort(x[idx], kind="stable")]
             ax.plot(x[idx], z[idx], "-", color="0.7", lw=1.6, marker=".", ms=3,
                     gid=f"rest:{body_names[b] if b < len(body_names) else b}")
-            ax.plot(xd[idx], zd[idx], "-", color=f"C{b % 10}", lw=1.6, marker=".", ms=3,
+            one_point = np.ptp(x[idx]) < 1e-9      # a body drawn as a point (a seat, an axle): a square
+            ax.plot(xd[idx], zd[idx], "-", color=f"C{b % 10}", lw=1.6, marker="s" if one_point else ".",
+                    ms=5 if one_point else 3,
                     gid=f"mode{m.index}:{body_names[b] if b < len(body_names) else b}")
         for i in tyre_pts:
             ax.plot([xd[i], x[i]], [zd[i], ground], "-", color="k", lw=0.7)
