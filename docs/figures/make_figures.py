@@ -77,7 +77,8 @@ def segments():
 
 def coherence():
     road = roughride.generate("iso8608:C", length=2000, seed=3, tracks=2, coherence="paper-fit")
-    return rp.coherence(road, "paper-fit", title="two tracks generated with the paper-fit coherence")
+    return rp.coherence(road, "paper-fit", segment=2048,
+                        title="two tracks generated with the paper-fit coherence (Welch, 102 m segments)")
 
 
 def modes():

@@ -84,7 +84,9 @@ def _parser() -> argparse.ArgumentParser:
 def _context(path: str, e: BaseException) -> str:
     if isinstance(e, roughride.InputError):
         text = str(e)
-        return text if (e.file and e.file in text) else f"{path}: {text}"
+        if not e.file:          # an option's value (its field), not the file's content
+            return text
+        return text if e.file in text else f"{path}: {text}"
     text = str(e) if not isinstance(e, KeyError) else f"no {e.args[0]!r}"
     return text if text.startswith(path + ":") else f"{path}: {text}"
 

@@ -474,13 +474,15 @@ def impact_segments(report: Mapping, measures=("iri", "aw", "dlc", "road_damage_
 
 # ----------------------------------------------------------------------------- 9. coherence
 
-def coherence(data, target=None, *, title: Optional[str] = None):
+def coherence(data, target=None, *, segment: int = 0, track_width: float = 0.0, title: Optional[str] = None):
     """Magnitude-squared coherence of the left and right tracks against
     spatial frequency (log n): a ``track_coherence()`` dict, or a two-track
-    Road (computed by ``roughride.track_coherence(road, target=target)``);
+    Road (computed by ``roughride.track_coherence(road, segment, target,
+    track_width)``: `segment` its Welch segment in samples, 0 the library's);
     the model's target coherence dashed when present."""
     if isinstance(data, (roughride.Road, str, os.PathLike)):
-        data = _lib("track_coherence")(_road(data), target=target)
+        data = _lib("track_coherence")(_road(data), segment=segment, target=target,
+                                       track_width=track_width)
     n = np.asarray(data["n"], dtype=float)
     g = np.asarray(data["coherence"], dtype=float)
     keep = n > 0

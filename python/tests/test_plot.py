@@ -503,6 +503,10 @@ def test_cli_refuses_bad_input_and_writes_nothing(files, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "run.csv" in err and all(k in err for k in ("time", "psd", "third-octave", "density"))
 
+    if HAS_BANDS:
+        assert rp.main(["--kind", "third-octave", str(files / "run.csv"), "--exposure", "30", "-o", str(out)]) == 2
+        assert "exposure" in capsys.readouterr().err
+
     assert rp.main([str(tmp_path / "missing.json"), "-o", str(out)]) == 2
     assert "missing.json" in capsys.readouterr().err
 
