@@ -43,8 +43,9 @@ FIGURE_UNITS = {
     "duration_s": "s", "rms": "m/s^2",
 }
 FIGURE_NAMES = {
-    "aw": "a_w", "aw_z": "a_w,z", "aw_x": "a_w,x", "aw_y": "a_w,y", "a8": "A(8)", "a8_av": "A(8) from a_v",
-    "av": "a_v", "av_health": "a_v (health)", "av_comfort": "a_v (comfort)", "vdv": "VDV", "dlc": "DLC",
+    "aw": "$a_w$", "aw_z": "$a_{w,z}$", "aw_x": "$a_{w,x}$", "aw_y": "$a_{w,y}$", "a8": "A(8)",
+    "a8_av": "A(8) from $a_v$", "av": "$a_v$", "av_health": "$a_v$ (health)", "av_comfort": "$a_v$ (comfort)",
+    "vdv": "VDV", "dlc": "DLC",
     "lift_off_share": "lift-off share", "min_tire_load": "min. tyre load", "min_tire_load_N": "min. tyre load",
     "road_damage_factor": "road damage factor", "energy_per_km_J": "energy dissipated", "iri": "IRI",
     "iri_z": "IRI", "iri_left": "IRI left", "iri_right": "IRI right",

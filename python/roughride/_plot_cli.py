@@ -62,7 +62,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s), or a model for --kind modes")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="figure to write: .png or .svg")
     p.add_argument("--kind", choices=KINDS, help="the figure (inferred when the input says it)")
-    p.add_argument("--channels", metavar="A,B", help="channels of a time-series CSV")
+    p.add_argument("--channels", metavar="A,B", help="channels of a CSV (profile-psd: the tracks)")
     p.add_argument("--title", help="figure title")
     p.add_argument("--road", metavar="ROAD", help="time: the road of the run (profile file or generator spec)")
     p.add_argument("--seed", type=int, default=1, help="seed of a generated --road / profile spec (default 1)")
