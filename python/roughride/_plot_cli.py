@@ -41,7 +41,8 @@ kinds and their INPUT:
   speed         a `roughride sweep --json` file: --figures (default aw_z) against speed
   segments      a `roughride impact --json` file: --figures (default iri,aw,dlc,road_damage_factor,
                 energy_per_km_J) per segment
-  profile-psd   a road profile (.csv, .erd, .crg, .txt/.dat) or a generator spec with --length/--seed
+  profile-psd   a road profile (.csv, .erd, .crg, .txt/.dat), a generator spec with --length/--seed, or the
+                PSD CSV `roughride road analyze -o` writes (n,gd)
   coherence     a two-track profile (--target SPEC), or the CSV `roughride road coherence -o` writes
   modes         a model name or model file: --count mode shapes
 Without --kind the kind is inferred where the input says it (sweep/impact/frf JSON, the coherence and
@@ -192,6 +193,8 @@ def infer_kind(path: str) -> str:
     names = _header(path)
     if names[:2] == ["n", "coherence"]:
         return "coherence"
+    if names[:2] == ["n", "gd"]:
+        return "profile-psd"
     if names[:3] == ["f", "magnitude", "phase_deg"]:
         return "frf"
     if names[:1] == ["x"] and names[1:] in (["z"], ["left", "right"]):
@@ -408,6 +411,9 @@ def _figure(kind: str, args):
             return rp.impact_segments(d, figures or ("iri", "aw", "dlc", "road_damage_factor", "energy_per_km_J"),
                                       title=title)
         if kind == "profile-psd":
+            if os.path.exists(inputs[0]) and _header(inputs[0])[:2] == ["n", "gd"]:   # road analyze -o
+                names, rows = read_csv(inputs[0])
+                return rp.profile_psd({"n": rows[:, 0], "gd": rows[:, 1]}, title=title)
             road = _load_profile(inputs[0], args)
             return rp.profile_psd(road, track=wanted or None, title=title)
         if kind == "coherence":

@@ -86,34 +86,51 @@ def time_history(result, channels=None, road=None, *, against: str = "t", title:
 
 # ----------------------------------------------------------------------------- 2. profile PSD
 
-def profile_psd(road, *, track=None, segment=None, title: Optional[str] = None):
+def profile_psd(road, *, track=None, segment=None, detrend: bool = True, title: Optional[str] = None):
     """The displacement PSD Gd(n) (m³) of a road profile against spatial
     frequency n (cycles/m), log-log, over the ISO 8608 class bands A…H (class
     bounds of roads.md §1 with w = 2), with the class the library assigns
     (``roughride.analyze``: Gd(n0) fitted with w = 2 over its band) as a
-    dashed line. Welch PSD of each track (or `track`) by ``roughride.psd``
-    with the samples per metre as the rate; `segment` its Welch segment."""
-    rd = _road(road)
-    tracks = _as_list(track) or list(rd.track_names)
-    for tr in tracks:
-        if tr not in rd.track_names:
-            raise ValueError(f"no track {tr!r} in the road (tracks: {', '.join(rd.track_names)})")
-    analysis = roughride.analyze(rd)
+    dashed line. `road`: a Road or profile file — the Welch PSD of each track
+    (or `track`) by ``roughride.psd`` with the samples per metre as the rate,
+    `segment` its Welch segment, taken about the least-squares line as
+    ``road analyze`` does (``detrend=False``: the raw elevations) — or the PSD
+    itself, a mapping with ``n`` and ``gd`` (the CSV ``road analyze -o``
+    writes)."""
+    if isinstance(road, Mapping):
+        if "n" not in road or "gd" not in road:
+            raise ValueError("a PSD needs 'n' (cycles/m) and 'gd' (m³)")
+        spectra = [("PSD", np.asarray(road["n"], dtype=float), np.asarray(road["gd"], dtype=float), None)]
+    else:
+        rd = _road(road)
+        tracks = _as_list(track) or list(rd.track_names)
+        for tr in tracks:
+            if tr not in rd.track_names:
+                raise ValueError(f"no track {tr!r} in the road (tracks: {', '.join(rd.track_names)})")
+        analysis = roughride.analyze(rd, detrend=detrend)
+        spectra = []
+        for tr in tracks:
+            z = np.asarray(rd[tr], dtype=float)
+            if detrend:     # about the least-squares line, as the library's analysis takes it
+                z = z - np.polyval(np.polyfit(np.asarray(rd.x), z, 1), np.asarray(rd.x))
+            p = roughride.psd(np.ascontiguousarray(z), 1.0 / rd.dx, segment)
+            spectra.append((tr, np.asarray(p["frequency_hz"]), np.asarray(p["psd"]),
+                            analysis["tracks"][tr]["iso8608"]))
     fig = _new_figure(4.2)
     ax = _axes(fig)[0, 0]
     lo_n, hi_n = math.inf, 0.0
-    for i, tr in enumerate(tracks):
-        p = roughride.psd(np.ascontiguousarray(rd[tr], dtype=float), 1.0 / rd.dx, segment)
-        n, g = np.asarray(p["frequency_hz"]), np.asarray(p["psd"])
-        keep = n > 0
+    several = len(spectra) > 1
+    for i, (tr, n, g, iso) in enumerate(spectra):
+        keep = (n > 0) & (g > 0)
         ax.loglog(n[keep], g[keep], lw=0.9, color=f"C{i}", gid=f"psd:{tr}",
-                  label=f"{tr}" if len(tracks) > 1 or tr != "z" else "profile")
+                  label=tr if several else "profile")
         lo_n, hi_n = min(lo_n, n[keep][0]), max(hi_n, n[keep][-1])
-        iso = analysis["tracks"][tr]["iso8608"]
+        if iso is None:
+            continue
         band = np.geomspace(iso["band"][0], iso["band"][1], 50)
         ax.loglog(band, iso["gd_n0"] * (band / ISO8608_N0) ** -ISO8608_W, "--", lw=1.0, color=f"C{i}",
                   gid=f"class:{tr}",
-                  label=f"{tr + ': ' if len(tracks) > 1 else ''}class {iso['class']}, "
+                  label=f"{tr + ': ' if several else ''}class {iso['class']}, "
                         f"Gd(n0) = {iso['gd_n0'] * 1e6:.3g}e-6 m³")
     nn = np.geomspace(lo_n, hi_n, 100)
     shape = (nn / ISO8608_N0) ** -ISO8608_W

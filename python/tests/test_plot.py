@@ -92,6 +92,7 @@ def files(tmp_path_factory, cli):
     cli.run("road", "generate", "--psd", "iso8608:C", "--length", 150, "--seed", 3, "-o", d / "road.csv")
     cli.run("simulate", "quarter-car", "--road", d / "road.csv", "--length", 120, "--speed", 60, "-o", d / "run.csv")
     cli.run("road", "coherence", d / "two.csv", "--target", "paper-fit", "-o", d / "coh.csv")
+    cli.run("road", "analyze", d / "road.csv", "-o", d / "gd.csv")
     cli.run("frf", "quarter-car", "--input", "tire", "--channel", "body.az", "--points", 200, "-o", d / "frf.csv")
     cli.run("spectral", "truck-trailer-9dof", "--road-psd", "powerlaw:class=B", "--speed", "40,70", "--points", 200,
             "-o", d / "spec.csv")
@@ -145,11 +146,15 @@ def test_profile_psd_over_the_iso8608_classes(road, tmp_path):
     ax = fig.axes[0]
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert "cycles/m" in ax.get_xlabel() and "m³" in ax.get_ylabel()
-    p = roughride.psd(road["z"], 1 / road.dx)
+    z = road["z"] - np.polyval(np.polyfit(road.x, road["z"], 1), road.x)     # about the least-squares line
+    p = roughride.psd(z, 1 / road.dx)
     n, g = line(fig, "psd:z")
     keep = p["frequency_hz"] > 0
     np.testing.assert_array_equal(n, p["frequency_hz"][keep])
-    np.testing.assert_array_equal(g, p["psd"][keep])
+    np.testing.assert_allclose(g, p["psd"][keep], rtol=1e-9)
+    raw = roughride.psd(road["z"], 1 / road.dx, 512)
+    _, g = line(rp.profile_psd(road, segment=512, detrend=False), "psd:z")
+    np.testing.assert_array_equal(g, raw["psd"][raw["frequency_hz"] > 0])
     for c in "ABCDEFGH":
         by_gid(fig, f"iso8608:{c}")
     iso = roughride.analyze(road)["tracks"]["z"]["iso8608"]
@@ -428,6 +433,7 @@ def test_cli_writes_figures_from_cli_outputs(files, tmp_path, capsys):
         ([f"{f}/frf.csv"], "frf.png"),                                          # inferred: frf
         ([f"{f}/two.csv", "--title", "two tracks"], "profile.png"),            # inferred: profile-psd
         (["--kind", "psd", f"{f}/spec.csv", "--channels", "seat.az"], "spec.png"),  # spectral -o: f,CH@RUN
+        ([f"{f}/gd.csv"], "gd.png"),                                            # road analyze -o: n,gd
     ]
     if HAS_BANDS:
         cases.append((["--kind", "third-octave", f"{f}/run.csv", "--exposure", "1,8h"], "third.png"))
@@ -461,6 +467,15 @@ def test_cli_psd_of_the_spectral_csv(files, cli, tmp_path, monkeypatch):
         np.testing.assert_array_equal(f, rows[:, 0])
         np.testing.assert_array_equal(p, rows[:, names.index(f"seat.az@{run}")])
     assert "(m/s²)²/Hz" in seen["fig"].axes[0].get_ylabel()
+
+
+def test_profile_psd_of_the_analysis_csv(files, cli):
+    names, rows = cli.csv(files / "gd.csv")
+    assert names == ["n", "gd"]
+    fig = rp.profile_psd({"n": rows[:, 0], "gd": rows[:, 1]})
+    n, g = line(fig, "psd:PSD")
+    np.testing.assert_array_equal(n, rows[:, 0])
+    np.testing.assert_array_equal(g, rows[:, 1])
 
 
 def test_cli_time_panel_uses_the_model_units(files, tmp_path, monkeypatch):
