@@ -178,3 +178,17 @@ else()
     message(STATUS "roughride: python3-pytest not found for ${Python3_EXECUTABLE}: the Python tests are not registered")
   endif()
 endif()
+
+# The CLI's `plot` verb and --html reports run the Python package
+# (apps/cli/python_module.cpp): the interpreter it was built for and where the
+# package lies, the build tree's first.
+set(_rr_py_exe python3)
+set(_rr_py_build "")
+set(_rr_py_install "")
+if(ROUGHRIDE_PYTHON)
+  set(_rr_py_exe ${Python3_EXECUTABLE})
+  set(_rr_py_build ${CMAKE_BINARY_DIR}/python)
+  set(_rr_py_install ${CMAKE_INSTALL_PREFIX}/${ROUGHRIDE_PYTHON_INSTALL_DIR})
+endif()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/apps/cli/python_module.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ROUGHRIDE_PYTHON_EXECUTABLE=\"${_rr_py_exe}\";ROUGHRIDE_BUILD_PYTHON_DIR=\"${_rr_py_build}\";ROUGHRIDE_INSTALL_PYTHON_DIR=\"${_rr_py_install}\"")

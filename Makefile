@@ -20,7 +20,9 @@ build: configure
 run: build
 	@bash scripts/run-default.sh $(BUILD_DIR)/roughride
 
+# Also Chromium (where it can be installed) for the browser test of the HTML report.
 test: build
+	@bash scripts/install-deps.sh --test
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 # The Python package (docs/python.md) into the interpreter's site-packages

@@ -158,6 +158,17 @@ RoadLoadOptions RoadCliOptions::load_options() const {
   return o;
 }
 
+nlohmann::json road_inputs_json(const RoadCliOptions& o) {
+  nlohmann::json j = {{"road", o.road}, {"seed", o.seed}, {"dx_m", o.dx}};
+  if (o.length > 0) j["length_m"] = o.length;
+  if (o.tracks > 0) j["tracks"] = o.tracks;
+  if (!o.coherence.empty()) j["coherence"] = o.coherence;
+  if (o.track_width > 0) j["track_width_m"] = o.track_width;
+  if (!o.units.empty()) j["units"] = o.units;
+  if (!o.add.empty()) j["add"] = o.add;
+  return j;
+}
+
 void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required) {
   auto* opt = cmd->add_option("--road", o.road,
                               "Road: a profile file (.csv, .erd, .crg, plain text) or a generator spec such as "

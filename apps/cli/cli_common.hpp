@@ -69,6 +69,8 @@ struct RoadCliOptions {
 
   RoadLoadOptions load_options() const;
 };
+// The road options as a report's inputs (what to type to get the same road).
+nlohmann::json road_inputs_json(const RoadCliOptions& o);
 void add_road_options(CLI::App* cmd, RoadCliOptions& o, bool required = true);
 
 // Loads the ROAD for a run of `model`. A model whose tyres use the left and

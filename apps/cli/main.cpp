@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "python_module.hpp"
 #include "roughride/error.hpp"
 #include "roughride/version.hpp"
 
@@ -13,6 +14,7 @@ namespace roughride::cli {
 void register_sweep_verb(CLI::App& app);      // sweep (verb_sweep.cpp)
 void register_coastdown_verb(CLI::App& app);  // coastdown (verb_coastdown.cpp)
 void register_calibrate_verb(CLI::App& app);  // calibrate (verb_calibrate.cpp)
+void register_plot_verb(CLI::App& app);       // plot (verb_plot.cpp)
 }
 
 int main(int argc, char** argv) {
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   register_sweep_verb(app);
   register_coastdown_verb(app);
   register_calibrate_verb(app);
+  register_plot_verb(app);
+  set_command_line(argc, argv);
 
   try {
     app.parse(argc, argv);
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  } catch (const roughride::cli::ChildExitStatus& e) {
+    return e.status;
   } catch (const roughride::InputError& e) {
     std::cerr << "roughride: error: " << e.what() << "\n";
     return 2;

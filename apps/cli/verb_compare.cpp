@@ -2,12 +2,14 @@
 // files is roughride/signal/align.hpp; the comparison roughride/signal/compare.hpp.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <tuple>
 
 #include "cli_common.hpp"
+#include "python_module.hpp"
 #include "roughride/error.hpp"
 #include "roughride/signal/align.hpp"
 #include "roughride/signal/compare.hpp"
@@ -19,7 +21,7 @@ namespace {
 using nlohmann::json;
 
 struct CompareCliOptions {
-  std::string measured, simulated, columns, sim_columns, band = "0.5:30", align = "time", segment;
+  std::string measured, simulated, columns, sim_columns, band = "0.5:30", align = "time", segment, html;
   std::optional<double> rate, sim_rate;
   double dx = 0;
   bool json = false;
@@ -121,14 +123,23 @@ void run_compare(const CompareCliOptions& o) {
     results.emplace_back(mcols[c], std::move(r));
   }
   for (const auto& n : notes) std::cerr << "roughride: note: " << n << "\n";
+  const json result = {{"measured", o.measured}, {"simulated", o.simulated}, {"alignment", o.align},
+                       {"base", base_name},      {"samples", base.size()},   {"notes", notes},
+                       {"channels", channels}};
+  if (!o.html.empty()) {
+    json inputs = {{"verb", "compare"},
+                   {"measured", std::filesystem::absolute(o.measured).string()},
+                   {"simulated", std::filesystem::absolute(o.simulated).string()},
+                   {"columns", mcols},
+                   {"sim_columns", scols},
+                   {"band", o.band},
+                   {"align", o.align}};
+    if (o.rate) inputs["rate_hz"] = *o.rate;
+    if (o.sim_rate) inputs["sim_rate_hz"] = *o.sim_rate;
+    write_html_report("compare", result, inputs, o.html);
+  }
   if (o.json) {
-    print_json({{"measured", o.measured},
-                {"simulated", o.simulated},
-                {"alignment", o.align},
-                {"base", base_name},
-                {"samples", base.size()},
-                {"notes", notes},
-                {"channels", channels}});
+    print_json(result);
     return;
   }
   std::cout << fmt::format("Measured {} against simulated {} ({} common samples, aligned by {})\n", o.measured,
@@ -193,6 +204,9 @@ void register_compare_verb(CLI::App& app) {
     sub->add_option("--align", o->align, "time, distance or samples")->capture_default_str();
     sub->add_option("--dx", o->dx, "distance alignment: grid step, m (default: the measured file's)");
     sub->add_flag("--json", o->json, "print one JSON object");
+    sub->add_option("--html", o->html,
+                    "also write a self-contained HTML report (the statistics, time histories, PSDs and densities of "
+                    "both, the inputs); drawn by the Python package (docs/figures.md)");
     sub->callback([o] { run_compare(*o); });
   }
 }

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "progress.hpp"
+#include "python_module.hpp"
 #include "roughride/study/impact.hpp"
 #include "roughride/study/impact_json.hpp"
 #include "roughride/error.hpp"
@@ -18,7 +19,7 @@ namespace roughride::cli {
 namespace {
 
 struct ImpactArgs {
-  std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch;
+  std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch, html;
   ReportLongitudinalOptions forward;
   std::vector<std::string> sets;
   RoadCliOptions road;
@@ -69,6 +70,9 @@ void register_impact_verb(CLI::App& app) {
                   "Seat pitch angular acceleration channel, rad/s² (default: seat.apitch if the model has it)");
   cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->add_option("--html", a->html,
+                  "Also write a self-contained HTML report (tables, figures as inline SVG, the inputs, the verdicts "
+                  "explained); drawn by the Python package (docs/figures.md)");
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const RoadProfile road = load_road_for(model, a->road);
@@ -100,6 +104,14 @@ void register_impact_verb(CLI::App& app) {
     const ImpactReport r = assess_impact(model, road, sim, opt);
     if (bar) bar->finish();
 
+    if (!a->html.empty())
+      write_html_report("impact", impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent),
+                        {{"verb", "impact"}, {"model", a->model}, {"model_source", model.source}, {"set", a->sets},
+                         {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"segment_m", a->segment},
+                         {"exposure", a->exposure}, {"solver", a->solver}, {"rate_hz", a->rate},
+                         {"longitudinal", a->forward.longitudinal}, {"damage_exponent", a->damage_exponent},
+                         {"sn_exponent", a->sn_exponent}},
+                        a->html);
     if (a->json) {
       print_json(impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent));
       return;

@@ -10,6 +10,7 @@
 
 #include "cli_common.hpp"
 #include "progress.hpp"
+#include "python_module.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/study/sweep.hpp"
@@ -19,7 +20,7 @@ namespace roughride::cli {
 namespace {
 
 struct SweepArgs {
-  std::string model, speed, speeds, road_classes, seeds, solver = "dopri5", exposure = "8h", output;
+  std::string model, speed, speeds, road_classes, seeds, solver = "dopri5", exposure = "8h", output, html;
   std::vector<std::string> sets, vary, cases;
   RoadCliOptions road;
   ReportLongitudinalOptions forward;
@@ -172,6 +173,9 @@ void register_sweep_verb(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "Also write the results as CSV (one row per case)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object with a `results` array");
+  cmd->add_option("--html", a->html,
+                  "Also write a self-contained HTML report (the cases, their changes against the nominal, figures "
+                  "against speed, the inputs); drawn by the Python package (docs/figures.md)");
   cmd->callback([a] {
     SweepPlan plan;
     if (!a->speeds.empty()) plan.speeds = parse_speed_list(a->speeds, "--speeds");
@@ -221,6 +225,13 @@ void register_sweep_verb(CLI::App& app) {
     bar.finish();
 
     if (!a->output.empty()) write_csv(results, a->output);
+    if (!a->html.empty())
+      write_html_report("sweep", sweep_json(results, opt.impact.exposure_s),
+                        {{"verb", "sweep"}, {"model", a->model}, {"set", a->sets}, {"road", road_inputs_json(a->road)},
+                         {"speed", a->speed}, {"speeds", a->speeds}, {"vary", a->vary}, {"cases", a->cases},
+                         {"road_classes", a->road_classes}, {"seeds", a->seeds}, {"exposure", a->exposure},
+                         {"solver", a->solver}, {"rate_hz", a->rate}, {"longitudinal", a->forward.longitudinal}},
+                        a->html);
     if (a->json) {
       print_json(sweep_json(results, opt.impact.exposure_s));
       return;

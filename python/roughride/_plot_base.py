@@ -189,11 +189,19 @@ def save(fig, path: Union[str, "os.PathLike[str]"], dpi: int = 100) -> str:
     fmt = os.path.splitext(path)[1].lower().lstrip(".")
     if fmt not in ("png", "svg"):
         raise ValueError(f"{path}: unknown figure format {('.' + fmt) if fmt else '(no suffix)'}: use .png or .svg")
+    _atomic_write(path, "wb", lambda f: fig.savefig(f, format=fmt, dpi=dpi,
+                                                     metadata={"Date": None} if fmt == "svg" else None))
+    return path
+
+
+def _atomic_write(path: str, mode: str, write) -> None:
+    """Calls write(file) on a temporary file in `path`'s folder, then renames
+    it over `path` (with the usual permissions); nothing is left on failure."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
     try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format=fmt, dpi=dpi, metadata={"Date": None} if fmt == "svg" else None)
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
+            write(f)
         os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, path)
     except BaseException:
@@ -202,4 +210,8 @@ def save(fig, path: Union[str, "os.PathLike[str]"], dpi: int = 100) -> str:
         except OSError:
             pass
         raise
-    return path
+
+
+def atomic_write_text(path: Union[str, "os.PathLike[str]"], text: str) -> None:
+    """Writes UTF-8 text to `path` atomically (the HTML reports)."""
+    _atomic_write(os.fspath(path), "w", lambda f: f.write(text))

@@ -1,0 +1,168 @@
+#include "python_module.hpp"
+
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "roughride/error.hpp"
+#include "roughride/version.hpp"
+
+extern char** environ;
+
+#ifndef ROUGHRIDE_PYTHON_EXECUTABLE
+#define ROUGHRIDE_PYTHON_EXECUTABLE "python3"
+#endif
+#ifndef ROUGHRIDE_BUILD_PYTHON_DIR
+#define ROUGHRIDE_BUILD_PYTHON_DIR ""
+#endif
+#ifndef ROUGHRIDE_INSTALL_PYTHON_DIR
+#define ROUGHRIDE_INSTALL_PYTHON_DIR ""
+#endif
+
+namespace roughride::cli {
+
+namespace {
+
+std::vector<std::string> g_command_line;
+
+// Run by the interpreter before the module: a missing package or matplotlib
+// becomes a sentence saying what to install, not a traceback.
+constexpr const char* kBootstrap = R"(import sys, runpy
+try:
+    import roughride
+except ImportError as e:
+    sys.stderr.write("roughride: the figures need the roughride Python package, which this interpreter (%s) cannot "
+                     "import (%s). Build it with `make build` after scripts/install-deps.sh (Debian: python3-dev "
+                     "pybind11-dev python3-numpy), or install it with `make install`.\n" % (sys.executable, e))
+    sys.exit(1)
+try:
+    import matplotlib
+except ImportError:
+    sys.stderr.write("roughride: the figures need matplotlib: apt-get install python3-matplotlib\n")
+    sys.exit(1)
+module = sys.argv[1]
+sys.argv = [module] + sys.argv[2:]
+runpy.run_module(module, run_name="__main__", alter_sys=True)
+)";
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=/.,:@%") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// A private temporary directory, removed with everything in it.
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory() {
+    const char* base = std::getenv("TMPDIR");
+    std::string tmpl = std::string(base && *base ? base : "/tmp") + "/roughride-report-XXXXXX";
+    std::vector<char> buf(tmpl.begin(), tmpl.end());
+    buf.push_back('\0');
+    if (!mkdtemp(buf.data())) throw std::runtime_error(fmt::format("cannot create a temporary directory: {}", std::strerror(errno)));
+    path_ = buf.data();
+  }
+  ~TemporaryDirectory() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+void write_json_file(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump();
+  if (!out.flush()) throw std::runtime_error(fmt::format("cannot write {}", path));
+}
+
+}  // namespace
+
+void set_command_line(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
+const std::vector<std::string>& command_line() { return g_command_line; }
+
+std::string command_line_for_report() {
+  std::string s;
+  for (std::size_t i = 0; i < g_command_line.size(); ++i) {
+    const std::string& a = g_command_line[i];
+    if (a == "--html") {
+      ++i;  // and its value
+      continue;
+    }
+    if (a.rfind("--html=", 0) == 0) continue;
+    std::string word = i == 0 ? std::string("roughride") : a;
+    s += (s.empty() ? "" : " ") + shell_quote(word);
+  }
+  return s;
+}
+
+int run_python_module(const std::string& module, const std::vector<std::string>& args) {
+  const char* override_exe = std::getenv("ROUGHRIDE_PYTHON");
+  const std::string exe = override_exe && *override_exe ? override_exe : ROUGHRIDE_PYTHON_EXECUTABLE;
+  // The package this CLI was built with comes first.
+  std::string path;
+  for (const std::string dir : {std::string(ROUGHRIDE_BUILD_PYTHON_DIR), std::string(ROUGHRIDE_INSTALL_PYTHON_DIR)}) {
+    std::error_code ec;
+    if (!dir.empty() && std::filesystem::is_directory(dir + "/roughride", ec)) path += (path.empty() ? "" : ":") + dir;
+  }
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += (path.empty() ? "" : ":") + std::string(old);
+
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "PYTHONPATH=", 11) != 0) env_strings.emplace_back(*e);
+  if (!path.empty()) env_strings.push_back("PYTHONPATH=" + path);
+  env_strings.push_back("MPLBACKEND=Agg");
+  std::vector<char*> envp;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+
+  std::vector<std::string> argv_strings = {exe, "-c", kBootstrap, module};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, exe.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  if (rc != 0)
+    throw std::runtime_error(fmt::format("cannot run the Python interpreter '{}' ({}): the figures need Python 3 "
+                                         "with the roughride package (apt-get install python3, then make build), "
+                                         "or set ROUGHRIDE_PYTHON",
+                                         exe, std::strerror(rc)));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for Python: {}", std::strerror(errno)));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 1;
+}
+
+void write_html_report(const std::string& kind, const nlohmann::json& result, const nlohmann::json& inputs,
+                       const std::string& html_path) {
+  TemporaryDirectory dir;
+  const std::string data = dir.path() + "/result.json", in = dir.path() + "/inputs.json";
+  nlohmann::json full_inputs = inputs;
+  full_inputs["version"] = std::string(kVersion);
+  full_inputs["command"] = command_line_for_report();
+  write_json_file(data, result);
+  write_json_file(in, full_inputs);
+  const int rc = run_python_module("roughride.report", {kind, "--result", data, "--inputs", in, "-o", html_path});
+  if (rc == 2) throw InputError(html_path, 0, "--html", "the report could not be written (see the message above)");
+  if (rc != 0) throw std::runtime_error(fmt::format("the HTML report {} was not written (see the message above)", html_path));
+}
+
+}  // namespace roughride::cli

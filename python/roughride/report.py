@@ -1,0 +1,487 @@
+"""roughride.report: self-contained HTML reports of impact, sweep and compare.
+
+One file per report: the summary and per-segment (or per-case, per-channel)
+tables, the figures of :mod:`roughride.plot` inline as SVG (text drawn as
+paths, so nothing is fetched when the file is opened: no network, no fonts,
+no script), the inputs that repeat the run, and each verdict explained in a
+sentence. No physics here: the numbers are the verbs' JSON results (the
+dicts :func:`roughride.impact` and :func:`roughride.sweep` return are the
+same objects), the figures roughride.plot's.
+
+From Python::
+
+    rep = roughride.impact(m, "iso8608:C", 80, length=2000)
+    html = roughride.report.impact_html(rep, inputs={"model": "truck-trailer-9dof"})
+    roughride.report.write(html, "impact.html")
+
+From the CLI: ``roughride impact … --html report.html`` (also ``sweep`` and
+``compare``), which runs ``python -m roughride.report KIND --result R.json
+--inputs I.json -o OUT.html``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import html
+import io
+import json
+import math
+import os
+import sys
+from collections.abc import Mapping
+from typing import Any, Optional, Sequence
+
+import numpy as np
+
+import roughride
+
+from ._plot_base import atomic_write_text
+
+__all__ = ["impact_html", "sweep_html", "compare_html", "write", "main"]
+
+# EU Directive 2002/44/EC daily exposure values (the library's
+# VibrationReport::kActionA8 …, quoted in the sentences only).
+_EU_A8 = (0.5, 1.15)     # m/s², action, limit
+_EU_VDV = (9.1, 21.0)    # m/s^1.75
+
+_CSS = """
+body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;font-size:14px;color:#222;max-width:60em;margin:2em auto;
+padding:0 1em;line-height:1.4}
+h1{font-size:1.5em;margin-bottom:.2em}h2{font-size:1.2em;margin-top:1.8em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;margin:.5em 0;font-size:.9em}th,td{border:1px solid #ccc;padding:.2em .5em;
+text-align:right}th{background:#f0f0f0}td.l,th.l{text-align:left}
+.scroll{overflow-x:auto}figure{margin:1em 0}figure svg{max-width:100%;height:auto}figcaption{font-size:.9em;color:#555}
+.verdict{margin:.3em 0}.bad{color:#a00}.warn{color:#a60}.ok{color:#060}
+code,pre{font-family:DejaVu Sans Mono,monospace;font-size:.9em;background:#f6f6f6}pre{padding:.5em;overflow-x:auto;
+white-space:pre-wrap}
+"""
+
+
+# ---- building blocks ---------------------------------------------------------
+
+def _e(x: Any) -> str:
+    return html.escape(str(x), quote=True)
+
+
+def _num(v: Any, digits: int = 4) -> str:
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return _e(v)
+    if math.isnan(f):
+        return "–"
+    return f"{f:.{digits}g}"
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], left: int = 1) -> str:
+    """A table (scrolling sideways when wider than the page); the first
+    `left` columns are text (left-aligned)."""
+    out = ['<div class="scroll"><table><tr>']
+    out += [f'<th class="l">{_e(h)}</th>' if i < left else f"<th>{_e(h)}</th>" for i, h in enumerate(headers)]
+    out.append("</tr>")
+    for row in rows:
+        out.append("<tr>")
+        for i, v in enumerate(row):
+            out.append(f'<td class="l">{_e(v)}</td>' if i < left else f"<td>{_num(v)}</td>")
+        out.append("</tr>")
+    out.append("</table></div>")
+    return "".join(out)
+
+
+def _svg(fig) -> str:
+    """A matplotlib Figure as inline SVG: no XML declaration or DOCTYPE, text
+    as paths (no font is needed to show it), no metadata (no date: the same
+    run gives the same file)."""
+    import matplotlib
+
+    buf = io.StringIO()
+    with matplotlib.rc_context({"svg.fonttype": "path", "svg.hashsalt": "roughride"}):
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    text = buf.getvalue()
+    start = text.find("<svg")
+    return text[start:] if start >= 0 else text
+
+
+def _figure(fig, caption: str) -> str:
+    return f"<figure>{_svg(fig)}<figcaption>{_e(caption)}</figcaption></figure>"
+
+
+def _figure_or_note(make, caption: str) -> str:
+    """A figure, or a sentence saying why it is missing (a report is still
+    written when one figure cannot be drawn from the data at hand)."""
+    try:
+        return _figure(make(), caption)
+    except (ValueError, KeyError, TypeError) as e:
+        return f'<p class="warn">{_e(caption)}: not drawn ({_e(e)}).</p>'
+
+
+def _verdict(css: str, text: str) -> str:
+    return f'<p class="verdict {css}">{text}</p>'
+
+
+def _inputs_section(inputs: Mapping) -> str:
+    rows = []
+    for k, v in inputs.items():
+        if k in ("command", "version"):
+            continue
+        if v in (None, "", [], {}):
+            continue
+        rows.append((k, json.dumps(v, ensure_ascii=False) if isinstance(v, (dict, list)) else str(v)))
+    parts = ["<h2>Inputs</h2>"]
+    if inputs.get("command"):
+        parts.append(f"<p>To repeat this run:</p><pre>{_e(inputs['command'])}</pre>")
+    if rows:
+        parts.append(_table(("input", "value"), rows, left=2))
+    parts.append(f"<p>roughride {_e(inputs.get('version', roughride.__version__))}, report written "
+                 f"{_e(datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC'))}.</p>")
+    return "".join(parts)
+
+
+def _page(title: str, body: Sequence[str]) -> str:
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+            f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>"
+            f"<h1>{_e(title)}</h1>" + "".join(body) + "</body></html>\n")
+
+
+def write(text: str, path: str) -> None:
+    """Writes a report atomically (a temporary name in the same folder, then renamed)."""
+    atomic_write_text(path, text)
+
+
+# ---- impact --------------------------------------------------------------------
+
+def _impact_verdicts(rep: Mapping) -> list[str]:
+    t = rep["total"]
+    seat, safety = t["seat"], t["safety"]
+    hours = rep.get("exposure_s", 28800) / 3600
+    out = []
+    av = seat.get("av_comfort", seat.get("av"))
+    out.append(_verdict(
+        "ok" if seat.get("comfort") == "not uncomfortable" else "warn",
+        f"Comfort: the seat's vibration total value a<sub>v</sub> = {_num(av, 3)} m/s² reads "
+        f"<b>{_e(seat.get('comfort', '?'))}</b> on the ISO 2631-1 Annex C scale (below 0.315 m/s² not "
+        "uncomfortable, 0.8–1.6 uncomfortable, above 2 extremely uncomfortable)."))
+    eu = seat.get("eu_directive", {})
+    a8 = eu.get("a8", seat.get("a8"))
+    if eu.get("limit_exceeded"):
+        css, word = "bad", "exceeds the exposure limit value"
+    elif eu.get("action_exceeded"):
+        css, word = "warn", "exceeds the exposure action value"
+    else:
+        css, word = "ok", "stays below the exposure action value"
+    out.append(_verdict(
+        css, f"Health: driving this road for {hours:g} h a day gives a daily exposure A(8) = {_num(a8, 3)} m/s², "
+        f"which {word} of EU Directive 2002/44/EC (action {_EU_A8[0]} m/s², limit {_EU_A8[1]} m/s²)."))
+    if seat.get("vdv") is not None:
+        out.append(_verdict(
+            "ok" if seat["vdv"] < _EU_VDV[0] else "warn",
+            f"Shocks: the seat's vibration dose value over the road is VDV = {_num(seat['vdv'], 3)} m/s^1.75 (the "
+            f"directive's daily action value is {_EU_VDV[0]} m/s^1.75 and its limit {_EU_VDV[1]}; ISO 2631-1's "
+            "health guidance caution zone is 8.5–17 m/s^1.75)."))
+    lift = safety.get("lift_off_share", 0) or 0
+    out.append(_verdict(
+        "bad" if lift > 0 else "ok",
+        f"Road holding: the worst tyre ({_e(safety.get('worst_tire', '?'))}) has a dynamic load coefficient "
+        f"DLC = {_num(safety.get('dlc'), 3)} (the standard deviation of its load over its static load; "
+        f"the lowest load was {_num(safety.get('min_tire_load'), 4)} N), and the tyres "
+        + ("left the road " + f"{100 * lift:.2f} % of the time: grip was lost." if lift > 0
+           else "never left the road.")))
+    rdf = t.get("road_damage_factor")
+    if rdf is not None:
+        out.append(_verdict(
+            "warn" if rdf > 1.05 else "ok",
+            f"Road damage: by the fourth-power law the dynamic loads wear the pavement {_num(rdf, 3)} times as much "
+            "as the same axles at their static loads would (1 on a perfectly smooth road)."))
+    if t.get("energy_per_km_J") is not None:
+        out.append(_verdict(
+            "ok", f"Energy: the suspension and tyres dissipate {_num(t['energy_per_km_J'] / 1000, 4)} kJ per km, "
+            "energy the engine supplies and the dampers and tyres turn into heat and wear."))
+    if t.get("fuel_roughness_l_per_100km") is not None:
+        out.append(_verdict(
+            "warn", f"Fuel: {_num(t['fuel_l_per_100km'], 4)} L/100 km, of which "
+            f"{_num(t['fuel_roughness_l_per_100km'], 3)} L/100 km is the roughness's share (against the profile "
+            "smoothed over 30 m)."))
+    return out
+
+
+def impact_html(report: Mapping, inputs: Optional[Mapping] = None) -> str:
+    """The HTML report of an impact run: `report` is the ``impact --json``
+    object (``roughride.impact()``), `inputs` what made it (model, road, speed,
+    options, command)."""
+    from . import plot
+
+    inputs = dict(inputs or {})
+    t = report["total"]
+    tracks = list(t.get("iri", {}))
+    body = [f"<p>{_e(report['model'])} at {_num(report['speed_kmh'], 4)} km/h over {_e(report['road'])}, "
+            f"{_num(t['end_m'] - t['start_m'], 6)} m; seat channel {_e(report.get('seat_channel', '?'))}; "
+            f"daily exposure {_num(report.get('exposure_s', 28800) / 3600, 3)} h.</p>",
+            "<h2>Verdicts</h2>", *_impact_verdicts(report), "<h2>Summary</h2>"]
+    seat, safety = t["seat"], t["safety"]
+    summary = [(f"IRI {k}", "m/km", v) for k, v in t.get("iri", {}).items()]
+    summary += [("seat a_w", "m/s²", seat.get("aw")), ("seat a_v", "m/s²", seat.get("av")),
+                ("A(8)", "m/s²", seat.get("a8")), ("VDV", "m/s^1.75", seat.get("vdv")),
+                ("DLC (worst tyre)", "–", safety.get("dlc")), ("lift-off share", "%", 100 * (safety.get("lift_off_share") or 0)),
+                ("minimum tyre load", "N", safety.get("min_tire_load")),
+                ("road-damage factor", "–", t.get("road_damage_factor")),
+                ("energy dissipated", "kJ/km", (t.get("energy_per_km_J") or 0) / 1000)]
+    if t.get("fuel_l_per_100km") is not None:
+        summary.append(("fuel", "L/100 km", t["fuel_l_per_100km"]))
+    body.append(_table(("measure", "unit", "value"), summary, left=2))
+    if report.get("segments"):
+        body.append("<h2>Along the road</h2>")
+        body.append(_figure_or_note(lambda: plot.impact_segments(report),
+                                    "Each measure per segment against distance; dashed: the whole road."))
+        rows = []
+        for s in report["segments"]:
+            rows.append([f"{s['start_m']:.0f}–{s['end_m']:.0f}", *[s["iri"].get(k) for k in tracks],
+                         s["seat"].get("aw"), s["seat"].get("vdv"), s["seat"].get("a8"), s["seat"].get("comfort", ""),
+                         s["safety"].get("dlc"), 100 * (s["safety"].get("lift_off_share") or 0),
+                         s.get("road_damage_factor"), (s.get("energy_per_km_J") or 0) / 1000])
+        heads = ["segment m", *[f"IRI {k} m/km" for k in tracks], "a_w m/s²", "VDV", "A(8) m/s²", "comfort",
+                 "DLC", "lift %", "damage", "kJ/km"]
+        # The comfort word is text: move it to the left-aligned columns' side by formatting here.
+        body.append(_table(heads, [[r[0], *r[1:-5], *r[-5:]] for r in rows]))
+    if report.get("tires"):
+        body.append("<h2>Tyres</h2>")
+        body.append(_table(("tyre", "DLC", "lift-off %", "road-damage factor"),
+                           [(k, v.get("dlc"), 100 * (v.get("lift_off_share") or 0), v.get("road_damage_factor"))
+                            for k, v in report["tires"].items()]))
+    fat = report.get("fatigue", {})
+    if fat.get("elements"):
+        body.append(f"<h2>Fatigue (rainflow, Basquin exponent {_num(fat.get('sn_exponent', ''), 3)})</h2>")
+        body.append(_table(("element", "cycles", "max range N", "equivalent range N"),
+                           [(k, v.get("cycles"), v.get("max_range_N"), v.get("equivalent_range_N"))
+                            for k, v in fat["elements"].items()]))
+    body.append(_inputs_section(inputs))
+    return _page(f"roughride impact: {report['model']} on {report['road']}", body)
+
+
+# ---- sweep ---------------------------------------------------------------------
+
+def _changes_figure(sweep: Mapping, key: str):
+    """Bars of each non-speed case's relative change of `key` against the nominal."""
+    from matplotlib.figure import Figure
+
+    cases = [r for r in sweep["results"][1:] if r["change"].get(key) is not None
+             and not r["case"].startswith("speed=")]
+    if not cases:
+        raise ValueError(f"no case changes {key!r} other than by speed")
+    fig = Figure(figsize=(6.5, 0.35 * len(cases) + 1.2))
+    ax = fig.add_subplot()
+    values = [100 * r["change"][key] for r in cases]
+    ax.barh(range(len(cases)), values, color=["#b33" if v > 0 else "#36a" for v in values], gid=f"changes:{key}")
+    ax.set_yticks(range(len(cases)), [r["case"] for r in cases], fontsize=8)
+    ax.invert_yaxis()
+    ax.axvline(0, color="k", lw=0.8)
+    ax.set_xlabel(f"change of {key} against the nominal (%)", fontsize=9)
+    ax.tick_params(labelsize=8)
+    ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def sweep_html(sweep: Mapping, inputs: Optional[Mapping] = None) -> str:
+    """The HTML report of a sweep: `sweep` is the ``sweep --json`` object
+    (``roughride.sweep()``)."""
+    from . import plot
+
+    inputs = dict(inputs or {})
+    results = sweep["results"]
+    keys = list(results[0]["figures"])
+    nominal = results[0]
+    body = [f"<p>{_e(sweep.get('model', '?'))}: {len(results)} cases around the nominal "
+            f"({_num(nominal['speed_kmh'], 4)} km/h on {_e(nominal['road'])}, seed {nominal['seed']}), one "
+            f"change at a time; daily exposure {_num(sweep.get('exposure_s', 28800) / 3600, 3)} h.</p>"]
+    body.append("<h2>Verdicts</h2>")
+    main_key = "aw_z" if "aw_z" in keys else keys[0]
+    changed = [(r["case"], r["change"].get(main_key)) for r in results[1:] if r["change"].get(main_key) is not None]
+    if changed:
+        worst = max(changed, key=lambda c: c[1])
+        best = min(changed, key=lambda c: c[1])
+        body.append(_verdict("warn" if worst[1] > 0 else "ok",
+                             f"The case that raises {main_key} most is <b>{_e(worst[0])}</b> "
+                             f"({100 * worst[1]:+.1f} % against the nominal); the one that lowers it most is "
+                             f"<b>{_e(best[0])}</b> ({100 * best[1]:+.1f} %)."))
+    if "a8" in keys:
+        over = [r["case"] for r in results if r["figures"].get("a8", 0) > _EU_A8[0]]
+        body.append(_verdict("warn" if over else "ok",
+                             f"{len(over)} of {len(results)} cases exceed the EU daily exposure action value A(8) = "
+                             f"{_EU_A8[0]} m/s²" + (f": {_e(', '.join(over))}." if over else ".")))
+    if "lift_off_share" in keys:
+        lifted = [r["case"] for r in results if (r["figures"].get("lift_off_share") or 0) > 0]
+        body.append(_verdict("bad" if lifted else "ok",
+                             ("Tyres leave the road in " + _e(", ".join(lifted)) + ".") if lifted
+                             else "No case lifts a tyre off the road."))
+    body.append("<h2>Cases</h2>")
+    body.append(_table(["case", "speed km/h", *keys],
+                       [[r["case"], r["speed_kmh"], *[r["figures"].get(k) for k in keys]] for r in results]))
+    body.append("<h2>Change against the nominal (%)</h2>")
+    body.append(_table(["case", *keys],
+                       [[r["case"], *[None if r["change"].get(k) is None else 100 * r["change"][k] for k in keys]]
+                        for r in results[1:]]))
+    speeds = plot.speed_cases(sweep)
+    if len(speeds) >= 2:
+        figs = [k for k in ("aw_z", "a8", "dlc", "road_damage_factor", "energy_per_km_J") if k in keys]
+        body.append(_figure_or_note(lambda: plot.rms_vs_speed(sweep, figures=figs),
+                                    "Headline figures against speed (the nominal and the speed cases)."))
+    if any(not r["case"].startswith("speed=") for r in results[1:]):
+        body.append(_figure_or_note(lambda: _changes_figure(sweep, main_key),
+                                    f"Relative change of {main_key} per case (speed cases left out)."))
+    body.append(_inputs_section(inputs))
+    return _page(f"roughride sweep: {sweep.get('model', '')}", body)
+
+
+# ---- compare -------------------------------------------------------------------
+
+def _read_columns(path: str, columns: Sequence[str]):
+    """A CSV's t (or None) and the named columns, as the compare verb read them."""
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    data = np.genfromtxt(path, delimiter=",", skip_header=1, ndmin=2)
+    if data.ndim != 2 or data.shape[1] != len(header):
+        raise ValueError(f"{path}: not a table of {len(header)} columns")
+    index = {name: i for i, name in enumerate(header)}
+    missing = [c for c in columns if c not in index]
+    if missing:
+        raise ValueError(f"{path}: no column {', '.join(missing)}")
+    t = data[:, index["t"]] if "t" in index else None
+    return t, {c: np.ascontiguousarray(data[:, index[c]]) for c in columns}
+
+
+def _compare_figures(result: Mapping, inputs: Mapping) -> list[str]:
+    from matplotlib.figure import Figure
+
+    from . import plot
+
+    measured, simulated = inputs.get("measured", result["measured"]), inputs.get("simulated", result["simulated"])
+    mcols = list(inputs.get("columns") or [c for c in result["channels"]])
+    scols = list(inputs.get("sim_columns") or mcols)
+    tm, m = _read_columns(measured, mcols)
+    ts, s = _read_columns(simulated, scols)
+    fs_m = 1 / np.median(np.diff(tm)) if tm is not None else inputs.get("rate_hz")
+    fs_s = 1 / np.median(np.diff(ts)) if ts is not None else inputs.get("sim_rate_hz", fs_m)
+    out = []
+    for mc, sc in zip(mcols, scols):
+        fig = Figure(figsize=(6.5, 2.6))
+        ax = fig.add_subplot()
+        xm = tm if tm is not None else np.arange(len(m[mc])) / fs_m
+        xs = ts if ts is not None else np.arange(len(s[sc])) / fs_s
+        ax.plot(xm, m[mc], lw=0.7, label=f"measured {mc}", gid=f"measured:{mc}")
+        ax.plot(xs, s[sc], lw=0.7, label=f"simulated {sc}", alpha=0.8, gid=f"simulated:{sc}")
+        ax.set_xlabel("t (s)", fontsize=9)
+        ax.set_ylabel(mc, fontsize=9)
+        ax.legend(fontsize=8, loc="upper right")
+        ax.tick_params(labelsize=8)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        out.append(_figure(fig, f"Time histories of {mc}: measured and simulated."))
+        if fs_m and fs_s:
+            out.append(_figure_or_note(
+                lambda: plot.acceleration_psd({f"measured {mc}": m[mc], f"simulated {sc}": s[sc]},
+                                              fs={f"measured {mc}": fs_m, f"simulated {sc}": fs_s}),
+                f"Welch PSDs of {mc}: measured and simulated."))
+        out.append(_figure_or_note(lambda: plot.densities({f"measured {mc}": m[mc], f"simulated {sc}": s[sc]},
+                                                          xlabel=mc),
+                                   f"Probability densities of {mc} on shared bins, each beside its Gaussian."))
+    return out
+
+
+def compare_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
+    """The HTML report of a comparison: `result` is the ``compare --json``
+    object; `inputs` names the files and columns (for the figures)."""
+    inputs = dict(inputs or {})
+    body = [f"<p>Measured <code>{_e(result['measured'])}</code> against simulated "
+            f"<code>{_e(result['simulated'])}</code>: {result.get('samples', '?')} common samples aligned by "
+            f"{_e(result.get('alignment', '?'))}.</p>"]
+    for n in result.get("notes", []):
+        body.append(f'<p class="warn">Note: {_e(n)}</p>')
+    body.append("<h2>Verdicts</h2>")
+    for name, c in result["channels"].items():
+        r2, diff = c.get("r2"), c.get("rms_difference_pct")
+        pk = c.get("peak_frequency", {})
+        css = "ok" if (r2 or 0) > 0.7 and abs(diff or 0) < 10 else "warn"
+        body.append(_verdict(
+            css, f"<b>{_e(name)}</b>: the simulation's r.m.s. is {_num(diff, 3)} % off the measurement's, R² = "
+            f"{_num(r2, 3)} (1 is a perfect match point by point, 0 no better than the measured mean), and the "
+            f"spectral peak lies at {_num(pk.get('simulated_hz'), 3)} Hz against {_num(pk.get('measured_hz'), 3)} Hz "
+            f"measured ({_num(100 * (pk.get('relative_error') or 0), 3)} %)."))
+    body.append("<h2>Statistics</h2>")
+    stats = ("mean", "ra", "rq", "variance", "rms", "skewness", "kurtosis", "min", "max", "range")
+    for name, c in result["channels"].items():
+        body.append(f"<h3>{_e(name)}</h3>")
+        rows = [(k, c["measured"].get(k), c["simulated"].get(k)) for k in stats if k in c["measured"]]
+        rows += [("R²", c.get("r2"), None), ("correlation", c.get("correlation"), None),
+                 ("r.m.s. difference %", c.get("rms_difference_pct"), None)]
+        body.append(_table(("statistic", "measured", "simulated"), rows))
+        bands = c.get("psd", {}).get("bands", [])
+        if bands:
+            body.append(_table(("band Hz", "measured r.m.s.", "simulated r.m.s.", "ratio"),
+                               [(b["nominal"], b["measured_rms"], b["simulated_rms"], b["ratio"]) for b in bands],
+                               left=0))
+    try:
+        figures = _compare_figures(result, inputs)
+    except (OSError, ValueError) as e:
+        figures = [f'<p class="warn">Figures not drawn: {_e(e)}.</p>']
+    if figures:
+        body.append("<h2>Figures</h2>")
+        body += figures
+    body.append(_inputs_section(inputs))
+    return _page("roughride compare", body)
+
+
+# ---- command line --------------------------------------------------------------
+
+_BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html}
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m roughride.report",
+                                description="A self-contained HTML report from a verb's JSON result.")
+    p.add_argument("kind", choices=sorted(_BUILDERS))
+    p.add_argument("--result", required=True, help="the verb's --json output (a file)")
+    p.add_argument("--inputs", help="the run's inputs as JSON (model, road, speed, options, command)")
+    p.add_argument("-o", "--output", required=True, help="the report, FILE.html")
+    a = p.parse_args(argv)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        print("roughride report: needs matplotlib: apt-get install python3-matplotlib", file=sys.stderr)
+        return 1
+    loaded = []
+    for path in (a.result, a.inputs):
+        if path is None:
+            loaded.append({})
+            continue
+        try:
+            with open(path, encoding="utf-8") as f:
+                loaded.append(json.load(f))
+        except OSError as e:
+            print(f"roughride report: {path}: {e.strerror}", file=sys.stderr)
+            return 2
+        except json.JSONDecodeError as e:
+            print(f"roughride report: {path}:{e.lineno}: not JSON ({e.msg})", file=sys.stderr)
+            return 2
+    try:
+        text = _BUILDERS[a.kind](loaded[0], loaded[1])
+    except (KeyError, TypeError) as e:
+        print(f"roughride report: {a.result}: not a {a.kind} result (missing {e})", file=sys.stderr)
+        return 2
+    try:
+        write(text, a.output)
+    except OSError as e:
+        print(f"roughride report: {a.output}: {e.strerror}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
