@@ -91,17 +91,24 @@ def main():
     print(f"{'solver':<22}{'wall s':>10}{'real-time x':>14}{'seat.az rms':>14}{'vs scipy':>10}")
     print(f"{'scipy RK45':<22}{scipy_s:>10.3f}{duration / scipy_s:>14.1f}{scipy_rms:>14.5f}{'':>10}")
     results = {"scipy_rk45": {"wall_s": scipy_s, "seat_az_rms": scipy_rms, "steps": int(sol.nfev / 6)}}
-    for solver in ("dopri5", "rk4", "implicit"):
+    for solver in ("auto", "exact", "dopri5", "rk4", "implicit"):
+        started = time.perf_counter()
         out = json.loads(run([exe, "simulate", MODEL, "--road", road_file, "--speed", "90", "--solver", solver,
                               "--json"]))
+        process_s = time.perf_counter() - started
         wall = out["compute_time_s"]
         rms = out["channels"]["seat.az"]["rms"]
         diff = 100 * (rms - scipy_rms) / scipy_rms
         print(f"{'roughride ' + solver:<22}{wall:>10.4f}{duration / wall:>14.1f}{rms:>14.5f}{diff:>9.2f}%")
-        results[solver] = {"wall_s": wall, "seat_az_rms": rms, "speedup_vs_scipy": scipy_s / wall,
-                           "rms_diff_percent": diff}
+        results[solver] = {"wall_s": wall, "process_s": process_s, "seat_az_rms": rms,
+                           "speedup_vs_scipy": scipy_s / wall, "process_speedup_vs_scipy": scipy_s / process_s,
+                           "rms_diff_percent": diff, "ran": out["solver"]}
     print(f"dopri5 speed-up over scipy RK45: {results['dopri5']['speedup_vs_scipy']:.0f}x "
           f"(target >= 50x), seat r.m.s. difference {results['dopri5']['rms_diff_percent']:.2f} % (target < 3 %)")
+    a = results["auto"]
+    print(f"auto ({a['ran']}): {a['speedup_vs_scipy']:.0f}x scipy in process, {a['process_speedup_vs_scipy']:.0f}x as a "
+          f"whole process ({a['process_s'] * 1e3:.0f} ms; target >= 1000x), {duration / a['wall_s']:.0f}x real time "
+          f"in process (target >= 10^4)")
     with open(os.path.join(tmp, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
 

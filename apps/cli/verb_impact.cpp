@@ -19,7 +19,7 @@ namespace roughride::cli {
 namespace {
 
 struct ImpactArgs {
-  std::string model, speed, solver = "dopri5", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch, html;
+  std::string model, speed, solver = "auto", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch, html;
   ReportLongitudinalOptions forward;
   std::vector<std::string> sets;
   RoadCliOptions road;
@@ -54,7 +54,7 @@ void register_impact_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "dopri5, rk4, implicit or exact (linear models with point tyres; see simulate --help)")->capture_default_str();
+  cmd->add_option("--solver", a->solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
   add_report_longitudinal_options(cmd, a->forward);
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
   cmd->add_option("--sn-exponent", a->sn_exponent,

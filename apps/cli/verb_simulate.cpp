@@ -20,7 +20,7 @@ namespace roughride::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string model, speed, solver = "dopri5", channels, output, longitudinal = "constant", drive;
+  std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive;
   std::vector<std::string> sets;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
@@ -169,8 +169,10 @@ void register_simulate_verb(CLI::App& app) {
                   "Forward speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s), 0.01 to 1000 km/h")
       ->required();
   cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "dopri5 (adaptive Dormand-Prince 5(4)), rk4 (fixed step), implicit (CVODE BDF) or exact (linear models with "
-                  "point tyres, constant speed: the exact solution between road knots; dopri5 from a tyre's lift-off on)")
+  cmd->add_option("--solver", a->solver, "auto (exact where it applies, dopri5 otherwise; the JSON summary's `solver` says which ran), dopri5 "
+                  "(adaptive Dormand-Prince 5(4)), rk4 (fixed step), implicit (CVODE BDF) or exact (linear models with "
+                  "point tyres, constant speed: the exact solution between road knots; dopri5 while a tyre is off the "
+                  "road, exact again once it has settled back)")
       ->capture_default_str();
   cmd->add_option("--rtol", a->rtol, "Relative tolerance (dopri5, implicit)")->capture_default_str();
   cmd->add_option("--atol", a->atol, "Absolute tolerance (dopri5, implicit)")->capture_default_str();

@@ -20,7 +20,7 @@ namespace roughride::cli {
 namespace {
 
 struct SweepArgs {
-  std::string model, speed, speeds, road_classes, seeds, solver = "dopri5", exposure = "8h", output, html;
+  std::string model, speed, speeds, road_classes, seeds, solver = "auto", exposure = "8h", output, html;
   std::vector<std::string> sets, vary, cases;
   RoadCliOptions road;
   ReportLongitudinalOptions forward;
@@ -166,7 +166,7 @@ void register_sweep_verb(CLI::App& app) {
   cmd->add_option("--jobs", a->jobs, "Cases run at once (default: the machine's hardware threads)");
   cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "dopri5, rk4, implicit or exact (linear models with point tyres; see simulate --help)")->capture_default_str();
+  cmd->add_option("--solver", a->solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
   add_report_longitudinal_options(cmd, a->forward);
   cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
   cmd->add_option("--sn-exponent", a->sn_exponent, "Basquin S-N exponent of the fatigue sums")->capture_default_str();

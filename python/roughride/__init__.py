@@ -144,7 +144,7 @@ def _road_kwargs(road, kw: dict) -> tuple[Any, dict]:
 def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Union[float, str]]], *,
              length: float = 0.0, dx: float = 0.05, seed: int = 1, tracks: int = 0, coherence: str = "",
              track_width: float = 0.0, units: str = "", strict: bool = False, same_track: bool = False,
-             add: Sequence[str] = (), rate: float = 1000.0, solver: str = "dopri5", rtol: float = 1e-3,
+             add: Sequence[str] = (), rate: float = 1000.0, solver: str = "auto", rtol: float = 1e-3,
              atol: float = 1e-6, step: float = 0.0, duration: float = 0.0, distance: float = 0.0,
              channels: Union[None, str, Sequence[str]] = None, longitudinal: str = "constant",
              wind: float = 0.0, bsfc: float = 200.0):
@@ -202,7 +202,7 @@ def frf(model: Model, channel: str, input: str, speed: Union[None, float, str] =
 def impact(model: Model, road: RoadLike, speed: Union[float, str], *, length: float = 0.0, dx: float = 0.05,
            seed: int = 1, tracks: int = 0, coherence: str = "", track_width: float = 0.0, units: str = "",
            strict: bool = False, same_track: bool = False, add: Sequence[str] = (), segment: float = 100.0,
-           exposure: Union[str, float] = "8h", rate: float = 1000.0, solver: str = "dopri5",
+           exposure: Union[str, float] = "8h", rate: float = 1000.0, solver: str = "auto",
            longitudinal: str = "constant", bsfc: float = 200.0, damage_exponent: float = 4.0,
            sn_exponent: float = 3.0, seat_z: str = "", seat_x: str = "", seat_y: str = "",
            seat_roll: str = "", seat_pitch: str = "") -> dict:

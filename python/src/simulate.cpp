@@ -22,7 +22,7 @@ namespace {
 
 struct SimArgs {
   double rate = 1000, rtol = 1e-3, atol = 1e-6, step = 0, duration = 0, distance = 0, wind_kmh = 0, bsfc = 200;
-  std::string solver = "dopri5", longitudinal = "constant";
+  std::string solver = "auto", longitudinal = "constant";
 };
 
 // One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
@@ -142,7 +142,7 @@ void register_simulate(py::module_& m) {
       py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
       py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
       py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
-      py::arg("add") = std::vector<std::string>{}, py::arg("rate") = 1000.0, py::arg("solver") = "dopri5",
+      py::arg("add") = std::vector<std::string>{}, py::arg("rate") = 1000.0, py::arg("solver") = "auto",
       py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("step") = 0.0, py::arg("duration") = 0.0,
       py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
       py::arg("wind") = 0.0, py::arg("bsfc") = 200.0,
@@ -193,7 +193,7 @@ void register_simulate(py::module_& m) {
       py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
       py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
       py::arg("add") = std::vector<std::string>{}, py::arg("segment") = 100.0, py::arg("exposure") = "8h",
-      py::arg("rate") = 1000.0, py::arg("solver") = "dopri5", py::arg("longitudinal") = "constant",
+      py::arg("rate") = 1000.0, py::arg("solver") = "auto", py::arg("longitudinal") = "constant",
       py::arg("bsfc") = 200.0, py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0,
       py::arg("seat_z") = "", py::arg("seat_x") = "", py::arg("seat_y") = "", py::arg("seat_roll") = "",
       py::arg("seat_pitch") = "",

@@ -112,7 +112,7 @@ void register_sweep(py::module_& m) {
       py::arg("dx") = 0.05, py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "",
       py::arg("track_width") = 0.0, py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
       py::arg("add") = std::vector<std::string>{}, py::arg("exposure") = "8h", py::arg("rate") = 1000.0,
-      py::arg("solver") = "dopri5", py::arg("longitudinal") = "constant", py::arg("bsfc") = 200.0,
+      py::arg("solver") = "auto", py::arg("longitudinal") = "constant", py::arg("bsfc") = 200.0,
       py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0, py::arg("jobs") = 0,
       "`roughride sweep`: the impact report over cases (extra speeds, vary 'P=L1,L2', cases 'NAME:P=L', road "
       "classes, seeds), each against the nominal; the dict `sweep --json` prints.");

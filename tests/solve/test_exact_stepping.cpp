@@ -94,8 +94,11 @@ TEST(ExactStepping, LiftOffHandsOverToDopri5AndEqualsIt) {
   const RunOutput exact = run(m, &road, SolverKind::exact, 60 / 3.6);
   const RunOutput reference = run(m, &road, SolverKind::dopri5, 60 / 3.6);
   ASSERT_GT(reference.summary.tires[0].lift_off_events, 0);
-  EXPECT_EQ(exact.summary.solver, "exact, then dopri5 from a tyre's lift-off");
+  EXPECT_EQ(exact.summary.solver, "exact+dopri5");
   EXPECT_GT(exact.summary.exact_until, 50 / (60 / 3.6) - 0.1);  // exact up to the bump
+  // Back to exact stepping after the wheel has settled: most of the run is exact.
+  EXPECT_GE(exact.summary.exact_handovers, 1);
+  EXPECT_GT(exact.summary.exact_share, 0.9);
   EXPECT_LT(worst_relative_difference(exact, reference), 1e-4);
   EXPECT_EQ(exact.summary.tires[0].lift_off_events, reference.summary.tires[0].lift_off_events);
 }
@@ -109,4 +112,29 @@ TEST(ExactStepping, NonlinearModelsAndForwardRunsAreRefused) {
   o.speed = 10;
   o.longitudinal = LongitudinalMode::coastdown;
   EXPECT_THROW(simulate(load_model("quarter-car"), &road, o), InputError);
+}
+
+// A road with several lift-offs far apart: each is handed to dopri5 and back,
+// and the whole run equals dopri5's; "auto" picks exact for this linear model.
+TEST(ExactStepping, ReturnsAfterEachTouchdownAndAutoPicksIt) {
+  const Model m = load_model("quarter-car");
+  const RoadProfile road = test::make_road(200.0, 0.02, [](double x) {
+    for (double at : {40.0, 90.0, 140.0})
+      if (x > at && x < at + 0.4) return 0.12 * std::sin(M_PI * (x - at) / 0.4);
+    return 0.0;
+  });
+  const RunOutput exact = run(m, &road, SolverKind::exact, 60 / 3.6);
+  const RunOutput automatic = run(m, &road, SolverKind::automatic, 60 / 3.6);
+  const RunOutput reference = run(m, &road, SolverKind::dopri5, 60 / 3.6);
+  ASSERT_GE(reference.summary.tires[0].lift_off_events, 3);
+  EXPECT_EQ(exact.summary.exact_handovers, 3);
+  EXPECT_GT(exact.summary.exact_share, 0.9);
+  EXPECT_LT(worst_relative_difference(exact, reference), 1e-4);
+  EXPECT_EQ(exact.summary.tires[0].lift_off_events, reference.summary.tires[0].lift_off_events);
+  EXPECT_EQ(automatic.summary.solver, "exact+dopri5");
+  EXPECT_EQ(worst_relative_difference(automatic, exact), 0.0);
+  // A model with friction: auto runs dopri5.
+  const Model tatra = load_model("tatra-815");
+  const RoadProfile flat = test::make_road(30.0, 0.05, [](double) { return 0.0; });
+  EXPECT_EQ(run(tatra, &flat, SolverKind::automatic, 10).summary.solver, "dopri5");
 }

@@ -24,8 +24,10 @@ enum class SolverKind {
   dopri5,    // adaptive Dormand–Prince 5(4), dense output (MATLAB ode45's method and error norm)
   rk4,       // classical fixed-step Runge–Kutta
   implicit,  // SUNDIALS CVODE, variable-order BDF with Newton iteration (stiff models)
-  exact,     // linear models with point tyres: the exact solution between road knots (matrix exponential),
-             // dopri5 from the first tyre lift-off on (constant speed)
+  exact,     // linear models with point tyres: the exact solution between road knots (matrix exponential);
+             // dopri5 while a tyre is off the road, exact again once it has settled back (constant speed)
+  automatic, // "auto", the default: exact where it applies (constant speed, every law linear, point tyres,
+             // no fixed step), dopri5 otherwise; the summary's `solver` says which ran
 };
 SolverKind parse_solver(const std::string& name);  // throws InputError
 const char* solver_name(SolverKind kind);
@@ -72,7 +74,7 @@ void validate_drive_history(const DriveHistory& drive);
 const char* drive_quantity_name(DriveHistory::Quantity quantity);
 
 struct SimulationOptions {
-  SolverKind solver = SolverKind::dopri5;
+  SolverKind solver = SolverKind::automatic;
   LongitudinalMode longitudinal = LongitudinalMode::constant;
   double wind = 0;         // m/s, head wind along the road (coastdown; negative: tail wind)
   double stop_speed = 0.5; // m/s, a coastdown ends when the vehicle has slowed below it
@@ -146,8 +148,11 @@ struct SimulationSummary {
   std::size_t steps = 0, rejected_steps = 0, rhs_evaluations = 0;
   StaticState initial_static;            // equilibrium on the road under the tyres at t = 0
   LongitudinalSummary longitudinal;      // constant speed: v_initial = v_final = speed, no causes
-  std::string solver;                    // the solver that ran ("exact, then dopri5 from …" when it switched)
-  double exact_until = 0;                // s: how far the exact solver went (exact only)
+  std::string solver;                    // the solver that ran: "dopri5", "exact", "exact+dopri5" (exact
+                                         // with dopri5 through lift-offs), "rk4", "implicit"
+  double exact_until = 0;                // s: how far the exact solver went before its first hand-over
+  double exact_share = 0;                // share of the run's time stepped exactly (exact solvers)
+  int exact_handovers = 0;               // times exact stepping handed over to dopri5 at a lift-off
 };
 
 // Called for every output sample: t (s), x (m, the front tyre's position on

@@ -27,7 +27,8 @@ SolverKind parse_solver(const std::string& name) {
   if (name == "rk4") return SolverKind::rk4;
   if (name == "implicit" || name == "bdf" || name == "cvode") return SolverKind::implicit;
   if (name == "exact") return SolverKind::exact;
-  throw InputError("", 0, "--solver", fmt::format("unknown solver '{}' (dopri5, rk4, implicit, exact)", name));
+  if (name == "auto") return SolverKind::automatic;
+  throw InputError("", 0, "--solver", fmt::format("unknown solver '{}' (auto, dopri5, rk4, implicit, exact)", name));
 }
 
 LongitudinalMode parse_longitudinal(const std::string& name) {
@@ -55,6 +56,7 @@ const char* solver_name(SolverKind kind) {
     case SolverKind::rk4: return "rk4";
     case SolverKind::implicit: return "implicit";
     case SolverKind::exact: return "exact";
+    case SolverKind::automatic: return "auto";
   }
   return "?";
 }
@@ -164,6 +166,16 @@ SimulationSummary simulate(const Model& model, const RoadProfile* road, const Si
 
 SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
                                     const DetailedSampleSink& sink) {
+  if (opt.solver == SolverKind::automatic) {
+    // Exact stepping where it applies, dopri5 otherwise (the same answer
+    // within dopri5's tolerance, at a fraction of the cost).
+    SimulationOptions resolved = opt;
+    resolved.solver = opt.longitudinal == LongitudinalMode::constant && !opt.fixed_step &&
+                              detail::exact_stepping_applies(model, nullptr)
+                          ? SolverKind::exact
+                          : SolverKind::dopri5;
+    return simulate_detailed(model, road, resolved, sink);
+  }
   if (!(opt.speed > 0)) throw InputError("", 0, "--speed", "speed must be positive");
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
   if (!(opt.rtol > 0) || !(opt.atol > 0)) throw InputError("", 0, "--rtol", "tolerances must be positive");
@@ -224,11 +236,21 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   recorder.record(0.0, y0.data());
 
   // dopri5 from (t_start, y_start), recording the outputs from index
-  // k_first on: the default solver, and the exact solver's fallback.
-  const auto run_dopri5 = [&](double t_start, const Eigen::VectorXd& y_start, std::size_t k_first) {
+  // k_first on: the default solver, and the exact solver's fallback. With
+  // `leave`, it stops after the first output sample at which leave(t, y)
+  // holds and returns that sample's time; otherwise it runs to the end.
+  struct Dopri5Exit {
+    bool left = false;
+    double t = 0;
+    std::size_t k_next = 0;
+  };
+  const std::function<bool(double, const Eigen::VectorXd&)> run_to_end;
+  const auto run_dopri5 = [&](double t_start, const Eigen::VectorXd& y_start, std::size_t k_first,
+                              const std::function<bool(double, const Eigen::VectorXd&)>& leave) {
     detail::Dopri5 integrator(model.state_size(), opt.rtol, opt.atol, max_step);
     integrator.start(rhs, t_start, y_start, duration);
     const double h_fixed = opt.step > 0 ? opt.step : std::min(road_step, max_step);
+    Dopri5Exit exit;
     for (std::size_t k = k_first; k < samples; ++k) {
       const double tk = output_time(k);
       while (integrator.t() < tk * (1 - 1e-14) - 1e-15) {
@@ -251,15 +273,21 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       }
       integrator.interpolate(tk, out.data());
       recorder.record(tk, out.data());
+      if (leave && k + 1 < samples && leave(tk, out)) {
+        exit = {true, tk, k + 1};
+        break;
+      }
     }
     summary.steps += std::size_t(integrator.steps());
     summary.rejected_steps += std::size_t(integrator.rejected());
     summary.rhs_evaluations += std::size_t(integrator.evaluations());
+    return exit;
   };
 
   switch (opt.solver) {
+    case SolverKind::automatic:  // resolved above
     case SolverKind::dopri5:
-      run_dopri5(0.0, y0, 1);
+      run_dopri5(0.0, y0, 1, run_to_end);
       break;
     case SolverKind::exact: {
       std::string why;
@@ -283,49 +311,75 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
         r = ws.road_elevation;
         rate = ws.road_rate;
       };
+      // Back to exact stepping once every tyre has pressed on the road for
+      // a settling time at every output sample (a bouncing wheel would
+      // otherwise hand over at each bounce): 50 ms, several periods of a
+      // wheel hop.
+      const double settle = 0.05;
+      double contact_since = -1;
+      const auto settled = [&](double tk, const Eigen::VectorXd& y) {
+        road_at(tk);
+        const bool touching = exact.in_contact(y.head(N) - offset, r, rate);
+        if (!touching) {
+          contact_since = -1;
+          return false;
+        }
+        if (contact_since < 0) contact_since = tk;
+        return tk - contact_since >= settle - 1e-12;
+      };
       // Steps end on every knot (at most one road interval, or one output
       // interval on a flat road, past the last), so the input is linear
       // within each; outputs inside a step are the cubic Hermite
       // interpolant of its two exact ends (error ~ (ω·h)⁴/384 of the
       // response at ω: 1e-6 for a 10 Hz wheel hop over 2 ms).
       const double h_cap = road ? road_step : output_interval;
-      double t = 0;
+      double t = 0, exact_time = 0;
       std::size_t k = 1;
-      road_at(t);
-      bool lifted = false;
+      summary.exact_until = duration;
       while (k < samples) {
-        const double tb = std::min({next_road_knot(model, contact, opt.speed, t, opt.speed * t), t + h_cap, duration});
-        const double h = tb - t;
-        exact.step(h, x, r, rate, xb);
-        r_end = r + rate * h;
-        if (!exact.in_contact(xb, r_end, rate)) {
-          lifted = true;  // a tyre leaves the linear regime in (t, tb]: dopri5 from t on
-          break;
-        }
-        exact.derivative(x, r, rate, fa);
-        exact.derivative(xb, r_end, rate, fb);
-        for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
-          const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
-          const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-          const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-          xk = h00 * x + (h10 * h) * fa + h01 * xb + (h11 * h) * fb;
-          full_state(xk, tk);
-          check_state(yk, n, tk, bound);
-          recorder.record(tk, yk.data());
-        }
-        x.swap(xb);
-        t = tb;
         road_at(t);
-        ++summary.steps;
-      }
-      if (lifted) {
+        bool lifted = false;
+        while (k < samples) {
+          const double tb =
+              std::min({next_road_knot(model, contact, opt.speed, t, opt.speed * t), t + h_cap, duration});
+          const double h = tb - t;
+          exact.step(h, x, r, rate, xb);
+          r_end = r + rate * h;
+          if (!exact.in_contact(xb, r_end, rate)) {
+            lifted = true;  // a tyre leaves the linear regime in (t, tb]: dopri5 from t on
+            break;
+          }
+          exact.derivative(x, r, rate, fa);
+          exact.derivative(xb, r_end, rate, fb);
+          for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
+            const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
+            const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+            const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+            xk = h00 * x + (h10 * h) * fa + h01 * xb + (h11 * h) * fb;
+            full_state(xk, tk);
+            check_state(yk, n, tk, bound);
+            recorder.record(tk, yk.data());
+          }
+          x.swap(xb);
+          exact_time += h;
+          t = tb;
+          road_at(t);
+          ++summary.steps;
+        }
+        if (!lifted) break;
+        // Through the lift-off with dopri5 (it locates the contact changes
+        // by its own steps), back to exact stepping once settled.
+        if (summary.exact_handovers++ == 0) summary.exact_until = t;
         full_state(x, t);
-        summary.solver = "exact, then dopri5 from a tyre's lift-off";
-        summary.exact_until = t;
-        run_dopri5(t, yk, k);
-      } else {
-        summary.exact_until = duration;
+        contact_since = -1;
+        const Dopri5Exit back = run_dopri5(t, yk, k, settled);
+        if (!back.left) break;
+        t = back.t;
+        k = back.k_next;
+        x = out.head(N) - offset;
       }
+      summary.solver = summary.exact_handovers > 0 ? "exact+dopri5" : "exact";
+      summary.exact_share = std::min(1.0, exact_time / duration);
       break;
     }
     case SolverKind::rk4: {

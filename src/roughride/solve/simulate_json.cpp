@@ -30,6 +30,10 @@ nlohmann::json simulation_summary_json(const Model& model, const SimulationOptio
                          {"solver", s.solver}, {"steps", s.steps},
                          {"rejected_steps", s.rejected_steps}, {"rhs_evaluations", s.rhs_evaluations},
                          {"compute_time_s", compute_s}};
+  if (s.solver.rfind("exact", 0) == 0) {
+    json["exact_share"] = s.exact_share;
+    json["exact_handovers"] = s.exact_handovers;
+  }
   const LongitudinalSummary& l = s.longitudinal;
   if (opt.longitudinal != LongitudinalMode::constant) {
     nlohmann::json causes = nlohmann::json::object();
