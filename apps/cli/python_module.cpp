@@ -116,7 +116,7 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
   const std::string exe = override_exe && *override_exe ? override_exe : ROUGHRIDE_PYTHON_EXECUTABLE;
   // The package this CLI was built with comes first.
   std::string path;
-  for (const std::string dir : {std::string(ROUGHRIDE_BUILD_PYTHON_DIR), std::string(ROUGHRIDE_INSTALL_PYTHON_DIR)}) {
+  for (const std::string& dir : {std::string(ROUGHRIDE_BUILD_PYTHON_DIR), std::string(ROUGHRIDE_INSTALL_PYTHON_DIR)}) {
     std::error_code ec;
     if (!dir.empty() && std::filesystem::is_directory(dir + "/roughride", ec)) path += (path.empty() ? "" : ":") + dir;
   }

@@ -13,6 +13,7 @@
 #include "roughride/error.hpp"
 #include "roughride/signal/align.hpp"
 #include "roughride/signal/compare.hpp"
+#include "roughride/signal/compare_json.hpp"
 #include "verb_signal_common.hpp"
 
 namespace roughride::cli {
@@ -93,33 +94,10 @@ void run_compare(const CompareCliOptions& o) {
       r.spectral = compare_spectra(m_on[c], base_rate, s_on[c], base_rate, copt);
       if (c == 0) notes.push_back("no time base: spectra on the distance grid, frequencies in cycles/m");
     }
-    const auto& sp = r.spectral;
-    json bands = json::array();
-    for (const auto& b : sp.bands)
-      bands.push_back({{"fc", b.center_hz}, {"nominal", b.nominal_hz}, {"measured_rms", b.measured_rms},
-                       {"simulated_rms", b.simulated_rms}, {"ratio", b.ratio}});
-    channels[mcols[c]] = {
-        {"measured_column", mcols[c]},
-        {"simulated_column", scols[c]},
-        {"samples", r.samples},
-        {"measured", stats_json(r.measured)},
-        {"simulated", stats_json(r.simulated)},
-        {"rms_difference_pct", r.rms_difference_pct},
-        {"rms_of_difference_pct", r.rms_of_difference_pct},
-        {"r2", r.r2},
-        {"correlation", r.correlation},
-        {"psd",
-         {{"band_hz", {sp.band_lo_hz, sp.band_hi_hz}},
-          {"measured_rms", sp.measured_band_rms},
-          {"simulated_rms", sp.simulated_band_rms},
-          {"level_ratio", sp.level_ratio},
-          {"measured_segment", sp.measured_segment},
-          {"simulated_segment", sp.simulated_segment},
-          {"bands", bands}}},
-        {"peak_frequency",
-         {{"measured_hz", sp.measured_peak_hz},
-          {"simulated_hz", sp.simulated_peak_hz},
-          {"relative_error", sp.peak_relative_error}}}};
+    json cj = signal_comparison_json(r);
+    cj["measured_column"] = mcols[c];
+    cj["simulated_column"] = scols[c];
+    channels[mcols[c]] = std::move(cj);
     results.emplace_back(mcols[c], std::move(r));
   }
   for (const auto& n : notes) std::cerr << "roughride: note: " << n << "\n";

@@ -24,6 +24,7 @@ struct ImpactArgs {
   std::vector<std::string> sets;
   RoadCliOptions road;
   double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3;
+  int jobs = 0;
   bool json = false, quiet = false;
 };
 
@@ -68,6 +69,9 @@ void register_impact_verb(CLI::App& app) {
                   "Seat roll angular acceleration channel, rad/s² (default: seat.aroll if the model has it)");
   cmd->add_option("--seat-pitch", a->seat_pitch,
                   "Seat pitch angular acceleration channel, rad/s² (default: seat.apitch if the model has it)");
+  cmd->add_option("--jobs", a->jobs,
+                  "Threads: 1 runs on one; otherwise (default: the machine's) the assessments consume the "
+                  "simulation's samples on a second thread. The figures are the same for any value");
   cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->add_option("--html", a->html,
@@ -96,6 +100,8 @@ void register_impact_verb(CLI::App& app) {
     opt.seat_y = a->seat_y;
     opt.seat_roll = a->seat_roll;
     opt.seat_pitch = a->seat_pitch;
+    if (a->jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
+    opt.jobs = a->jobs;
     std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
     if (road.length() > 5000) {
       bar.emplace("roughride impact", a->quiet);

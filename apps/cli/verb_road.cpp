@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "roughride/road/analysis_json.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/road/analysis.hpp"
@@ -46,11 +47,6 @@ struct FilterArgs {
   int order = 2;
   bool detrend = false, strict = false, json = false;
 };
-
-nlohmann::json stats_json(const Statistics& s) {
-  return {{"mean", s.mean}, {"ra", s.ra}, {"rq", s.rq}, {"variance", s.variance}, {"rms", s.rms},
-          {"skewness", s.skewness}, {"kurtosis", s.kurtosis}, {"min", s.min}, {"max", s.max}, {"range", s.range}};
-}
 
 void run_generate(const GenerateArgs& a) {
   RoadLoadOptions o;
@@ -140,36 +136,7 @@ void run_analyze(const AnalyzeArgs& a) {
   if (!a.psd_out.empty()) write_psd_csv(road, ao.detrend, a.psd_track, a.psd_out);
 
   if (a.json) {
-    nlohmann::json tracks = nlohmann::json::object();
-    for (const auto& t : r.tracks) {
-      nlohmann::json iso = nullptr;
-      if (t.iso8608_valid)
-        iso = {{"class", std::string(1, t.iso8608.cls)},
-               {"gd_n0", t.iso8608.gd_n0},
-               {"w_fitted", t.iso8608.w_fitted},
-               {"gd_n0_fitted", t.iso8608.gd_n0_fitted},
-               {"band", {t.iso8608.n_min, t.iso8608.n_max}}};
-      tracks[t.name] = {{"iri", t.iri}, {"stats", stats_json(t.stats)}, {"iso8608", iso}};
-    }
-    nlohmann::json segs = nlohmann::json::array();
-    for (const auto& s : r.segments) {
-      nlohmann::json iri = nlohmann::json::object();
-      for (std::size_t t = 0; t < r.tracks.size(); ++t) iri[r.tracks[t].name] = s.iri[t];
-      nlohmann::json js = {{"start_m", s.start_m}, {"end_m", s.end_m}, {"iri", iri}};
-      if (r.has_pair) {
-        js["mri"] = 0.5 * (s.iri[0] + s.iri[1]);
-        js["hri"] = s.hri;
-      }
-      segs.push_back(js);
-    }
-    nlohmann::json j = {{"source", road.source}, {"length_m", r.length_m}, {"dx_m", r.dx_m},
-                        {"x0_m", r.x0_m}, {"samples", r.samples}, {"detrended", ao.detrend},
-                        {"tracks", tracks}, {"segments", segs}};
-    if (r.has_pair) {
-      j["mri"] = r.mri;
-      j["hri"] = r.hri;
-    }
-    print_json(j);
+    print_json(profile_analysis_json(r, road.source, ao.detrend));
     return;
   }
   std::cout << fmt::format("profile {}: {} samples, dx {} m, length {:.2f} m{}\n", road.source, r.samples, r.dx_m,

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "roughride/error.hpp"
+#include "roughride/signal/compare_json.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/signal/align.hpp"
 
@@ -15,11 +16,7 @@ namespace roughride::cli {
 
 using nlohmann::json;
 
-json stats_json(const Statistics& s) {
-  return {{"count", s.count}, {"mean", s.mean}, {"ra", s.ra},       {"rq", s.rq},
-          {"variance", s.variance}, {"std", s.std}, {"rms", s.rms}, {"skewness", s.skewness},
-          {"kurtosis", s.kurtosis}, {"min", s.min}, {"max", s.max}, {"range", s.range}};
-}
+json stats_json(const Statistics& s) { return statistics_json(s); }
 
 void print_stats_table(const Statistics& s) {
   const auto row = [](const char* name, double v, const char* note) {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "roughride/assess/vibration_json.hpp"
 #include "roughride/assess/vibration.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
@@ -24,22 +25,6 @@ struct VibrationCliOptions {
   double tau = 1.0;
   bool keep_mean = false, json = false;
 };
-
-json axis_json(const AxisVibration& a) {
-  return {{"weighting", std::string(weighting_name(a.weighting))},
-          {"aw", a.aw},
-          {"vdv", a.vdv},
-          {"mtvv", a.mtvv},
-          {"mtvv_exponential", a.mtvv_exponential},
-          {"crest_factor", a.crest_factor},
-          {"peak", a.peak},
-          {"mtvv_ratio", a.mtvv_ratio},
-          {"vdv_ratio", a.vdv_ratio},
-          {"mtvv_flag", a.mtvv_flag},
-          {"vdv_flag", a.vdv_flag},
-          {"crest_flag", a.crest_flag},
-          {"additional_method_needed", a.mtvv_flag || a.vdv_flag}};
-}
 
 void run_vibration(const VibrationCliOptions& o) {
   const CsvTable table = read_csv_table(o.file);
@@ -75,41 +60,9 @@ void run_vibration(const VibrationCliOptions& o) {
   in.rz = col(o.rz);
   const WholeBodyVibration r = evaluate_whole_body(in, opt);
 
-  json axes = json::object();
-  for (const auto& a : r.axes) axes[a.axis] = axis_json(a);
   const auto& eu = r.eu;
-  json j = {{"file", o.file},
-            {"samples", table.rows()},
-            {"rate_hz", smp.fs},
-            {"duration_s", r.duration_s},
-            {"exposure_s", r.exposure_s},
-            {"weighting_method", o.method},
-            {"tau_s", opt.tau_s},
-            {"axes", axes},
-            {"av_health", r.av_health},
-            {"av_comfort", r.av_comfort},
-            {"a8", r.a8},
-            {"a8_form", a8_form_name(r.a8_form)},
-            {"a8_highest_axis", r.a8_highest_axis},
-            {"a8_vibration_total_value", r.a8_vibration_total_value},
-            {"eu_directive",
-             {{"a8", eu.a8},
-              {"a8_form", a8_form_name(r.a8_form)},
-              {"dominant_axis", eu.dominant_axis},
-              {"action_value", EuDirectiveCheck::kActionA8},
-              {"limit_value", EuDirectiveCheck::kLimitA8},
-              {"action_exceeded", eu.action_exceeded},
-              {"limit_exceeded", eu.limit_exceeded},
-              {"vdv", eu.vdv},
-              {"vdv_action_value", EuDirectiveCheck::kActionVdv},
-              {"vdv_limit_value", EuDirectiveCheck::kLimitVdv},
-              {"vdv_action_exceeded", eu.vdv_action_exceeded},
-              {"vdv_limit_exceeded", eu.vdv_limit_exceeded}}},
-            {"comfort", r.comfort},
-            {"comfort_reactions", r.comfort_reactions},
-            {"health_guidance", {{"aw", r.health_aw}, {"zone", r.health_zone}, {"zone_limits", {0.45, 0.9}}}},
-            {"msdv_z", r.msdv_z ? json(*r.msdv_z) : json(nullptr)},
-            {"warnings", r.warnings}};
+  json j = whole_body_vibration_json(r, table.rows(), smp.fs, o.method, opt.tau_s);
+  j["file"] = o.file;
 
   if (!o.output.empty()) {
     // The weighted signals and their running r.m.s., for plotting.

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "roughride/error.hpp"
+#include "roughride/signal/compare_json.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/road/two_track.hpp"
@@ -104,11 +105,7 @@ std::vector<int> channel_indices(const Model& model, py::handle channels, const 
   return out;
 }
 
-nlohmann::json stats_json(const Statistics& s) {
-  return {{"count", s.count}, {"mean", s.mean}, {"ra", s.ra},       {"rq", s.rq},
-          {"variance", s.variance}, {"std", s.std}, {"rms", s.rms}, {"skewness", s.skewness},
-          {"kurtosis", s.kurtosis}, {"min", s.min}, {"max", s.max}, {"range", s.range}};
-}
+nlohmann::json stats_json(const Statistics& s) { return statistics_json(s); }
 
 RoadProfile profile_from_array(const ArrayIn& z, double dx, double x0, const std::vector<std::string>& names) {
   if (!(dx > 0) || !std::isfinite(dx)) throw InputError("", 0, "dx", "the sample interval of an array road must be positive");

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "common.hpp"
+#include "roughride/road/analysis_json.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/error.hpp"
@@ -241,40 +242,7 @@ void register_roads(py::module_& m) {
           py::gil_scoped_release unlocked;
           a = analyze_profile(*r, ao);
         }
-        nlohmann::json tracks = nlohmann::json::object();
-        for (const auto& t : a.tracks) {
-          nlohmann::json iso = nullptr;
-          if (t.iso8608_valid)
-            iso = {{"class", std::string(1, t.iso8608.cls)},
-                   {"gd_n0", t.iso8608.gd_n0},
-                   {"w_fitted", t.iso8608.w_fitted},
-                   {"gd_n0_fitted", t.iso8608.gd_n0_fitted},
-                   {"band", {t.iso8608.n_min, t.iso8608.n_max}}};
-          nlohmann::json st = {{"mean", t.stats.mean}, {"ra", t.stats.ra}, {"rq", t.stats.rq},
-                               {"variance", t.stats.variance}, {"rms", t.stats.rms}, {"skewness", t.stats.skewness},
-                               {"kurtosis", t.stats.kurtosis}, {"min", t.stats.min}, {"max", t.stats.max},
-                               {"range", t.stats.range}};
-          tracks[t.name] = {{"iri", t.iri}, {"stats", st}, {"iso8608", iso}};
-        }
-        nlohmann::json segs = nlohmann::json::array();
-        for (const auto& s : a.segments) {
-          nlohmann::json iri = nlohmann::json::object();
-          for (std::size_t t = 0; t < a.tracks.size(); ++t) iri[a.tracks[t].name] = s.iri[t];
-          nlohmann::json js = {{"start_m", s.start_m}, {"end_m", s.end_m}, {"iri", iri}};
-          if (a.has_pair) {
-            js["mri"] = 0.5 * (s.iri[0] + s.iri[1]);
-            js["hri"] = s.hri;
-          }
-          segs.push_back(js);
-        }
-        nlohmann::json j = {{"source", r->source}, {"length_m", a.length_m}, {"dx_m", a.dx_m},
-                            {"x0_m", a.x0_m}, {"samples", a.samples}, {"detrended", ao.detrend},
-                            {"tracks", tracks}, {"segments", segs}};
-        if (a.has_pair) {
-          j["mri"] = a.mri;
-          j["hri"] = a.hri;
-        }
-        return to_python(j);
+        return to_python(profile_analysis_json(a, r->source, ao.detrend));
       },
       py::arg("road"), py::arg("segment") = 0.0, py::arg("detrend") = true, py::arg("dx") = 0.0,
       "`roughride road analyze --json`: IRI, statistics, ISO 8608 class per track, MRI/HRI, segments.");

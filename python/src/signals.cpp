@@ -10,9 +10,11 @@
 #include "common.hpp"
 #include "roughride/assess/third_octave.hpp"
 #include "roughride/assess/vibration.hpp"
+#include "roughride/assess/vibration_json.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
 #include "roughride/signal/compare.hpp"
+#include "roughride/signal/compare_json.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/signal/statistics.hpp"
 
@@ -48,22 +50,6 @@ std::size_t segment_arg(py::handle segment, double fs, std::size_t n) {
   const std::size_t seg = unit == "s" ? std::size_t(std::lround(v * fs)) : std::size_t(std::lround(v));
   if (seg < 4) throw InputError("", 0, "segment", "segment must hold at least 4 samples");
   return std::min(seg, n);
-}
-
-nlohmann::json axis_json(const AxisVibration& a) {
-  return {{"weighting", std::string(weighting_name(a.weighting))},
-          {"aw", a.aw},
-          {"vdv", a.vdv},
-          {"mtvv", a.mtvv},
-          {"mtvv_exponential", a.mtvv_exponential},
-          {"crest_factor", a.crest_factor},
-          {"peak", a.peak},
-          {"mtvv_ratio", a.mtvv_ratio},
-          {"vdv_ratio", a.vdv_ratio},
-          {"mtvv_flag", a.mtvv_flag},
-          {"vdv_flag", a.vdv_flag},
-          {"crest_flag", a.crest_flag},
-          {"additional_method_needed", a.mtvv_flag || a.vdv_flag}};
 }
 
 }  // namespace
@@ -132,41 +118,7 @@ void register_signals(py::module_& m) {
           py::gil_scoped_release unlocked;
           r = evaluate_whole_body(in, opt);
         }
-        nlohmann::json axes = nlohmann::json::object();
-        for (const auto& a : r.axes) axes[a.axis] = axis_json(a);
-        const auto& eu = r.eu;
-        using nlohmann::json;
-        json j = {{"samples", in.z.size()},
-                  {"rate_hz", fs},
-                  {"duration_s", r.duration_s},
-                  {"exposure_s", r.exposure_s},
-                  {"weighting_method", method},
-                  {"tau_s", opt.tau_s},
-                  {"axes", axes},
-                  {"av_health", r.av_health},
-                  {"av_comfort", r.av_comfort},
-                  {"a8", r.a8},
-                  {"a8_form", a8_form_name(r.a8_form)},
-                  {"a8_highest_axis", r.a8_highest_axis},
-                  {"a8_vibration_total_value", r.a8_vibration_total_value},
-                  {"eu_directive",
-                   {{"a8", eu.a8},
-                    {"a8_form", a8_form_name(r.a8_form)},
-                    {"dominant_axis", eu.dominant_axis},
-                    {"action_value", EuDirectiveCheck::kActionA8},
-                    {"limit_value", EuDirectiveCheck::kLimitA8},
-                    {"action_exceeded", eu.action_exceeded},
-                    {"limit_exceeded", eu.limit_exceeded},
-                    {"vdv", eu.vdv},
-                    {"vdv_action_value", EuDirectiveCheck::kActionVdv},
-                    {"vdv_limit_value", EuDirectiveCheck::kLimitVdv},
-                    {"vdv_action_exceeded", eu.vdv_action_exceeded},
-                    {"vdv_limit_exceeded", eu.vdv_limit_exceeded}}},
-                  {"comfort", r.comfort},
-                  {"comfort_reactions", r.comfort_reactions},
-                  {"health_guidance", {{"aw", r.health_aw}, {"zone", r.health_zone}, {"zone_limits", {0.45, 0.9}}}},
-                  {"msdv_z", r.msdv_z ? json(*r.msdv_z) : json(nullptr)},
-                  {"warnings", r.warnings}};
+        const nlohmann::json j = whole_body_vibration_json(r, in.z.size(), fs, method, opt.tau_s);
         return to_python(j);
       },
       py::arg("z"), py::arg("fs"), py::arg("x") = py::none(), py::arg("y") = py::none(), py::arg("rx") = py::none(),
@@ -236,30 +188,7 @@ void register_signals(py::module_& m) {
           r = compare_pointwise(ms, ss);
           r.spectral = compare_spectra(ms, fs, ss, fs, copt);
         }
-        const auto& sp = r.spectral;
-        nlohmann::json bands = nlohmann::json::array();
-        for (const auto& b : sp.bands)
-          bands.push_back({{"fc", b.center_hz}, {"nominal", b.nominal_hz}, {"measured_rms", b.measured_rms},
-                           {"simulated_rms", b.simulated_rms}, {"ratio", b.ratio}});
-        return to_python({{"samples", r.samples},
-                          {"measured", stats_json(r.measured)},
-                          {"simulated", stats_json(r.simulated)},
-                          {"rms_difference_pct", r.rms_difference_pct},
-                          {"rms_of_difference_pct", r.rms_of_difference_pct},
-                          {"r2", r.r2},
-                          {"correlation", r.correlation},
-                          {"psd",
-                           {{"band_hz", {sp.band_lo_hz, sp.band_hi_hz}},
-                            {"measured_rms", sp.measured_band_rms},
-                            {"simulated_rms", sp.simulated_band_rms},
-                            {"level_ratio", sp.level_ratio},
-                            {"measured_segment", sp.measured_segment},
-                            {"simulated_segment", sp.simulated_segment},
-                            {"bands", bands}}},
-                          {"peak_frequency",
-                           {{"measured_hz", sp.measured_peak_hz},
-                            {"simulated_hz", sp.simulated_peak_hz},
-                            {"relative_error", sp.peak_relative_error}}}});
+        return to_python(signal_comparison_json(r));
       },
       py::arg("measured"), py::arg("simulated"), py::arg("fs"), py::arg("band") = "0.5:30",
       py::arg("segment") = py::none(),

@@ -42,7 +42,7 @@ double variance(const std::vector<double>& x) {
 }  // namespace
 
 TEST(SignalSpectrum, RfftMatchesDirectDft) {
-  for (std::size_t n : {8u, 9u, 30u, 31u}) {
+  for (std::size_t n : {2u, 3u, 8u, 9u, 30u, 31u, 1024u}) {
     std::vector<double> x(n);
     for (std::size_t j = 0; j < n; ++j) x[j] = std::sin(0.7 * double(j)) + 0.1 * double(j % 3);
     const auto X = rfft(x);

@@ -131,3 +131,34 @@ TEST(Impact, QuarterCarOnSineRoadMatchesClosedForms) {
     EXPECT_EQ(rep.total.hri, -1.0);  // one track
   }
 }
+
+// The accumulations on a second thread see the same samples in the same
+// order: every figure equals the single-threaded run's exactly, streaming
+// seat weighting and fatigue included, on a run long enough for many blocks.
+TEST(Impact, ThreadCountDoesNotChangeTheFigures) {
+  TruckRun r;
+  ImpactOptions one, two;
+  one.segment_length = two.segment_length = 250;
+  one.seat_weighting = two.seat_weighting = ImpactOptions::SeatWeighting::streaming;
+  one.jobs = 1;
+  two.jobs = 2;
+  const ImpactReport a = assess_impact(r.model, r.road, r.sim, one);
+  const ImpactReport b = assess_impact(r.model, r.road, r.sim, two);
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (std::size_t k = 0; k <= a.segments.size(); ++k) {
+    const ImpactFigures& x = k < a.segments.size() ? a.segments[k] : a.total;
+    const ImpactFigures& y = k < b.segments.size() ? b.segments[k] : b.total;
+    EXPECT_EQ(x.aw, y.aw);
+    EXPECT_EQ(x.vdv, y.vdv);
+    EXPECT_EQ(x.dlc, y.dlc);
+    EXPECT_EQ(x.min_tire_load, y.min_tire_load);
+    EXPECT_EQ(x.road_damage_factor, y.road_damage_factor);
+    EXPECT_EQ(x.energy_per_km, y.energy_per_km);
+    EXPECT_EQ(x.duration_s, y.duration_s);
+  }
+  ASSERT_EQ(a.fatigue.size(), b.fatigue.size());
+  for (std::size_t i = 0; i < a.fatigue.size(); ++i) {
+    EXPECT_EQ(a.fatigue[i].result.pseudo_damage, b.fatigue[i].result.pseudo_damage);
+    EXPECT_EQ(a.fatigue[i].result.cycles, b.fatigue[i].result.cycles);
+  }
+}

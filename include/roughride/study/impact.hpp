@@ -36,6 +36,10 @@ struct ImpactOptions {
   // rainflow + Miner with this S–N (Basquin) exponent, the equivalent range
   // taken at 1 cycle per second of the run (the "1 Hz damage-equivalent load").
   double sn_exponent = 3.0;
+  // Threads: 1 runs everything on the caller's; otherwise (0 = as the
+  // machine has, more than one) the assessments' accumulations consume the
+  // simulation's samples on a second thread. The figures are identical.
+  int jobs = 0;
 };
 
 // Fatigue of one load history of the run (a tyre's contact force or an

@@ -3,6 +3,7 @@
 
 #include <kissfft.hh>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,6 +34,50 @@ void remove_trend(std::vector<double>& seg, Detrend detrend) {
   for (std::size_t j = 0; j < n; ++j) seg[j] -= fit.at(j);
 }
 
+// A real FFT of one length, planned once, for the many equal segments of
+// Welch's method. Even n: one complex FFT of n/2 points of the samples taken
+// in pairs (z_j = x_2j + i·x_2j+1), unpacked with precomputed twiddles;
+// kissfft's own transform_real recomputes its unpacking twiddles with exp()
+// on every call (a tenth of a long profile's analysis). Odd n: the complex
+// FFT of n points. Written here because KissFFT has no reusable real plan.
+class RealFft {
+ public:
+  explicit RealFft(std::size_t n)
+      : n_(n), m_(n / 2), fft_(n % 2 == 0 ? n / 2 : n, false), buffer_(n % 2 == 0 ? n / 2 : n) {
+    if (n % 2 == 0) {
+      twiddle_.resize(m_ + 1);
+      for (std::size_t k = 0; k <= m_; ++k) twiddle_[k] = std::polar(1.0, -2.0 * M_PI * double(k) / double(n));
+    } else {
+      input_.resize(n);
+    }
+  }
+  std::size_t bins() const { return n_ / 2 + 1; }
+  // out[0 .. n/2] = X_k of x[0 .. n).
+  void transform(const double* x, cpx* out) {
+    if (n_ % 2 != 0) {
+      for (std::size_t j = 0; j < n_; ++j) input_[j] = cpx(x[j], 0.0);
+      fft_.transform(input_.data(), buffer_.data());
+      std::copy(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(bins()), out);
+      return;
+    }
+    // std::complex<double> is layout-compatible with double[2].
+    fft_.transform(reinterpret_cast<const cpx*>(x), buffer_.data());
+    const cpx* z = buffer_.data();
+    out[0] = cpx(z[0].real() + z[0].imag(), 0.0);
+    out[m_] = cpx(z[0].real() - z[0].imag(), 0.0);
+    for (std::size_t k = 1; k < m_; ++k) {
+      const cpx a = z[k], b = std::conj(z[m_ - k]);
+      const cpx even = 0.5 * (a + b), odd = cpx(0.0, -0.5) * (a - b);
+      out[k] = even + twiddle_[k] * odd;
+    }
+  }
+
+ private:
+  std::size_t n_, m_;
+  kissfft<double> fft_;
+  std::vector<cpx> buffer_, twiddle_, input_;
+};
+
 // Index of the last bin that is doubled in a one-sided density: every bin but
 // DC and (for even lengths) Nyquist has a mirror image at negative frequency.
 bool is_mirrored(std::size_t k, std::size_t n) { return k > 0 && !(n % 2 == 0 && k == n / 2); }
@@ -59,22 +104,9 @@ std::vector<cpx> rfft(std::span<const double> x) {
   const std::size_t n = x.size();
   if (n == 0) return {};
   if (n == 1) return {cpx(x[0], 0.0)};
-  std::vector<cpx> out(n / 2 + 1);
-  if (n % 2 == 0) {
-    const std::size_t half = n / 2;
-    kissfft<double> fft(half, false);
-    std::vector<cpx> tmp(half);
-    fft.transform_real(x.data(), tmp.data());
-    out[0] = cpx(tmp[0].real(), 0.0);
-    out[half] = cpx(tmp[0].imag(), 0.0);
-    for (std::size_t k = 1; k < half; ++k) out[k] = tmp[k];
-  } else {
-    kissfft<double> fft(n, false);
-    std::vector<cpx> in(n), tmp(n);
-    for (std::size_t j = 0; j < n; ++j) in[j] = cpx(x[j], 0.0);
-    fft.transform(in.data(), tmp.data());
-    for (std::size_t k = 0; k < out.size(); ++k) out[k] = tmp[k];
-  }
+  RealFft plan(n);
+  std::vector<cpx> out(plan.bins());
+  plan.transform(x.data(), out.data());
   return out;
 }
 
@@ -132,12 +164,14 @@ Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_len
   const std::size_t bins = len / 2 + 1;
   std::vector<double> acc(bins, 0.0);
   std::vector<double> seg(len);
+  std::vector<cpx> spec(bins);
+  RealFft plan(len);
   std::size_t count = 0;
   for (std::size_t start = 0; start + len <= n; start += step) {
     seg.assign(x.begin() + std::ptrdiff_t(start), x.begin() + std::ptrdiff_t(start + len));
     remove_trend(seg, detrend);
     for (std::size_t j = 0; j < len; ++j) seg[j] *= w[j];
-    const std::vector<cpx> spec = rfft(seg);
+    plan.transform(seg.data(), spec.data());
     for (std::size_t k = 0; k < bins; ++k) acc[k] += std::norm(spec[k]);
     ++count;
   }
@@ -165,6 +199,8 @@ Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, d
   std::vector<double> pxx(bins, 0.0), pyy(bins, 0.0);
   std::vector<cpx> pxy(bins, cpx(0.0, 0.0));
   std::vector<double> sx(len), sy(len);
+  std::vector<cpx> fx(bins), fy(bins);
+  RealFft plan(len);
   for (std::size_t start = 0; start + len <= n; start += step) {
     sx.assign(x.begin() + std::ptrdiff_t(start), x.begin() + std::ptrdiff_t(start + len));
     sy.assign(y.begin() + std::ptrdiff_t(start), y.begin() + std::ptrdiff_t(start + len));
@@ -174,7 +210,8 @@ Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, d
       sx[j] *= w[j];
       sy[j] *= w[j];
     }
-    const std::vector<cpx> fx = rfft(sx), fy = rfft(sy);
+    plan.transform(sx.data(), fx.data());
+    plan.transform(sy.data(), fy.data());
     for (std::size_t k = 0; k < bins; ++k) {
       pxx[k] += std::norm(fx[k]);
       pyy[k] += std::norm(fy[k]);

@@ -6,6 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
 
 #include "roughride/assess/energy.hpp"
 #include "roughride/assess/road_damage.hpp"
@@ -79,6 +85,116 @@ struct SegmentAccumulators {
       damage.emplace_back(s, ro);
     }
   }
+};
+
+// Records of `stride` doubles handed from a producer to a consumer in
+// blocks, in order: on a second thread (workers = 1), or inline (workers = 0,
+// the consumer runs when a block fills). Blocks are recycled, so the run
+// allocates a handful of them whatever its length. An exception in the
+// consumer is rethrown to the producer by next() or finish().
+class BlockPipeline {
+ public:
+  using Consumer = std::function<void(const double* records, std::size_t count)>;
+  BlockPipeline(std::size_t stride, int workers, Consumer consumer)
+      : stride_(stride), consumer_(std::move(consumer)), threaded_(workers > 0) {
+    current_.reserve(kBlock * stride_);
+    if (threaded_) worker_ = std::thread([this] { work(); });
+  }
+  ~BlockPipeline() {
+    if (worker_.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        closed_ = true;
+      }
+      ready_.notify_all();
+      worker_.join();
+    }
+  }
+  BlockPipeline(const BlockPipeline&) = delete;
+  BlockPipeline& operator=(const BlockPipeline&) = delete;
+
+  // Space for the next record.
+  double* next() {
+    if (current_.size() + stride_ > kBlock * stride_) hand_over();
+    current_.resize(current_.size() + stride_);
+    return current_.data() + current_.size() - stride_;
+  }
+  // Hands over what is left and waits until everything is consumed.
+  void finish() {
+    hand_over();
+    if (!threaded_) return;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      closed_ = true;
+      ready_.notify_all();
+      done_.wait(lock, [this] { return queue_.empty() && !busy_; });
+    }
+    worker_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 4096;  // records per block
+
+  void hand_over() {
+    if (current_.empty()) return;
+    if (!threaded_) {
+      consumer_(current_.data(), current_.size() / stride_);
+      current_.clear();
+      return;
+    }
+    std::vector<double> fresh;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      // At most two blocks in flight: the producer waits rather than queue the whole run.
+      done_.wait(lock, [this] { return queue_.size() < 2 || error_; });
+      if (error_) std::rethrow_exception(error_);
+      queue_.push_back(std::move(current_));
+      if (!spare_.empty()) {
+        fresh = std::move(spare_.back());
+        spare_.pop_back();
+      }
+    }
+    ready_.notify_one();
+    fresh.clear();
+    fresh.reserve(kBlock * stride_);
+    current_ = std::move(fresh);
+  }
+
+  void work() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      ready_.wait(lock, [this] { return !queue_.empty() || closed_; });
+      if (queue_.empty()) return;
+      std::vector<double> block = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      try {
+        if (!error_) consumer_(block.data(), block.size() / stride_);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        lock.unlock();
+      }
+      lock.lock();
+      busy_ = false;
+      spare_.push_back(std::move(block));
+      done_.notify_all();
+    }
+  }
+
+  std::size_t stride_;
+  Consumer consumer_;
+  bool threaded_;
+  std::vector<double> current_;
+  std::thread worker_;
+  std::mutex mutex_;
+  std::condition_variable ready_, done_;
+  std::deque<std::vector<double>> queue_;
+  std::vector<std::vector<double>> spare_;
+  bool closed_ = false, busy_ = false;
+  std::exception_ptr error_;
 };
 
 // No verdict from NaN: every reported figure must be finite.
@@ -175,20 +291,25 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   std::vector<FatigueAccumulator> tire_fatigue(model.tires.size(), FatigueAccumulator(fatigue_options));
   std::vector<FatigueAccumulator> element_fatigue(model.elements.size(), FatigueAccumulator(fatigue_options));
 
-  simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
-    if (acc.empty()) {
-      std::vector<double> static_loads(ws.tire_load.data(), ws.tire_load.data() + ws.tire_load.size());
-      for (std::size_t k = 0; k < nseg; ++k) acc.emplace_back(static_loads, dt, options.damage_exponent);
-      whole_storage.emplace_back(static_loads, dt, options.damage_exponent);
-      whole = &whole_storage.front();
-      segment_begin.assign(nseg + 1, 0);
-    }
+  // The run as records of what the assessments read, one per output sample:
+  // x, the seat channels, the heat split, the drive power, the tyre loads and
+  // the element forces. The simulation produces them in blocks; the
+  // accumulations (rainflow, load statistics, seat sums) consume them in the
+  // same order on a second thread when there is one, so the figures are the
+  // same whatever the thread count.
+  const std::size_t nt = model.tires.size(), ne = model.elements.size();
+  const std::size_t stride = 1 + kSeatAxes + 4 + nt + ne;
+  const auto consume = [&](const double* rec) {
+    const double x = rec[0];
+    const double* raw_in = rec + 1;
+    const double* heat = rec + 1 + kSeatAxes;  // dampers, friction, tires, drive power
+    const double* loads = heat + 4;
+    const double* forces = loads + nt;
     const std::size_t k = std::min(nseg - 1, std::size_t(std::max(0.0, x - road.x0) / seg));
     for (; current < k; ++current) segment_begin[current + 1] = samples;
     ++samples;
     std::array<double, kSeatAxes> raw{}, weighted{};
-    for (std::size_t a = 0; a < kSeatAxes; ++a)
-      if (column[a] >= 0) raw[a] = v[std::size_t(column[a])];
+    for (std::size_t a = 0; a < kSeatAxes; ++a) raw[a] = raw_in[a];
     if (stream) {
       for (std::size_t a = 0; a < kSeatAxes; ++a)
         if (column[a] >= 0) weighted[a] = filter[a].process(raw[a]);
@@ -198,31 +319,53 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       for (std::size_t a = 0; a < kSeatAxes; ++a)
         if (column[a] >= 0) record[a].push_back(raw[a]);
     }
-    const DissipationSplit split = dissipated_power_split(model, ws);
-    const double p = split.dampers + split.friction + split.tires;
     for (DissipationSplit* h : {&acc[k].heat, &whole->heat}) {
-      h->dampers += split.dampers;
-      h->friction += split.friction;
-      h->tires += split.tires;
+      h->dampers += heat[0];
+      h->friction += heat[1];
+      h->tires += heat[2];
     }
-    for (std::size_t e = 0; e < model.elements.size(); ++e) element_fatigue[e].add(ws.element_force[Eigen::Index(e)]);
-    for (std::size_t i = 0; i < model.tires.size(); ++i) {
-      const double load = ws.tire_load[Eigen::Index(i)];
-      tire_fatigue[i].add(load);
-      acc[k].loads[i].add(load);
-      acc[k].damage[i].add(load);
-      whole->loads[i].add(load);
-      whole->damage[i].add(load);
+    const double p = heat[0] + heat[1] + heat[2];
+    for (std::size_t e = 0; e < ne; ++e) element_fatigue[e].add(forces[e]);
+    for (std::size_t i = 0; i < nt; ++i) {
+      tire_fatigue[i].add(loads[i]);
+      acc[k].loads[i].add(loads[i]);
+      acc[k].damage[i].add(loads[i]);
+      whole->loads[i].add(loads[i]);
+      whole->damage[i].add(loads[i]);
     }
     acc[k].energy.add_power(p);
     whole->energy.add_power(p);
-    acc[k].drive_energy += ws.drive_power * dt;
-    whole->drive_energy += ws.drive_power * dt;
+    acc[k].drive_energy += heat[3] * dt;
+    whole->drive_energy += heat[3] * dt;
+  };
+  BlockPipeline pipeline(stride, options.jobs == 1 ? 0 : 1, [&](const double* rec, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) consume(rec + i * stride);
+  });
+  simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
+    if (acc.empty()) {
+      std::vector<double> static_loads(ws.tire_load.data(), ws.tire_load.data() + ws.tire_load.size());
+      for (std::size_t k = 0; k < nseg; ++k) acc.emplace_back(static_loads, dt, options.damage_exponent);
+      whole_storage.emplace_back(static_loads, dt, options.damage_exponent);
+      whole = &whole_storage.front();
+      segment_begin.assign(nseg + 1, 0);
+    }
+    double* rec = pipeline.next();
+    rec[0] = x;
+    for (std::size_t a = 0; a < kSeatAxes; ++a) rec[1 + a] = column[a] >= 0 ? v[std::size_t(column[a])] : 0.0;
+    const DissipationSplit split = dissipated_power_split(model, ws);
+    double* heat = rec + 1 + kSeatAxes;
+    heat[0] = split.dampers;
+    heat[1] = split.friction;
+    heat[2] = split.tires;
+    heat[3] = ws.drive_power;
+    for (std::size_t i = 0; i < nt; ++i) heat[4 + i] = ws.tire_load[Eigen::Index(i)];
+    for (std::size_t e = 0; e < ne; ++e) heat[4 + nt + e] = ws.element_force[Eigen::Index(e)];
     if (options.progress && t >= next_progress * total_time) {
       options.progress(t / total_time);
       next_progress += 0.01;
     }
   });
+  pipeline.finish();
   for (; current < nseg; ++current) segment_begin[current + 1] = samples;
 
   if (!stream) {

@@ -134,6 +134,11 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
   impact.segment_length = 0;
   impact.progress = nullptr;
   std::vector<std::exception_ptr> errors(cases.size());
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = std::min<std::size_t>(cases.size(), options.jobs > 0 ? std::size_t(options.jobs) : hw);
+  // Cases are the parallel unit when there are several workers; a single
+  // worker lets each impact run use a second thread for its accumulations.
+  impact.jobs = jobs > 1 ? 1 : options.jobs;
   std::atomic<std::size_t> next{0}, done{0};
   const auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
@@ -147,8 +152,6 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
       if (options.progress) options.progress(done.fetch_add(1) + 1, cases.size());
     }
   };
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(cases.size(), options.jobs > 0 ? std::size_t(options.jobs) : hw);
   if (jobs <= 1) {
     work();
   } else {
