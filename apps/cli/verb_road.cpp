@@ -34,7 +34,7 @@ struct GenerateArgs {
 struct AnalyzeArgs {
   std::string file, psd_out, psd_track, units, coherence = "none";
   double segment = 0, length = 0, dx = 0.05, track_width = 1.8, resample_dx = 0;
-  int tracks = 1;
+  int tracks = 1, jobs = 0;
   std::uint64_t seed = 1;
   std::vector<double> offsets;
   std::vector<std::string> add;
@@ -132,6 +132,8 @@ void run_analyze(const AnalyzeArgs& a) {
   AnalyzeOptions ao;
   ao.segment_length = a.segment;
   ao.detrend = !a.no_detrend;
+  if (a.jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
+  ao.jobs = a.jobs;
   const ProfileAnalysis r = analyze_profile(road, ao);
   if (!a.psd_out.empty()) write_psd_csv(road, ao.detrend, a.psd_track, a.psd_out);
 
@@ -262,6 +264,9 @@ void register_road_verbs(CLI::App& app) {
   an->add_flag("--strict", a->strict, "Refuse irregularly spaced profiles instead of resampling them");
   an->add_option("--resample-dx", a->resample_dx, "Interval for resampling irregular files, m (default: mean spacing)");
   an->add_flag("--no-detrend", a->no_detrend, "Statistics and PSD of the raw elevations");
+  an->add_option("--jobs", a->jobs,
+                 "Threads for the per-track IRI, statistics, PSD and segments (default: the machine's; the result "
+                 "is the same for any value)");
   an->add_option("--offsets", a->offsets, "OpenCRG: lateral positions v of the profiles, m (positive left)")
       ->delimiter(',');
   an->add_option("--tracks", a->tracks, "Generator spec / OpenCRG: number of tracks")->capture_default_str();

@@ -128,3 +128,34 @@ TEST(RoadAnalysis, ShortProfileHasNoClass) {
   EXPECT_FALSE(a.tracks[0].iso8608_valid);
   EXPECT_EQ(a.tracks[0].iri, 0.0);
 }
+
+// The parts of an analysis run on their own threads, each alone: the result
+// is the same to the last bit for any thread count.
+TEST(ProfileAnalysis, ThreadCountDoesNotChangeTheResult) {
+  GenerateOptions g;
+  g.length = 2000;
+  g.tracks = 2;
+  g.seed = 3;
+  g.coherence = parse_coherence("parametric:class=C", 1.8);
+  const RoadProfile road = generate_profile(parse_psd_spec("iso8608:C"), g);
+  AnalyzeOptions one, three;
+  one.segment_length = three.segment_length = 100;
+  one.jobs = 1;
+  three.jobs = 3;
+  const ProfileAnalysis a = analyze_profile(road, one), b = analyze_profile(road, three);
+  ASSERT_EQ(a.tracks.size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(a.tracks[t].name, b.tracks[t].name);
+    EXPECT_EQ(a.tracks[t].iri, b.tracks[t].iri);
+    EXPECT_EQ(a.tracks[t].stats.rq, b.tracks[t].stats.rq);
+    EXPECT_EQ(a.tracks[t].iso8608.gd_n0, b.tracks[t].iso8608.gd_n0);
+  }
+  EXPECT_EQ(a.hri, b.hri);
+  EXPECT_EQ(a.mri, b.mri);
+  ASSERT_EQ(a.segments.size(), 20u);
+  ASSERT_EQ(b.segments.size(), 20u);
+  for (std::size_t s = 0; s < a.segments.size(); ++s) {
+    EXPECT_EQ(a.segments[s].iri, b.segments[s].iri);
+    EXPECT_EQ(a.segments[s].hri, b.segments[s].hri);
+  }
+}

@@ -69,6 +69,10 @@ struct AnalyzeOptions {
   double segment_length = 0;  // m; 0: no segments
   bool detrend = true;        // statistics and PSD about the least-squares line
   IriOptions iri;
+  // Threads for the independent parts (per track: IRI, statistics, PSD;
+  // HRI; segment IRIs): 0 = as the machine has, 1 = the caller's only. Each
+  // part is computed alone, so the result is the same for any count.
+  int jobs = 0;
 };
 
 ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& options = {});

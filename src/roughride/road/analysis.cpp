@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
+#include <thread>
 
 #include "roughride/error.hpp"
 #include "roughride/road/psd.hpp"
@@ -94,36 +99,74 @@ Iso8608Fit classify_iso8608(const Spectrum& psd, double n_min, double n_max) {
   return fit;
 }
 
+namespace {
+
+// Runs `parts` on up to `jobs` threads (0: the machine's), each part once,
+// the caller's thread among them; rethrows the first failure in part order.
+void run_parts(const std::vector<std::function<void()>>& parts, int jobs) {
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min<std::size_t>(parts.size(), jobs > 0 ? std::size_t(jobs) : hw);
+  std::vector<std::exception_ptr> errors(parts.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < parts.size();) {
+      try {
+        parts[i]();
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }  // the jthreads join here
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
 ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& options) {
   ProfileAnalysis a;
   a.samples = road.samples();
   a.dx_m = road.dx;
   a.x0_m = road.x0;
   a.length_m = road.length();
-  for (std::size_t t = 0; t < road.tracks.size(); ++t) {
-    TrackAnalysis ta;
-    ta.name = t < road.track_names.size() ? road.track_names[t] : fmt::format("track{}", t + 1);
-    ta.iri = iri(road, int(t), options.iri);
-    ta.stats = profile_statistics(road.tracks[t], options.detrend);
-    try {
-      ta.iso8608 = classify_iso8608(profile_psd(road.tracks[t], road.dx, 0, options.detrend));
-      ta.iso8608_valid = true;
-    } catch (const InputError&) {
-      ta.iso8608_valid = false;  // too short: reported as null
-    }
-    a.tracks.push_back(ta);
+  const std::size_t nt = road.tracks.size();
+  a.tracks.resize(nt);
+  a.has_pair = nt == 2;
+  const bool segments = options.segment_length > 0;
+  std::vector<std::vector<IriSegment>> per(segments ? nt : 0);
+  std::vector<IriSegment> h;
+
+  // The independent parts, each writing its own slot.
+  std::vector<std::function<void()>> parts;
+  for (std::size_t t = 0; t < nt; ++t) {
+    a.tracks[t].name = t < road.track_names.size() ? road.track_names[t] : fmt::format("track{}", t + 1);
+    parts.emplace_back([&, t] { a.tracks[t].iri = iri(road, int(t), options.iri); });
+    parts.emplace_back([&, t] { a.tracks[t].stats = profile_statistics(road.tracks[t], options.detrend); });
+    parts.emplace_back([&, t] {
+      TrackAnalysis& x = a.tracks[t];
+      try {
+        x.iso8608 = classify_iso8608(profile_psd(road.tracks[t], road.dx, 0, options.detrend));
+        x.iso8608_valid = true;
+      } catch (const InputError&) {
+        x.iso8608_valid = false;  // too short: reported as null
+      }
+    });
+    if (segments)
+      parts.emplace_back([&, t] { per[t] = iri_segments(road, int(t), options.segment_length, options.iri); });
   }
-  a.has_pair = road.tracks.size() == 2;
   if (a.has_pair) {
-    a.mri = 0.5 * (a.tracks[0].iri + a.tracks[1].iri);
-    a.hri = hri(road, options.iri);
+    parts.emplace_back([&] { a.hri = hri(road, options.iri); });
+    if (segments) parts.emplace_back([&] { h = hri_segments(road, options.segment_length, options.iri); });
   }
-  if (options.segment_length > 0) {
-    std::vector<std::vector<IriSegment>> per;
-    for (std::size_t t = 0; t < road.tracks.size(); ++t)
-      per.push_back(iri_segments(road, int(t), options.segment_length, options.iri));
-    std::vector<IriSegment> h;
-    if (a.has_pair) h = hri_segments(road, options.segment_length, options.iri);
+  run_parts(parts, options.jobs);
+
+  if (a.has_pair) a.mri = 0.5 * (a.tracks[0].iri + a.tracks[1].iri);
+  if (segments) {
     for (std::size_t s = 0; s < per[0].size(); ++s) {
       ProfileAnalysis::Segment seg;
       seg.start_m = per[0][s].start_m;
