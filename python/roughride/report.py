@@ -248,8 +248,7 @@ def impact_html(report: Mapping, inputs: Optional[Mapping] = None) -> str:
                          s.get("road_damage_factor"), (s.get("energy_per_km_J") or 0) / 1000])
         heads = ["segment m", *[f"IRI {k} m/km" for k in tracks], "a_w m/s²", "VDV", "A(8) m/s²", "comfort",
                  "DLC", "lift %", "damage", "kJ/km"]
-        # The comfort word is text: move it to the left-aligned columns' side by formatting here.
-        body.append(_table(heads, [[r[0], *r[1:-5], *r[-5:]] for r in rows]))
+        body.append(_table(heads, rows))
     if report.get("tires"):
         body.append("<h2>Tyres</h2>")
         body.append(_table(("tyre", "DLC", "lift-off %", "road-damage factor"),

@@ -338,7 +338,8 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     acc[k].drive_energy += heat[3] * dt;
     whole->drive_energy += heat[3] * dt;
   };
-  BlockPipeline pipeline(stride, options.jobs == 1 ? 0 : 1, [&](const double* rec, std::size_t n) {
+  const bool second_thread = options.jobs > 1 || (options.jobs == 0 && std::thread::hardware_concurrency() > 1);
+  BlockPipeline pipeline(stride, second_thread ? 1 : 0, [&](const double* rec, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) consume(rec + i * stride);
   });
   simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
@@ -358,8 +359,10 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     heat[1] = split.friction;
     heat[2] = split.tires;
     heat[3] = ws.drive_power;
-    for (std::size_t i = 0; i < nt; ++i) heat[4 + i] = ws.tire_load[Eigen::Index(i)];
-    for (std::size_t e = 0; e < ne; ++e) heat[4 + nt + e] = ws.element_force[Eigen::Index(e)];
+    double* loads = heat + 4;
+    double* forces = loads + nt;
+    for (std::size_t i = 0; i < nt; ++i) loads[i] = ws.tire_load[Eigen::Index(i)];
+    for (std::size_t e = 0; e < ne; ++e) forces[e] = ws.element_force[Eigen::Index(e)];
     if (options.progress && t >= next_progress * total_time) {
       options.progress(t / total_time);
       next_progress += 0.01;
