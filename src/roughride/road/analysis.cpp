@@ -2,14 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <functional>
-#include <thread>
 
 #include "roughride/error.hpp"
+#include "roughride/parallel.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/signal/filter.hpp"
 
@@ -99,35 +97,6 @@ Iso8608Fit classify_iso8608(const Spectrum& psd, double n_min, double n_max) {
   return fit;
 }
 
-namespace {
-
-// Runs `parts` on up to `jobs` threads (0: the machine's), each part once,
-// the caller's thread among them; rethrows the first failure in part order.
-void run_parts(const std::vector<std::function<void()>>& parts, int jobs) {
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::min<std::size_t>(parts.size(), jobs > 0 ? std::size_t(jobs) : hw);
-  std::vector<std::exception_ptr> errors(parts.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < parts.size();) {
-      try {
-        parts[i]();
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
-  }  // the jthreads join here
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-}  // namespace
-
 ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& options) {
   ProfileAnalysis a;
   a.samples = road.samples();
@@ -163,7 +132,9 @@ ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& o
     parts.emplace_back([&] { a.hri = hri(road, options.iri); });
     if (segments) parts.emplace_back([&] { h = hri_segments(road, options.segment_length, options.iri); });
   }
-  run_parts(parts, options.jobs);
+  for (const auto& e : detail::parallel_for(parts.size(), detail::worker_count(parts.size(), options.jobs),
+                                            [&](std::size_t i) { parts[i](); }))
+    if (e) std::rethrow_exception(e);
 
   if (a.has_pair) a.mri = 0.5 * (a.tracks[0].iri + a.tracks[1].iri);
   if (segments) {

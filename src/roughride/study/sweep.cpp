@@ -9,9 +9,9 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <thread>
 
 #include "roughride/error.hpp"
+#include "roughride/parallel.hpp"
 
 namespace roughride {
 
@@ -133,31 +133,23 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
   ImpactOptions impact = options.impact;
   impact.segment_length = 0;
   impact.progress = nullptr;
-  std::vector<std::exception_ptr> errors(cases.size());
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(cases.size(), options.jobs > 0 ? std::size_t(options.jobs) : hw);
+  const std::size_t jobs = detail::worker_count(cases.size(), options.jobs);
   // Cases are the parallel unit when there are several workers; a single
   // worker lets each impact run use a second thread for its accumulations.
   impact.jobs = jobs > 1 ? 1 : options.jobs;
-  std::atomic<std::size_t> next{0}, done{0};
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) {
-      try {
-        const PreparedCase& p = prepared[i];
-        results[i].report = assess_impact(p.model, *p.road, p.simulation, impact);
-        results[i].figures = headline_figures(results[i].report);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-      if (options.progress) options.progress(done.fetch_add(1) + 1, cases.size());
+  std::atomic<std::size_t> done{0};
+  const std::vector<std::exception_ptr> errors = detail::parallel_for(cases.size(), jobs, [&](std::size_t i) {
+    std::exception_ptr error;
+    try {
+      const PreparedCase& p = prepared[i];
+      results[i].report = assess_impact(p.model, *p.road, p.simulation, impact);
+      results[i].figures = headline_figures(results[i].report);
+    } catch (...) {
+      error = std::current_exception();
     }
-  };
-  if (jobs <= 1) {
-    work();
-  } else {
-    std::vector<std::jthread> pool;
-    for (std::size_t j = 0; j < jobs; ++j) pool.emplace_back(work);
-  }  // the jthreads join here
+    if (options.progress) options.progress(done.fetch_add(1) + 1, cases.size());
+    if (error) std::rethrow_exception(error);
+  });
   for (std::size_t i = 0; i < cases.size(); ++i)
     if (errors[i]) rethrow_for_case(errors[i], cases[i].name);
 
