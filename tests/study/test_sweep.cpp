@@ -80,7 +80,8 @@ TEST(Sweep, NominalAndScaledCasesAreThePlainImpactRuns) {
   for (std::size_t i = 0; i < f.size(); ++i)
     if (f[i].key == "aw_z") {
       ASSERT_TRUE(results[2].change[i]);
-      EXPECT_DOUBLE_EQ(*results[2].change[i], f[i].value / results[0].figures[i].value - 1);
+      // (f − n)/n and f/n − 1 round differently: a few ulps of the ratio.
+      EXPECT_NEAR(*results[2].change[i], f[i].value / results[0].figures[i].value - 1, 1e-13);
       EXPECT_GT(*results[2].change[i], 0.0);
     }
 }

@@ -40,6 +40,9 @@ struct Workspace {
   Eigen::VectorXd state;                                            // y at the latest output sample (the
                                                                     // recorder sets it; not per step)
   Eigen::VectorXd generalized_force;                                // N
+  // The force kernel's stacked buffers (Model::motion_rows, force_response).
+  Eigen::Matrix<double, Eigen::Dynamic, 2> motion;                  // [deflection, rate] per element, then tyre
+  Eigen::VectorXd stacked_force, response;                          // [F; N] and [Q; z̈]
   // Which slope a tyre exactly on a road knot reads: +1 the interval after
   // it, −1 the one before (the end stages of a solver step landing on it).
   int knot_side = +1;

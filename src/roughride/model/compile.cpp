@@ -72,6 +72,7 @@ class Compiler {
     build_tires();
     build_channels();
     build_sketch();
+    build_force_kernel();
     check_support();
     try {
       m_.static_state = solve_static(m_);
@@ -454,6 +455,18 @@ class Compiler {
   // relaxation tyre; dampers; friction) is accepted: where no static load
   // acts along it the static solver keeps the design position, and where one
   // does it says so.
+  void build_force_kernel() {
+    const Eigen::Index n = m_.dof(), ne = m_.element_rows.rows(), nt = m_.tire_rows.rows();
+    m_.motion_rows.resize(ne + nt, n);
+    m_.motion_rows << m_.element_rows, m_.tire_rows;
+    Eigen::MatrixXd to_force(n, ne + nt);
+    to_force << -m_.element_rows.transpose(), m_.tire_rows.transpose();
+    m_.force_response.resize(2 * n, ne + nt);
+    m_.force_response << to_force, m_.mass_inverse * to_force;
+    m_.force_offset.resize(2 * n);
+    m_.force_offset << m_.gravity_force, m_.mass_inverse * m_.gravity_force;
+  }
+
   void check_support() {
     Eigen::MatrixXd k = tangent_stiffness(m_, Eigen::VectorXd::Zero(m_.dof()));
     for (std::size_t i = 0; i < m_.elements.size(); ++i)

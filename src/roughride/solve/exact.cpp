@@ -23,38 +23,73 @@ bool exact_stepping_applies(const Model& model, std::string* why) {
   return true;
 }
 
-ExactStepper::ExactStepper(const Model& model, double speed) : model_(model), lin_(linearize(model, speed)) {}
+ExactStepper::ExactStepper(const Model& model, double speed) : model_(model), lin_(linearize(model, speed)) {
+  const Eigen::Index N = lin_.a.rows(), m = Eigen::Index(model.tires.size());
+  input_ = Eigen::VectorXd::Zero(N + 2 * m + 1);
+  input_[N + 2 * m] = 1.0;
+  after_ = Eigen::VectorXd::Zero(2 * N + 2 * m);
+}
 
 const ExactStepper::Transition& ExactStepper::transition(double h) {
   const long long key = std::llround(h * 1e12);
+  if (key == last_key_) return *last_;
   auto it = cache_.find(key);
-  if (it != cache_.end()) return it->second;
-  // exp of [[A, I, 0], [0, 0, I], [0, 0, 0]]·h has, in its first block row,
-  // Φ = e^{Ah}, Γ = ∫₀ʰ e^{As} ds and Γ₁ = ∫₀ʰ e^{A(h−s)}·s ds (Van Loan
-  // 1978): the responses to a constant and to a ramp input.
-  const Eigen::Index N = lin_.a.rows();
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3 * N, 3 * N);
-  m.block(0, 0, N, N) = lin_.a * h;
-  m.block(0, N, N, N) = Eigen::MatrixXd::Identity(N, N) * h;
-  m.block(N, 2 * N, N, N) = Eigen::MatrixXd::Identity(N, N) * h;
-  const Eigen::MatrixXd e = m.exp();
-  // (With the blocks scaled by h, the second block is Σ A^{k−1}h^k/k! = Γ
-  // and the third Σ A^{k−2}h^k/k! = Γ₁.)
-  const Eigen::MatrixXd gamma = e.block(0, N, N, N), gamma1 = e.block(0, 2 * N, N, N);
-  Transition t;
-  t.phi = e.block(0, 0, N, N);
-  // r(τ) = r + r'·τ, its rate r': x(h) = Φ·x + Γ·B_road·r + (Γ₁·B_road + Γ·B_rate)·r'.
-  t.g_road = gamma * lin_.b_road;
-  t.g_rate = gamma1 * lin_.b_road + gamma * lin_.b_rate;
-  return cache_.emplace(key, std::move(t)).first->second;
+  if (it == cache_.end()) {
+    // exp of [[A, I, 0], [0, 0, I], [0, 0, 0]]·h has, in its first block
+    // row, Φ = e^{Ah}, Γ = ∫₀ʰ e^{As} ds and Γ₁ = ∫₀ʰ e^{A(h−s)}·s ds (Van
+    // Loan 1978): the responses to a constant and to a ramp input.
+    const Eigen::Index N = lin_.a.rows(), n = lin_.dof, m = Eigen::Index(model_.tires.size());
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(3 * N, 3 * N);
+    block.block(0, 0, N, N) = lin_.a * h;
+    block.block(0, N, N, N) = Eigen::MatrixXd::Identity(N, N) * h;
+    block.block(N, 2 * N, N, N) = Eigen::MatrixXd::Identity(N, N) * h;
+    const Eigen::MatrixXd e = block.exp();
+    // (With the blocks scaled by h, the second block is Σ A^{k−1}h^k/k! = Γ
+    // and the third Σ A^{k−2}h^k/k! = Γ₁.)
+    const Eigen::MatrixXd gamma = e.block(0, N, N, N), gamma1 = e.block(0, 2 * N, N, N);
+    // r(τ) = r + r'·τ, its rate r': x_b = Φ·x + Γ·B_road·r + (Γ₁·B_road + Γ·B_rate)·r'.
+    Eigen::MatrixXd to_state(N, N + 2 * m + 1);
+    to_state << e.block(0, 0, N, N), gamma * lin_.b_road, gamma1 * lin_.b_road + gamma * lin_.b_rate,
+        Eigen::VectorXd::Zero(N);
+    // dx/dt at b = A·x_b + B_road·(r + r'·h) + B_rate·r'.
+    Eigen::MatrixXd at_end = Eigen::MatrixXd::Zero(N, N + 2 * m + 1);
+    at_end.middleCols(N, m) = lin_.b_road;
+    at_end.middleCols(N + m, m) = lin_.b_road * h + lin_.b_rate;
+    // The tyres' dynamic deflection T·z_b − r_b and their load
+    // F_static − k·(deflection) − c·(T·ż_b − r').
+    const Eigen::MatrixXd& rows = model_.tire_rows;
+    Eigen::MatrixXd deflection = rows * to_state.topRows(n), deflection_rate = rows * to_state.middleRows(n, n);
+    deflection.middleCols(N, m) -= Eigen::MatrixXd::Identity(m, m);
+    deflection.middleCols(N + m, m) -= Eigen::MatrixXd::Identity(m, m) * h;
+    deflection_rate.middleCols(N + m, m) -= Eigen::MatrixXd::Identity(m, m);
+    Eigen::MatrixXd load = -(lin_.tire_stiffness.asDiagonal() * deflection) - lin_.tire_damping.asDiagonal() * deflection_rate;
+    load.col(N + 2 * m) += model_.static_state.tire_load;
+    Transition t(2 * N + 2 * m, N + 2 * m + 1);
+    t << to_state, lin_.a * to_state + at_end, deflection, load;
+    it = cache_.emplace(key, std::move(t)).first;
+  }
+  last_key_ = key;
+  last_ = &it->second;
+  return *last_;
 }
 
-void ExactStepper::step(double h, const Eigen::VectorXd& x_a, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,
-                        Eigen::VectorXd& x_b) {
+void ExactStepper::step(double h, const Eigen::VectorXd& x_a, const Eigen::VectorXd& r, const Eigen::VectorXd& rate) {
   const Transition& t = transition(h);
-  x_b.noalias() = t.phi * x_a;
-  x_b.noalias() += t.g_road * r;
-  x_b.noalias() += t.g_rate * rate;
+  const Eigen::Index N = x_a.size(), m = r.size();
+  input_.head(N) = x_a;
+  input_.segment(N, m) = r;
+  input_.segment(N + m, m) = rate;
+  after_.noalias() = t * input_;
+}
+
+bool ExactStepper::in_contact_after() const {
+  const Eigen::Index N = size(), m = Eigen::Index(model_.tires.size());
+  const StaticState& st = model_.static_state;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double deflection = after_[2 * N + i], load = after_[2 * N + m + i];
+    if (!(load > 0) || !(st.tire_deflection[i] + deflection < 0)) return false;
+  }
+  return true;
 }
 
 void ExactStepper::derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,

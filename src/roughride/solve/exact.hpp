@@ -29,9 +29,20 @@ class ExactStepper {
   ExactStepper(const Model& model, double speed);
 
   int size() const { return int(lin_.a.rows()); }  // 2n + internal states
-  // x_b = state after h seconds from x_a with road r and rate r' per tyre.
-  void step(double h, const Eigen::VectorXd& x_a, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,
-            Eigen::VectorXd& x_b);
+  // One step of h seconds from x_a with road r and rate r' per tyre. One
+  // product with a stacked matrix, cached per h, gives the state after the
+  // step, its derivative there (with the same rate r') and every tyre's
+  // dynamic deflection and load: what a step needs, in one pass over memory.
+  void step(double h, const Eigen::VectorXd& x_a, const Eigen::VectorXd& r, const Eigen::VectorXd& rate);
+  // After step(): the state, dx/dt at the step's end (rate r'), and whether
+  // every tyre still presses on the road there.
+  auto state_after() const { return after_.head(size()); }
+  auto derivative_after() const { return after_.segment(size(), size()); }
+  bool in_contact_after() const;
+  // dx/dt changes by B_rate·Δr' where the road's slope changes at a knot.
+  void add_rate_change(const Eigen::VectorXd& rate_change, Eigen::VectorXd& dxdt) const {
+    dxdt.noalias() += lin_.b_rate * rate_change;
+  }
   // dx/dt at x with road r and rate r'.
   void derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,
                   Eigen::VectorXd& dxdt) const;
@@ -41,14 +52,17 @@ class ExactStepper {
   std::size_t transitions() const { return cache_.size(); }
 
  private:
-  struct Transition {
-    Eigen::MatrixXd phi, g_road, g_rate;
-  };
+  // Rows: x_b (N), dx/dt at b (N), dynamic tyre deflection (m), tyre
+  // load (m); columns: x_a (N), r (m), r' (m), 1.
+  using Transition = Eigen::MatrixXd;
   const Transition& transition(double h);
 
   const Model& model_;
   LinearModel lin_;
   std::map<long long, Transition> cache_;  // by h in picoseconds
+  long long last_key_ = -1;
+  const Transition* last_ = nullptr;
+  Eigen::VectorXd input_, after_;  // [x_a; r; r'; 1] and the stacked result
 };
 
 }  // namespace roughride::detail

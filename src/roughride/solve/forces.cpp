@@ -36,6 +36,9 @@ Workspace::Workspace(const Model& model) {
   contact_slope.setZero(nt);
   state.setZero(model.state_size());
   generalized_force.setZero(n);
+  motion.setZero(ne + nt, 2);
+  stacked_force.setZero(ne + nt);
+  response.setZero(2 * n);
   acceleration.setZero(n);
   element_stiffness.setZero(ne);
   element_damping.setZero(ne);
@@ -166,8 +169,13 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
   Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n), s(y + 2 * n, ni);
   const double distance = y[2 * n + ni];
 
-  ws.element_deflection.noalias() = model.element_rows * z;
-  ws.element_rate.noalias() = model.element_rows * zd;
+  const Eigen::Index ne = Eigen::Index(model.elements.size()), nt = Eigen::Index(model.tires.size());
+  // Every element's and wheel's displacement and rate in one product
+  // (coefficient-wise: the matrices are small, a blocked product's set-up
+  // would cost more than the arithmetic).
+  ws.motion.noalias() = model.motion_rows.lazyProduct(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2>>(y, n, 2));
+  ws.element_deflection = ws.motion.col(0).head(ne);
+  ws.element_rate = ws.motion.col(1).head(ne);
   for (std::size_t i = 0; i < model.elements.size(); ++i) {
     const ForceElement& e = model.elements[i];
     const Eigen::Index k = Eigen::Index(i);
@@ -183,8 +191,8 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
   ws.speed = speed;
   // Vertical wheel displacement w and rate (tire_deflection/rate hold them
   // until each law turns them into its deflection).
-  ws.tire_deflection.noalias() = model.tire_rows * z;
-  ws.tire_rate.noalias() = model.tire_rows * zd;
+  ws.tire_deflection = ws.motion.col(0).tail(nt);
+  ws.tire_rate = ws.motion.col(1).tail(nt);
   if (model.tires_horizontal) {
     ws.tire_longitudinal_velocity.noalias() = model.tire_longitudinal_rows * zd;
     ws.tire_lateral_velocity.noalias() = model.tire_lateral_rows * zd;
@@ -256,14 +264,19 @@ void compute_derivative(const Model& model, const RoadContact& contact, double s
   const int ni = model.internal_states;
   evaluate_forces<false>(model, contact, speed, y, ws, dydt + 2 * n);
 
-  ws.generalized_force = model.gravity_force;
-  ws.generalized_force.noalias() -= model.element_rows.transpose() * ws.element_force;
-  ws.generalized_force.noalias() += model.tire_rows.transpose() * ws.tire_load;
+  const Eigen::Index ne = ws.element_force.size();
+  ws.stacked_force.head(ne) = ws.element_force;
+  ws.stacked_force.tail(ws.tire_load.size()) = ws.tire_load;
+  ws.response = model.force_offset;
+  ws.response.noalias() += model.force_response * ws.stacked_force;
+  ws.generalized_force = ws.response.head(n);
   if (model.tires_horizontal) {
     ws.generalized_force.noalias() += model.tire_longitudinal_rows.transpose() * ws.tire_longitudinal_force;
     ws.generalized_force.noalias() += model.tire_lateral_rows.transpose() * ws.tire_lateral_force;
+    ws.acceleration.noalias() = model.mass_inverse * ws.generalized_force;
+  } else {
+    ws.acceleration = ws.response.tail(n);
   }
-  ws.acceleration.noalias() = model.mass_inverse * ws.generalized_force;
 
   std::copy(y + n, y + 2 * n, dydt);
   std::copy(ws.acceleration.data(), ws.acceleration.data() + n, dydt + n);

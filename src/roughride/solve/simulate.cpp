@@ -300,7 +300,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       Eigen::VectorXd offset = Eigen::VectorXd::Zero(N);  // the flat-road static state of the linearisation
       offset.head(n) = model.static_state.z;
       offset.tail(model.internal_states) = model.static_state.internal;
-      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_end, yk = y0;
+      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, rate_before, yk = y0;
       const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
         yk.head(N) = xs + offset;
         yk[distance_index] = opt.speed * t;
@@ -338,19 +338,19 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       summary.exact_until = duration;
       while (k < samples) {
         road_at(t);
+        exact.derivative(x, r, rate, fa);
         bool lifted = false;
         while (k < samples) {
           const double tb =
               std::min({next_road_knot(model, contact, opt.speed, t, opt.speed * t), t + h_cap, duration});
           const double h = tb - t;
-          exact.step(h, x, r, rate, xb);
-          r_end = r + rate * h;
-          if (!exact.in_contact(xb, r_end, rate)) {
+          exact.step(h, x, r, rate);
+          if (!exact.in_contact_after()) {
             lifted = true;  // a tyre leaves the linear regime in (t, tb]: dopri5 from t on
             break;
           }
-          exact.derivative(x, r, rate, fa);
-          exact.derivative(xb, r_end, rate, fb);
+          xb = exact.state_after();
+          fb = exact.derivative_after();
           for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
             const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
             const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
@@ -363,7 +363,11 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
           x.swap(xb);
           exact_time += h;
           t = tb;
+          rate_before = rate;
           road_at(t);
+          // The derivative at the step's end, with the next interval's slope.
+          fa.swap(fb);
+          exact.add_rate_change(rate - rate_before, fa);
           ++summary.steps;
         }
         if (!lifted) break;
