@@ -1,0 +1,218 @@
+"""The results database of :mod:`roughride.network` (SQLite; docs/network.md).
+
+Tables: ``sections``, ``fleet``, ``traffic`` (the study's inputs), ``results``
+(one row per section × vehicle, primary key (section, vehicle)),
+``section_totals`` (traffic-weighted per section) and ``meta``. Every write
+is one transaction, so a row is in the file whole or not at all.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+from typing import Any, Iterable, Optional, Sequence
+
+from ._network_study import DEFAULT_WEIGHTS, MEASURES, Study
+
+# results columns besides the measures: (name, SQL type)
+RESULT_KEYS = [("section", "TEXT NOT NULL"), ("vehicle", "TEXT NOT NULL"), ("lane", "TEXT"), ("model", "TEXT"),
+               ("speed_kmh", "REAL"), ("status", "TEXT NOT NULL"), ("error", "TEXT"), ("warning", "TEXT"),
+               ("length_m", "REAL"), ("duration_s", "REAL"), ("tracks", "INTEGER"), ("comfort", "TEXT"),
+               ("worst_tire", "TEXT"), ("min_tire_load_n", "REAL"), ("task_key", "TEXT NOT NULL"),
+               ("elapsed_s", "REAL"), ("worker", "TEXT")]
+RESULT_COLUMNS = [k for k, _ in RESULT_KEYS] + list(MEASURES)
+
+_SCHEMA = f"""
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
+CREATE TABLE IF NOT EXISTS sections (id TEXT PRIMARY KEY, lane TEXT, profile TEXT, length_m REAL, geometry TEXT);
+CREATE TABLE IF NOT EXISTS fleet (name TEXT PRIMARY KEY, model TEXT, speed_kmh REAL, share REAL, longitudinal TEXT);
+CREATE TABLE IF NOT EXISTS traffic (section TEXT, vehicle TEXT, per_day REAL, PRIMARY KEY (section, vehicle));
+CREATE TABLE IF NOT EXISTS results ({", ".join(f"{k} {t}" for k, t in RESULT_KEYS)},
+  {", ".join(f"{m} REAL" for m in MEASURES)}, PRIMARY KEY (section, vehicle));
+CREATE TABLE IF NOT EXISTS section_totals (section TEXT PRIMARY KEY, lane TEXT, length_m REAL, status TEXT,
+  failed INTEGER, traffic REAL, vehicle_km REAL, energy_kj REAL, cost REAL,
+  {", ".join(f"{m} REAL" for m in MEASURES)});
+"""
+
+
+def connect(path: str) -> sqlite3.Connection:
+    con = sqlite3.connect(path, timeout=60)
+    con.row_factory = sqlite3.Row
+    con.executescript(_SCHEMA)
+    return con
+
+
+def open_existing(path: str) -> sqlite3.Connection:
+    """An existing results file, read-only; ValueError when it is not one."""
+    try:
+        con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        con.row_factory = sqlite3.Row
+        names = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    except sqlite3.DatabaseError as e:
+        raise ValueError(f"{path}: not a network results database ({e})") from None
+    if not {"results", "section_totals", "sections"} <= names:
+        raise ValueError(f"{path}: not a network results database (no results/section_totals tables)")
+    return con
+
+
+def write_inputs(con: sqlite3.Connection, study: Study) -> None:
+    """The study's sections, fleet and traffic, replacing an earlier study's;
+    results of sections or vehicles no longer in the study are dropped."""
+    with con:
+        for t in ("sections", "fleet", "traffic"):
+            con.execute(f"DELETE FROM {t}")
+        con.executemany("INSERT INTO sections VALUES (?,?,?,?,?)",
+                        [(s.id, s.lane, s.profile, s.length_m, s.geometry) for s in study.sections])
+        con.executemany("INSERT INTO fleet VALUES (?,?,?,?,?)",
+                        [(v.name, v.model, v.speed_kmh, v.share, v.longitudinal) for v in study.fleet])
+        con.executemany("INSERT INTO traffic VALUES (?,?,?)",
+                        [(s.id, v, n) for s in study.sections for v, n in s.traffic.items()])
+        con.execute("DELETE FROM results WHERE section NOT IN (SELECT id FROM sections) "
+                    "OR vehicle NOT IN (SELECT name FROM fleet)")
+        meta = {"study": study.path, "segment_m": study.segment, "exposure": study.exposure,
+                "weights": json.dumps(study.weights), "traffic_unit": study.traffic_unit}
+        con.executemany("INSERT OR REPLACE INTO meta VALUES (?,?)", [(k, str(v)) for k, v in meta.items()])
+
+
+def finished_keys(con: sqlite3.Connection) -> set:
+    """Task keys with an ok row: a rerun skips them (failed ones run again)."""
+    return {r[0] for r in con.execute("SELECT task_key FROM results WHERE status = 'ok'")}
+
+
+def write_rows(con: sqlite3.Connection, rows: Iterable[dict]) -> int:
+    """Inserts rows in one transaction; a row of the same (section, vehicle)
+    (a changed input, a failed one run again) is replaced, never doubled."""
+    cols = RESULT_COLUMNS
+    sql = (f"INSERT INTO results ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))}) "
+           f"ON CONFLICT (section, vehicle) DO UPDATE SET "
+           + ", ".join(f"{c} = excluded.{c}" for c in cols if c not in ("section", "vehicle")))
+    rows = list(rows)
+    with con:
+        con.executemany(sql, [tuple(r.get(c) for c in cols) for r in rows])
+    return len(rows)
+
+
+def _weighted(pairs: Sequence[tuple[float, Optional[float]]]) -> Optional[float]:
+    pairs = [(n, x) for n, x in pairs if x is not None]
+    total = sum(n for n, _ in pairs)
+    if not pairs or total <= 0:
+        return None
+    return sum(n * x for n, x in pairs) / total
+
+
+def compute_totals(con: sqlite3.Connection, weights: Optional[dict] = None) -> list[dict]:
+    """The traffic-weighted totals per section (docs/network.md), with the
+    weighted cost under `weights` (default: the study's)."""
+    if weights is None:
+        meta = dict(con.execute("SELECT key, value FROM meta").fetchall())
+        weights = json.loads(meta.get("weights", json.dumps(DEFAULT_WEIGHTS)))
+    traffic = {}
+    for r in con.execute("SELECT section, vehicle, per_day FROM traffic"):
+        traffic[(r["section"], r["vehicle"])] = r["per_day"]
+    results = {}
+    for r in con.execute("SELECT * FROM results"):
+        results[(r["section"], r["vehicle"])] = dict(r)
+    vehicles = [r[0] for r in con.execute("SELECT name FROM fleet ORDER BY rowid")]
+    out = []
+    for s in con.execute("SELECT * FROM sections ORDER BY rowid"):
+        rows = [(traffic.get((s["id"], v), 0.0), results.get((s["id"], v))) for v in vehicles]
+        failed = sum(1 for _, r in rows if r is None or r["status"] != "ok")
+        ok = [(n, r) for n, r in rows if r is not None and r["status"] == "ok"]
+        n_total = sum(n for n, _ in rows)
+        km = s["length_m"] / 1000
+        t = {"section": s["id"], "lane": s["lane"], "length_m": s["length_m"],
+             "status": "ok" if failed == 0 else ("missing" if all(r is None for _, r in rows) else "failed"),
+             "failed": failed, "traffic": n_total, "vehicle_km": km * n_total,
+             "energy_kj": None if failed else km * sum(n * r["energy_kj_per_km"] for n, r in ok)}
+        for m in MEASURES:
+            t[m] = None if failed else _weighted([(n, r[m]) for n, r in ok])
+        t["_rows"] = ok
+        out.append(t)
+    _costs(out, weights)
+    for t in out:
+        del t["_rows"]
+    return out
+
+
+def _costs(totals: list[dict], weights: dict) -> None:
+    """cost = L_km · Σ_v n_v · Σ_m w_m · x_vm / ref_m, ref_m the network's
+    traffic-and-length-weighted mean of m over the complete sections."""
+    complete = [t for t in totals if t["status"] == "ok"]
+    refs = {}
+    for m in weights:
+        num = sum(t["length_m"] / 1000 * n * r[m] for t in complete for n, r in t["_rows"] if r[m] is not None)
+        den = sum(t["length_m"] / 1000 * n for t in complete for n, r in t["_rows"] if r[m] is not None)
+        refs[m] = num / den if den > 0 else None
+    for t in totals:
+        if t["status"] != "ok":
+            t["cost"] = None
+            continue
+        km, cost = t["length_m"] / 1000, 0.0
+        for m, w in weights.items():
+            ref = refs[m]
+            if not w or ref is None or not ref > 0:
+                continue
+            cost += w * km * sum(n * r[m] for n, r in t["_rows"] if r[m] is not None) / ref
+        t["cost"] = cost
+
+
+def write_totals(con: sqlite3.Connection, totals: list[dict]) -> None:
+    cols = ["section", "lane", "length_m", "status", "failed", "traffic", "vehicle_km", "energy_kj", "cost",
+            *MEASURES]
+    with con:
+        con.execute("DELETE FROM section_totals")
+        con.executemany(f"INSERT INTO section_totals ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
+                        [tuple(t.get(c) for c in cols) for t in totals])
+
+
+def rank(con: sqlite3.Connection, by: str = "cost", vehicle: Optional[str] = None,
+         weights: Optional[dict] = None, top: Optional[int] = None) -> list[dict[str, Any]]:
+    """Sections in order, worst (highest) first; sections without a value
+    (failed, or a measure the vehicle has not) come last with value None."""
+    if by != "cost" and by not in MEASURES:
+        raise ValueError(f"--by {by!r}: unknown measure (cost or one of {', '.join(MEASURES)})")
+    if vehicle is not None:
+        if by == "cost":
+            raise ValueError("--vehicle ranks by one measure of that vehicle, not by the cost")
+        names = [r[0] for r in con.execute("SELECT name FROM fleet")]
+        if vehicle not in names:
+            raise ValueError(f"--vehicle {vehicle!r}: not in the fleet ({', '.join(names)})")
+        rows = [dict(r) for r in con.execute(
+            f"SELECT s.id AS section, s.lane, s.length_m, r.status, r.error, r.{by} AS value FROM sections s "
+            "LEFT JOIN results r ON r.section = s.id AND r.vehicle = ? ORDER BY s.rowid", (vehicle,))]
+        for r in rows:
+            r["status"] = r["status"] or "missing"
+            if r["status"] != "ok":
+                r["value"] = None
+    else:
+        totals = compute_totals(con, weights) if weights is not None else \
+            [dict(r) for r in con.execute("SELECT * FROM section_totals ORDER BY rowid")]
+        rows = [{"section": t["section"], "lane": t["lane"], "length_m": t["length_m"], "status": t["status"],
+                 "value": t[by], **{m: t[m] for m in MEASURES}, "cost": t["cost"], "traffic": t["traffic"]}
+                for t in totals]
+    have = sorted((r for r in rows if r["value"] is not None and not math.isnan(r["value"])),
+                  key=lambda r: (-r["value"], r["section"]))
+    rest = [r for r in rows if r["value"] is None or math.isnan(r["value"])]
+    for i, r in enumerate(have):
+        r["rank"] = i + 1
+    for r in rest:
+        r["rank"] = None
+    out = have + rest
+    return out[:top] if top else out
+
+
+def parse_weights(text: str) -> dict:
+    """'energy_kj_per_km=2,seat_aw=1' -> {measure: weight}; ValueError naming the bad one."""
+    out = {}
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        name, eq, value = part.partition("=")
+        if not eq or name.strip() not in MEASURES:
+            raise ValueError(f"--weights {part!r}: MEASURE=WEIGHT with a measure of {', '.join(MEASURES)}")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--weights {part!r}: {value!r} is not a number") from None
+    if not out:
+        raise ValueError("--weights: give MEASURE=WEIGHT[,MEASURE=WEIGHT...]")
+    return out

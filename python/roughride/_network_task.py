@@ -1,0 +1,63 @@
+"""The task of :mod:`roughride.network`: one section × vehicle, run in a Dask worker.
+
+A module of its own so that a worker unpickles :func:`impact_task` by its
+name (``roughride._network_task.impact_task``) whatever runs the client.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import socket
+import time
+import warnings
+from typing import Any
+
+import roughride
+
+
+@functools.lru_cache(maxsize=32)
+def _model(spec: str) -> roughride.Model:
+    """A compiled model, loaded once per worker process (Model objects are not pickled)."""
+    return roughride.load_model(spec)
+
+
+def totals_row(report: dict) -> dict[str, Any]:
+    """The results columns of an ``impact --json`` object's total."""
+    t = report["total"]
+    seat, safety, wear = t["seat"], t["safety"], t.get("wear", {})
+    iri = list(t.get("iri", {}).values())
+    fuel = t.get("fuel") or {}
+    kj = (lambda v: None if v is None else v / 1000)
+    return {"iri": sum(iri) / len(iri) if iri else None, "tracks": len(iri), "seat_aw": seat.get("aw"),
+            "seat_av": seat.get("av"), "seat_vdv": seat.get("vdv"), "a8": seat.get("a8"),
+            "comfort": seat.get("comfort"), "dlc": safety.get("dlc"), "lift_share": safety.get("lift_off_share"),
+            "worst_tire": safety.get("worst_tire"), "min_tire_load_n": safety.get("min_tire_load"),
+            "damage": t.get("road_damage_factor"), "energy_kj_per_km": kj(t.get("energy_per_km_J")),
+            "dampers_kj_per_km": kj(wear.get("dampers_j_per_km")), "tires_kj_per_km": kj(wear.get("tires_j_per_km")),
+            "fuel_l_per_100km": fuel.get("l_per_100km"),
+            "fuel_roughness_l_per_100km": fuel.get("roughness_l_per_100km"),
+            "length_m": t["end_m"] - t["start_m"], "duration_s": t.get("duration_s")}
+
+
+def impact_task(spec: dict) -> dict[str, Any]:
+    """One section × vehicle: the results row. Bad input or an untrustworthy
+    run gives a row with status 'failed' and the error (the study goes on)."""
+    row = {k: spec[k] for k in ("section", "lane", "vehicle", "model", "speed_kmh")}
+    row["task_key"] = spec["key"]
+    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    start = time.perf_counter()
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            report = roughride.impact(_model(spec["model"]), spec["profile"], spec["speed_kmh"],
+                                      segment=spec["segment"], exposure=spec["exposure"],
+                                      longitudinal=spec["longitudinal"])
+        row.update(totals_row(report))
+        row["status"], row["error"] = "ok", None
+        row["warning"] = "; ".join(dict.fromkeys(str(w.message) for w in caught)) or None
+    except (roughride.InputError, roughride.NumericalError, ValueError, ArithmeticError, OSError,
+            RuntimeError, KeyError) as e:
+        row["status"], row["error"] = "failed", f"{type(e).__name__}: {e}"
+    row["elapsed_s"] = time.perf_counter() - start
+    return row
