@@ -15,6 +15,7 @@ void register_sweep_verb(CLI::App& app);      // sweep (verb_sweep.cpp)
 void register_coastdown_verb(CLI::App& app);  // coastdown (verb_coastdown.cpp)
 void register_calibrate_verb(CLI::App& app);  // calibrate (verb_calibrate.cpp)
 void register_plot_verb(CLI::App& app);       // plot (verb_plot.cpp)
+void register_network_verb(CLI::App& app);    // network (verb_network.cpp)
 }
 
 int main(int argc, char** argv) {
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   register_coastdown_verb(app);
   register_calibrate_verb(app);
   register_plot_verb(app);
+  register_network_verb(app);
   set_command_line(argc, argv);
 
   try {

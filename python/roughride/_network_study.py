@@ -33,7 +33,7 @@ MEASURES = {
     "seat_aw": ("m/s²", "seat frequency-weighted r.m.s. a_w (ISO 2631-1)"),
     "seat_av": ("m/s²", "seat vibration total value a_v"),
     "seat_vdv": ("m/s^1.75", "seat vibration dose value over the section"),
-    "a8": ("m/s²", "daily exposure A(8) for the study's exposure time spent on this section's roughness"),
+    "a8": ("m/s²", "A(8) of one pass (exposure: section, the default), or for the study's daily exposure"),
     "dlc": ("–", "dynamic load coefficient of the worst tyre"),
     "lift_share": ("–", "share of the time a tyre is off the road"),
     "damage": ("–", "road-damage factor (power law, 1 on a smooth road)"),
@@ -77,7 +77,7 @@ class Study:
     sections: list
     fleet: list
     segment: float = 100.0
-    exposure: str = "8h"
+    exposure: str = "section"   # "section": A(8) of one pass; else impact's --exposure
     weights: dict = field(default_factory=lambda: dict(DEFAULT_WEIGHTS))
     traffic_unit: str = "share"     # "vehicles/day" when the sections CSV has aadt_<vehicle> columns
 
@@ -227,7 +227,9 @@ def load_study(path: str) -> Study:
         segment = _number(data["segment"], lambda d: fail(("segment",), d + " (m)"), positive=False)
         if segment < 0:
             fail(("segment",), "must be 0 (whole section) or positive (m)")
-    exposure = str(data.get("exposure", "8h"))
+    exposure = str(data.get("exposure", "section")).strip()
+    if exposure != "section" and not re.fullmatch(r"\d+(\.\d*)?\s*(h|min|s)?", exposure):
+        fail(("exposure",), f"{exposure!r}: 'section' (one pass) or a daily exposure such as 8h, 90min, 3600s")
     weights = dict(DEFAULT_WEIGHTS)
     if "cost" in data:
         if not isinstance(data["cost"], dict) or not data["cost"]:

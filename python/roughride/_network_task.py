@@ -7,6 +7,7 @@ name (``roughride._network_task.impact_task``) whatever runs the client.
 from __future__ import annotations
 
 import functools
+import math
 import os
 import socket
 import time
@@ -50,10 +51,14 @@ def impact_task(spec: dict) -> dict[str, Any]:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
+            per_section = spec["exposure"] == "section"
             report = roughride.impact(_model(spec["model"]), spec["profile"], spec["speed_kmh"],
-                                      segment=spec["segment"], exposure=spec["exposure"],
+                                      segment=spec["segment"], exposure="8h" if per_section else spec["exposure"],
                                       longitudinal=spec["longitudinal"])
         row.update(totals_row(report))
+        if per_section and row["a8"] is not None:
+            # A(8) grows as √T: the contribution of one pass, T = the time on the section.
+            row["a8"] *= math.sqrt(row["duration_s"] / 28800.0)
         row["status"], row["error"] = "ok", None
         row["warning"] = "; ".join(dict.fromkeys(str(w.message) for w in caught)) or None
     except (roughride.InputError, roughride.NumericalError, ValueError, ArithmeticError, OSError,

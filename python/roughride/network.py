@@ -240,6 +240,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except ImportError as e:
         print(f"roughride network: {e}", file=sys.stderr)
         return 1
+    except BrokenPipeError:          # `rank | head`
+        sys.stderr.close()
+        return 0
     except OSError as e:
         print(f"roughride network: {getattr(e, 'filename', '') or ''}: {e.strerror or e}", file=sys.stderr)
         return 2

@@ -38,7 +38,7 @@ import roughride
 
 from ._plot_base import atomic_write_text
 
-__all__ = ["impact_html", "sweep_html", "compare_html", "write", "main"]
+__all__ = ["impact_html", "sweep_html", "compare_html", "network_html", "write", "main"]
 
 # EU Directive 2002/44/EC daily exposure values (the library's
 # VibrationReport::kActionA8 …, quoted in the sentences only).
@@ -437,9 +437,18 @@ def compare_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
     return _page("roughride compare", body)
 
 
+# ---- network (roughride.network; built in _network_report.py) -------------------
+
+def network_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
+    """The HTML network view: `result` is :func:`roughride.network.network_result`'s dict."""
+    from ._network_report import network_html as build
+
+    return build(result, inputs)
+
+
 # ---- command line --------------------------------------------------------------
 
-_BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html}
+_BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html, "network": network_html}
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
