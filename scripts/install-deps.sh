@@ -13,7 +13,7 @@ packages=(
   libkissfft-dev nlohmann-json3-dev libsundials-dev libnlopt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy time
-  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-matplotlib python3-yaml python3-dask python3-distributed python3-pandas
 )
 optional=()
 if [ "${1:-}" = "--fuzz" ]; then packages=(clang); fi

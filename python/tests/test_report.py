@@ -148,3 +148,43 @@ def test_plot_verb_draws_from_another_verbs_output(cli, tmp_path):
     assert not (tmp_path / "x.svg").exists()
     h = cli.run("plot", "--help")
     assert "--kind" in h.stdout and "third-octave" in h.stdout
+
+
+def _network_result(with_geometry=True):
+    """A ranked network as roughride.network.network_result gives it (made up numbers)."""
+    values = {"a": 3.0, "b": 7.5, "c": 1.25, "d": 5.0}
+    ranked = sorted(values, key=lambda s: -values[s])
+    sections = [{"section": s, "lane": "R", "length_m": 100.0 * (i + 1), "status": "ok", "value": values[s],
+                 "rank": ranked.index(s) + 1, "iri": values[s], "seat_aw": 0.1 * values[s], "a8": None, "dlc": 0.1,
+                 "lift_share": 0.0, "damage": 1.0 + values[s] / 100, "energy_kj_per_km": 10 * values[s],
+                 "geometry": f"LINESTRING ({i} 0, {i + 1} 1)" if with_geometry else None}
+                for i, s in enumerate("abcd")]
+    sections.sort(key=lambda r: r["rank"])
+    sections.append({"section": "e", "lane": "L", "length_m": 50.0, "status": "failed", "value": None, "rank": None,
+                     "geometry": "MULTILINESTRING ((0 2, 1 2), (1 2, 2 3))" if with_geometry else None})
+    return {"by": "iri", "top": 3, "sections": sections, "units": {"iri": "m/km"},
+            "failed": [{"section": "e", "vehicle": "car", "error": "InputError: e.csv:3: field 'z': 'x' is not a number"}],
+            "fleet": [{"name": "car", "model": "golden-car", "speed_kmh": 80.0, "share": 1.0}],
+            "weights": {"damage": 1.0}, "study": "/data/study.yaml"}
+
+
+def test_network_view_shows_the_worst_sections_a_chart_and_a_map(tmp_path):
+    result = _network_result()
+    text = report.network_html(result)
+    s = scan(text)
+    assert not s.external and "table" in s.tags
+    assert s.tags.count("svg") == 2            # the worst sections' chart and the map
+    words = " ".join(s.text)
+    # The 3 worst in rank order in the table; the fourth is left out of it.
+    table = words.split("The 3 worst sections")[1]
+    assert table.index(" b ") < table.index(" d ") < table.index(" a ") and " c " not in table.split("Map")[0]
+    assert "The worst section is b (" in " ".join(words.split())
+    assert "e.csv:3" in words and "golden-car" in words
+    for sid in "abcde":
+        assert f'id="section:{sid}"' in text     # every section drawn on the map, the failed one too
+    # Without geometry: no map. Through the module's command line from a JSON result.
+    path = tmp_path / "n.json"
+    path.write_text(json.dumps(_network_result(with_geometry=False)))
+    out = tmp_path / "n.html"
+    assert report.main(["network", "--result", str(path), "-o", str(out)]) == 0
+    assert scan(out.read_text()).tags.count("svg") == 1 and "Map" not in out.read_text()
