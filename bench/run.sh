@@ -16,3 +16,4 @@ for script in bench/*.sh; do
   echo "== $script"
   bash "$script" "$build"
 done
+echo "== bench/bench_network.py"; "$py" bench/bench_network.py --build "$build"
