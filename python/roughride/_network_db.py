@@ -107,6 +107,9 @@ def compute_totals(con: sqlite3.Connection, weights: Optional[dict] = None) -> l
     if weights is None:
         meta = dict(con.execute("SELECT key, value FROM meta").fetchall())
         weights = json.loads(meta.get("weights", json.dumps(DEFAULT_WEIGHTS)))
+    unknown = sorted(set(weights) - set(MEASURES))
+    if unknown:
+        raise ValueError(f"weights: unknown measure {unknown[0]!r} (known: {', '.join(MEASURES)})")
     traffic = {}
     for r in con.execute("SELECT section, vehicle, per_day FROM traffic"):
         traffic[(r["section"], r["vehicle"])] = r["per_day"]
@@ -186,8 +189,7 @@ def rank(con: sqlite3.Connection, by: str = "cost", vehicle: Optional[str] = Non
             if r["status"] != "ok":
                 r["value"] = None
     else:
-        totals = compute_totals(con, weights) if weights is not None else \
-            [dict(r) for r in con.execute("SELECT * FROM section_totals ORDER BY rowid")]
+        totals = compute_totals(con, weights)     # from the rows: right even after an interrupted run
         rows = [{"section": t["section"], "lane": t["lane"], "length_m": t["length_m"], "status": t["status"],
                  "value": t[by], **{m: t[m] for m in MEASURES}, "cost": t["cost"], "traffic": t["traffic"]}
                 for t in totals]

@@ -13,7 +13,7 @@ import math
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Optional
 
 import roughride
 
@@ -334,8 +334,3 @@ def wkt_lines(text: str) -> list[list[tuple[float, float]]]:
             raise ValueError("a line needs two points at least")
         out.append(pts)
     return out
-
-
-def describe(study: Study) -> dict[str, Any]:
-    return {"study": study.path, "sections": len(study.sections), "vehicles": [v.name for v in study.fleet],
-            "tasks": len(study.sections) * len(study.fleet)}

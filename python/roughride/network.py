@@ -25,8 +25,6 @@ import sys
 import time
 from typing import Any, Callable, Optional, Sequence
 
-import roughride
-
 from ._network_db import (compute_totals, connect, finished_keys, open_existing, parse_weights, write_inputs,
                           write_rows, write_totals)
 from ._network_db import rank as _rank
@@ -45,7 +43,10 @@ def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
     except ImportError:
         raise ImportError("roughride network needs Dask: apt-get install python3-dask python3-distributed") from None
     if scheduler:
-        return Client(scheduler, timeout="30s"), None
+        try:
+            return Client(scheduler, timeout="30s"), None
+        except (OSError, TimeoutError) as e:
+            raise RuntimeError(f"cannot reach the Dask scheduler {scheduler}: {e}") from None
     import logging
     logging.getLogger("distributed").setLevel(logging.ERROR)
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=threads, processes=True,
@@ -68,30 +69,35 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
     study = study if isinstance(study, Study) else load_study(study)
     say = progress or (lambda text: None)
     start = time.perf_counter()
-    con = connect(db)
+    done = set()
+    if os.path.exists(db):
+        con = open_existing(db)
+        try:
+            done = finished_keys(con)
+        finally:
+            con.close()
+    tasks = study.tasks()
+    pending = [t for t in tasks if t["key"] not in done]
+    counts = {"tasks": len(tasks), "skipped": len(tasks) - len(pending), "ok": 0, "failed": 0}
+    say(f"{len(tasks)} tasks ({len(study.sections)} sections × {len(study.fleet)} vehicles), "
+        f"{counts['skipped']} already done")
+    own, cluster = client is None and bool(pending), None
+    if own:           # before the database is made: an unreachable scheduler writes nothing
+        client, cluster = _client(scheduler, workers, threads)
     try:
-        write_inputs(con, study)
-        done = finished_keys(con)
-        tasks = study.tasks()
-        pending = [t for t in tasks if t["key"] not in done]
-        counts = {"tasks": len(tasks), "skipped": len(tasks) - len(pending), "ok": 0, "failed": 0}
-        say(f"{len(tasks)} tasks ({len(study.sections)} sections × {len(study.fleet)} vehicles), "
-            f"{counts['skipped']} already done")
-        if pending:
-            own = client is None
-            cluster = None
-            if own:
-                client, cluster = _client(scheduler, workers, threads)
-            try:
+        con = connect(db)
+        try:
+            write_inputs(con, study)
+            if pending:
                 _gather(client, pending, con, counts, on_result, say)
-            finally:
-                if own:
-                    client.close()
-                    if cluster is not None:
-                        cluster.close()
-        write_totals(con, compute_totals(con))
+            write_totals(con, compute_totals(con))
+        finally:
+            con.close()
     finally:
-        con.close()
+        if own:
+            client.close()
+            if cluster is not None:
+                cluster.close()
     counts["seconds"] = time.perf_counter() - start
     return counts
 
@@ -231,13 +237,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             from . import report
             result = network_result(a.db, a.by, top=a.top)
             report.write(report.network_html(result, {"results": os.path.abspath(a.db)}), a.output)
-    except StudyError as e:
+    except ValueError as e:            # StudyError included: file, line and field in the message
         print(f"roughride network: {e}", file=sys.stderr)
         return 2
-    except ValueError as e:
-        print(f"roughride network: {e}", file=sys.stderr)
-        return 2
-    except ImportError as e:
+    except (ImportError, RuntimeError) as e:
         print(f"roughride network: {e}", file=sys.stderr)
         return 1
     except BrokenPipeError:          # `rank | head`

@@ -204,6 +204,8 @@ def test_a_killed_worker_loses_no_row_and_duplicates_none(tmp_path):
     db = str(tmp_path / "killed.sqlite")
     with local_cluster() as cluster:
         counts = rn.run(study, db, scheduler=cluster.scheduler_address, on_result=kill_one)
+        with distributed.Client(cluster) as client:     # the nanny's restart done before the cluster closes
+            client.wait_for_workers(2, timeout=60)
     assert killed["keys"], killed
     rows = rows_of(db)
     assert counts["ok"] == 24 and len(rows) == 24
