@@ -234,6 +234,16 @@ def test_the_cli_runs_ranks_and_reports(study, cluster, cli, tmp_path, reference
     assert all(w in help_text for w in ("run", "rank", "report"))
 
 
+def test_one_command_starts_its_own_local_cluster(study, cli, tmp_path, reference):
+    db = tmp_path / "own.sqlite"
+    p = cli.run("network", "run", study, "--db", db, "--workers", 2)
+    assert "10 ok, 2 failed, 0 skipped" in p.stderr
+    mine, theirs = rows_of(db), rows_of(reference[0])
+    assert [(r["section"], r["vehicle"], r["status"]) for r in mine] == \
+        [(r["section"], r["vehicle"], r["status"]) for r in theirs]
+    assert all(a[c] == b[c] for a, b in zip(mine, theirs) for c in NUMBERS)
+
+
 BAD_STUDIES = [
     ("sections: sections.csv\nfleet:\n  - {name: car, model: golden-car, speed: -5, share: 1}\n",
      None, "study.yaml:3: fleet[0].speed"),
