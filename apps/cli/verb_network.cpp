@@ -29,9 +29,10 @@ void forward(const std::string& verb, const NetworkArgs& a,
   if (rc != 0) throw ChildExitStatus{rc};
 }
 
+// The measures' list lives in roughride/_network_study.py (MEASURES); named here by example.
 constexpr const char* kMeasures =
-    "cost (the weighted cost, docs/network.md) or a measure: iri, seat_aw, seat_av, seat_vdv, a8, dlc, lift_share, "
-    "damage, energy_kj_per_km, dampers_kj_per_km, tires_kj_per_km, fuel_l_per_100km, fuel_roughness_l_per_100km";
+    "cost (the weighted cost, docs/network.md) or a column of `results`: iri, seat_aw, a8, dlc, lift_share, "
+    "damage, energy_kj_per_km, … (docs/network.md)";
 
 }  // namespace
 
