@@ -289,6 +289,14 @@ def _read_sections(csv_path: str, base: str, fleet: list, study_line: int, study
         if not os.path.isfile(profile):
             raise StudyError(csv_path, line, "profile", f"no such file: {profile}")
 
+        lane = cell.get("lane", "")
+        if lane and profile.lower().endswith(".crg"):
+            try:
+                [float(v) for v in lane.split(";")]
+            except ValueError:
+                raise StudyError(csv_path, line, "lane", f"{lane!r}: an OpenCRG lane is its lateral offset(s) in m, "
+                                 "'v' or 'v_left;v_right'") from None
+
         def bad(field_, line=line):
             def err(detail):
                 raise StudyError(csv_path, line, field_, detail)
@@ -309,7 +317,7 @@ def _read_sections(csv_path: str, base: str, fleet: list, study_line: int, study
                     raise StudyError(csv_path, line, f"aadt_{n}", "must not be negative")
         else:
             traffic = {v.name: v.share for v in fleet}
-        sections.append(Section(sid, profile, cell.get("lane", ""), length, geometry, traffic, line))
+        sections.append(Section(sid, profile, lane, length, geometry, traffic, line))
     if not sections:
         raise StudyError(csv_path, head_line, "", "no sections (only a header line)")
     return sections, ("vehicles/day" if aadt else "share")

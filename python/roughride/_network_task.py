@@ -41,6 +41,22 @@ def totals_row(report: dict) -> dict[str, Any]:
             "length_m": t["end_m"] - t["start_m"], "duration_s": t.get("duration_s")}
 
 
+def section_road(profile: str, lane: str):
+    """The road of a section: the profile file as `impact --road` reads it,
+    or, with a lane, one of its tracks (a track name such as left/right) or,
+    in an OpenCRG file, the elevations at lateral offsets in m ("1.75", or
+    "2.65;0.85" for a left and a right wheel track)."""
+    if not lane:
+        return profile
+    if profile.lower().endswith(".crg"):
+        return roughride.read_profile(profile, offsets=[float(v) for v in lane.split(";")])
+    road = roughride.read_profile(profile)
+    if lane not in road.track_names:
+        raise roughride.InputError(f"{profile}: lane {lane!r}: no such track (the file has "
+                                   f"{', '.join(road.track_names)})")
+    return roughride.Road(road[lane], road.dx, road.x0)
+
+
 def impact_task(spec: dict) -> dict[str, Any]:
     """One section × vehicle: the results row. Bad input or an untrustworthy
     run gives a row with status 'failed' and the error (the study goes on)."""
@@ -52,7 +68,8 @@ def impact_task(spec: dict) -> dict[str, Any]:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             per_section = spec["exposure"] == "section"
-            report = roughride.impact(_model(spec["model"]), spec["profile"], spec["speed_kmh"],
+            report = roughride.impact(_model(spec["model"]), section_road(spec["profile"], spec["lane"]),
+                                      spec["speed_kmh"],
                                       segment=spec["segment"], exposure="8h" if per_section else spec["exposure"],
                                       longitudinal=spec["longitudinal"])
         row.update(totals_row(report))

@@ -36,10 +36,10 @@ def write_study(folder, n, lengths, bad=False, aadt=True, name="study.yaml"):
         if not path.exists():
             roughride.generate(CLASSES[i % 3], length=length, seed=100 + i).write(str(path))
         geom = f'"LINESTRING ({300 * i} 0, {300 * i + length} {20 * i})"'
-        rows.append(f"s{i},profiles/s{i}.csv,R,{length},{geom}" + (f",{50 * (i + 1)},{900 - 60 * i}" if aadt else ""))
+        rows.append(f"s{i},profiles/s{i}.csv,,{length},{geom}" + (f",{50 * (i + 1)},{900 - 60 * i}" if aadt else ""))
     if bad:
         (folder / "profiles" / "broken.csv").write_text("x,z\n0,0\n0.05,abc\n0.1,0\n")
-        rows.append("broken,profiles/broken.csv,L,100,," + ("10,10" if aadt else ""))
+        rows.append("broken,profiles/broken.csv,,100,," + ("10,10" if aadt else ""))
     (folder / "sections.csv").write_text("\n".join(rows) + "\n")
     fleet = "".join(f"  - {{name: {v}, model: {m}, speed: {s}, share: {sh}}}\n" for v, m, s, sh in FLEET)
     (folder / name).write_text(f"sections: sections.csv\nfleet:\n{fleet}segment: 100\n")
@@ -143,6 +143,23 @@ def test_a_rerun_skips_finished_tasks_and_reruns_changed_ones(reference, study, 
     for k in (("s3", "truck"), ("s3", "car")):
         assert again[k]["task_key"] != before[k]["task_key"]
         assert all(again[k][c] == before[k][c] for c in NUMBERS)
+
+
+def test_a_lane_picks_a_track_of_a_two_track_profile(cluster, cli, tmp_path):
+    both = roughride.generate("iso8608:C", length=150, seed=7, tracks=2, coherence="parametric:class=C")
+    both.write(str(tmp_path / "both.csv"))
+    roughride.Road(both["right"], both.dx).write(str(tmp_path / "right.csv"))
+    (tmp_path / "sections.csv").write_text("id,profile,lane,length_m\nr,both.csv,right,150\nl,both.csv,left,150\n"
+                                           "x,both.csv,middle,150\n")
+    (tmp_path / "s.yaml").write_text("sections: sections.csv\nfleet:\n  - {name: car, model: golden-car, speed: 80, "
+                                     "share: 1}\n")
+    db = str(tmp_path / "lane.sqlite")
+    rn.run(tmp_path / "s.yaml", db, scheduler=cluster.scheduler_address)
+    rows = {r["section"]: r for r in rows_of(db)}
+    j = cli.json("impact", "golden-car", "--road", tmp_path / "right.csv", "--speed", 80, "--quiet")["total"]
+    assert rows["r"]["status"] == "ok" and rows["r"]["iri"] == j["iri"]["z"] and rows["r"]["seat_aw"] == j["seat"]["aw"]
+    assert rows["l"]["iri"] != rows["r"]["iri"]
+    assert rows["x"]["status"] == "failed" and "lane 'middle': no such track" in rows["x"]["error"]
 
 
 def test_rank_and_weighted_cost_by_hand(reference, study):
