@@ -209,6 +209,12 @@ def _print_rank(rows: list, by: str) -> None:
         print(f"{r['rank'] or '-':>4}  {r['section']:<16} {r['lane'] or '':<6} {r['length_m']:>9.6g}  {value}")
 
 
+def _check_folder(path: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"{path}: no such folder {folder}")
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         a = _parser().parse_args(argv)
@@ -219,9 +225,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             if a.workers is not None and a.workers < 1 or a.threads < 1:
                 raise ValueError("--workers and --threads must be at least 1")
             study = load_study(a.study)
-            folder = os.path.dirname(os.path.abspath(a.db))
-            if not os.path.isdir(folder):
-                raise ValueError(f"{a.db}: no such folder {folder}")
+            _check_folder(a.db)
             say = (lambda text: None) if a.quiet else (lambda text: print(f"roughride network: {text}",
                                                                           file=sys.stderr))
             c = run(study, a.db, scheduler=a.scheduler, workers=a.workers, threads=a.threads, progress=say)
@@ -235,6 +239,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 _print_rank(rows, a.by)
         else:
             from . import report
+            _check_folder(a.output)
             result = network_result(a.db, a.by, top=a.top)
             report.write(report.network_html(result, {"results": os.path.abspath(a.db)}), a.output)
     except ValueError as e:            # StudyError included: file, line and field in the message
