@@ -33,23 +33,26 @@ namespace {
 
 std::vector<std::string> g_command_line;
 
-// Run by the interpreter before the module: a missing package or matplotlib
-// becomes a sentence saying what to install, not a traceback.
-constexpr const char* kBootstrap = R"(import sys, runpy
+// Run by the interpreter before the module: a missing package becomes a
+// sentence saying what to install, not a traceback. argv: the module, then
+// the imports it needs as "module:debian-package,…", then its arguments.
+constexpr const char* kBootstrap = R"(import sys, runpy, importlib
 try:
     import roughride
 except ImportError as e:
-    sys.stderr.write("roughride: the figures need the roughride Python package, which this interpreter (%s) cannot "
+    sys.stderr.write("roughride: this verb needs the roughride Python package, which this interpreter (%s) cannot "
                      "import (%s). Build it with `make build` after scripts/install-deps.sh (Debian: python3-dev "
                      "pybind11-dev python3-numpy), or install it with `make install`.\n" % (sys.executable, e))
     sys.exit(1)
-try:
-    import matplotlib
-except ImportError:
-    sys.stderr.write("roughride: the figures need matplotlib: apt-get install python3-matplotlib\n")
-    sys.exit(1)
+for need in filter(None, sys.argv[2].split(",")):
+    name, package = need.split(":")
+    try:
+        importlib.import_module(name)
+    except ImportError:
+        sys.stderr.write("roughride: this verb needs %s: apt-get install %s\n" % (name, package))
+        sys.exit(1)
 module = sys.argv[1]
-sys.argv = [module] + sys.argv[2:]
+sys.argv = [module] + sys.argv[3:]
 runpy.run_module(module, run_name="__main__", alter_sys=True)
 )";
 
@@ -111,7 +114,7 @@ std::string command_line_for_report() {
   return s;
 }
 
-int run_python_module(const std::string& module, const std::vector<std::string>& args) {
+int run_python_module(const std::string& module, const std::vector<std::string>& args, const std::string& needs) {
   const char* override_exe = std::getenv("ROUGHRIDE_PYTHON");
   const std::string exe = override_exe && *override_exe ? override_exe : ROUGHRIDE_PYTHON_EXECUTABLE;
   // The package this CLI was built with comes first.
@@ -131,7 +134,7 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
 
-  std::vector<std::string> argv_strings = {exe, "-c", kBootstrap, module};
+  std::vector<std::string> argv_strings = {exe, "-c", kBootstrap, module, needs};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& s : argv_strings) argv.push_back(s.data());
@@ -140,7 +143,7 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, exe.c_str(), nullptr, nullptr, argv.data(), envp.data());
   if (rc != 0)
-    throw std::runtime_error(fmt::format("cannot run the Python interpreter '{}' ({}): the figures need Python 3 "
+    throw std::runtime_error(fmt::format("cannot run the Python interpreter '{}' ({}): this verb needs Python 3 "
                                          "with the roughride package (apt-get install python3, then make build), "
                                          "or set ROUGHRIDE_PYTHON",
                                          exe, std::strerror(rc)));
@@ -160,7 +163,7 @@ void write_html_report(const std::string& kind, const nlohmann::json& result, co
   full_inputs["command"] = command_line_for_report();
   write_json_file(data, result);
   write_json_file(in, full_inputs);
-  const int rc = run_python_module("roughride.report", {kind, "--result", data, "--inputs", in, "-o", html_path});
+  const int rc = run_python_module("roughride.report", {kind, "--result", data, "--inputs", in, "-o", html_path}, kNeedsMatplotlib);
   if (rc == 2) throw InputError(html_path, 0, "--html", "the report could not be written (see the message above)");
   if (rc != 0) throw std::runtime_error(fmt::format("the HTML report {} was not written (see the message above)", html_path));
 }

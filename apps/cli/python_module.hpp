@@ -17,10 +17,12 @@ struct ChildExitStatus {
 
 // Runs `python -m <module> <args...>` with the roughride package importable
 // (the build tree's, then the installed one, then the interpreter's own) and
-// returns its exit status. When Python, the package or matplotlib is missing,
-// the child says what to install and exits 1. The interpreter is the one the
-// package was built for, or $ROUGHRIDE_PYTHON.
-int run_python_module(const std::string& module, const std::vector<std::string>& args);
+// returns its exit status. `needs`: the other imports the module needs, as
+// "module:debian-package,…". When Python, the package or one of those is
+// missing, the child says what to install and exits 1. The interpreter is
+// the one the package was built for, or $ROUGHRIDE_PYTHON.
+inline constexpr const char* kNeedsMatplotlib = "matplotlib:python3-matplotlib";
+int run_python_module(const std::string& module, const std::vector<std::string>& args, const std::string& needs);
 
 // The command line as typed (set by main), for reports that say how to repeat a run.
 void set_command_line(int argc, char** argv);

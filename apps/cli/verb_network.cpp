@@ -25,7 +25,11 @@ void forward(const std::string& verb, const NetworkArgs& a,
     if (!value->empty()) args.insert(args.end(), {flag, *value});
   for (const auto& [flag, on] : flags)
     if (on) args.emplace_back(flag);
-  const int rc = run_python_module("roughride.network", args);
+  // What each subverb imports beyond the package: Dask and PyYAML to run, matplotlib to draw.
+  const std::string needs = verb == "run"      ? "distributed:python3-distributed,yaml:python3-yaml"
+                            : verb == "report" ? kNeedsMatplotlib
+                                               : "";
+  const int rc = run_python_module("roughride.network", args, needs);
   if (rc != 0) throw ChildExitStatus{rc};
 }
 

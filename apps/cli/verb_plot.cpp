@@ -59,7 +59,7 @@ void register_plot_verb(CLI::App& app) {
         {"--figures", &a->figures},   {"--dpi", &a->dpi}};
     for (const auto& [flag, value] : options)
       if (!value->empty()) args.insert(args.end(), {flag, *value});
-    const int rc = run_python_module("roughride.plot", args);
+    const int rc = run_python_module("roughride.plot", args, kNeedsMatplotlib);
     if (rc != 0) throw ChildExitStatus{rc};
   });
 }
