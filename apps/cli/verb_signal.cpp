@@ -25,15 +25,15 @@ const std::map<std::string, std::function<void(SignalRun&)>>& operations() {
       {"psd", signal_spectrum},      {"periodogram", signal_spectrum}, {"spectrum", signal_spectrum},
       {"bands", signal_bands},       {"smooth", signal_smooth},     {"integrate", signal_integrate},
       {"resample", signal_resample}, {"distance", signal_distance}, {"average", signal_average},
-      {"fatigue", signal_fatigue},   {"refine", signal_refine}};
+      {"fatigue", signal_fatigue},   {"refine", signal_refine},     {"csd", signal_cross},
+      {"coherence", signal_cross},   {"frf", signal_cross}};
   return ops;
 }
 
-void run_signal(const SignalOptions& o) {
-  const SignalChannel ch = load_channel(o.file, o.column, o.rate);
-  const double fs = ch.sampling.fs;
-  std::vector<double> x = ch.values;
-  std::vector<std::string> steps;
+}  // namespace
+
+std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double> x, double fs,
+                                      const std::string& abscissa, std::vector<std::string>& steps) {
   if (o.detrend) {
     x = detrend_linear(x);
     steps.push_back("detrended");
@@ -61,13 +61,30 @@ void run_signal(const SignalOptions& o) {
   // and average to every run; other operations need a distance-domain file.
   if (o.lowpass_wavenumber && o.operation != "distance" && o.operation != "average") {
     if (any_filter) throw InputError("", 0, "--lowpass-wavenumber", "give one of --lowpass, --lowpass-wavenumber");
-    if (ch.abscissa != "x")
+    if (abscissa != "x")
       throw InputError(o.file, 0, "--lowpass-wavenumber",
                        "a wavenumber low-pass needs a distance-domain file (an evenly spaced 'x' column, e.g. the "
                        "output of `signal distance`), or the distance operation");
     x = lowpass_wavenumber(x, 1.0 / fs, *o.lowpass_wavenumber, o.order);
     steps.push_back(fmt::format("low-pass {} cycles/m, order {}, zero-phase", *o.lowpass_wavenumber, o.order));
   }
+  return x;
+}
+
+namespace {
+
+void run_signal(const SignalOptions& o) {
+  // Operations on whole files or several files and channels (verb_signal_workbench.cpp).
+  if (o.operation == "table") return signal_table(o);
+  if (o.operation == "crop") return signal_crop(o);
+  if (o.operation == "pdf" && (!o.runs.empty() || o.column.find(',') != std::string::npos))
+    return signal_pdf_shared(o);
+  if (o.column.empty()) throw InputError("", 0, "--column", fmt::format("{} needs --column COL", o.operation));
+  const SignalChannel ch = load_channel(o.file, o.column, o.rate);
+  const double fs = ch.sampling.fs;
+  std::vector<std::string> steps;
+  const bool any_filter = o.lowpass || o.highpass || !o.bandpass.empty();
+  std::vector<double> x = preprocess_signal(o, ch.values, fs, ch.abscissa, steps);
   const std::size_t n = x.size();
   const std::vector<double> t = ch.axis();
   json j = {{"file", o.file},      {"column", o.column},        {"operation", o.operation},
@@ -104,7 +121,8 @@ void register_signal_verbs(CLI::App& app) {
         "OPERATION (default stats):\n"
         "  stats        mean, Ra, Rq, variance, RMS, skewness, kurtosis, min, max, range\n"
         "  filter       apply --lowpass/--highpass/--bandpass and write the result (-o)\n"
-        "  pdf          histogram density vs the fitted Gaussian, distribution functions (--bins)\n"
+        "  pdf          histogram density vs the fitted Gaussian, distribution functions (--bins, --range\n"
+        "               LO:HI); several --column C1,C2 and --with F2,F3 share the bins\n"
         "  psd          Welch PSD, Hann window, 50 % overlap (--segment N or --segment 4s)\n"
         "  periodogram  whole-record periodogram zero-padded to --pad samples (default next power of 2)\n"
         "  spectrum     single-sided FFT amplitude spectrum\n"
@@ -121,6 +139,15 @@ void register_signal_verbs(CLI::App& app) {
         "               FILE resampled at x + shift(x); output x, COL, shift. Exit 2 when the run does not\n"
         "               correlate with the reference\n"
         "  average      mean and spread of this file and --runs FILE2,FILE3 aligned on --align t|COL\n"
+        "  crop         rows with --from <= abscissa <= --to (t, x, or --by COL), every column; --shift S\n"
+        "               adds S to that column (the study's \"first 65 m ignored\": crop --by x --from 65)\n"
+        "  table        statistics of every --column C1,C2 of FILE and of --with F2,F3 side by side, with\n"
+        "               differences in % from FILE (put the measured run first)\n"
+        "  csd          Welch cross-spectral density of --input COL (x) and --column (y): conj(X)*Y\n"
+        "  coherence    magnitude-squared coherence of --input and --column, with --confidence bounds\n"
+        "  frf          H1 and H2 from --input to --column, coherence, Bendat & Piersol bounds of |H1|\n"
+        "               and phase; --against FRF.csv (a `roughride frf -o` file) checks a model's FRF\n"
+        "               against the bounds over --band where coherence >= --min-coherence\n"
         "  fatigue      rainflow cycle count (ASTM E1049) and Palmgren-Miner damage with a Basquin S-N\n"
         "               curve of exponent --sn-exponent (default 3, welded steel); pseudo-damage sum n*S^m\n"
         "               and the damage-equivalent range at --n-equivalent cycles (default: the count)\n"
@@ -136,10 +163,13 @@ void register_signal_verbs(CLI::App& app) {
         "Example: roughride signal run.csv --column seat_az psd --segment 8s -o psd.csv");
     sub->add_option("file", o->file, "CSV time series")->required();
     sub->add_option("operation", o->operation, "stats | filter | pdf | psd | periodogram | spectrum | bands | smooth | "
-                                               "integrate | resample | distance | refine | average | fatigue")
+                                               "integrate | resample | distance | refine | average | fatigue | "
+                                               "crop | table | csd | coherence | frf")
         ->check(CLI::IsMember({"stats", "filter", "pdf", "psd", "periodogram", "spectrum", "bands", "smooth",
-                               "integrate", "resample", "distance", "average", "fatigue", "refine"}));
-    sub->add_option("--column,-c", o->column, "column name (or 1-based number)")->required();
+                               "integrate", "resample", "distance", "average", "fatigue", "refine", "crop", "table",
+                               "csd", "coherence", "frf"}));
+    sub->add_option("--column,-c", o->column,
+                  "column name (or 1-based number); table and pdf take several, C1,C2 (not needed by crop)");
     sub->add_option("--rate", o->rate, "sampling rate in Hz when the file has no 't' column (overrides it)");
     sub->add_option("-o,--output", o->output, "write the result as CSV");
     sub->add_flag("--json", o->json, "print one JSON object");
@@ -152,7 +182,7 @@ void register_signal_verbs(CLI::App& app) {
     sub->add_option("--segment", o->segment, "Welch segment: samples, or seconds with 's' (default ~n/8, power of 2)");
     sub->add_option("--pad", o->pad, "periodogram: zero-pad to this many samples");
     sub->add_option("--bins", o->bins, "pdf: number of bins (default Freedman-Diaconis)");
-    sub->add_option("--band", o->band, "bands: LO:HI in Hz")->capture_default_str();
+    sub->add_option("--band", o->band, "bands, frf --against: LO:HI in Hz")->capture_default_str();
     sub->add_option("--window", o->window, "smooth: Savitzky-Golay window, odd number of samples")->capture_default_str();
     sub->add_option("--poly", o->poly, "smooth: polynomial order")->capture_default_str();
     sub->add_option("--deriv", o->deriv, "smooth: derivative order (0 = smoothing), output per s^d")->capture_default_str();
@@ -174,7 +204,18 @@ void register_signal_verbs(CLI::App& app) {
     sub->add_option("--min-correlation", o->min_correlation,
                     "refine: windows with a lower peak correlation are dropped")
         ->capture_default_str();
-    sub->add_option("--runs", o->runs, "average: the other runs, FILE2,FILE3,...");
+    sub->add_option("--runs,--with", o->runs, "average, table, pdf: the other files, FILE2,FILE3,...");
+  sub->add_option("--range", o->range, "pdf: bins over LO:HI (signal unit) instead of the data's extremes");
+  sub->add_option("--input", o->input, "csd, coherence, frf: the input (reference) column x; --column is y");
+  sub->add_option("--confidence", o->confidence, "coherence, frf: confidence level of the bounds")
+      ->capture_default_str();
+  sub->add_option("--against", o->against, "frf: a model FRF CSV (f, magnitude, phase_deg: `roughride frf -o`)");
+  sub->add_option("--min-coherence", o->min_coherence, "frf --against: bins compared need this coherence")
+      ->capture_default_str();
+  sub->add_option("--from", o->from, "crop: first abscissa kept (s or m)");
+  sub->add_option("--to", o->to, "crop: last abscissa kept (s or m)");
+  sub->add_option("--by", o->by, "crop: the abscissa column, t or x or any increasing column (default: the file's)");
+  sub->add_option("--shift", o->shift, "crop: added to the --by column of the output (s or m)")->capture_default_str();
     sub->add_option("--align", o->align,
                     "average: common abscissa, 't' or a column such as 'x' (default: the file's own, t or x)");
     sub->add_option("--sn-exponent", o->sn_exponent, "fatigue: Basquin S-N exponent m (N ~ S^-m)")

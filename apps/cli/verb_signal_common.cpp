@@ -79,8 +79,9 @@ SignalChannel load_channel(const std::string& file, const std::string& column, s
 }
 
 void write_columns(const std::string& path, const std::vector<std::string>& names,
-                   const std::vector<std::span<const double>>& cols) {
+                   const std::vector<std::span<const double>>& cols, const std::string& comments) {
   AtomicOutputFile f(path);
+  f.stream() << comments;
   write_csv(f.stream(), names, cols);
   f.commit();
   std::cerr << fmt::format("roughride: wrote {} ({} rows)\n", path, cols.empty() ? 0 : cols.front().size());

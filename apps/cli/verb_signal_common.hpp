@@ -46,8 +46,9 @@ struct SignalChannel {
 SignalChannel load_channel(const std::string& file, const std::string& column, std::optional<double> rate);
 
 // Writes columns as CSV, whole or not at all, and says so on stderr.
+// `comments` ('#' lines, each ending in a newline) go above the header.
 void write_columns(const std::string& path, const std::vector<std::string>& names,
-                   const std::vector<std::span<const double>>& cols);
+                   const std::vector<std::span<const double>>& cols, const std::string& comments = "");
 std::string fmt_duration(double s);
 
 struct SignalOptions {
@@ -76,6 +77,10 @@ struct SignalOptions {
   double window_length = 20, window_step = 0, max_lag = 0.5, min_correlation = 0.5;
   std::string align;  // "": the file's abscissa (t, or x for a distance-domain file)
   double sn_exponent = 3, hysteresis = 0, n_equivalent = 0;
+  // workbench: shared-bin densities, tables, cropping, cross-spectra
+  std::string range, input, against, by;
+  double confidence = 0.95, min_coherence = 0.5, shift = 0;
+  std::optional<double> from, to;
 };
 
 // What every operation works on: the pre-processed signal and the JSON
@@ -104,6 +109,16 @@ void signal_resample(SignalRun& r);
 void signal_distance(SignalRun& r);
 void signal_average(SignalRun& r);
 void signal_fatigue(SignalRun& r);
+// verb_signal_cross.cpp: csd, coherence, frf (--input COL to --column)
+void signal_cross(SignalRun& r);
+// verb_signal_workbench.cpp: operations on whole files and several channels
+void signal_table(const SignalOptions& o);
+void signal_crop(const SignalOptions& o);
+void signal_pdf_shared(const SignalOptions& o);
+// --detrend and the filters of verb_signal.cpp on one channel; steps gets
+// what was done, in words.
+std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double> x, double fs,
+                                      const std::string& abscissa, std::vector<std::string>& steps);
 // verb_signal_position.cpp
 void signal_refine(SignalRun& r);
 // Reads FILE's distance column ('x', evenly spaced) and `column`, low-passed

@@ -29,8 +29,12 @@ void signal_stats(SignalRun& r) {
 void signal_pdf(SignalRun& r) {
   auto& [o, ch, x, t, fs, n, human, any_filter, j] = r;
   if (o.bins > 0) check_count(double(o.bins), "--bins", "bins");
-  const DensityEstimate d = probability_density(x, o.bins);
+  std::optional<std::pair<double, double>> range;
+  if (!o.range.empty()) range = parse_range(o.range, "--range");
+  const std::span<const double> one[] = {x};
+  const DensityEstimate d = probability_density(x, shared_bins(one, o.bins, range));
   j["mean"] = d.mean;
+  j["outside"] = d.outside;
   j["std"] = d.std;
   j["bin_width"] = d.bin_width;
   j["max_cdf_difference"] = d.max_cdf_difference;

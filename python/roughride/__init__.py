@@ -32,6 +32,8 @@ from ._core import (  # noqa: F401  (re-exported)
     Road,
     analyze,
     compare,
+    cross_spectra,
+    densities,
     generate,
     iri,
     iso2631,
@@ -59,6 +61,7 @@ __all__ = [
     "load_model", "models", "model_text", "modes", "simulate", "spectral", "frf", "impact",
     "read_profile", "load_road", "generate", "iri", "analyze",
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
+    "cross_spectra", "densities",
     "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",
 ]
 

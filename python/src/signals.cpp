@@ -15,6 +15,8 @@
 #include "roughride/error.hpp"
 #include "roughride/signal/compare.hpp"
 #include "roughride/signal/compare_json.hpp"
+#include "roughride/signal/density.hpp"
+#include "roughride/signal/frf_estimate.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/signal/statistics.hpp"
 
@@ -152,6 +154,83 @@ void register_signals(py::module_& m) {
       },
       py::arg("x"), py::arg("fs"), py::arg("segment") = py::none(),
       "`roughride signal FILE psd --json`: Welch PSD (Hann, 50 % overlap), one-sided, unit²/Hz.");
+
+  m.def(
+      "cross_spectra",
+      [](const ArrayIn& a, const ArrayIn& b, double fs, py::object segment, double confidence) {
+        check_rate(fs, "fs");
+        const auto x = span_of(a, "x"), y = span_of(b, "y");
+        if (x.size() != y.size())
+          throw InputError("", 0, "y", fmt::format("{} samples, x has {}", y.size(), x.size()));
+        const std::size_t seg = segment_arg(segment, fs, x.size());
+        CrossSpectra c;
+        FrfEstimate e;
+        {
+          py::gil_scoped_release unlocked;
+          c = welch_cross_spectra(x, y, fs, seg);
+          e = estimate_frf(c, confidence);
+        }
+        py::dict out;
+        out["segment"] = seg;
+        out["segments"] = c.segments;
+        out["equivalent_averages"] = c.equivalent_averages;
+        out["window"] = "hann";
+        out["overlap"] = 0.5;
+        out["confidence"] = confidence;
+        out["coherence_threshold"] = e.coherence_threshold;
+        out["frequency_hz"] = owned_array(std::move(c.frequency));
+        out["pxx"] = owned_array(std::move(c.pxx));
+        out["pyy"] = owned_array(std::move(c.pyy));
+        out["csd"] = owned_array(std::move(c.pxy));
+        out["h1"] = owned_array(std::move(e.h1));
+        out["h2"] = owned_array(std::move(e.h2));
+        out["coherence"] = owned_array(std::move(e.coherence));
+        out["coherence_lower"] = owned_array(std::move(e.coherence_lower));
+        out["coherence_upper"] = owned_array(std::move(e.coherence_upper));
+        out["magnitude_lower"] = owned_array(std::move(e.magnitude_lower));
+        out["magnitude_upper"] = owned_array(std::move(e.magnitude_upper));
+        out["phase_halfwidth_deg"] = owned_array(std::move(e.phase_halfwidth_deg));
+        return out;
+      },
+      py::arg("x"), py::arg("y"), py::arg("fs"), py::arg("segment") = py::none(), py::arg("confidence") = 0.95,
+      "`roughride signal FILE frf --input x --column y --json`: Welch auto- and cross-spectra (Hann, 50 % overlap; "
+      "csd = conj(X)·Y as scipy.signal.csd), coherence, H1, H2 and Bendat & Piersol bounds at `confidence`.");
+
+  m.def(
+      "densities",
+      [](const std::vector<ArrayIn>& arrays, std::size_t bins, std::optional<std::pair<double, double>> range) {
+        std::vector<std::span<const double>> spans;
+        for (std::size_t i = 0; i < arrays.size(); ++i) spans.push_back(span_of(arrays[i], fmt::format("signals[{}]", i)));
+        if (spans.empty()) throw InputError("", 0, "signals", "no signal given");
+        const DensityBins b = shared_bins(spans, bins, range);
+        py::list series;
+        std::vector<double> x;
+        double width = 0;
+        for (const auto& sp : spans) {
+          DensityEstimate d = probability_density(sp, b);
+          x = d.x;
+          width = d.bin_width;
+          py::dict e;
+          e["mean"] = d.mean;
+          e["std"] = d.std;
+          e["max_cdf_difference"] = d.max_cdf_difference;
+          e["outside"] = d.outside;
+          e["density"] = owned_array(std::move(d.density));
+          e["gaussian"] = owned_array(std::move(d.gaussian));
+          e["cdf"] = owned_array(std::move(d.cdf));
+          e["gaussian_cdf"] = owned_array(std::move(d.gaussian_cdf));
+          series.append(e);
+        }
+        py::dict out;
+        out["x"] = owned_array(std::move(x));
+        out["bin_width"] = width;
+        out["range"] = py::make_tuple(b.lo, b.hi);
+        out["series"] = series;
+        return out;
+      },
+      py::arg("signals"), py::arg("bins") = 0, py::arg("range") = py::none(),
+      "`roughride signal FILE pdf --with ... --json`: histogram densities of several signals on shared bins "
+      "(over `range` (lo, hi) or the pooled extremes; bins = 0: Freedman-Diaconis), each beside its Gaussian.");
 
   m.def(
       "stats",

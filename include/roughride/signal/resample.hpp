@@ -51,6 +51,16 @@ struct DistanceSeries {
 DistanceSeries time_to_distance(std::span<const double> t, std::span<const double> values,
                                 const DistanceFit& fit, double dx = 0.0);
 
+// Rows of a table whose abscissa (time in s or distance in m, strictly
+// increasing) lies in [from, to]: rows first .. last − 1. InputError (field
+// "axis", the 1-based row in the message) where the abscissa does not
+// increase; an empty range (first == last) where nothing lies inside.
+struct RowRange {
+  std::size_t first = 0, last = 0;
+  std::size_t size() const { return last - first; }
+};
+RowRange crop_rows(std::span<const double> axis, double from, double to);
+
 // Mean and spread of several runs of the same test.
 struct RunAverage {
   std::vector<double> axis;  // common abscissa (t or x)

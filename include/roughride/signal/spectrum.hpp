@@ -45,6 +45,34 @@ Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_len
 Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, double fs,
                          std::size_t segment_length);
 
+// Welch averages of the auto- and cross-spectra of two signals of equal
+// length on the same abscissa: Hann window, segments of `segment_length`
+// samples every `step` samples (0: half a segment, 50 % overlap), `detrend`
+// removed per segment. One-sided densities per Hz (per cycle/m for
+// profiles): pxx in unit_x²/Hz, pyy in unit_y²/Hz, pxy = 2·conj(X)·Y/(fs·Σw²)
+// averaged, in unit_x·unit_y/Hz — scipy.signal.csd(x, y) with the same
+// window, overlap and detrend. The FRF estimates built on it are in
+// frf_estimate.hpp.
+struct CrossSpectra {
+  std::vector<double> frequency;
+  std::vector<double> pxx, pyy;
+  std::vector<std::complex<double>> pxy;
+  std::size_t segments = 0;        // K, the segments averaged
+  std::size_t segment_length = 0;  // samples
+  std::size_t step = 0;            // samples between segment starts
+  // n_d: the number of independent averages that gives the same variance as
+  // K overlapped segments (Welch 1967, IEEE Trans. Audio Electroacoust.
+  // AU-15(2), eq. for overlapped segments):
+  //   1/n_d = (1/K)·[1 + 2·Σ_{j=1}^{K-1} (1 − j/K)·ρ²(j)],
+  //   ρ(j) = Σ_k w_k·w_{k+jS} / Σ_k w_k²  (the sum over the overlap);
+  // for Hann at 50 % overlap ρ(1) = 1/6 (Harris 1978, Proc. IEEE 66(1),
+  // table I: 16.7 %), so n_d → K/(1 + 1/18) ≈ 0.947·K.
+  // Checked against the spread of white-noise estimates (var/mean² = 1/n_d).
+  double equivalent_averages = 0;
+};
+CrossSpectra welch_cross_spectra(std::span<const double> x, std::span<const double> y, double fs,
+                                 std::size_t segment_length, Detrend detrend = Detrend::mean, std::size_t step = 0);
+
 // Forward real FFT, unnormalised: X[k] = Σ x[j]·exp(−2πi·jk/n), k = 0 .. n/2
 // (n/2 + 1 values). Any length; even lengths use the half-size complex trick.
 std::vector<std::complex<double>> rfft(std::span<const double> x);

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <span>
+#include <string_view>
 
 namespace roughride {
 
@@ -42,5 +43,18 @@ class RunningStatistics {
 
 // Two passes: exact Ra, numerically stable moments.
 Statistics compute_statistics(std::span<const double> x);
+
+// The published set in its order (mean, Ra, Rq, variance, RMS, skewness,
+// kurtosis, min, max, range): JSON key, table label and the member.
+struct StatisticsField {
+  std::string_view key, label;
+  double Statistics::*member;
+};
+std::span<const StatisticsField> statistics_fields();
+
+// 100·(value − reference)/|reference| for every field above (count and std
+// copied from value), NaN where the reference field is 0: the "difference in
+// %" of a simulated run from a measured one.
+Statistics percent_difference(const Statistics& reference, const Statistics& value);
 
 }  // namespace roughride

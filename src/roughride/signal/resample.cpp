@@ -166,4 +166,17 @@ RunAverage average_runs(const std::vector<std::vector<double>>& axes, const std:
   return out;
 }
 
+RowRange crop_rows(std::span<const double> axis, double from, double to) {
+  if (!(to >= from)) throw InputError("", 0, "--to", fmt::format("--to {} lies before --from {}", to, from));
+  for (std::size_t i = 1; i < axis.size(); ++i)
+    if (!(axis[i] > axis[i - 1]))
+      throw InputError("", 0, "axis", fmt::format("row {}: the abscissa does not increase ({} after {})", i + 1,
+                                                  axis[i], axis[i - 1]));
+  RowRange r;
+  r.first = std::size_t(std::lower_bound(axis.begin(), axis.end(), from) - axis.begin());
+  r.last = std::size_t(std::upper_bound(axis.begin(), axis.end(), to) - axis.begin());
+  r.last = std::max(r.first, r.last);
+  return r;
+}
+
 }  // namespace roughride

@@ -1,6 +1,7 @@
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/signal/filter.hpp"
 
+#include <fmt/format.h>
 #include <kissfft.hh>
 
 #include <algorithm>
@@ -185,27 +186,33 @@ Spectrum welch_psd(std::span<const double> x, double fs, std::size_t segment_len
   return s;
 }
 
-Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, double fs,
-                         std::size_t segment_length) {
-  if (x.size() != y.size()) throw InputError("", 0, "y", "coherence needs two signals of equal length");
-  Spectrum s;
+CrossSpectra welch_cross_spectra(std::span<const double> x, std::span<const double> y, double fs,
+                                 std::size_t segment_length, Detrend detrend, std::size_t step) {
+  if (x.size() != y.size())
+    throw InputError("", 0, "y", fmt::format("cross-spectra need two signals of equal length ({} and {} samples)",
+                                             x.size(), y.size()));
+  CrossSpectra s;
   const std::size_t n = x.size();
   if (n < 2) return s;
   if (!(fs > 0)) throw InputError("", 0, "fs", "sampling rate must be positive");
   const std::size_t len = std::max<std::size_t>(2, std::min(segment_length, n));
-  const std::size_t step = std::max<std::size_t>(1, len / 2);
+  if (step == 0) step = std::max<std::size_t>(1, len / 2);
   const std::vector<double> w = hann(len);
+  double u = 0;
+  for (double v : w) u += v * v;
   const std::size_t bins = len / 2 + 1;
-  std::vector<double> pxx(bins, 0.0), pyy(bins, 0.0);
-  std::vector<cpx> pxy(bins, cpx(0.0, 0.0));
+  s.pxx.assign(bins, 0.0);
+  s.pyy.assign(bins, 0.0);
+  s.pxy.assign(bins, cpx(0.0, 0.0));
   std::vector<double> sx(len), sy(len);
   std::vector<cpx> fx(bins), fy(bins);
   RealFft plan(len);
+  std::size_t count = 0;
   for (std::size_t start = 0; start + len <= n; start += step) {
     sx.assign(x.begin() + std::ptrdiff_t(start), x.begin() + std::ptrdiff_t(start + len));
     sy.assign(y.begin() + std::ptrdiff_t(start), y.begin() + std::ptrdiff_t(start + len));
-    remove_trend(sx, Detrend::mean);
-    remove_trend(sy, Detrend::mean);
+    remove_trend(sx, detrend);
+    remove_trend(sy, detrend);
     for (std::size_t j = 0; j < len; ++j) {
       sx[j] *= w[j];
       sy[j] *= w[j];
@@ -213,17 +220,45 @@ Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, d
     plan.transform(sx.data(), fx.data());
     plan.transform(sy.data(), fy.data());
     for (std::size_t k = 0; k < bins; ++k) {
-      pxx[k] += std::norm(fx[k]);
-      pyy[k] += std::norm(fy[k]);
-      pxy[k] += fx[k] * std::conj(fy[k]);
+      s.pxx[k] += std::norm(fx[k]);
+      s.pyy[k] += std::norm(fy[k]);
+      s.pxy[k] += std::conj(fx[k]) * fy[k];
     }
+    ++count;
   }
+  s.segments = count;
+  s.segment_length = len;
+  s.step = step;
   s.frequency.resize(bins);
-  s.value.resize(bins);
+  const double scale = 1.0 / (double(count) * fs * u);
   for (std::size_t k = 0; k < bins; ++k) {
     s.frequency[k] = double(k) * fs / double(len);
-    const double d = pxx[k] * pyy[k];
-    s.value[k] = d > 0 ? std::norm(pxy[k]) / d : 0.0;
+    const double m = scale * (is_mirrored(k, len) ? 2.0 : 1.0);
+    s.pxx[k] *= m;
+    s.pyy[k] *= m;
+    s.pxy[k] *= m;
+  }
+  // Welch's variance factor of overlapped segments (spectrum.hpp).
+  double sum = 0;
+  for (std::size_t j = 1; j < count && j * step < len; ++j) {
+    double c = 0;
+    for (std::size_t k = 0; k + j * step < len; ++k) c += w[k] * w[k + j * step];
+    const double rho = c / u;
+    sum += (1.0 - double(j) / double(count)) * rho * rho;
+  }
+  s.equivalent_averages = double(count) / (1.0 + 2.0 * sum);
+  return s;
+}
+
+Spectrum welch_coherence(std::span<const double> x, std::span<const double> y, double fs,
+                         std::size_t segment_length) {
+  const CrossSpectra c = welch_cross_spectra(x, y, fs, segment_length, Detrend::mean);
+  Spectrum s;
+  s.frequency = c.frequency;
+  s.value.resize(c.frequency.size());
+  for (std::size_t k = 0; k < s.value.size(); ++k) {
+    const double d = c.pxx[k] * c.pyy[k];
+    s.value[k] = d > 0 ? std::norm(c.pxy[k]) / d : 0.0;
   }
   return s;
 }

@@ -1,7 +1,9 @@
 #include "roughride/signal/statistics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace roughride {
 
@@ -56,6 +58,30 @@ Statistics compute_statistics(std::span<const double> x) {
   for (double v : x) sum_abs += std::abs(v - s.mean);
   s.ra = sum_abs / double(x.size());
   return s;
+}
+
+std::span<const StatisticsField> statistics_fields() {
+  static const std::array<StatisticsField, 10> fields = {{{"mean", "mean", &Statistics::mean},
+                                                           {"ra", "Ra", &Statistics::ra},
+                                                           {"rq", "Rq (std)", &Statistics::rq},
+                                                           {"variance", "variance", &Statistics::variance},
+                                                           {"rms", "RMS", &Statistics::rms},
+                                                           {"skewness", "skewness", &Statistics::skewness},
+                                                           {"kurtosis", "kurtosis", &Statistics::kurtosis},
+                                                           {"min", "min", &Statistics::min},
+                                                           {"max", "max", &Statistics::max},
+                                                           {"range", "range", &Statistics::range}}};
+  return fields;
+}
+
+Statistics percent_difference(const Statistics& reference, const Statistics& value) {
+  Statistics d = value;
+  for (const auto& f : statistics_fields()) {
+    const double r = reference.*f.member;
+    d.*f.member = r != 0 ? 100.0 * (value.*f.member - r) / std::abs(r) : std::numeric_limits<double>::quiet_NaN();
+  }
+  d.std = value.std;
+  return d;
 }
 
 }  // namespace roughride
