@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -69,23 +70,25 @@ void signal_table(const SignalOptions& o) {
   if (!o.json) {
     std::cout << fmt::format("roughride signal table: {} series; differences in % from {}\n", series.size(), o.file);
     for (const auto& s : steps) std::cout << "  preprocessing: " << s << "\n";
+    std::size_t w = 14;
+    for (const auto& s : series) w = std::max(w, s.label.size());
     std::string head = fmt::format("  {:<10}", "");
     for (std::size_t i = 0; i < series.size(); ++i) {
-      head += fmt::format(" {:>14}", series[i].label.size() > 14 ? series[i].label.substr(series[i].label.size() - 14)
-                                                                 : series[i].label);
+      head += fmt::format(" {:>{}}", series[i].label, w);
       if (i >= ncol) head += fmt::format(" {:>8}", "diff %");
     }
     std::cout << head << "\n";
     for (const auto& f : fields) {
       std::string row = fmt::format("  {:<10}", f.label);
       for (std::size_t i = 0; i < series.size(); ++i) {
-        row += fmt::format(" {:>14.6g}", stats[i].*f.member);
+        row += fmt::format(" {:>{}.6g}", stats[i].*f.member, w);
         if (i >= ncol) row += fmt::format(" {:>8.2f}", diffs[i].*f.member);
       }
       std::cout << row << "\n";
     }
     std::cout << fmt::format("  {:<10}", "samples");
-    for (std::size_t i = 0; i < series.size(); ++i) std::cout << fmt::format(" {:>14}{}", stats[i].count, i >= ncol ? "         " : "");
+    for (std::size_t i = 0; i < series.size(); ++i)
+      std::cout << fmt::format(" {:>{}}{}", stats[i].count, w, i >= ncol ? "         " : "");
     std::cout << "\n";
   }
   if (!o.output.empty()) {
