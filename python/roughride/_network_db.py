@@ -13,6 +13,7 @@ import math
 import sqlite3
 from typing import Any, Iterable, Optional, Sequence
 
+from . import _network_gpkg as gpkg
 from ._network_study import DEFAULT_WEIGHTS, MEASURES, Study
 
 # results columns besides the measures: (name, SQL type)
@@ -23,23 +24,58 @@ RESULT_KEYS = [("section", "TEXT NOT NULL"), ("vehicle", "TEXT NOT NULL"), ("lan
                ("elapsed_s", "REAL"), ("worker", "TEXT")]
 RESULT_COLUMNS = [k for k, _ in RESULT_KEYS] + list(MEASURES)
 
-_SCHEMA = f"""
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
-CREATE TABLE IF NOT EXISTS sections (id TEXT PRIMARY KEY, lane TEXT, profile TEXT, length_m REAL, geometry TEXT);
-CREATE TABLE IF NOT EXISTS fleet (name TEXT PRIMARY KEY, model TEXT, speed_kmh REAL, share REAL, longitudinal TEXT);
-CREATE TABLE IF NOT EXISTS traffic (section TEXT, vehicle TEXT, per_day REAL, PRIMARY KEY (section, vehicle));
-CREATE TABLE IF NOT EXISTS results ({", ".join(f"{k} {t}" for k, t in RESULT_KEYS)},
-  {", ".join(f"{m} REAL" for m in MEASURES)}, PRIMARY KEY (section, vehicle));
-CREATE TABLE IF NOT EXISTS section_totals (section TEXT PRIMARY KEY, lane TEXT, length_m REAL, status TEXT,
-  failed INTEGER, traffic REAL, vehicle_km REAL, energy_kj REAL, cost REAL,
-  {", ".join(f"{m} REAL" for m in MEASURES)});
-"""
+# table: (columns, its key, what it is); in a GeoPackage every table has an
+# INTEGER PRIMARY KEY fid first (the spec's rule) and the key is UNIQUE.
+_TABLES = {
+    "meta": ("key TEXT, value TEXT", "key", "the study's path, segment, exposure, weights"),
+    "sections": ("id TEXT, lane TEXT, profile TEXT, length_m REAL, geometry TEXT", "id",
+                 "the study's sections (geometry as WKT)"),
+    "fleet": ("name TEXT, model TEXT, speed_kmh REAL, share REAL, longitudinal TEXT", "name", "the study's fleet"),
+    "traffic": ("section TEXT, vehicle TEXT, per_day REAL", "section, vehicle", "vehicles per day (or shares)"),
+    "results": (", ".join([f"{k} {t}" for k, t in RESULT_KEYS] + [f"{m} REAL" for m in MEASURES]),
+                "section, vehicle", "one row per section x vehicle: impact's totals"),
+    "section_totals": ("section TEXT, lane TEXT, length_m REAL, status TEXT, failed INTEGER, traffic REAL, "
+                       "vehicle_km REAL, energy_kj REAL, cost REAL, " + ", ".join(f"{m} REAL" for m in MEASURES),
+                       "section", "traffic-weighted totals and the weighted cost per section"),
+}
+FEATURES = "section_totals"         # the GeoPackage's feature table, its geometry column GEOM
+GEOM = "geom"
+
+
+def _create(name: str, gpkg: bool, geometry_type: str = "GEOMETRY") -> str:
+    cols, key, _ = _TABLES[name]
+    if not gpkg:
+        return f"CREATE TABLE IF NOT EXISTS {name} ({cols}, PRIMARY KEY ({key}))"
+    geom = f", {GEOM} {geometry_type}" if name == FEATURES else ""
+    return f"CREATE TABLE IF NOT EXISTS {name} (fid INTEGER PRIMARY KEY AUTOINCREMENT, {cols}{geom}, UNIQUE ({key}))"
 
 
 def connect(path: str) -> sqlite3.Connection:
+    """The results file, created when new: plain SQLite, or a GeoPackage
+    (docs/network.md) when the name ends in .gpkg."""
     con = sqlite3.connect(path, timeout=60)
     con.row_factory = sqlite3.Row
-    con.executescript(_SCHEMA)
+    if not path.lower().endswith(".gpkg"):
+        con.executescript(";\n".join(_create(t, False) for t in _TABLES) + ";")
+        return con
+    tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    if tables and not gpkg.is_geopackage(con):
+        con.close()
+        raise ValueError(f"{path}: exists and is not a GeoPackage (application_id): remove it, or name a .sqlite")
+    con.execute("BEGIN")
+    try:
+        gpkg.create_core(con)
+        for t, (_, _, what) in _TABLES.items():
+            con.execute(_create(t, True))
+            con.execute("INSERT OR IGNORE INTO gpkg_contents (table_name, data_type, identifier, description, srs_id) "
+                        "VALUES (?,?,?,?,?)", (t, "features" if t == FEATURES else "attributes", t, what,
+                                               -1 if t == FEATURES else None))
+        con.execute("INSERT OR IGNORE INTO gpkg_geometry_columns VALUES (?,?,'GEOMETRY',-1,0,0)", (FEATURES, GEOM))
+        con.commit()
+    except BaseException:
+        con.rollback()
+        con.close()
+        raise
     return con
 
 
@@ -62,17 +98,36 @@ def write_inputs(con: sqlite3.Connection, study: Study) -> None:
     with con:
         for t in ("sections", "fleet", "traffic"):
             con.execute(f"DELETE FROM {t}")
-        con.executemany("INSERT INTO sections VALUES (?,?,?,?,?)",
+        con.executemany("INSERT INTO sections (id, lane, profile, length_m, geometry) VALUES (?,?,?,?,?)",
                         [(s.id, s.lane, s.profile, s.length_m, s.geometry) for s in study.sections])
-        con.executemany("INSERT INTO fleet VALUES (?,?,?,?,?)",
+        con.executemany("INSERT INTO fleet (name, model, speed_kmh, share, longitudinal) VALUES (?,?,?,?,?)",
                         [(v.name, v.model, v.speed_kmh, v.share, v.longitudinal) for v in study.fleet])
-        con.executemany("INSERT INTO traffic VALUES (?,?,?)",
+        con.executemany("INSERT INTO traffic (section, vehicle, per_day) VALUES (?,?,?)",
                         [(s.id, v, n) for s in study.sections for v, n in s.traffic.items()])
         con.execute("DELETE FROM results WHERE section NOT IN (SELECT id FROM sections) "
                     "OR vehicle NOT IN (SELECT name FROM fleet)")
         meta = {"study": study.path, "segment_m": study.segment, "exposure": study.exposure,
                 "weights": json.dumps(study.weights), "traffic_unit": study.traffic_unit}
-        con.executemany("INSERT OR REPLACE INTO meta VALUES (?,?)", [(k, str(v)) for k, v in meta.items()])
+        con.executemany("INSERT OR REPLACE INTO meta (key, value) VALUES (?,?)",
+                        [(k, str(v)) for k, v in meta.items()])
+        if gpkg.is_geopackage(con):
+            _features_for(con, study)
+            for t in ("sections", "fleet", "traffic", "results", "meta"):
+                gpkg.touch(con, t)
+
+
+def _features_for(con: sqlite3.Connection, study: Study) -> None:
+    """The feature table's geometry type, z and SRS for this study's
+    geometries: the table (derived data, rewritten by every run) is made
+    again when they differ from the last run's."""
+    kind, z = gpkg.type_of([gpkg.parse_wkt(s.geometry) if s.geometry else None for s in study.sections])
+    now = con.execute("SELECT geometry_type_name, srs_id, z FROM gpkg_geometry_columns WHERE table_name = ?",
+                      (FEATURES,)).fetchone()
+    if now is not None and tuple(now) == (kind, study.srs_id, z):
+        return
+    con.execute(f"DROP TABLE IF EXISTS {FEATURES}")
+    con.execute(_create(FEATURES, True, kind))
+    gpkg.set_geometry_column(con, FEATURES, GEOM, kind, study.srs_id, z, study.srs_row)
 
 
 def finished_keys(con: sqlite3.Connection) -> set:
@@ -90,6 +145,8 @@ def write_rows(con: sqlite3.Connection, rows: Iterable[dict]) -> int:
     rows = list(rows)
     with con:
         con.executemany(sql, [tuple(r.get(c) for c in cols) for r in rows])
+        if gpkg.is_geopackage(con):
+            gpkg.touch(con, "results")
     return len(rows)
 
 
@@ -163,10 +220,20 @@ def _costs(totals: list[dict], weights: dict) -> None:
 def write_totals(con: sqlite3.Connection, totals: list[dict]) -> None:
     cols = ["section", "lane", "length_m", "status", "failed", "traffic", "vehicle_km", "energy_kj", "cost",
             *MEASURES]
+    values = [[t.get(c) for c in cols] for t in totals]
     with con:
         con.execute("DELETE FROM section_totals")
+        if gpkg.is_geopackage(con):     # the sections' geometry as GeoPackage binary
+            (srs,) = con.execute("SELECT srs_id FROM gpkg_geometry_columns WHERE table_name = ?", (FEATURES,)).fetchone()
+            wkt = dict(con.execute("SELECT id, geometry FROM sections").fetchall())
+            geoms = {k: gpkg.parse_wkt(w) if w else None for k, w in wkt.items()}
+            cols = cols + [GEOM]
+            for v, t in zip(values, totals):
+                g = geoms.get(t["section"])
+                v.append(None if g is None else gpkg.to_gpkg(g, srs))
+            gpkg.touch(con, FEATURES, gpkg.merged_extent(list(geoms.values())))
         con.executemany(f"INSERT INTO section_totals ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
-                        [tuple(t.get(c) for c in cols) for t in totals])
+                        values)
 
 
 def rank(con: sqlite3.Connection, by: str = "cost", vehicle: Optional[str] = None,

@@ -3,8 +3,8 @@
 Built from :func:`roughride.network.network_result` (the ranked sections of
 a results file, with their geometry, the failed tasks and the fleet): a
 table and a bar chart of the worst sections, a map of the sections coloured
-by the ranking measure where the study gave geometry (WKT), the failed
-sections with their errors, and the fleet.
+by the ranking measure where the study gave geometry (WKT; a POINT as a
+marker), the failed sections with their errors, and the fleet.
 """
 
 from __future__ import annotations
@@ -55,9 +55,15 @@ def _map(sections: list, by: str, units: Mapping):
     ax = fig.add_subplot()
     for r, lines in drawn:
         colour = "#999" if r["value"] is None else cmap(norm(r["value"]))
-        ax.add_collection(LineCollection(lines, colors=[colour], linewidths=2.5 if r["value"] is not None else 1,
-                                         linestyles="solid" if r["value"] is not None else "dashed",
-                                         gid=f"section:{r['section']}"))
+        points = [line[0] for line in lines if len(line) == 1]       # a section given as a POINT
+        if points:
+            ax.scatter([p[0] for p in points], [p[1] for p in points], color=[colour], s=25,
+                       marker="o" if r["value"] is not None else "x", gid=f"section:{r['section']}")
+        if len(points) < len(lines):
+            ax.add_collection(LineCollection([line for line in lines if len(line) > 1], colors=[colour],
+                                             linewidths=2.5 if r["value"] is not None else 1,
+                                             linestyles="solid" if r["value"] is not None else "dashed",
+                                             gid=f"section:{r['section']}"))
     ax.autoscale()
     ax.set_aspect("equal", adjustable="datalim")
     ax.tick_params(labelsize=8)

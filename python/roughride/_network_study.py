@@ -12,18 +12,29 @@ import hashlib
 import math
 import os
 import re
+import sqlite3
 from dataclasses import dataclass, field
 from typing import Optional
+from urllib.request import pathname2url
 
 import roughride
 
+from ._network_gpkg import GeometryError, column_wkt, parse_wkt
+
 
 class StudyError(ValueError):
-    """Bad study input: ``file``, ``line`` (1-based, 0 when unknown) and ``field``."""
+    """Bad study input: ``file``, ``line`` (1-based, 0 when unknown) and
+    ``field``; in a database of sections also ``table`` and ``row``."""
 
-    def __init__(self, file: str, line: int, field_: str, detail: str):
+    def __init__(self, file: str, line: int, field_: str, detail: str, *, table: Optional[str] = None,
+                 row: Optional[str] = None):
         self.file, self.line, self.field, self.detail = file, line, field_, detail
+        self.table, self.row = table, row
         where = f"{file}:{line}" if line else file
+        if table is not None:
+            where += f": table {table!r}"
+        if row is not None:
+            where += f": row {row}"
         super().__init__(f"{where}: {field_}: {detail}" if field_ else f"{where}: {detail}")
 
 
@@ -47,7 +58,6 @@ MEASURES = {
 # The weighted cost's default weights (docs/network.md).
 DEFAULT_WEIGHTS = {"energy_kj_per_km": 1.0, "seat_aw": 1.0, "dlc": 1.0, "damage": 1.0}
 
-_WKT = re.compile(r"^\s*(MULTI)?LINESTRING\s*(Z\s*)?\(", re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -80,6 +90,9 @@ class Study:
     exposure: str = "section"   # "section": A(8) of one pass; else impact's --exposure
     weights: dict = field(default_factory=lambda: dict(DEFAULT_WEIGHTS))
     traffic_unit: str = "share"     # "vehicles/day" when the sections CSV has aadt_<vehicle> columns
+    sections_table: Optional[str] = None   # the table of a GeoPackage/SQLite sections file
+    srs_id: int = -1                # of the geometry: the input GeoPackage's, else the study's srs (-1)
+    srs_row: Optional[tuple] = None     # the input's gpkg_spatial_ref_sys row of that srs_id
 
     def tasks(self) -> list[dict]:
         """One task per section × vehicle: plain data (picklable), with its key."""
@@ -179,12 +192,16 @@ def load_study(path: str) -> Study:
             f"[{p}]" if isinstance(p, int) else str(p) for p in where).replace(".[", "[")
         raise StudyError(path, lines.get(key, 0), name, detail)
 
-    known = {"sections", "fleet", "segment", "exposure", "cost"}
+    known = {"sections", "sections_table", "fleet", "segment", "exposure", "cost", "srs"}
     for k in data:
         if k not in known:
             fail((k,), f"unknown key (known: {', '.join(sorted(known))})")
     if "sections" not in data or not isinstance(data["sections"], str) or not data["sections"].strip():
-        fail(("sections",), "the sections CSV's path (relative to the study file) is required", "sections")
+        fail(("sections",), "the sections file's path (CSV, GeoPackage or SQLite, relative to the study file) is "
+             "required", "sections")
+    table = data.get("sections_table")
+    if table is not None and (not isinstance(table, str) or not table.strip()):
+        fail(("sections_table",), "the name of a table of the sections file")
     if not isinstance(data.get("fleet"), list) or not data["fleet"]:
         fail(("fleet",), "a list of {name, model, speed, share} is required", "fleet")
 
@@ -239,19 +256,38 @@ def load_study(path: str) -> Study:
             if k not in MEASURES:
                 fail(("cost", k), f"unknown measure (known: {', '.join(MEASURES)})")
             weights[k] = _number(w, lambda d: fail(("cost", k), d), positive=False)
+    srs = None
+    if "srs" in data:
+        srs = data["srs"]
+        if isinstance(srs, bool) or srs not in (-1, 0, 4326):
+            fail(("srs",), f"{srs!r}: 4326 (WGS 84 longitude/latitude), -1 (undefined Cartesian, the default) or 0 "
+                 "(undefined geographic); a GeoPackage's sections bring their own")
     study = Study(path=path, sections_path=os.path.abspath(os.path.join(base, data["sections"])),
-                  sections=[], fleet=fleet, segment=segment, exposure=exposure, weights=weights)
-    study.sections, study.traffic_unit = _read_sections(study.sections_path, base, fleet,
-                                                        lines.get(("sections",), 0), path)
+                  sections=[], fleet=fleet, segment=segment, exposure=exposure, weights=weights,
+                  sections_table=table.strip() if table else None, srs_id=-1 if srs is None else srs)
+    study.sections, study.traffic_unit = _read_sections(study, base, lines)
+    if srs is not None and study.srs_row is not None and study.srs_id != srs:
+        fail(("srs",), f"srs {srs} but the sections' GeoPackage geometry has srs_id {study.srs_id}")
     return study
 
 
-def _read_sections(csv_path: str, base: str, fleet: list, study_line: int, study_path: str):
+SQLITE_SUFFIXES = (".gpkg", ".sqlite", ".sqlite3", ".db")
+_KNOWN_COLUMNS = ("id", "profile", "lane", "length_m", "geometry")
+
+
+def _read_sections(study: Study, base: str, lines: dict):
+    """The sections and the traffic unit, from the CSV or the GeoPackage/SQLite table."""
+    if study.sections_path.lower().endswith(SQLITE_SUFFIXES):
+        return _read_table(study, base, lines)
+    if study.sections_table is not None:
+        raise StudyError(study.path, lines.get(("sections_table",), 0), "sections_table",
+                         "only for a GeoPackage or SQLite sections file (" + ", ".join(SQLITE_SUFFIXES) + ")")
+    csv_path = study.sections_path
     try:
         with open(csv_path, encoding="utf-8", newline="") as f:
             rows = list(csv.reader(f))
     except (OSError, UnicodeDecodeError) as e:
-        raise StudyError(study_path, study_line, "sections",
+        raise StudyError(study.path, lines.get(("sections",), 0), "sections",
                          f"{csv_path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
     numbered = [(i + 1, r) for i, r in enumerate(rows) if r and any(c.strip() for c in r)
                 and not r[0].lstrip().startswith("#")]
@@ -259,86 +295,194 @@ def _read_sections(csv_path: str, base: str, fleet: list, study_line: int, study
         raise StudyError(csv_path, 0, "", "empty file (no header line)")
     head_line, header = numbered[0]
     header = [h.strip() for h in header]
+
+    def at_head(field_, detail):
+        raise StudyError(csv_path, head_line, field_, detail)
+    aadt = check_columns(header, study.fleet, at_head, "the header is " + ",".join(header))
+
+    def records():
+        for line, row in numbered[1:]:
+            if len(row) != len(header):
+                raise StudyError(csv_path, line, "", f"{len(row)} fields, the header has {len(header)}")
+
+            def fail(field_, detail, line=line):
+                raise StudyError(csv_path, line, field_, detail)
+            yield line, {h: c.strip() for h, c in zip(header, row)}, fail
+    sections = build_sections(records(), base, study.fleet, aadt)
+    if not sections:
+        raise StudyError(csv_path, head_line, "", "no sections (only a header line)")
+    return sections, ("vehicles/day" if aadt else "share")
+
+
+def check_columns(columns: list, fleet: list, fail, listing: str, others_ignored: bool = False) -> list:
+    """Checks a sections table's column names; returns its aadt_ columns.
+    others_ignored: columns not of the study are ignored (a database table),
+    except an aadt_ column of no fleet vehicle (a misspelt one would lose its traffic)."""
     for need in ("id", "profile", "length_m"):
-        if need not in header:
-            raise StudyError(csv_path, head_line, need, f"missing column (the header is {','.join(header)})")
+        if need not in columns:
+            fail(need, f"missing column ({listing})")
     names = {v.name for v in fleet}
-    aadt = [h for h in header if h.startswith("aadt_")]
-    for h in header:
-        if h not in ("id", "profile", "lane", "length_m", "geometry") and h not in {f"aadt_{n}" for n in names}:
-            raise StudyError(csv_path, head_line, h, "unknown column (known: id, profile, lane, length_m, "
-                             f"geometry, aadt_<vehicle> for the fleet's {', '.join(sorted(names))})")
+    aadt = [h for h in columns if h.startswith("aadt_")]
+    for h in columns:
+        if h not in _KNOWN_COLUMNS and h not in {f"aadt_{n}" for n in names} and \
+                (not others_ignored or h.startswith("aadt_")):
+            fail(h, "unknown column (known: id, profile, lane, length_m, "
+                 f"geometry, aadt_<vehicle> for the fleet's {', '.join(sorted(names))})")
     if aadt and len(aadt) != len(names):
         missing = sorted(f"aadt_{n}" for n in names if f"aadt_{n}" not in aadt)
-        raise StudyError(csv_path, head_line, missing[0], "traffic counts are given for some vehicles but not "
-                         "for this one: give aadt_<vehicle> for every vehicle of the fleet, or none")
+        fail(missing[0], "traffic counts are given for some vehicles but not "
+             "for this one: give aadt_<vehicle> for every vehicle of the fleet, or none")
+    return aadt
+
+
+def build_sections(records, base: str, fleet: list, aadt: list) -> list:
+    """Sections from (line, {column: text}, fail(field, detail)) records, checked
+    the same way whatever file they come from."""
+    names = {v.name for v in fleet}
     sections, seen = [], set()
-    for line, row in numbered[1:]:
-        if len(row) != len(header):
-            raise StudyError(csv_path, line, "", f"{len(row)} fields, the header has {len(header)}")
-        cell = {h: c.strip() for h, c in zip(header, row)}
+    for line, cell, fail in records:
         sid = cell["id"]
         if not sid:
-            raise StudyError(csv_path, line, "id", "empty")
+            fail("id", "empty")
         if sid in seen:
-            raise StudyError(csv_path, line, "id", f"{sid!r} appears twice")
+            fail("id", f"{sid!r} appears twice")
         seen.add(sid)
         if not cell["profile"]:
-            raise StudyError(csv_path, line, "profile", "empty")
+            fail("profile", "empty")
         profile = os.path.abspath(os.path.join(base, cell["profile"]))
         if not os.path.isfile(profile):
-            raise StudyError(csv_path, line, "profile", f"no such file: {profile}")
+            fail("profile", f"no such file: {profile}")
 
         lane = cell.get("lane", "")
         if lane and profile.lower().endswith(".crg"):
             try:
                 [float(v) for v in lane.split(";")]
             except ValueError:
-                raise StudyError(csv_path, line, "lane", f"{lane!r}: an OpenCRG lane is its lateral offset(s) in m, "
-                                 "'v' or 'v_left;v_right'") from None
+                fail("lane", f"{lane!r}: an OpenCRG lane is its lateral offset(s) in m, 'v' or 'v_left;v_right'")
 
-        def bad(field_, line=line):
-            def err(detail):
-                raise StudyError(csv_path, line, field_, detail)
-            return err
+        def bad(field_):
+            return lambda detail: fail(field_, detail)
         length = _number(cell["length_m"], bad("length_m"))
         geometry = cell.get("geometry") or None
-        if geometry is not None and not _WKT.match(geometry):
-            raise StudyError(csv_path, line, "geometry", "not a WKT LINESTRING or MULTILINESTRING")
         if geometry is not None:
             try:
-                wkt_lines(geometry)
-            except ValueError as e:
-                raise StudyError(csv_path, line, "geometry", str(e)) from None
+                parse_wkt(geometry)
+            except GeometryError as e:
+                fail("geometry", str(e))
         if aadt:
             traffic = {n: _number(cell[f"aadt_{n}"], bad(f"aadt_{n}"), positive=False) for n in sorted(names)}
             for n, t in traffic.items():
                 if t < 0:
-                    raise StudyError(csv_path, line, f"aadt_{n}", "must not be negative")
+                    fail(f"aadt_{n}", "must not be negative")
         else:
             traffic = {v.name: v.share for v in fleet}
         sections.append(Section(sid, profile, lane, length, geometry, traffic, line))
+    return sections
+
+
+# ----------------------------------------------------------------------------- sections in a GeoPackage/SQLite file
+
+def _read_table(study: Study, base: str, lines: dict):
+    """The sections of a table of a GeoPackage or plain SQLite file: the CSV's
+    columns (others ignored), the geometry from the GeoPackage geometry column
+    or, in plain SQLite, a column `geometry` (WKT, or a GeoPackage/WKB blob)."""
+    path = study.sections_path
+    if not os.path.isfile(path):
+        raise StudyError(study.path, lines.get(("sections",), 0), "sections", f"no such file: {path}")
+    try:
+        con = sqlite3.connect(f"file:{pathname2url(path)}?mode=ro", uri=True)
+        names = [r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type IN ('table', 'view')")]
+    except sqlite3.DatabaseError as e:
+        raise StudyError(path, 0, "", f"not a GeoPackage or SQLite database ({e})") from None
+    try:
+        return _table_sections(con, names, study, base, lines)
+    except sqlite3.DatabaseError as e:
+        raise StudyError(path, 0, "", f"cannot read the database: {e}") from None
+    finally:
+        con.close()
+
+
+def _table_sections(con, names: list, study: Study, base: str, lines: dict):
+    path, gpkg = study.sections_path, "gpkg_contents" in names
+    if gpkg:
+        kinds = dict(con.execute("SELECT table_name, data_type FROM gpkg_contents "
+                                 "WHERE data_type IN ('features', 'attributes') ORDER BY table_name"))
+        tables, what = list(kinds), "feature or attribute table"
+    else:
+        kinds = {}
+        tables, what = sorted(n for n in names if not n.startswith(("sqlite_", "gpkg_", "rtree_"))), "table"
+    if study.sections_table is not None:
+        if study.sections_table not in tables:
+            raise StudyError(study.path, lines.get(("sections_table",), 0), "sections_table",
+                             f"{study.sections_table!r}: no such {what} in {path} (it has: {', '.join(tables) or 'none'})")
+        table = study.sections_table
+    elif len(tables) == 1:
+        table = tables[0]
+    elif not tables:
+        raise StudyError(path, 0, "", f"no {what}{' in gpkg_contents' if gpkg else ''}: no sections")
+    else:
+        raise StudyError(path, 0, "", f"{len(tables)} tables ({', '.join(tables)}): name the sections' one with "
+                         f"sections_table: in {study.path}")
+
+    def at_table(field_, detail):
+        raise StudyError(path, 0, field_, detail, table=table)
+    geom_col = None
+    if kinds.get(table) == "features":
+        found = con.execute("SELECT column_name, srs_id FROM gpkg_geometry_columns WHERE table_name = ?",
+                            (table,)).fetchone()
+        if found is None:
+            at_table("", "a features table without its row in gpkg_geometry_columns")
+        geom_col, srs_id = found
+        srs_row = con.execute("SELECT srs_name, srs_id, organization, organization_coordsys_id, definition, "
+                              "description FROM gpkg_spatial_ref_sys WHERE srs_id = ?", (srs_id,)).fetchone()
+        if srs_row is None:
+            at_table(geom_col, f"srs_id {srs_id} is not in gpkg_spatial_ref_sys")
+        study.srs_id, study.srs_row = srs_id, tuple(srs_row)
+    quoted = '"' + table.replace('"', '""') + '"'
+    columns = [r[1] for r in con.execute(f"PRAGMA table_info({quoted})")]
+    ours = [c for c in columns if c != geom_col]
+    if geom_col is not None and "geometry" in ours:
+        at_table("geometry", f"a column beside the table's geometry column {geom_col!r}: which is the geometry?")
+    aadt = check_columns(ours, study.fleet, at_table, "the table has " + ", ".join(columns), others_ignored=True)
+    try:
+        cursor = con.execute(f"SELECT rowid, * FROM {quoted} ORDER BY rowid")
+    except sqlite3.OperationalError:        # a view or a WITHOUT ROWID table: in its own order
+        cursor = con.execute(f"SELECT NULL, * FROM {quoted}")
+    want = {"id", "profile", "lane", "length_m", *aadt}
+
+    def records():
+        for n, values in enumerate(cursor, start=1):
+            rowid = values[0] if values[0] is not None else n
+            row = dict(zip(columns, values[1:]))
+            sid = row["id"]
+            label = f"id {_text(sid)!r} (rowid {rowid})" if _text(sid) else f"rowid {rowid}"
+
+            def fail(field_, detail, label=label):
+                raise StudyError(path, 0, field_, detail, table=table, row=label)
+            cell = {}
+            for c in want:
+                if isinstance(row.get(c), bytes):
+                    fail(c, "a BLOB, not text or a number")
+                cell[c] = _text(row.get(c))
+            try:
+                cell["geometry"] = column_wkt(row.get(geom_col or "geometry"), geom_col is not None, study.srs_id)
+            except GeometryError as e:
+                fail(geom_col or "geometry", str(e))
+            yield rowid, cell, fail
+    sections = build_sections(records(), base, study.fleet, aadt)
     if not sections:
-        raise StudyError(csv_path, head_line, "", "no sections (only a header line)")
+        at_table("", "no sections (the table is empty)")
     return sections, ("vehicles/day" if aadt else "share")
 
 
+def _text(value) -> str:
+    """A database value as the CSV's text (a float as its shortest exact form)."""
+    if value is None:
+        return ""
+    return repr(value) if isinstance(value, float) else str(value).strip()
+
+
 def wkt_lines(text: str) -> list[list[tuple[float, float]]]:
-    """The polylines of a WKT LINESTRING / MULTILINESTRING (x, y; z dropped)."""
-    body = text[text.index("(") + 1:text.rindex(")")]
-    parts = re.findall(r"\(([^()]*)\)", body) if "(" in body else [body]
-    out = []
-    for p in parts:
-        pts = []
-        for pair in p.split(","):
-            xs = pair.split()
-            if len(xs) < 2:
-                raise ValueError(f"bad point {pair.strip()!r}")
-            try:
-                pts.append((float(xs[0]), float(xs[1])))
-            except ValueError:
-                raise ValueError(f"bad point {pair.strip()!r}") from None
-        if len(pts) < 2:
-            raise ValueError("a line needs two points at least")
-        out.append(pts)
-    return out
+    """The polylines of a WKT LINESTRING / MULTILINESTRING (x, y; z dropped);
+    a POINT is one polyline of one point."""
+    return [[p[:2] for p in part] for part in parse_wkt(text)[1]]
