@@ -1,10 +1,10 @@
 """roughride.network: rank a road network by what it does to a fleet, on Dask.
 
-A study (docs/network.md) names a sections CSV (one profile file per
-section) and a fleet; :func:`run` builds one task per section × vehicle,
-each :func:`roughride.impact` over the C++ library in a Dask worker, and the
-client writes every result to SQLite as it arrives (one transaction per
-batch, primary key (section, vehicle)); :func:`rank` orders the sections::
+A study (docs/network.md) names a sections CSV or GeoPackage/SQLite table
+(one profile file per section) and a fleet; :func:`run` builds one task per
+section × vehicle, each :func:`roughride.impact` over the C++ library in a
+Dask worker, and the client writes every result to SQLite or a GeoPackage
+as it arrives (one transaction per batch, one row per (section, vehicle)); :func:`rank` orders the sections::
 
     import roughride.network as rn
     rn.run("study.yaml", "out.sqlite")                 # a LocalCluster on this machine
@@ -57,7 +57,7 @@ def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
 def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[int] = None, threads: int = 1,
         client=None, on_result: Optional[Callable[[dict, Any], None]] = None,
         progress: Optional[Callable[[str], None]] = None) -> dict[str, Any]:
-    """Runs a study (a path or a :class:`Study`) and writes `db` (SQLite).
+    """Runs a study (a path or a :class:`Study`) and writes `db` (SQLite; a GeoPackage when it ends in .gpkg).
 
     scheduler: a Dask scheduler's address (tcp://HOST:8786); without one a
     LocalCluster of `workers` processes (default: the machine's cores) of
@@ -161,7 +161,7 @@ def network_result(db: str, by: str = "cost", *, top: int = 20, weights: Optiona
 
 EPILOG = """\
 subcommands:
-  run STUDY.yaml --db OUT.sqlite [--scheduler tcp://HOST:8786] [--workers N]
+  run STUDY.yaml --db OUT.sqlite|OUT.gpkg [--scheduler tcp://HOST:8786] [--workers N]
       one task per section × vehicle on Dask; results written as they arrive; a rerun skips finished tasks
   rank OUT.sqlite [--by MEASURE|cost] [--vehicle NAME] [--weights M=W,...] [--top N] [--json]
       the sections worst first
@@ -180,7 +180,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="verb", required=True)
     r = sub.add_parser("run", help="run a study")
     r.add_argument("study", metavar="STUDY.yaml")
-    r.add_argument("--db", required=True, metavar="OUT.sqlite")
+    r.add_argument("--db", required=True, metavar="OUT.sqlite",
+                   help="the results file (a GeoPackage when it ends in .gpkg)")
     r.add_argument("--scheduler", metavar="ADDR", help="a Dask scheduler (default: a LocalCluster here)")
     r.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes (default: cores)")
     r.add_argument("--threads", type=int, default=1, metavar="N", help="threads per LocalCluster worker")
