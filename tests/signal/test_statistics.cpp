@@ -79,3 +79,39 @@ TEST(Statistics, RunningMatchesTwoPassOnGaussianWithOffset) {
   EXPECT_NEAR(kurt, 3.0, 0.05);
   EXPECT_NEAR(ra, std::sqrt(2 / M_PI) * 2.0, 0.02);
 }
+
+// Blocks whose means differ widely (a step of 100 σ half way, at a count
+// that is no multiple of the accumulator's block) exercise the merge's δ
+// terms; against the long-double two-pass moments.
+TEST(Statistics, RunningMergesBlocksOfDifferentMeans) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> x(1001);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = g(rng) + (i < 437 ? -50.0 : 50.0);
+  long double sum = 0;
+  for (double v : x) sum += v;
+  const long double n = (long double)x.size(), mean = sum / n;
+  long double m2 = 0, m3 = 0, m4 = 0;
+  for (double v : x) {
+    const long double d = v - mean;
+    m2 += d * d, m3 += d * d * d, m4 += d * d * d * d;
+  }
+  m2 /= n, m3 /= n, m4 /= n;
+  for (const std::size_t count : {std::size_t(1), std::size_t(5), x.size()}) {
+    RunningStatistics running;
+    for (std::size_t i = 0; i < count; ++i) running.add(x[i]);
+    const Statistics s = running.result();
+    EXPECT_EQ(s.count, count);
+    if (count < x.size()) {  // a partial block alone
+      double first = 0;
+      for (std::size_t i = 0; i < count; ++i) first += x[i];
+      EXPECT_NEAR(s.mean, first / double(count), 1e-12);
+      EXPECT_EQ(s.min, *std::min_element(x.begin(), x.begin() + long(count)));
+      continue;
+    }
+    EXPECT_NEAR(s.mean, double(mean), 1e-12 * 50);
+    EXPECT_NEAR(s.variance, double(m2), 1e-12 * double(m2));
+    EXPECT_NEAR(s.skewness, double(m3 / std::pow(m2, 1.5L)), 1e-10);
+    EXPECT_NEAR(s.kurtosis, double(m4 / (m2 * m2)), 1e-10);
+  }
+}

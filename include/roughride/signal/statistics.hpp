@@ -28,17 +28,34 @@ struct Statistics {
 // Single-pass accumulator. Ra cannot be had in one pass without the samples:
 // result() reports the Gaussian value sqrt(2/pi)·Rq for it. Use
 // compute_statistics() (two passes) where Ra must be exact.
+//
+// Samples are gathered in blocks of kBlock; each full block's central
+// moments are taken in two passes over it and merged into the running ones
+// (Pébay 2008, the pairwise update): the same stability as a per-sample
+// update, without its division per sample — this runs for every channel of
+// every output sample of a simulation.
 class RunningStatistics {
  public:
-  void add(double x);
+  void add(double x) {
+    block_[fill_] = x;
+    if (++fill_ == kBlock) flush();
+  }
   Statistics result() const;
-  std::size_t count() const { return n_; }
+  std::size_t count() const { return std::size_t(total_.n) + fill_; }
 
  private:
-  std::size_t n_ = 0;
-  double mean_ = 0, m2_ = 0, m3_ = 0, m4_ = 0;  // central moments (Welford/Pébay)
-  double sum_sq_ = 0;
-  double min_ = 0, max_ = 0;
+  static constexpr std::size_t kBlock = 128;
+  struct Moments {
+    double n = 0, mean = 0, m2 = 0, m3 = 0, m4 = 0;  // count and central moment sums
+    double sum_sq = 0, min = 0, max = 0;
+  };
+  static Moments block_moments(const double* x, std::size_t count);
+  static void merge(Moments& into, const Moments& part);
+  void flush();
+
+  Moments total_;
+  std::size_t fill_ = 0;
+  double block_[kBlock];
 };
 
 // Two passes: exact Ra, numerically stable moments.

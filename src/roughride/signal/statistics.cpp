@@ -7,45 +7,74 @@
 
 namespace roughride {
 
-void RunningStatistics::add(double x) {
-  // One-pass update of the central moments up to the fourth (Pébay 2008).
-  const std::size_t n1 = n_;
-  ++n_;
-  const double n = double(n_);
-  const double delta = x - mean_;
-  const double delta_n = delta / n;
-  const double delta_n2 = delta_n * delta_n;
-  const double term1 = delta * delta_n * double(n1);
-  mean_ += delta_n;
-  m4_ += term1 * delta_n2 * (n * n - 3 * n + 3) + 6 * delta_n2 * m2_ - 4 * delta_n * m3_;
-  m3_ += term1 * delta_n * (n - 2) - 3 * delta_n * m2_;
-  m2_ += term1;
-  sum_sq_ += x * x;
-  if (n1 == 0) {
-    min_ = max_ = x;
-  } else {
-    min_ = std::min(min_, x);
-    max_ = std::max(max_, x);
+RunningStatistics::Moments RunningStatistics::block_moments(const double* x, std::size_t count) {
+  Moments b;
+  b.n = double(count);
+  double sum = 0, sum_sq = 0, lo = x[0], hi = x[0];
+  for (std::size_t i = 0; i < count; ++i) {
+    sum += x[i];
+    sum_sq += x[i] * x[i];
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
   }
+  b.mean = sum / b.n;
+  double m2 = 0, m3 = 0, m4 = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double d = x[i] - b.mean, d2 = d * d;
+    m2 += d2;
+    m3 += d2 * d;
+    m4 += d2 * d2;
+  }
+  b.m2 = m2, b.m3 = m3, b.m4 = m4;
+  b.sum_sq = sum_sq, b.min = lo, b.max = hi;
+  return b;
+}
+
+void RunningStatistics::merge(Moments& a, const Moments& b) {
+  if (b.n == 0) return;
+  if (a.n == 0) {
+    a = b;
+    return;
+  }
+  // Central moment sums of the union of two parts (Pébay 2008, eqs. 3.1 to
+  // 3.3, with δ the difference of the parts' means).
+  const double na = a.n, nb = b.n, n = na + nb, d = b.mean - a.mean, dn = d / n;
+  const double m2 = a.m2 + b.m2 + d * dn * na * nb;
+  const double m3 = a.m3 + b.m3 + d * dn * dn * na * nb * (na - nb) + 3 * dn * (na * b.m2 - nb * a.m2);
+  const double m4 = a.m4 + b.m4 + d * dn * dn * dn * na * nb * (na * na - na * nb + nb * nb) +
+                    6 * dn * dn * (na * na * b.m2 + nb * nb * a.m2) + 4 * dn * (na * b.m3 - nb * a.m3);
+  a.mean += dn * nb;
+  a.m2 = m2, a.m3 = m3, a.m4 = m4;
+  a.n = n;
+  a.sum_sq += b.sum_sq;
+  a.min = std::min(a.min, b.min);
+  a.max = std::max(a.max, b.max);
+}
+
+void RunningStatistics::flush() {
+  merge(total_, block_moments(block_, fill_));
+  fill_ = 0;
 }
 
 Statistics RunningStatistics::result() const {
+  Moments m = total_;
+  if (fill_ > 0) merge(m, block_moments(block_, fill_));
   Statistics s;
-  s.count = n_;
-  if (n_ == 0) return s;
-  const double n = double(n_);
-  s.mean = mean_;
-  s.variance = m2_ / n;
+  s.count = std::size_t(m.n);
+  if (s.count == 0) return s;
+  const double n = m.n;
+  s.mean = m.mean;
+  s.variance = m.m2 / n;
   s.std = s.rq = std::sqrt(s.variance);
-  s.rms = std::sqrt(sum_sq_ / n);
-  s.skewness = m2_ > 0 ? std::sqrt(n) * m3_ / std::pow(m2_, 1.5) : 0.0;
-  s.kurtosis = m2_ > 0 ? n * m4_ / (m2_ * m2_) : 0.0;
+  s.rms = std::sqrt(m.sum_sq / n);
+  s.skewness = m.m2 > 0 ? std::sqrt(n) * m.m3 / std::pow(m.m2, 1.5) : 0.0;
+  s.kurtosis = m.m2 > 0 ? n * m.m4 / (m.m2 * m.m2) : 0.0;
   // Ra is not available in one pass without the samples; for a Gaussian it is
   // sqrt(2/pi)·Rq. Callers that need it exactly use compute_statistics().
   s.ra = std::sqrt(2.0 / M_PI) * s.rq;
-  s.min = min_;
-  s.max = max_;
-  s.range = max_ - min_;
+  s.min = m.min;
+  s.max = m.max;
+  s.range = m.max - m.min;
   return s;
 }
 

@@ -112,3 +112,27 @@ bool ExactStepper::in_contact(const Eigen::VectorXd& x, const Eigen::VectorXd& r
 }
 
 }  // namespace roughride::detail
+
+namespace roughride::detail {
+
+Eigen::MatrixXd ExactStepper::output_map(const std::vector<int>& channels) const {
+  const Eigen::Index N = size(), n = lin_.dof, m = Eigen::Index(model_.tires.size()), nc = Eigen::Index(channels.size());
+  Eigen::MatrixXd map = Eigen::MatrixXd::Zero(nc + m, N + 2 * m + 1);
+  for (Eigen::Index c = 0; c < nc; ++c) {
+    // y = row·x + row'·ẋ + road·r + road_rate·r', with ẋ = A·x + B_road·r + B_rate·r'.
+    const ChannelRow& row = lin_.channels[std::size_t(channels[std::size_t(c)])];
+    map.row(c).head(N) = row.state + row.state_rate * lin_.a;
+    map.row(c).segment(N, m) = row.road + row.state_rate * lin_.b_road;
+    map.row(c).segment(N + m, m) = row.road_rate + row.state_rate * lin_.b_rate;
+  }
+  // Tyre load F_static − k·(T·z − r) − c·(T·ż − r').
+  for (Eigen::Index i = 0; i < m; ++i) {
+    map.row(nc + i).head(n) = -lin_.tire_stiffness[i] * model_.tire_rows.row(i);
+    map.row(nc + i).segment(n, n) = -lin_.tire_damping[i] * model_.tire_rows.row(i);
+    map(nc + i, N + i) = lin_.tire_stiffness[i];
+    map(nc + i, N + m + i) = lin_.tire_damping[i];
+  }
+  return map;
+}
+
+}  // namespace roughride::detail

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <vector>
 #include <string>
 
 #include "roughride/model/model.hpp"
@@ -50,6 +51,12 @@ class ExactStepper {
   // road surface): the condition of the linear regime.
   bool in_contact(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate) const;
   std::size_t transitions() const { return cache_.size(); }
+  // The reported channels (Model::channels indices, each as the recorder
+  // reports it), then every tyre's load, as affine functions of [x; r; r'; 1]:
+  // the linearisation's rows, exact for the linear regime, with the constant
+  // column left zero (the caller fills it from one full evaluation, which
+  // carries the static offsets each channel is reported against).
+  Eigen::MatrixXd output_map(const std::vector<int>& channels) const;
 
  private:
   // Rows: x_b (N), dx/dt at b (N), dynamic tyre deflection (m), tyre

@@ -73,13 +73,42 @@ class Recorder {
           v = ws_.tire_load.sum();
           break;
       }
-      if (!std::isfinite(v))
-        throw NumericalError(fmt::format("channel '{}' is not finite at t = {:.6g} s: the integration diverged", ch.name, t));
       values_[k] = v;
+    }
+    account(t, distance, ws_.tire_load.data());
+  }
+
+  // A sample whose channel values (in the order of summary.channels) and
+  // tyre loads come from elsewhere: the exact stepper's linear outputs. The
+  // workspace is not updated, so only for sinks that do not read it.
+  void record_outputs(double t, double distance, const double* values, const double* tire_loads) {
+    std::copy(values, values + values_.size(), values_.begin());
+    account(t, distance, tire_loads);
+  }
+
+  // The latest sample's channel values and tyre loads.
+  const std::vector<double>& values() const { return values_; }
+  const Eigen::VectorXd& tire_loads() const { return ws_.tire_load; }
+
+  void finish() {
+    summary_.samples = samples_;
+    for (auto& s : stats_) summary_.channel_stats.push_back(s.result());
+    for (std::size_t i = 0; i < model_.tires.size(); ++i)
+      summary_.tires[i].lift_off_share = samples_ ? double(lift_samples_[i]) / double(samples_) : 0.0;
+  }
+
+ private:
+  // The sample's statistics, lift-off bookkeeping and the sink.
+  void account(double t, double distance, const double* tire_loads) {
+    for (std::size_t k = 0; k < values_.size(); ++k) {
+      const double v = values_[k];
+      if (!std::isfinite(v))
+        throw NumericalError(fmt::format("channel '{}' is not finite at t = {:.6g} s: the integration diverged",
+                                         model_.channels[std::size_t(summary_.channels[k])].name, t));
       stats_[k].add(v);
     }
     for (std::size_t i = 0; i < model_.tires.size(); ++i) {
-      const double load = ws_.tire_load[Eigen::Index(i)];
+      const double load = tire_loads[i];
       TireContactSummary& s = summary_.tires[i];
       s.min_load = std::min(s.min_load, load);
       const bool lifted = load <= 0.0;
@@ -91,14 +120,6 @@ class Recorder {
     if (sink_) sink_(t, (road_ ? road_->x0 : 0.0) + distance, values_, ws_);
   }
 
-  void finish() {
-    summary_.samples = samples_;
-    for (auto& s : stats_) summary_.channel_stats.push_back(s.result());
-    for (std::size_t i = 0; i < model_.tires.size(); ++i)
-      summary_.tires[i].lift_off_share = samples_ ? double(lift_samples_[i]) / double(samples_) : 0.0;
-  }
-
- private:
   const Model& model_;
   const RoadProfile* road_;
   Derivative derivative_;

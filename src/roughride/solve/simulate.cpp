@@ -157,15 +157,33 @@ struct CvodeStatistics {
 
 }  // namespace
 
+namespace {
+
+// The run. `sink_reads_workspace`: whether the sink reads the workspace (a
+// detailed sink) or only the channel values, which lets exact stepping
+// report its channels from linear rows instead of a full force evaluation.
+SimulationSummary run_simulation(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
+                                 const DetailedSampleSink& sink, bool sink_reads_workspace);
+
+}  // namespace
+
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
                            const SampleSink& sink) {
-  if (!sink) return simulate_detailed(model, road, opt, {});
-  return simulate_detailed(model, road, opt,
-                           [&sink](double t, double x, std::span<const double> v, const Workspace&) { sink(t, x, v); });
+  if (!sink) return run_simulation(model, road, opt, {}, false);
+  return run_simulation(model, road, opt,
+                        [&sink](double t, double x, std::span<const double> v, const Workspace&) { sink(t, x, v); },
+                        false);
 }
 
 SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
                                     const DetailedSampleSink& sink) {
+  return run_simulation(model, road, opt, sink, true);
+}
+
+namespace {
+
+SimulationSummary run_simulation(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
+                                 const DetailedSampleSink& sink, bool sink_reads_workspace) {
   if (opt.solver == SolverKind::automatic) {
     // Exact stepping where it applies, dopri5 otherwise (the same answer
     // within dopri5's tolerance, at a fraction of the cost).
@@ -174,7 +192,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
                               detail::exact_stepping_applies(model, nullptr)
                           ? SolverKind::exact
                           : SolverKind::dopri5;
-    return simulate_detailed(model, road, resolved, sink);
+    return run_simulation(model, road, resolved, sink, sink_reads_workspace);
   }
   if (!(opt.speed > 0)) throw InputError("", 0, "--speed", "speed must be positive");
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
@@ -300,7 +318,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       Eigen::VectorXd offset = Eigen::VectorXd::Zero(N);  // the flat-road static state of the linearisation
       offset.head(n) = model.static_state.z;
       offset.tail(model.internal_states) = model.static_state.internal;
-      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, rate_before, yk = y0;
+      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_before, rate_before, yk = y0;
       const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
         yk.head(N) = xs + offset;
         yk[distance_index] = opt.speed * t;
@@ -333,6 +351,24 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
       // interpolant of its two exact ends (error ~ (ω·h)⁴/384 of the
       // response at ω: 1e-6 for a 10 Hz wheel hop over 2 ms).
       const double h_cap = road ? road_step : output_interval;
+      // Channels from linear rows where the sink needs no workspace and the
+      // run starts in contact (the t = 0 sample, recorded in full, gives the
+      // constant column: every channel's static offset).
+      road_at(0.0);
+      const bool linear_outputs = !sink_reads_workspace && exact.in_contact(x, r, rate);
+      const Eigen::Index m = Eigen::Index(model.tires.size()), nc = Eigen::Index(summary.channels.size());
+      Eigen::MatrixXd outputs;
+      Eigen::VectorXd output_input, output_values;
+      if (linear_outputs) {
+        outputs = exact.output_map(summary.channels);
+        output_input.resize(N + 2 * m + 1);
+        output_input << x, r, rate, 0.0;
+        Eigen::VectorXd first(nc + m);
+        first << Eigen::Map<const Eigen::VectorXd>(recorder.values().data(), nc), recorder.tire_loads();
+        outputs.col(N + 2 * m) = first - outputs * output_input;
+        output_input[N + 2 * m] = 1.0;
+        output_values.resize(nc + m);
+      }
       double t = 0, exact_time = 0;
       std::size_t k = 1;
       summary.exact_until = duration;
@@ -351,6 +387,12 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
           }
           xb = exact.state_after();
           fb = exact.derivative_after();
+          // The road from the step's end on (at a knot, the slope after it:
+          // what a sample there reads).
+          rate_before = rate;
+          r_before = r;
+          road_at(tb);
+          const double tb_low = tb * (1 - 1e-14) - 1e-15;
           for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
             const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
             const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
@@ -358,13 +400,24 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
             xk = h00 * x + (h10 * h) * fa + h01 * xb + (h11 * h) * fb;
             full_state(xk, tk);
             check_state(yk, n, tk, bound);
-            recorder.record(tk, yk.data());
+            if (linear_outputs) {
+              output_input.head(N) = xk;
+              if (tk >= tb_low) {
+                output_input.segment(N, m) = r;
+                output_input.segment(N + m, m) = rate;
+              } else {
+                output_input.segment(N, m) = r_before + rate_before * (tk - t);
+                output_input.segment(N + m, m) = rate_before;
+              }
+              output_values.noalias() = outputs * output_input;
+              recorder.record_outputs(tk, opt.speed * tk, output_values.data(), output_values.data() + nc);
+            } else {
+              recorder.record(tk, yk.data());
+            }
           }
           x.swap(xb);
           exact_time += h;
           t = tb;
-          rate_before = rate;
-          road_at(t);
           // The derivative at the step's end, with the next interval's slope.
           fa.swap(fb);
           exact.add_rate_change(rate - rate_before, fa);
@@ -478,5 +531,7 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   recorder.finish();
   return summary;
 }
+
+}  // namespace
 
 }  // namespace roughride
