@@ -14,6 +14,13 @@ import subprocess
 import numpy as np
 import pytest
 
+# Dask's connection timeouts (30 s by default) generous enough for a
+# LocalCluster that starts while the C++ tests load both cores (CTest runs
+# this suite beside them); set before dask is imported, inherited by the CLI
+# runs and the worker processes.
+os.environ.setdefault("DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT", "180s")
+os.environ.setdefault("DASK_DISTRIBUTED__COMM__TIMEOUTS__TCP", "180s")
+
 SOURCE_DIR = pathlib.Path(os.environ.get("ROUGHRIDE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 BIN = os.environ.get("ROUGHRIDE_BIN", str(SOURCE_DIR / "build" / "roughride"))
 

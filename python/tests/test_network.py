@@ -222,7 +222,7 @@ def test_a_killed_worker_loses_no_row_and_duplicates_none(tmp_path):
     with local_cluster() as cluster:
         counts = rn.run(study, db, scheduler=cluster.scheduler_address, on_result=kill_one)
         with distributed.Client(cluster) as client:     # the nanny's restart done before the cluster closes
-            client.wait_for_workers(2, timeout=60)
+            client.wait_for_workers(2, timeout=300)
     assert killed["keys"], killed
     rows = rows_of(db)
     assert counts["ok"] == 24 and len(rows) == 24
