@@ -67,6 +67,34 @@ TEST(ExactStepping, TruckOnARandomRoadEqualsDopri5) {
   EXPECT_LT(worst_relative_difference(exact, reference), 1e-5);
 }
 
+// Channels from the linear rows (a sink of values only) against the full
+// force evaluation at every sample (a detailed sink), on the same exact
+// steps: equal to rounding, every channel kind of the truck (accelerations,
+// travels, tyre deflections and total tyre forces) and the lift-off count.
+TEST(ExactStepping, LinearOutputRowsEqualTheFullEvaluation) {
+  const Model m = load_model("truck-trailer-9dof");
+  GenerateOptions g;
+  g.length = 200;
+  g.seed = 6;
+  const RoadProfile road = generate_profile(parse_psd_spec("iso8608:D"), g);
+  const RunOutput rows = run(m, &road, SolverKind::exact, 80 / 3.6);
+  RunOutput full;
+  SimulationOptions o;
+  o.solver = SolverKind::exact;
+  o.speed = 80 / 3.6;
+  o.rate = 500;
+  full.summary = simulate_detailed(m, &road, o, [&](double t, double, std::span<const double> v, const Workspace&) {
+    full.t.push_back(t);
+    full.v.emplace_back(v.begin(), v.end());
+  });
+  EXPECT_EQ(rows.summary.solver, "exact");
+  EXPECT_LT(worst_relative_difference(rows, full), 1e-9);
+  for (std::size_t i = 0; i < m.tires.size(); ++i) {
+    EXPECT_NEAR(rows.summary.tires[i].min_load, full.summary.tires[i].min_load, 1e-6 * m.static_state.tire_load[long(i)]);
+    EXPECT_EQ(rows.summary.tires[i].lift_off_events, full.summary.tires[i].lift_off_events);
+  }
+}
+
 TEST(ExactStepping, QuarterCarOnASineRoadMatchesTheClosedForm) {
   // The steady state of the 2-DOF quarter car at 4 Hz (test_impact.cpp's
   // closed form): body acceleration amplitude ω²·|Zs|.
