@@ -33,6 +33,7 @@ struct SpectralArgs {
   std::vector<std::string> sets, cases;
   double track_width = 0;
   double points = 2000;  // a count; double so 2e9 is read and refused by check_points
+  int jobs = 0;
   bool json = false;
 };
 
@@ -136,7 +137,11 @@ void register_spectral(CLI::App& app) {
                   "Write the PSDs as CSV: f (Hz), then one column per channel (unit²/Hz); with several runs the "
                   "columns are CHANNEL@RUN");
   cmd->add_flag("--json", a->json, "Print one JSON object (several runs: {\"results\": [...]})");
+  cmd->add_option("--jobs", a->jobs,
+                  "Analyses (load cases × speeds) run at once (default 0: the machine's hardware threads); the "
+                  "results do not depend on it");
   cmd->callback([a] {
+    if (a->jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
     const auto sets = parse_set_options(a->sets);
     const std::vector<double> speeds = parse_speed_list(a->speed);
     const auto [f_min, f_max] = parse_range(a->band, "--band");
@@ -159,6 +164,10 @@ void register_spectral(CLI::App& app) {
     const Model* first_model = nullptr;
     std::vector<Model> models;
     models.reserve(cases.size());
+    std::vector<SpectralCase> jobs;  // one per load case × speed
+    std::vector<const LoadCase*> job_case;
+    std::vector<double> job_width;
+    std::vector<bool> job_two;
     for (const LoadCase& lc : cases) {
       auto overrides = sets;
       for (const auto& kv : lc.set) overrides.push_back(kv);
@@ -191,25 +200,34 @@ void register_spectral(CLI::App& app) {
 
       for (double v : speeds) {
         opt.speed = v;
-        // Slip forces relax with τ = σ/U: the linear model depends on the speed.
-        const LinearModel lin = linearize(model, v);
-        const FrequencyResponseEngine engine(lin, model);
-        if (&lc == &cases.front() && v == speeds.front() && !lin.ignored.empty())
-          std::cerr << fmt::format("roughride: warning: linearised about static equilibrium; ignored nonlinearities: {}\n",
-                                   fmt::join(lin.ignored, ", "));
-        Run run{have_cases ? &lc : nullptr, v, spectral_analysis(model, lin, engine, road, opt), {}, {}};
-        for (const TyreLoadEstimate& t : run.result.tyres)
-          if (t.lift_off_probability > 1e-3)
-            std::cerr << fmt::format(
-                "roughride: warning: {}{} km/h: tyre '{}' would lose contact {:.2g} % of the time (dynamic force "
-                "σ {:.4g} N, static load {:.4g} N); the linear result does not hold there\n",
-                have_cases ? lc.label + ", " : "", fmt_speed(v), t.name, 100 * t.lift_off_probability, t.dynamic_rms,
-                t.static_load);
-        run.json = result_json(model, run.result, *a, run.lc, width, two);
-        run.label = have_cases ? (speeds.size() > 1 ? fmt::format("{}@{}", lc.label, fmt_speed(v)) : lc.label)
-                               : fmt::format("{}kmh", fmt_speed(v));
-        runs.push_back(std::move(run));
+        jobs.push_back({&model, road, opt});
+        job_case.push_back(&lc);
+        job_width.push_back(width);
+        job_two.push_back(two);
       }
+    }
+
+    // The analyses run in parallel; warnings and results in the cases' order.
+    const std::vector<SpectralResult> results = spectral_sweep(jobs, a->jobs);
+    for (std::size_t j = 0; j < results.size(); ++j) {
+      const LoadCase& lc = *job_case[j];
+      const double v = jobs[j].options.speed;
+      const Model& model = *jobs[j].model;
+      if (j == 0 && !results[j].ignored.empty())
+        std::cerr << fmt::format("roughride: warning: linearised about static equilibrium; ignored nonlinearities: {}\n",
+                                 fmt::join(results[j].ignored, ", "));
+      Run run{have_cases ? &lc : nullptr, v, results[j], {}, {}};
+      for (const TyreLoadEstimate& t : run.result.tyres)
+        if (t.lift_off_probability > 1e-3)
+          std::cerr << fmt::format(
+              "roughride: warning: {}{} km/h: tyre '{}' would lose contact {:.2g} % of the time (dynamic force "
+              "σ {:.4g} N, static load {:.4g} N); the linear result does not hold there\n",
+              have_cases ? lc.label + ", " : "", fmt_speed(v), t.name, 100 * t.lift_off_probability, t.dynamic_rms,
+              t.static_load);
+      run.json = result_json(model, run.result, *a, run.lc, job_width[j], job_two[j]);
+      run.label = have_cases ? (speeds.size() > 1 ? fmt::format("{}@{}", lc.label, fmt_speed(v)) : lc.label)
+                             : fmt::format("{}kmh", fmt_speed(v));
+      runs.push_back(std::move(run));
     }
 
     if (!a->output.empty()) {

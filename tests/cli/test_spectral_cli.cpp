@@ -152,6 +152,21 @@ TEST(SpectralCli, SweepOverSpeedsAndCasesGivesResultsArray) {
   EXPECT_NE(t.out.find("empty@90"), std::string::npos) << t.out;
 }
 
+// The sweep's analyses run in parallel (--jobs): the output does not depend
+// on the thread count, and --jobs is checked.
+TEST(SpectralCli, SweepIsTheSameForAnyJobCount) {
+  const std::string args =
+      "spectral truck-trailer-9dof --road-psd iso8608:C --speed 50,70,90 --case a:k_seat=3000 --case b:k_seat=5000 "
+      "--points 300 --json --jobs ";
+  const CliRun one = run(args + "1"), two = run(args + "2"), three = run(args + "3");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(one.out)["results"].size(), 6u);
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_EQ(one.out, three.out);
+  EXPECT_EQ(one.err, two.err);
+  EXPECT_EQ(run(args + "-1").status, 2);
+}
+
 TEST(SpectralCli, WritesPsdCsv) {
   const std::string path = temp_path("psd.csv");
   const CliRun r = run("spectral quarter-car --road-psd iso8608:C --speed 72 --band 0.5:30 --points 300 -o " + path);

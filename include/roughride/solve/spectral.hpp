@@ -178,6 +178,17 @@ SpectralResult spectral_analysis(const Model& model, const RoadInput& road, cons
 SpectralResult spectral_analysis(const Model& model, const LinearModel& lin, const FrequencyResponseEngine& engine,
                                  const RoadInput& road, const SpectralOptions& options);
 
+// A sweep of independent analyses (load cases × speeds), `jobs` at once (0:
+// every hardware thread). Each result is the plain spectral_analysis of its
+// case, in the cases' order, whatever the thread count; the first case that
+// fails (in that order) throws its error.
+struct SpectralCase {
+  const Model* model = nullptr;
+  RoadInput road;
+  SpectralOptions options;  // options.speed: the case's speed
+};
+std::vector<SpectralResult> spectral_sweep(std::span<const SpectralCase> cases, int jobs = 0);
+
 // ISO 2631-1 weighting per channel: acceleration channels only; Wk for
 // vertical (z) translation, Wd for x/y, We for rotations, from the direction
 // the compiled channel measures (Channel::axis, Channel::rotational).
