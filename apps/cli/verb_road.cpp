@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "roughride/road/analysis_json.hpp"
@@ -32,13 +33,14 @@ struct GenerateArgs {
 };
 
 struct AnalyzeArgs {
-  std::string file, psd_out, psd_track, units, coherence = "none";
+  std::string file, psd_out, psd_track, units, coherence = "none", density_range;
+  std::optional<int> density_bins;
   double segment = 0, length = 0, dx = 0.05, track_width = 1.8, resample_dx = 0;
   int tracks = 1, jobs = 0;
   std::uint64_t seed = 1;
   std::vector<double> offsets;
   std::vector<std::string> add;
-  bool json = false, strict = false, no_detrend = false;
+  bool json = false, strict = false, no_detrend = false, density = false;
 };
 
 struct FilterArgs {
@@ -128,8 +130,16 @@ void run_analyze(const AnalyzeArgs& a) {
   o.lateral_offsets = a.offsets;
   if (!a.offsets.empty()) o.tracks = int(a.offsets.size());
   if (a.segment < 0) throw InputError("", 0, "--segment", "segment length must be positive");
-  const RoadProfile road = load_road(a.file, o);
+  // The density options are checked before the (possibly long) load. --bins
+  // or --range alone ask for the density too: they mean nothing else here.
   AnalyzeOptions ao;
+  ao.density = a.density || a.density_bins || !a.density_range.empty();
+  if (a.density_bins) {
+    check_count(double(*a.density_bins), "--bins", "bins");  // 0 is refused: leave --bins out for the default
+    ao.density_bins = std::size_t(*a.density_bins);
+  }
+  if (!a.density_range.empty()) ao.density_range = parse_range(a.density_range, "--range");
+  const RoadProfile road = load_road(a.file, o);
   ao.segment_length = a.segment;
   ao.detrend = !a.no_detrend;
   if (a.jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
@@ -152,6 +162,17 @@ void run_analyze(const AnalyzeArgs& a) {
                              t.stats.rq * 1e3, t.stats.ra * 1e3, t.stats.skewness, t.stats.kurtosis);
   }
   if (r.has_pair) std::cout << fmt::format("MRI {:.3f} m/km, HRI {:.3f} m/km\n", r.mri, r.hri);
+  if (r.has_density) {
+    std::cout << fmt::format("\namplitude density: {} shared bins of {:.4g} mm from {:.6g} to {:.6g} mm (the "
+                             "densities with --json)\n",
+                             r.tracks.front().density.x.size(), 1e3 * r.tracks.front().density.bin_width,
+                             1e3 * r.density_bins.lo, 1e3 * r.density_bins.hi);
+    std::cout << fmt::format("{:<8} {:>10} {:>10} {:>10} {:>9}\n", "track", "mean mm", "std mm", "max|dF|",
+                             "outside");
+    for (const auto& t : r.tracks)
+      std::cout << fmt::format("{:<8} {:>10.3f} {:>10.3f} {:>10.4f} {:>9.4f}\n", t.name, 1e3 * t.density.mean,
+                               1e3 * t.density.std, t.density.max_cdf_difference, t.density.outside);
+  }
   if (!r.segments.empty()) {
     std::cout << fmt::format("\n{:>10} {:>10}", "start m", "end m");
     for (const auto& t : r.tracks) std::cout << fmt::format(" {:>10}", "IRI " + t.name);
@@ -267,6 +288,16 @@ void register_road_verbs(CLI::App& app) {
   an->add_option("--jobs", a->jobs,
                  "Threads for the per-track IRI, statistics, PSD and segments (default: the machine's; the result "
                  "is the same for any value)");
+  an->add_flag("--density", a->density,
+               "Amplitude probability density of each track's elevations (about the least-squares line unless "
+               "--no-detrend) beside the Gaussian of the same mean and std, with the distribution functions and the "
+               "fraction outside the bins; one set of bins for all tracks. Elevation in m, density in 1/m (JSON "
+               "keys as `signal ... pdf --json`)");
+  an->add_option("--bins", a->density_bins,
+                 "--density: number of bins (default Freedman-Diaconis on the pooled tracks, 10-200 bins)");
+  an->add_option("--range", a->density_range,
+                 "--density: bins over LO:HI, m, instead of the pooled extremes (write --range=-0.01:0.01); "
+                 "samples outside count in 'outside'");
   an->add_option("--offsets", a->offsets, "OpenCRG: lateral positions v of the profiles, m (positive left)")
       ->delimiter(',');
   an->add_option("--tracks", a->tracks, "Generator spec / OpenCRG: number of tracks")->capture_default_str();

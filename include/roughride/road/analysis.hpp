@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "roughride/road/iri.hpp"
 #include "roughride/road/profile.hpp"
+#include "roughride/signal/density.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/signal/statistics.hpp"
 
@@ -49,6 +51,11 @@ struct TrackAnalysis {
   Statistics stats;
   Iso8608Fit iso8608;
   bool iso8608_valid = false;
+  // With AnalyzeOptions::density: the amplitude density of the elevations
+  // (the residual about the least-squares line when detrending, so it
+  // describes the same samples as `stats`), x in m, density in 1/m, on the
+  // bins shared by all tracks (ProfileAnalysis::density_bins).
+  DensityEstimate density;
 };
 
 struct ProfileAnalysis {
@@ -63,6 +70,8 @@ struct ProfileAnalysis {
     double hri = 0;
   };
   std::vector<Segment> segments;
+  bool has_density = false;
+  DensityBins density_bins;  // m; one set for every track, so left and right compare bin by bin
 };
 
 struct AnalyzeOptions {
@@ -73,6 +82,13 @@ struct AnalyzeOptions {
   // HRI; segment IRIs): 0 = as the machine has, 1 = the caller's only. Each
   // part is computed alone, so the result is the same for any count.
   int jobs = 0;
+  // Amplitude density of each track's elevations (opt-in: it copies a track
+  // when detrending). Bins as in shared_bins, pooled over all tracks:
+  // density_bins of them (0: Freedman–Diaconis) over density_range (m; none:
+  // the pooled extremes).
+  bool density = false;
+  std::size_t density_bins = 0;
+  std::optional<std::pair<double, double>> density_range;
 };
 
 ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& options = {});

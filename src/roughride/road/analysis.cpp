@@ -128,6 +128,28 @@ ProfileAnalysis analyze_profile(const RoadProfile& road, const AnalyzeOptions& o
     if (segments)
       parts.emplace_back([&, t] { per[t] = iri_segments(road, int(t), options.segment_length, options.iri); });
   }
+  if (options.density && nt > 0) {
+    // One part for all tracks: the bins pool every track's samples.
+    parts.emplace_back([&] {
+      std::vector<std::vector<double>> residual(options.detrend ? nt : 0);
+      std::vector<std::span<const double>> spans;
+      for (std::size_t t = 0; t < nt; ++t) {
+        const std::vector<double>& z = road.tracks[t];
+        if (options.detrend && z.size() >= 2) {
+          // The samples profile_statistics describes, so mean and σ agree.
+          const LineFit fit = fit_line(z);
+          residual[t].resize(z.size());
+          for (std::size_t i = 0; i < z.size(); ++i) residual[t][i] = z[i] - fit.at(i);
+          spans.emplace_back(residual[t]);
+        } else {
+          spans.emplace_back(z);
+        }
+      }
+      a.density_bins = shared_bins(spans, options.density_bins, options.density_range);
+      for (std::size_t t = 0; t < nt; ++t) a.tracks[t].density = probability_density(spans[t], a.density_bins);
+      a.has_density = true;
+    });
+  }
   if (a.has_pair) {
     parts.emplace_back([&] { a.hri = hri(road, options.iri); });
     if (segments) parts.emplace_back([&] { h = hri_segments(road, options.segment_length, options.iri); });

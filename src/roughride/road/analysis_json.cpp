@@ -18,6 +18,16 @@ nlohmann::json profile_analysis_json(const ProfileAnalysis& a, const std::string
                                   {"kurtosis", t.stats.kurtosis}, {"min", t.stats.min},
                                   {"max", t.stats.max},           {"range", t.stats.range}};
     tracks[t.name] = {{"iri", t.iri}, {"stats", stats}, {"iso8608", iso}};
+    // The names of `signal … pdf --json`; x and the bins are shared (below).
+    if (a.has_density)
+      tracks[t.name]["density"] = {{"mean", t.density.mean},
+                                   {"std", t.density.std},
+                                   {"max_cdf_difference", t.density.max_cdf_difference},
+                                   {"outside", t.density.outside},
+                                   {"density", t.density.density},
+                                   {"gaussian", t.density.gaussian},
+                                   {"cdf", t.density.cdf},
+                                   {"gaussian_cdf", t.density.gaussian_cdf}};
   }
   nlohmann::json segs = nlohmann::json::array();
   for (const auto& s : a.segments) {
@@ -36,6 +46,13 @@ nlohmann::json profile_analysis_json(const ProfileAnalysis& a, const std::string
   if (a.has_pair) {
     j["mri"] = a.mri;
     j["hri"] = a.hri;
+  }
+  if (a.has_density && !a.tracks.empty()) {
+    const DensityEstimate& d = a.tracks.front().density;
+    j["density"] = {{"range", {a.density_bins.lo, a.density_bins.hi}},
+                    {"bins", d.x.size()},
+                    {"bin_width", d.bin_width},
+                    {"x", d.x}};
   }
   return j;
 }
