@@ -77,6 +77,8 @@ void run_signal(const SignalOptions& o) {
   // Operations on whole files or several files and channels (verb_signal_workbench.cpp).
   if (o.operation == "table") return signal_table(o);
   if (o.operation == "crop") return signal_crop(o);
+  if (o.operation == "resample" && !o.onto.empty()) return signal_resample_onto(o);
+  if (o.crop) throw InputError("", 0, "--crop", "--crop goes with resample --onto REF");
   if (o.operation == "pdf" && (!o.runs.empty() || o.column.find(',') != std::string::npos))
     return signal_pdf_shared(o);
   if (o.column.empty()) throw InputError("", 0, "--column", fmt::format("{} needs --column COL", o.operation));
@@ -130,7 +132,10 @@ void register_signal_verbs(CLI::App& app) {
         "  smooth       Savitzky-Golay (--window odd, --poly order, --deriv d)\n"
         "  integrate    acceleration -> velocity -> displacement, drift control by detrend and\n"
         "               zero-phase high-pass (--drift-hz, --drift-order) before and after each step\n"
-        "  resample     to --to-rate HZ (anti-alias low-pass when reducing the rate; linear interpolation)\n"
+        "  resample     to --to-rate HZ (anti-alias low-pass when reducing the rate; linear interpolation),\n"
+        "               or --onto REF: every column linearly onto REF's abscissa (t, or x for distance-domain\n"
+        "               files); output REF's abscissa, then FILE's columns. Exit 2 where REF's abscissa leaves\n"
+        "               FILE's range, unless --crop (only the overlap is kept)\n"
         "  distance     time -> distance through a polynomial (--degree, default 2) fitted to --marks FILE\n"
         "               (t,x); output on a uniform distance grid (--dx), low-passed at --lowpass-wavenumber\n"
         "  refine       peak-alignment of a distance-domain FILE to --reference REF (another run, or a\n"
@@ -212,6 +217,8 @@ void register_signal_verbs(CLI::App& app) {
   sub->add_option("--against", o->against, "frf: a model FRF CSV (f, magnitude, phase_deg: `roughride frf -o`)");
   sub->add_option("--min-coherence", o->min_coherence, "frf --against: bins compared need this coherence")
       ->capture_default_str();
+  sub->add_option("--onto", o->onto, "resample: a CSV whose abscissa (t, or x) FILE's columns are interpolated onto");
+  sub->add_flag("--crop", o->crop, "resample --onto: keep the overlap where REF's abscissa leaves FILE's range");
   sub->add_option("--from", o->from, "crop: first abscissa kept (s or m)");
   sub->add_option("--to", o->to, "crop: last abscissa kept (s or m)");
   sub->add_option("--by", o->by, "crop: the abscissa column, t or x or any increasing column (default: the file's)");

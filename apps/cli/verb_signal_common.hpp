@@ -81,6 +81,8 @@ struct SignalOptions {
   std::string range, input, against, by;
   double confidence = 0.95, min_coherence = 0.5, shift = 0;
   std::optional<double> from, to;
+  std::string onto;   // resample: the reference file whose abscissa FILE is resampled onto
+  bool crop = false;  // resample --onto: keep the overlap instead of refusing
 };
 
 // What every operation works on: the pre-processed signal and the JSON
@@ -115,6 +117,7 @@ void signal_cross(SignalRun& r);
 void signal_table(const SignalOptions& o);
 void signal_crop(const SignalOptions& o);
 void signal_pdf_shared(const SignalOptions& o);
+void signal_resample_onto(const SignalOptions& o);
 // --detrend and the filters of verb_signal.cpp on one channel; steps gets
 // what was done, in words.
 std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double> x, double fs,

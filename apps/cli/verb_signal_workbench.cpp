@@ -185,6 +185,26 @@ void signal_pdf_shared(const SignalOptions& o) {
   }
 }
 
+namespace {
+
+// The index in (names, cols) of the table's own abscissa (t, or x for a
+// distance-domain file), its name in `name`; a file timed by --rate alone
+// gets its t column inserted first, so that what is written reads back.
+int own_abscissa(const CsvTable& table, std::optional<double> rate, std::vector<std::string>& names,
+                 std::vector<std::vector<double>>& cols, std::string& name) {
+  const Abscissa a = table_abscissa(table, rate);
+  name = a.name;
+  const int index = table.find(name);
+  if (index >= 0) return index;
+  std::vector<double> t(table.rows());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = a.sampling.t0 + double(i) / a.sampling.fs;
+  names.insert(names.begin(), name);
+  cols.insert(cols.begin(), std::move(t));
+  return 0;
+}
+
+}  // namespace
+
 void signal_crop(const SignalOptions& o) {
   if (!o.from && !o.to) throw InputError("", 0, "--from", "crop needs --from and/or --to");
   if (o.output.empty() && !o.json) throw InputError("", 0, "-o", "crop writes a file: give -o FILE (or --json)");
@@ -196,16 +216,7 @@ void signal_crop(const SignalOptions& o) {
   std::string by = o.by;
   int index = -1;
   if (by.empty()) {
-    const Abscissa a = table_abscissa(table, o.rate);
-    by = a.name;
-    index = table.find(by);
-    if (index < 0) {
-      std::vector<double> t(table.rows());
-      for (std::size_t i = 0; i < t.size(); ++i) t[i] = a.sampling.t0 + double(i) / a.sampling.fs;
-      names.insert(names.begin(), by);
-      cols.insert(cols.begin(), std::move(t));
-      index = 0;
-    }
+    index = own_abscissa(table, o.rate, names, cols, by);
   } else {
     table.column(by);  // names the file and the columns when absent
     index = table.find(by);
@@ -251,6 +262,70 @@ void signal_crop(const SignalOptions& o) {
                 {"rows", rows.size()},
                 {"rows_in", table.rows()},
                 {"columns", names}});
+}
+
+void signal_resample_onto(const SignalOptions& o) {
+  if (o.output.empty() && !o.json) throw InputError("", 0, "-o", "resample --onto writes a file: give -o FILE (or --json)");
+  const CsvTable table = read_csv_table(o.file);
+  std::vector<std::string> names = table.names;
+  std::vector<std::vector<double>> cols = table.columns;
+  std::string name;
+  const std::size_t index = std::size_t(own_abscissa(table, o.rate, names, cols, name));
+  // The reference's abscissa of the same kind: time onto time, distance onto
+  // distance (a time series onto a distance grid would need the speed).
+  const CsvTable ref = read_csv_table(o.onto);
+  const std::string ref_name = table_abscissa(ref, std::nullopt).name;
+  if (ref_name != name || ref.find(name) < 0)
+    throw InputError(o.onto, 0, name,
+                     fmt::format("resample --onto needs a '{}' column in the reference, as {} is {} (the "
+                                 "reference's abscissa is '{}')",
+                                 name, o.file, name == "x" ? "distance-domain" : "a time series", ref_name));
+  const std::vector<double>& onto = ref.column(name);
+  std::vector<std::span<const double>> data;
+  std::vector<std::string> out_names = {name};
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    if (c != index) {
+      data.emplace_back(cols[c]);
+      out_names.push_back(names[c]);
+    }
+  ResampledColumns r;
+  try {
+    r = resample_onto(cols[index], data, onto, o.crop);
+  } catch (const InputError& e) {
+    // Name the file (and line) the problem is in.
+    const bool in_ref = e.field() == "onto";
+    const CsvTable& bad = in_ref ? ref : table;
+    if (e.field() == "range")
+      throw InputError(o.onto, 0, name,
+                       fmt::format("'{}' of the reference goes outside {}'s range: {} (give --crop to keep the overlap)",
+                                   name, o.file, e.detail()));
+    const std::vector<double>& a = in_ref ? onto : cols[index];
+    std::size_t i = 1;
+    while (i < a.size() && a[i] > a[i - 1]) ++i;
+    throw InputError(bad.source, i < bad.lines.size() ? bad.lines[i] : 0, name,
+                     fmt::format("'{}' must increase to interpolate on it: {}", name, e.detail()));
+  }
+  std::vector<std::span<const double>> spans = {std::span<const double>(onto).subspan(r.rows.first, r.rows.size())};
+  for (const auto& c : r.columns) spans.emplace_back(c);
+  if (!o.json)
+    std::cout << fmt::format("roughride signal resample: {} ({} rows) onto the {} of {}: {} rows, {} {:.6g} to {:.6g}{}\n",
+                             o.file, table.rows(), name, o.onto, r.rows.size(), name, spans[0].front(),
+                             spans[0].back(),
+                             r.rows.size() < onto.size()
+                                 ? fmt::format(" (cropped to the overlap: reference rows {} to {} of {})",
+                                               r.rows.first + 1, r.rows.last, onto.size())
+                                 : "");
+  if (!o.output.empty()) write_columns(o.output, out_names, spans);
+  if (o.json)
+    print_json({{"operation", "resample"},
+                {"file", o.file},
+                {"onto", o.onto},
+                {"abscissa", name},
+                {"cropped", r.rows.size() < onto.size()},
+                {"first_row", r.rows.first + 1},
+                {"rows", r.rows.size()},
+                {"rows_in", table.rows()},
+                {"columns", out_names}});
 }
 
 }  // namespace roughride::cli

@@ -61,6 +61,19 @@ struct RowRange {
 };
 RowRange crop_rows(std::span<const double> axis, double from, double to);
 
+// Columns sampled at `axis` interpolated linearly onto `onto` (another
+// file's abscissa, time in s or distance in m), both strictly increasing.
+// Where `onto` leaves [axis.front(), axis.back()] InputError, field "range"
+// (no extrapolation: held end values would pass for data), unless crop: then
+// only the rows of `onto` inside are kept. InputError field "axis" or "onto"
+// (the 1-based row in the message) where one does not increase.
+struct ResampledColumns {
+  RowRange rows;                             // the rows of `onto` kept
+  std::vector<std::vector<double>> columns;  // each column at onto[rows.first .. rows.last − 1]
+};
+ResampledColumns resample_onto(std::span<const double> axis, const std::vector<std::span<const double>>& columns,
+                               std::span<const double> onto, bool crop = false);
+
 // Mean and spread of several runs of the same test.
 struct RunAverage {
   std::vector<double> axis;  // common abscissa (t or x)

@@ -166,6 +166,40 @@ RunAverage average_runs(const std::vector<std::vector<double>>& axes, const std:
   return out;
 }
 
+namespace {
+
+void check_increasing(std::span<const double> a, const char* field) {
+  for (std::size_t i = 1; i < a.size(); ++i)
+    if (!(a[i] > a[i - 1]))
+      throw InputError("", 0, field,
+                       fmt::format("row {}: the abscissa does not increase ({} after {})", i + 1, a[i], a[i - 1]));
+}
+
+}  // namespace
+
+ResampledColumns resample_onto(std::span<const double> axis, const std::vector<std::span<const double>>& columns,
+                               std::span<const double> onto, bool crop) {
+  if (axis.size() < 2) throw InputError("", 0, "axis", "need at least two samples to interpolate");
+  if (onto.empty()) throw InputError("", 0, "onto", "no abscissa to resample onto");
+  check_increasing(axis, "axis");
+  check_increasing(onto, "onto");
+  ResampledColumns out;
+  out.rows = crop_rows(onto, axis.front(), axis.back());
+  if (!crop && out.rows.size() != onto.size()) {
+    const double bad = onto.front() < axis.front() ? onto.front() : onto.back();
+    throw InputError("", 0, "range",
+                     fmt::format("{} lies outside the data's {} to {} (crop to the overlap to keep it)", bad,
+                                 axis.front(), axis.back()));
+  }
+  if (out.rows.size() == 0)
+    throw InputError("", 0, "range",
+                     fmt::format("{} to {} does not overlap the data's {} to {}", onto.front(), onto.back(),
+                                 axis.front(), axis.back()));
+  const auto kept = onto.subspan(out.rows.first, out.rows.size());
+  for (const auto& c : columns) out.columns.push_back(interpolate_linear(axis, c, kept));
+  return out;
+}
+
 RowRange crop_rows(std::span<const double> axis, double from, double to) {
   if (!(to >= from)) throw InputError("", 0, "--to", fmt::format("--to {} lies before --from {}", to, from));
   for (std::size_t i = 1; i < axis.size(); ++i)
