@@ -14,16 +14,18 @@
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
+#include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
 
 namespace roughride::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive;
+  std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive, rig;
   std::vector<std::string> sets;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
+  double rig_rate = 1000;
   bool json = false, unevenness = false;
 };
 
@@ -61,6 +63,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     throw InputError("", 0, "--drive", "--drive is the history of --longitudinal drive");
   }
   opt.speed = speed;
+  opt.rig = !a.rig.empty();
   opt.rate = a.rate;
   opt.rtol = a.rtol;
   opt.atol = a.atol;
@@ -68,7 +71,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   opt.duration = a.duration;
   // --length sizes a generated road and, for any road, is the distance to
   // travel (beyond a file's end the road continues flat); --distance too.
-  opt.distance = a.distance > 0 ? a.distance : a.road.length;
+  opt.distance = opt.rig ? 0.0 : a.distance > 0 ? a.distance : a.road.length;
   opt.channels = select_channels(model, a.channels);
 
   std::optional<AtomicOutputFile> file;
@@ -102,11 +105,12 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   }
   for (std::size_t i = 0; i < model.tires.size(); ++i)
     if (s.tires[i].lift_off_events > 0)
-      std::cerr << fmt::format("roughride: warning: tyre '{}' lost contact {} time(s), {:.2f} % of the time at {:g} km/h\n",
+      std::cerr << fmt::format("roughride: warning: tyre '{}' lost contact {} time(s), {:.2f} % of the time{}\n",
                                model.tire_names[i], s.tires[i].lift_off_events, 100 * s.tires[i].lift_off_share,
-                               speed * 3.6);
+                               opt.rig ? std::string(" on the rig") : fmt::format(" at {:g} km/h", speed * 3.6));
 
   nlohmann::json json = simulation_summary_json(model, opt, s, compute_s);
+  if (opt.rig) json["rig"] = road.source;
   const LongitudinalSummary& l = s.longitudinal;
   std::optional<UnevennessCost> uneven;
   if (a.unevenness) {
@@ -116,9 +120,13 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   }
   std::string text;
   if (!several) {
-    text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
-                        model.name, opt.speed * 3.6, road.source, l.distance, s.duration, s.samples,
-                        s.solver, s.steps);
+    if (opt.rig)
+      text += fmt::format("{} on the rig {}: {:.2f} s, {} samples, solver {} ({} steps)\n", model.name, road.source,
+                          s.duration, s.samples, s.solver, s.steps);
+    else
+      text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
+                          model.name, opt.speed * 3.6, road.source, l.distance, s.duration, s.samples,
+                          s.solver, s.steps);
     if (opt.longitudinal != LongitudinalMode::constant) {
       text += fmt::format("{}: {:.2f} -> {:.2f} km/h over {:.1f} m{}; E_kg {:.3f} J/kg =", longitudinal_name(l.mode),
                           l.v_initial * 3.6, l.v_final * 3.6, l.distance, l.stopped ? " (stopped)" : "", l.e_kg);
@@ -164,10 +172,19 @@ void register_simulate_verb(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Time-domain response of a vehicle model driven over a road");
   cmd->add_option("MODEL", a->model, "Built-in model name or model file")->required();
   cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
-  add_road_options(cmd, a->road);
-  cmd->add_option("--speed", a->speed,
-                  "Forward speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s), 0.01 to 1000 km/h")
-      ->required();
+  add_road_options(cmd, a->road, false);
+  auto* speed = cmd->add_option("--speed", a->speed,
+                                "Forward speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s), 0.01 to "
+                                "1000 km/h (required with --road)");
+  auto* rig = cmd->add_option(
+      "--rig", a->rig,
+      "Instead of a road: the vehicle stands on a rig, each tyre on an actuator whose vertical displacement follows "
+      "a history (docs/engine.md, rig runs). A CSV file (t in s, evenly spaced, then one column per tyre named after "
+      "it, m: a four-post rig) or sine:f=HZ,amplitude=M[,duration=S][,phase=DEG][,tyres=A;B], "
+      "sweep:f0=HZ,f1=HZ,amplitude=M,duration=S, step:height=M[,at=S][,duration=S] or "
+      "ramp:height=M,time=S[,duration=S] (the quasi-static load case); tyres not listed stay at 0. Point tyres");
+  rig->excludes(speed);
+  cmd->add_option("--rig-rate", a->rig_rate, "Sampling rate of a generated --rig input, Hz")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
   cmd->add_option("--solver", a->solver, "auto (exact where it applies, dopri5 otherwise; the JSON summary's `solver` says which ran), dopri5 "
                   "(adaptive Dormand-Prince 5(4)), rk4 (fixed step), implicit (CVODE BDF) or exact (linear models with "
@@ -205,8 +222,12 @@ void register_simulate_verb(CLI::App& app) {
       "{\"results\": [...]} (one object per speed, as `spectral`); -o takes a single speed.");
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
-    const RoadProfile road = load_road_for(model, a->road);
-    const std::vector<double> speeds = parse_speed_list(a->speed);
+    const bool on_rig = !a->rig.empty();
+    if (on_rig && !a->road.road.empty()) throw InputError("", 0, "--rig", "--rig replaces the road: give one of them");
+    if (!on_rig && a->road.road.empty()) throw InputError("", 0, "--road", "give --road and --speed (or --rig)");
+    if (!on_rig && a->speed.empty()) throw InputError("", 0, "--speed", "--road needs --speed");
+    const RoadProfile road = on_rig ? load_rig_inputs(a->rig, model, a->rig_rate) : load_road_for(model, a->road);
+    const std::vector<double> speeds = on_rig ? std::vector<double>{0.0} : parse_speed_list(a->speed);
     if (speeds.size() > 1 && !a->output.empty())
       throw InputError("", 0, "-o", "-o writes one run's time series: give one --speed (or run once per speed)");
     std::vector<nlohmann::json> results;

@@ -64,6 +64,12 @@ struct Workspace {
 // and keep their full precision.
 struct RoadContact {
   const RoadProfile* road = nullptr;  // nullptr: flat road at zero elevation
+  // A rig (make_rig_contact): each tyre stands on an actuator, and its line
+  // is the actuator's displacement history over time (road->dx: the
+  // sampling interval, s). The vehicle does not travel: the run's distance
+  // state is then its clock (ds/dt = 1) and tyres read their line at s, not
+  // s − offset.
+  bool rig = false;
   // Per tyre: the elevations it reads (m, every road->dx): one of the road's
   // tracks, or for a `surface` tyre the line at its lateral position
   // (surface_line), owned here and shared by the copies of this contact.
@@ -86,6 +92,10 @@ struct RoadContact {
 // at their own lateral position, from road->track_offsets) and the reference
 // elevation (the first track's elevation at the profile start).
 RoadContact make_road_contact(const Model& model, const RoadProfile* road);
+// A rig's contact: `histories` holds one track per tyre, named after it
+// (point tyres only), its abscissa time. InputError names the file and the
+// tyre or column that does not match.
+RoadContact make_rig_contact(const Model& model, const RoadProfile& histories);
 
 // Evaluates every element and tyre at state y = [z, z', internal, distance]
 // for travel speed `speed` (m/s), and writes dy/dt. Fills the workspace

@@ -1,5 +1,10 @@
 #include "roughride/solve/forces.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "roughride/error.hpp"
 #include "roughride/model/element_law.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/tire/contact.hpp"
@@ -107,6 +112,32 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
   return c;
 }
 
+RoadContact make_rig_contact(const Model& model, const RoadProfile& histories) {
+  RoadContact c = make_road_contact(model, nullptr);
+  c.road = &histories;
+  c.rig = true;
+  for (std::size_t i = 0; i < model.tires.size(); ++i) {
+    const std::string& name = model.tire_names[i];
+    if (model.tires[i].kind != TireKind::point)
+      throw InputError(histories.source, 0, name,
+                       fmt::format("tyre '{}' is not a point tyre: a rig drives point tyres only (the plate under a "
+                                   "footprint, enveloping or rigid-ring tyre is not modelled)", name));
+    const int k = histories.track_index(name);
+    if (k < 0)
+      throw InputError(histories.source, 0, name,
+                       fmt::format("no column for tyre '{}' (the rig file needs one column per tyre, named after it: "
+                                   "{})", name, fmt::join(model.tire_names, ", ")));
+    c.tire_line[i] = &histories.tracks[std::size_t(k)];
+  }
+  for (const std::string& column : histories.track_names)
+    if (std::find(model.tire_names.begin(), model.tire_names.end(), column) == model.tire_names.end())
+      throw InputError(histories.source, 0, column,
+                       fmt::format("column '{}' names no tyre of model '{}' (tyres: {})", column, model.name,
+                                   fmt::join(model.tire_names, ", ")));
+  c.reference_elevation = 0;  // actuator displacements are absolute about their rest position
+  return c;
+}
+
 namespace {
 // sample_series with its knot rule widened to next_road_knot's: a tyre
 // within 1e-6 of an interval of a knot is on it (run.hpp), so that `side`
@@ -147,6 +178,13 @@ void sample_road(const Model& model, const RoadContact& contact, double speed, d
       ws.road_rate[k] = h.slope * speed;
       ws.contact_slope[k] = std::tan(sample_line(eff.slope, eff.dx, s, ws.knot_side).elevation);
       continue;
+    }
+    if (contact.rig) {
+      // The actuator's displacement at the run's clock: its slope is a rate.
+      const RoadPoint p = sample_line(*contact.tire_line[i], dx, distance, ws.knot_side);
+      ws.road_elevation[k] = p.elevation - contact.reference_elevation;
+      ws.road_rate[k] = p.slope;
+      continue;  // the plate is level: no slope
     }
     const RoadPoint p = sample_line(*contact.tire_line[i], dx, s, ws.knot_side);
     ws.road_elevation[k] = p.elevation - contact.reference_elevation;
@@ -280,7 +318,7 @@ void compute_derivative(const Model& model, const RoadContact& contact, double s
 
   std::copy(y + n, y + 2 * n, dydt);
   std::copy(ws.acceleration.data(), ws.acceleration.data() + n, dydt + n);
-  dydt[2 * n + ni] = speed;
+  dydt[2 * n + ni] = contact.rig ? 1.0 : speed;
 }
 
 DissipationSplit dissipated_power_split(const Model& model, const Workspace& ws) {

@@ -86,6 +86,9 @@ class Recorder {
     account(t, distance, tire_loads);
   }
 
+  // A vehicle on a rig: its position is 0 (the distance state is the clock).
+  bool standing = false;
+
   // The latest sample's channel values and tyre loads.
   const std::vector<double>& values() const { return values_; }
   const Eigen::VectorXd& tire_loads() const { return ws_.tire_load; }
@@ -117,7 +120,7 @@ class Recorder {
       in_lift_off_[i] = lifted;
     }
     ++samples_;
-    if (sink_) sink_(t, (road_ ? road_->x0 : 0.0) + distance, values_, ws_);
+    if (sink_) sink_(t, standing ? 0.0 : (road_ ? road_->x0 : 0.0) + distance, values_, ws_);
   }
 
   const Model& model_;
@@ -155,8 +158,9 @@ inline double next_road_knot(const Model& model, const RoadContact& contact, dou
   if (!contact.road) return std::numeric_limits<double>::infinity();
   const double dx = contact.road->dx, length = contact.road->length();
   double next = std::numeric_limits<double>::infinity();
+  if (contact.rig) speed = 1.0;  // x is the rig's clock; every actuator reads it unshifted
   for (const Tire& tire : model.tires) {
-    const double s = x - tire.offset;
+    const double s = x - (contact.rig ? 0.0 : tire.offset);
     double knot;
     if (s < -1e-6 * dx) knot = 0.0;
     else if (s >= length - 1e-6 * dx) continue;
@@ -172,7 +176,7 @@ inline bool on_road_knot(const Model& model, const RoadContact& contact, double 
   if (!contact.road) return false;
   const double dx = contact.road->dx, last = std::round(contact.road->length() / dx);
   for (const Tire& tire : model.tires) {
-    const double u = (x - tire.offset) / dx, knot = std::round(u);
+    const double u = (x - (contact.rig ? 0.0 : tire.offset)) / dx, knot = std::round(u);
     if (knot >= 0 && knot <= last && std::abs(u - knot) < 1e-6) return true;
   }
   return false;

@@ -194,7 +194,14 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
                           : SolverKind::dopri5;
     return run_simulation(model, road, resolved, sink, sink_reads_workspace);
   }
-  if (!(opt.speed > 0)) throw InputError("", 0, "--speed", "speed must be positive");
+  if (opt.rig) {
+    if (!road) throw InputError("", 0, "--rig", "a rig run needs the actuators' displacement histories");
+    if (opt.speed != 0) throw InputError("", 0, "--speed", "a vehicle on a rig stands still: no speed");
+    if (opt.longitudinal != LongitudinalMode::constant)
+      throw InputError("", 0, "--longitudinal", "a vehicle on a rig stands still: no longitudinal motion");
+  } else if (!(opt.speed > 0)) {
+    throw InputError("", 0, "--speed", "speed must be positive");
+  }
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
   if (!(opt.rtol > 0) || !(opt.atol > 0)) throw InputError("", 0, "--rtol", "tolerances must be positive");
   if (road && (road->samples() == 0 || !(road->dx > 0))) throw InputError(road->source, 0, "", "the road profile is empty");
@@ -205,7 +212,9 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   if (summary.channels.empty())
     for (std::size_t i = 0; i < model.channels.size(); ++i) summary.channels.push_back(int(i));
 
-  const RoadContact contact = make_road_contact(model, road);
+  const RoadContact contact = opt.rig ? make_rig_contact(model, *road) : make_road_contact(model, road);
+  // The rate of the distance state: the speed, or on a rig its clock's 1.
+  const double clock_rate = opt.rig ? 1.0 : opt.speed;
   const double bound = divergence_bound(contact);
   Workspace ws(model);
   sample_road(model, contact, opt.speed, 0.0, ws);
@@ -213,7 +222,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   const StaticState& st = summary.initial_static;
 
   const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
-  const double duration = opt.duration > 0 ? opt.duration : travel / opt.speed;
+  const double duration = opt.duration > 0 ? opt.duration : travel / clock_rate;
   if (!(duration > 0)) throw InputError("", 0, "--duration", "nothing to simulate: give a road or a duration");
   summary.duration = duration;
 
@@ -229,7 +238,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   // it needs no other limit; CVODE (which would restart at every stop) takes
   // the output interval as its largest step and resolves the input by its
   // error control.
-  const double road_step = road ? road->dx / opt.speed : duration / 10.0;
+  const double road_step = road ? road->dx / clock_rate : duration / 10.0;
   const double output_interval = 1.0 / opt.rate;
   const double max_step = opt.max_step > 0 ? opt.max_step : duration / 10.0;
   const double implicit_max_step =
@@ -251,6 +260,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       model.state_size(), st, sink, summary);
   auto rhs = [&](double, const double* y, double* dydt) { compute_derivative(model, contact, opt.speed, y, ws, dydt); };
   Eigen::VectorXd out(model.state_size());
+  recorder.standing = opt.rig;
   recorder.record(0.0, y0.data());
 
   // dopri5 from (t_start, y_start), recording the outputs from index
@@ -321,11 +331,11 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_before, rate_before, yk = y0;
       const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
         yk.head(N) = xs + offset;
-        yk[distance_index] = opt.speed * t;
+        yk[distance_index] = clock_rate * t;
       };
       const auto road_at = [&](double t) {
         ws.knot_side = +1;  // the slope after a knot: the one the next step sees
-        sample_road(model, contact, opt.speed, opt.speed * t, ws);
+        sample_road(model, contact, opt.speed, clock_rate * t, ws);
         r = ws.road_elevation;
         rate = ws.road_rate;
       };
@@ -378,7 +388,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
         bool lifted = false;
         while (k < samples) {
           const double tb =
-              std::min({next_road_knot(model, contact, opt.speed, t, opt.speed * t), t + h_cap, duration});
+              std::min({next_road_knot(model, contact, opt.speed, t, clock_rate * t), t + h_cap, duration});
           const double h = tb - t;
           exact.step(h, x, r, rate);
           if (!exact.in_contact_after()) {
@@ -410,7 +420,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
                 output_input.segment(N + m, m) = rate_before;
               }
               output_values.noalias() = outputs * output_input;
-              recorder.record_outputs(tk, opt.speed * tk, output_values.data(), output_values.data() + nc);
+              recorder.record_outputs(tk, clock_rate * tk, output_values.data(), output_values.data() + nc);
             } else {
               recorder.record(tk, yk.data());
             }
