@@ -58,7 +58,7 @@ __version__ = _core.__version__
 
 __all__ = [
     "InputError", "NumericalError", "Model", "Mode", "Road", "SimulationResult",
-    "load_model", "models", "model_text", "modes", "simulate", "spectral", "frf", "impact",
+    "load_model", "models", "model_text", "modes", "simulate", "rig", "spectral", "frf", "impact",
     "read_profile", "load_road", "generate", "iri", "analyze",
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
     "cross_spectra", "densities",
@@ -177,6 +177,25 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
                               RuntimeWarning, stacklevel=2)
     several = isinstance(speed, (list, tuple, np.ndarray)) or (isinstance(speed, str) and "," in speed)
     return results if several else results[0]
+
+
+def rig(model: Model, inputs: str, *, rig_rate: float = 1000.0, rate: float = 1000.0, solver: str = "auto",
+        rtol: float = 1e-3, atol: float = 1e-6, duration: float = 0.0,
+        channels: Union[None, str, Sequence[str]] = None):
+    """The vehicle on a rig (``roughride simulate --rig``): each tyre on an
+    actuator whose vertical displacement follows `inputs`, a CSV file (t in s,
+    then one column per tyre named after it, m) or a generated input
+    ("sine:f=2,amplitude=0.005,duration=10", "sweep:…", "step:…", "ramp:…";
+    docs/engine.md, rig runs) sampled at `rig_rate` Hz. No road, no speed.
+    Returns a :class:`SimulationResult` (its position `x` is 0).
+    """
+    result = SimulationResult(_core.rig(model, inputs, rig_rate=rig_rate, rate=rate, solver=solver, rtol=rtol,
+                                        atol=atol, duration=duration, channels=channels))
+    for tyre, s in result.summary["tires"].items():
+        if s["lift_off_events"] > 0:
+            warnings.warn(f"tyre '{tyre}' lost contact {s['lift_off_events']} time(s), "
+                          f"{100 * s['lift_off_share']:.2f} % of the time on the rig", RuntimeWarning, stacklevel=2)
+    return result
 
 
 def spectral(model: Model, road_psd: str, speed: Union[float, str, Sequence[Union[float, str]]], *,

@@ -143,6 +143,10 @@ def simulate(model: Model, road: RoadLike, speed: Sequence[Speed], *, length: fl
              longitudinal: Literal["constant", "coastdown", "cruise"] = ..., wind: float = ...,
              bsfc: float = ...) -> list[SimulationResult]: ...
 
+def rig(model: Model, inputs: str, *, rig_rate: float = ..., rate: float = ...,
+        solver: Literal["auto", "dopri5", "rk4", "implicit", "exact"] = ..., rtol: float = ..., atol: float = ...,
+        duration: float = ..., channels: Union[None, str, Sequence[str]] = ...) -> SimulationResult: ...
+
 @overload
 def spectral(model: Model, road_psd: str, speed: Speed, *, band: Band = ..., points: int = ...,
              coherence: str = ..., track_width: float = ..., channels: Union[None, str, Sequence[str]] = ...,

@@ -11,6 +11,7 @@
 #include "common.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
+#include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "roughride/study/impact.hpp"
 #include "roughride/study/impact_json.hpp"
@@ -23,6 +24,7 @@ namespace {
 struct SimArgs {
   double rate = 1000, rtol = 1e-3, atol = 1e-6, step = 0, duration = 0, distance = 0, wind_kmh = 0, bsfc = 200;
   std::string solver = "auto", longitudinal = "constant";
+  bool rig = false;  // `road` holds actuator histories (SimulationOptions::rig)
 };
 
 // One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
@@ -35,12 +37,13 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   if (!(a.bsfc > 0) || !std::isfinite(a.bsfc)) throw InputError("", 0, "bsfc", "must be a positive number of g/kWh");
   opt.bsfc = a.bsfc;
   opt.speed = speed;
+  opt.rig = a.rig;
   opt.rate = a.rate;
   opt.rtol = a.rtol;
   opt.atol = a.atol;
   opt.step = a.step;
   opt.duration = a.duration;
-  opt.distance = a.distance > 0 ? a.distance : road_length;
+  opt.distance = a.rig ? 0.0 : a.distance > 0 ? a.distance : road_length;
   opt.channels = channels;
 
   std::vector<int> ids = channels;
@@ -50,7 +53,8 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   std::size_t expected = 0;
   if (opt.rate > 0 && std::isfinite(opt.rate) && opt.rate < 1e7) {
     double seconds = opt.duration > 0 ? opt.duration
-                                      : (opt.distance > 0 ? opt.distance : road.length()) / std::max(speed, 1e-9);
+                     : a.rig      ? road.length()
+                                  : (opt.distance > 0 ? opt.distance : road.length()) / std::max(speed, 1e-9);
     if (opt.longitudinal == LongitudinalMode::coastdown) seconds = 0;  // unknown: grow as needed
     if (seconds * opt.rate < 2e8) expected = std::size_t(seconds * opt.rate) + 2;
   }
@@ -147,6 +151,28 @@ void register_simulate(py::module_& m) {
       py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
       py::arg("wind") = 0.0, py::arg("bsfc") = 200.0,
       "Low-level `roughride simulate`: a list of run dicts, one per speed (roughride.simulate wraps it).");
+
+  m.def(
+      "rig",
+      [](const Model& model, const std::string& inputs, double rig_rate, double rate, const std::string& solver,
+         double rtol, double atol, double duration, py::object channels) {
+        const std::vector<int> ids = channel_indices(model, channels, "channels");
+        const RoadProfile histories = load_rig_inputs(inputs, model, rig_rate);
+        SimArgs a;
+        a.rig = true;
+        a.rate = rate;
+        a.solver = solver;
+        a.rtol = rtol;
+        a.atol = atol;
+        a.duration = duration;
+        py::dict run = run_once(model, histories, a, ids, 0.0, 0.0);
+        run["rig"] = histories.source;
+        return run;
+      },
+      py::arg("model"), py::arg("inputs"), py::arg("rig_rate") = 1000.0, py::arg("rate") = 1000.0,
+      py::arg("solver") = "auto", py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("duration") = 0.0,
+      py::arg("channels") = py::none(),
+      "Low-level `roughride simulate --rig`: one run dict (roughride.rig wraps it).");
 
   m.def(
       "impact",

@@ -1,6 +1,7 @@
 """simulate: the issue's contract call, equal to the CLI, zero-copy arrays."""
 
 import ctypes
+import json
 import sys
 
 import numpy as np
@@ -111,3 +112,29 @@ def test_model_properties(cli):
         assert mode.undamped_hz == jm["undamped_hz"] and mode.damping_ratio == jm["damping_ratio"]
         assert mode.damped_hz == jm["damped_hz"]
         assert isinstance(mode.shape, np.ndarray)
+
+
+def test_rig_is_the_cli_rig_and_the_quarter_cars_frequency_response(cli, tmp_path):
+    """roughride.rig equals `simulate --rig` and, at steady state, the 2-DOF
+    closed form of the body's response to a base moved as amp·sin(ωt)."""
+    m = roughride.load_model("quarter-car")
+    r = roughride.rig(m, "sine:f=4,amplitude=0.005,duration=12", rig_rate=2000)
+    assert r.summary["solver"] == "exact"
+    assert len(r.t) == 12001 and r.t[-1] == pytest.approx(12.0)
+    assert np.all(r.x == 0.0)
+    out = json.loads(cli.run("simulate", "quarter-car", "--rig", "sine:f=4,amplitude=0.005,duration=12",
+                             "--rig-rate", "2000", "--json").stdout)
+    assert r.summary["channels"]["body.az"]["rms"] == pytest.approx(out["channels"]["body.az"]["rms"], rel=1e-12)
+    ms, mu, ks, cs, kt, amp, w = 250.0, 35.0, 16000.0, 1000.0, 160000.0, 0.005, 2 * np.pi * 4.0
+    a11, a12 = -ms * w**2 + 1j * w * cs + ks, -(1j * w * cs + ks)
+    a22 = -mu * w**2 + 1j * w * cs + ks + kt
+    expected = w**2 * abs(-a12 * kt * amp / (a11 * a22 - a12**2))
+    assert np.max(np.abs(r["body.az"][6000:])) == pytest.approx(expected, rel=2.5e-3)
+    # A CSV of the actuator's history; a column that names no tyre is refused.
+    good = tmp_path / "posts.csv"
+    good.write_text("t,tire\n0,0\n0.01,0.001\n0.02,0\n")
+    assert roughride.rig(m, str(good)).t[-1] == pytest.approx(0.02)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,wheel\n0,0\n0.01,0\n")
+    with pytest.raises(roughride.InputError, match="no column for tyre 'tire'"):
+        roughride.rig(m, str(bad))
