@@ -11,38 +11,20 @@
 #include <string>
 #include <unistd.h>
 
+#include "cli_util.hpp"
+
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
+using roughride::test::CliRun;
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::path(testing::TempDir()) / (std::to_string(::getpid()) + "_rig_" + name)).string();
-}
-
+CliRun run(const std::string& args) { return roughride::test::run_cli(args, false); }
+CliRun run_with_stderr(const std::string& args) { return roughride::test::run_cli(args, true); }
+std::string temp_path(const std::string& name) { return (roughride::test::cli_temp_dir("rig") / name).string(); }
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun run(const std::string& args) {
-  const std::string err = temp_path("stderr.txt");
-  const std::string cmd = std::string(ROUGHRIDE_BIN) + " " + args + " 2>" + err;
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = slurp(err);
-  std::filesystem::remove(err);
-  return r;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace
@@ -61,7 +43,7 @@ TEST(RigCli, FourPostFromAFileAndAGeneratedSine) {
   }
   const std::string out = temp_path("run.csv");
   const CliRun r = run("simulate mini-baja --rig " + rig + " --json -o " + out);
-  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["rig"], rig);
   EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 3.0);
@@ -71,7 +53,7 @@ TEST(RigCli, FourPostFromAFileAndAGeneratedSine) {
   std::filesystem::remove(out);
 
   const CliRun sine = run("simulate quarter-car --rig sine:f=2,amplitude=0.01,duration=5 --rig-rate 500");
-  ASSERT_EQ(sine.status, 0) << sine.err;
+  ASSERT_EQ(sine.status, 0);
   EXPECT_NE(sine.out.find("on the rig sine:f=2"), std::string::npos) << sine.out;
 }
 
@@ -84,14 +66,14 @@ TEST(RigCli, RefusalsExitTwoAndWriteNothing) {
            std::string("simulate quarter-car"),
            std::string("simulate skidder --rig step:height=0.01"),
        }) {
-    const CliRun r = run(args + " -o " + out);
-    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    const CliRun r = run_with_stderr(args + " -o " + out);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
   const std::string rig = temp_path("wrong.csv");
   std::ofstream(rig) << "t,front\n0,0\n0.01,0\n";
-  const CliRun r = run("simulate quarter-car --rig " + rig);
+  const CliRun r = run_with_stderr("simulate quarter-car --rig " + rig);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("no column for tyre 'tire'"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(rig), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("no column for tyre 'tire'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(rig), std::string::npos) << r.out;
 }
