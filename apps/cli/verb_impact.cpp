@@ -23,7 +23,7 @@ struct ImpactArgs {
   ReportLongitudinalOptions forward;
   std::vector<std::string> sets;
   RoadCliOptions road;
-  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3;
+  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3, piece = 5000;
   int jobs = 0;
   bool json = false, quiet = false;
 };
@@ -70,8 +70,13 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_option("--seat-pitch", a->seat_pitch,
                   "Seat pitch angular acceleration channel, rad/s² (default: seat.apitch if the model has it)");
   cmd->add_option("--jobs", a->jobs,
-                  "Threads: 1 runs on one; otherwise (default: the machine's) the assessments consume the "
-                  "simulation's samples on a second thread. The figures are the same for any value");
+                  "Threads: 1 runs on one; otherwise (default: the machine's) a long road's pieces run in parallel, "
+                  "or the assessments consume the simulation's samples on a second thread. The figures are the same "
+                  "for any value");
+  cmd->add_option("--piece", a->piece,
+                  "Roads of two pieces or more run in pieces of at least this length, m, in parallel, each from a "
+                  "lead-in in which the start is forgotten to 1e-12 (docs/impacts.md); 0: one run")
+      ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->add_option("--html", a->html,
@@ -102,6 +107,8 @@ void register_impact_verb(CLI::App& app) {
     opt.seat_pitch = a->seat_pitch;
     if (a->jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
     opt.jobs = a->jobs;
+    if (!(a->piece >= 0) || !std::isfinite(a->piece)) throw InputError("", 0, "--piece", "the piece length must be >= 0 m");
+    opt.piece_length = a->piece;
     std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
     if (road.length() > 5000) {
       bar.emplace("roughride impact", a->quiet);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "roughride/assess/energy.hpp"
@@ -111,4 +112,20 @@ TEST(Energy, BadInputThrows) {
   EXPECT_THROW(dissipation(a, a, 1e-3, -1.0), InputError);
   EXPECT_THROW(linear_damper_dissipation(std::vector<double>{1.0}, 1.0, 1e-3), InputError);
   EXPECT_THROW(linear_damper_dissipation(a, -1.0, 1e-3), InputError);
+}
+
+TEST(Energy, MergedPiecesGiveTheWholeTrapezoid) {
+  // P(t) = t² sampled at dt over [0, 1], cut in three: the merged
+  // trapezoid is the whole record's, whose error against 1/3 is dt²/6.
+  const double dt = 1e-3;
+  DissipationAccumulator whole(dt), merged(dt), p1(dt), p2(dt), p3(dt);
+  for (int i = 0; i <= 1000; ++i) {
+    const double p = (i * dt) * (i * dt);
+    whole.add_power(p);
+    (i < 300 ? p1 : i < 301 ? p2 : p3).add_power(p);
+  }
+  for (auto* p : {&p1, &p2, &p3}) merged.merge(*p);
+  EXPECT_NEAR(merged.result().energy_J, whole.result().energy_J, 1e-15);
+  EXPECT_NEAR(merged.result().energy_J, 1.0 / 3 + dt * dt / 6, 1e-12);
+  EXPECT_THROW(merged.merge(DissipationAccumulator(2 * dt)), std::invalid_argument);
 }

@@ -290,3 +290,103 @@ TEST(Miner, AccumulatorSampleBySampleEqualsTheWholeRecord) {
   o.curve.m = -1;
   EXPECT_THROW(FatigueAccumulator{o}, InputError);
 }
+
+namespace {
+// (range, count) pairs in a canonical order, for comparing counts found in
+// different orders.
+std::vector<std::pair<double, double>> sorted_counts(const std::vector<RainflowCycle>& cs) {
+  std::map<long long, double> m = by_range(cs);
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [r, n] : m) out.emplace_back(double(r) * 1e-9, n);
+  return out;
+}
+std::vector<double> ar1_history(std::uint64_t seed, std::size_t n, bool quantised) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<double> x(n);
+  double s = 0;
+  for (auto& v : x) {
+    s = 0.8 * s + g(rng);
+    v = quantised ? std::round(2 * s) : s;  // quantised: many equal ranges and plateaus
+  }
+  return x;
+}
+}  // namespace
+
+TEST(Rainflow, FourPointRuleCountsAsAstm) {
+  // McInnes & Meehan (2008): the three-point rule of the standard and the
+  // four-point rule with the residue as half cycles give the same cycles.
+  for (bool quantised : {false, true})
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const std::vector<double> x = ar1_history(seed, 20000, quantised);
+      RainflowCounter four(0.0, RainflowCounter::Rule::four_point);
+      for (double v : x) four.add(v);
+      four.finish();
+      EXPECT_EQ(sorted_counts(four.cycles()), sorted_counts(rainflow_count(x))) << seed << quantised;
+    }
+  // The standard's worked example too.
+  RainflowCounter four(0.0, RainflowCounter::Rule::four_point);
+  for (double v : {-2, 1, -3, 5, -1, 3, -4, 4, -2}) four.add(v);
+  four.finish();
+  EXPECT_EQ(sorted_counts(four.cycles()), sorted_counts(rainflow_count(std::vector<double>{-2, 1, -3, 5, -1, 3, -4, 4, -2})));
+}
+
+TEST(Rainflow, PiecesCountedAloneAndJoinedEqualTheWholeHistory) {
+  // A history cut at random places (single-sample pieces, cuts on
+  // reversals and on plateaus among them), each piece counted by its own
+  // counter, the counters joined in order: the whole history's count.
+  for (bool quantised : {false, true})
+    for (std::uint64_t seed : {4u, 5u, 6u, 7u}) {
+      const std::vector<double> x = ar1_history(seed, 12000, quantised);
+      std::mt19937_64 rng(seed * 31);
+      std::uniform_int_distribution<std::size_t> len(1, 900);
+      std::vector<RainflowCounter> pieces;
+      for (std::size_t i = 0; i < x.size();) {
+        const std::size_t n = std::min(x.size() - i, len(rng) % 7 == 0 ? 1 : len(rng));
+        pieces.emplace_back(0.0, RainflowCounter::Rule::four_point);
+        for (std::size_t j = i; j < i + n; ++j) pieces.back().add(x[j]);
+        i += n;
+      }
+      ASSERT_GT(pieces.size(), 20u);
+      RainflowCounter joined(0.0, RainflowCounter::Rule::four_point);
+      for (const auto& p : pieces) joined.join(p);
+      joined.finish();
+      EXPECT_EQ(sorted_counts(joined.cycles()), sorted_counts(rainflow_count(x))) << seed << quantised;
+    }
+}
+
+TEST(Rainflow, JoinNeedsFourPointCountersWithoutHysteresis) {
+  RainflowCounter astm, four(0.0, RainflowCounter::Rule::four_point), gated(0.1, RainflowCounter::Rule::four_point);
+  EXPECT_THROW(astm.join(four), std::invalid_argument);
+  EXPECT_THROW(four.join(astm), std::invalid_argument);
+  EXPECT_THROW(four.join(gated), std::invalid_argument);
+  RainflowCounter done(0.0, RainflowCounter::Rule::four_point);
+  done.add(1.0);
+  done.finish();
+  EXPECT_THROW(four.join(done), std::invalid_argument);
+}
+
+TEST(Miner, MergedPiecesGiveTheWholeHistorysDamage) {
+  const std::vector<double> x = ar1_history(8, 50000, false);
+  FatigueOptions o;
+  o.curve.m = 3;
+  FatigueAccumulator whole(o), merged(o);
+  for (double v : x) whole.add(v);
+  // Five pieces of unequal length, the first merged into an empty accumulator.
+  const std::size_t cuts[] = {0, 7, 10000, 10001, 33333, x.size()};
+  for (std::size_t k = 0; k + 1 < std::size(cuts); ++k) {
+    FatigueAccumulator piece(o);
+    for (std::size_t i = cuts[k]; i < cuts[k + 1]; ++i) piece.add(x[i]);
+    merged.merge(piece);
+  }
+  const FatigueResult a = whole.result(), b = merged.result();
+  EXPECT_DOUBLE_EQ(a.cycles, b.cycles);
+  EXPECT_DOUBLE_EQ(a.max_range, b.max_range);
+  EXPECT_NEAR(a.pseudo_damage, b.pseudo_damage, 1e-12 * a.pseudo_damage);
+  // And against the standard's count of the whole record.
+  EXPECT_NEAR(b.pseudo_damage, miner_damage(rainflow_count(x), {3.0, 1.0, 1.0}), 1e-12 * b.pseudo_damage);
+  FatigueAccumulator other(FatigueOptions{{4.0, 1.0, 1.0}, 0.0, 0.0});
+  other.add(1.0);
+  FatigueAccumulator fresh(o);
+  EXPECT_THROW(fresh.merge(other), std::invalid_argument);
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "roughride/assess/road_damage.hpp"
@@ -109,4 +110,23 @@ TEST(RoadDamage, BadInputThrows) {
   o.exponent = 0;
   EXPECT_THROW(road_damage(f, 1, o), InputError);
   EXPECT_THROW(road_damage(std::span<const double>{}, 1), InputError);
+}
+
+TEST(RoadDamage, MergedPiecesEqualTheWholeRecord) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> g(30000, 6000);
+  std::vector<double> p(9001);
+  for (auto& v : p) v = g(rng);
+  RoadDamageAccumulator whole(30000), merged(30000);
+  for (double v : p) whole.add(v);
+  for (std::size_t a = 0; a < p.size(); a += 1000) {
+    RoadDamageAccumulator piece(30000);
+    for (std::size_t i = a; i < std::min(p.size(), a + 1000); ++i) piece.add(p[i]);
+    merged.merge(piece);
+  }
+  const RoadDamageResult a = whole.result(), b = merged.result();
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_NEAR(a.damage_factor, b.damage_factor, 1e-13 * a.damage_factor);
+  EXPECT_DOUBLE_EQ(a.peak_factor, b.peak_factor);
+  EXPECT_THROW(merged.merge(RoadDamageAccumulator(20000)), std::invalid_argument);
 }

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <random>
 #include <vector>
 
@@ -102,4 +104,46 @@ TEST(TireLoads, BadInputThrows) {
   TireLoadOptions o;
   o.liftoff_fraction = -0.1;
   EXPECT_THROW(assess_tire_load(f, 100.0, 1e-3, o), InputError);
+}
+
+TEST(TireLoads, MergedPiecesEqualTheWholeRecord) {
+  // Lift-off episodes of random length, some spanning the cuts, one piece
+  // lifted from end to end: the merged figures are the whole record's.
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0, 3000);
+  std::uniform_int_distribution<int> episode(1, 40);
+  const double fs = 20000, dt = 1e-3;
+  std::vector<double> f;
+  while (f.size() < 40000) {
+    for (int i = 0; i < 200; ++i) f.push_back(fs + g(rng));
+    const int n = episode(rng);
+    for (int i = 0; i < n; ++i) f.push_back(0.0);
+  }
+  TireLoadAccumulator whole(fs, dt), merged(fs, dt);
+  for (double v : f) whole.add(v);
+  std::vector<std::size_t> cuts = {0, 1, 202, 203, 5000};
+  for (std::size_t c = 6000; c < f.size(); c += 997) cuts.push_back(c);
+  cuts.push_back(f.size());
+  // A piece inside one lift-off episode (all of its samples lifted).
+  std::size_t lifted = 0;
+  while (f[lifted] > 0 || f[lifted + 1] > 0 || f[lifted + 2] > 0) ++lifted;
+  cuts.insert(std::upper_bound(cuts.begin(), cuts.end(), lifted), {lifted, lifted + 1});
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    TireLoadAccumulator piece(fs, dt);
+    for (std::size_t i = cuts[k]; i < cuts[k + 1]; ++i) piece.add(f[i]);
+    merged.merge(piece);
+  }
+  const TireLoadResult a = whole.result(), b = merged.result();
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.liftoff_events, b.liftoff_events);
+  EXPECT_DOUBLE_EQ(a.longest_liftoff_s, b.longest_liftoff_s);
+  EXPECT_DOUBLE_EQ(a.liftoff_share, b.liftoff_share);
+  EXPECT_DOUBLE_EQ(a.min_load_N, b.min_load_N);
+  EXPECT_DOUBLE_EQ(a.max_load_N, b.max_load_N);
+  EXPECT_NEAR(a.mean_load_N, b.mean_load_N, 1e-9);
+  EXPECT_NEAR(a.std_load_N, b.std_load_N, 1e-12 * a.std_load_N);
+  EXPECT_GT(a.liftoff_events, 100u);
+  EXPECT_THROW(merged.merge(TireLoadAccumulator(fs + 1, dt)), std::invalid_argument);
 }

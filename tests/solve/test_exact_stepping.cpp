@@ -12,6 +12,8 @@
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/run.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;
@@ -165,4 +167,75 @@ TEST(ExactStepping, ReturnsAfterEachTouchdownAndAutoPicksIt) {
   const Model tatra = load_model("tatra-815");
   const RoadProfile flat = test::make_road(30.0, 0.05, [](double) { return 0.0; });
   EXPECT_EQ(run(tatra, &flat, SolverKind::automatic, 10).summary.solver, "dopri5");
+}
+
+// Long runs: past 4 096 s the clock's rounding (1e-12 s) once let the steps
+// trail the road's knots until a tyre sat a hair short of one — where the
+// step-end rule and the road-sampling rule disagreed, so a step crossed a
+// knot on the old slope (1e-2 of the r.m.s. off, for the rest of the run).
+// The truck over 100 km at 80 km/h (4 500 s) from the start against the
+// same run started at 89 km (whose clock is small), after a 30 s lead-in:
+// the same knots and steps, so they agree to rounding.
+TEST(ExactStepping, LongRunsStayOnTheKnots) {
+  const Model m = load_model("truck-trailer-9dof");
+  GenerateOptions g;
+  g.length = 100000;
+  g.seed = 1;
+  g.dx = 0.05;
+  const RoadProfile road = generate_profile(parse_psd_spec("iso8608:C"), g);
+  SimulationOptions o;
+  o.speed = 80 / 3.6;
+  o.rate = 100;
+  o.solver = SolverKind::exact;
+  o.channels = {0, 1};
+  std::vector<std::vector<double>> whole, late;
+  simulate(m, &road, o, [&](double, double, std::span<const double> v) { whole.emplace_back(v.begin(), v.end()); });
+  const std::size_t k0 = 400500;  // 4 005 s, 89 km
+  o.start_distance = o.speed * double(k0) / o.rate;
+  simulate(m, &road, o, [&](double, double, std::span<const double> v) { late.emplace_back(v.begin(), v.end()); });
+  ASSERT_EQ(late.size() + k0, whole.size());
+  for (std::size_t c = 0; c < o.channels.size(); ++c) {
+    double rms = 0, worst = 0;
+    for (std::size_t j = 3000; j < late.size(); ++j) {  // after 30 s
+      rms += late[j][c] * late[j][c];
+      worst = std::max(worst, std::abs(whole[k0 + j][c] - late[j][c]));
+    }
+    rms = std::sqrt(rms / double(late.size() - 3000));
+    EXPECT_LT(worst, 1e-8 * rms) << m.channels[o.channels[c]].name;
+  }
+}
+
+// The two knot rules agree: where a step from distance s ends (the next
+// knot) is where the road sampled at s says its interval ends, for tyres
+// just short of a knot by about the rule's 1e-6 of an interval, far down a
+// long road.
+TEST(ExactStepping, StepEndsAndRoadSamplesAgreeOnTheNextKnot) {
+  const Model m = test::model_from_yaml(R"(
+name: one wheel
+bodies:
+  body: {mass: 100, position: [0, 0, 0.5], dofs: [z]}
+points:
+  wheel: {body: body, position: [0, 0, 0.5]}
+tires:
+  tire: {point: wheel, stiffness: 1e5}
+)");
+  const double dx = 0.05;
+  RoadProfile road = test::make_road(200000, dx, [](double x) { return 0.01 * std::sin(x) + 1e-4 * x; });
+  for (std::size_t i = 0; i < road.tracks[0].size(); ++i)
+    road.tracks[0][i] += (i % 2 ? 1e-3 : -1e-3);  // a different slope on every interval
+  const RoadContact contact = make_road_contact(m, &road);
+  Workspace ws(m);
+  int disagreements = 0, checked = 0;
+  for (std::size_t k : {1000u, 1820667u, 3999999u})
+    for (int j = -400; j <= 400; ++j) {
+      const double s = double(k) * dx - dx * 1e-6 * (1 + j * 1e-4);
+      const double knot = detail::next_road_knot(m, contact, 1.0, 0.0, s) + s;  // at speed 1: t = distance
+      ws.knot_side = +1;
+      sample_road(m, contact, 1.0, s, ws);
+      const std::size_t end = std::size_t(std::llround(knot / dx));
+      const double slope = (road.tracks[0][end] - road.tracks[0][end - 1]) / dx;
+      ++checked;
+      if (std::abs(ws.road_slope[0] - slope) > 1e-9) ++disagreements;
+    }
+  EXPECT_EQ(disagreements, 0) << "of " << checked;
 }

@@ -30,6 +30,10 @@ class DissipationAccumulator {
   explicit DissipationAccumulator(double dt_s);   // dt_s > 0, s
   void add_power(double power_W);
   void add(double force_N, double rate_m_s) { add_power(force_N * rate_m_s); }
+  // Appends the samples that followed (`later`, same interval): the pieces
+  // of one history summed in parallel. Throws std::invalid_argument for
+  // another interval.
+  void merge(const DissipationAccumulator& later);
   // speed_m_s >= 0: forward speed for the per-km figure (0: no per-km figure).
   DissipationResult result(double speed_m_s = 0.0) const;
 

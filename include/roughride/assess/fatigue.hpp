@@ -31,11 +31,28 @@ class RainflowCounter {
   // more than this from the last extremum (signal units, >= 0). 0 is the
   // exact ASTM count of every reversal; a small gate suppresses noise cycles.
   explicit RainflowCounter(double hysteresis = 0.0);
+  // The four-point form: a cycle closes only as a full cycle (an inner
+  // range no larger than its two neighbours), and every half cycle waits
+  // for finish(). The counts are the standard's — the three- and four-point
+  // rules are equivalent (McInnes & Meehan, Int. J. Fatigue 30, 2008) —
+  // found in another order; but what such a counter holds before finish()
+  // (its full cycles and its residue) does not depend on where the history
+  // started, so a later piece of the history counted on its own can be
+  // joined to it (join()).
+  enum class Rule { astm, four_point };
+  RainflowCounter(double hysteresis, Rule rule);
 
   void add(double x);
   // Ends the history: the residue left on the stack is counted as half
   // cycles (ASTM step 6). Further add() calls throw NumericalError.
   void finish();
+  // Appends `later`, the count of the samples that followed this counter's
+  // (both four-point, without hysteresis, neither finished): its full
+  // cycles are this history's too, and its residue is counted on after this
+  // one's — rainflow(A·B) = closed(A) + closed(B) + rainflow(residue(A)·
+  // residue(B)). The result equals counting A·B sample by sample. Throws
+  // std::invalid_argument otherwise.
+  void join(const RainflowCounter& later);
 
   // Cycles counted so far (after finish(): all of them), in the order found.
   const std::vector<RainflowCycle>& cycles() const { return cycles_; }
@@ -54,6 +71,7 @@ class RainflowCounter {
   void push_reversal(double r);
 
   double gate_;
+  Rule rule_ = Rule::astm;
   bool started_ = false, finished_ = false;
   int dir_ = 0;          // +1 rising, −1 falling, 0 not yet moved from the first sample
   double candidate_ = 0; // extremum of the current leg, not yet confirmed
@@ -110,6 +128,12 @@ class FatigueAccumulator {
  public:
   explicit FatigueAccumulator(const FatigueOptions& options = {});
   void add(double x);
+  // Appends the samples that followed this accumulator's (`later`, same
+  // options, hysteresis 0, neither finished): the pieces of one history
+  // counted in parallel, joined in order (RainflowCounter::join). The sums
+  // equal those of one accumulator fed every sample, to rounding. Throws
+  // std::invalid_argument otherwise.
+  void merge(const FatigueAccumulator& later);
   // Ends the history (residue as half cycles) and returns the figures;
   // further add() calls throw. Throws InputError when nothing was added.
   FatigueResult result();

@@ -48,6 +48,10 @@ class RoadDamageAccumulator {
  public:
   explicit RoadDamageAccumulator(double static_load_N, const RoadDamageOptions& options = {});
   void add(double load_N);  // total load of the wheel or axle, N (dynamic part when force_is_dynamic)
+  // Appends the samples that followed (`later`, same static load and
+  // options): the pieces of one history counted in parallel. Throws
+  // std::invalid_argument for a `later` of another load or options.
+  void merge(const RoadDamageAccumulator& later);
   RoadDamageResult result() const;
 
  private:

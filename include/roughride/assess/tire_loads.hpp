@@ -45,12 +45,20 @@ class TireLoadAccumulator {
   // force_N: total contact force (compression positive), or the dynamic part
   // when options.force_is_dynamic.
   void add(double force_N);
+  // Appends the figures of the samples that followed this accumulator's
+  // (`later`, same static load, interval and options), as if they had been
+  // added here one by one: the pieces of one history counted in parallel.
+  // Moments merge by Chan, Golub & LeVeque's pairwise update; a lift-off
+  // spanning the joint is one episode. Throws std::invalid_argument for a
+  // `later` of another load, interval or threshold.
+  void merge(const TireLoadAccumulator& later);
   TireLoadResult result() const;
 
  private:
   double static_, dt_, threshold_;
   bool dynamic_;
   std::size_t n_ = 0, lift_samples_ = 0, events_ = 0, run_ = 0, longest_run_ = 0;
+  std::size_t leading_run_ = 0;  // lift-off samples at the very start (= n_ while every sample was lifted)
   double mean_ = 0, m2_ = 0, min_ = 0, max_ = 0;  // Welford on (F - F_static) for accuracy
 };
 

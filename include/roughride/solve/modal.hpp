@@ -30,4 +30,10 @@ struct ModalResult {
 // locked) and the damped problem exactly, through their internal states.
 ModalResult modal_analysis(const Model& model);
 
+// The slowest decay rate of the linearised free response at `speed` (m/s):
+// min −Re λ over the state matrix's eigenvalues, 1/s. ≤ 0 when some motion
+// does not die out (an undamped or unstable mode, a free coordinate). A
+// run's memory of its start fades as exp(−rate·t).
+double slowest_decay_rate(const Model& model, double speed);
+
 }  // namespace roughride

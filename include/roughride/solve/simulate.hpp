@@ -92,6 +92,13 @@ struct SimulationOptions {
   double atol = 1e-6;     // absolute tolerance (dopri5, implicit)
   double duration = 0;    // s; 0 = until the front tyre reaches the end of the profile (or `distance`)
   double distance = 0;    // m to travel; 0 = the profile length
+  // m: where the front tyre starts, as the distance travelled along the
+  // profile before t = 0 (0 = its start). The run starts at rest in static
+  // equilibrium on the road under the tyres there (rear tyres on the road
+  // behind it, not on a flat run-in) and, without a duration, ends where a
+  // run from the start would (distance or profile end). Constant speed only:
+  // the pieces of a long road run in parallel, each from its own lead-in.
+  double start_distance = 0;
   double step = 0;        // s, rk4 step (0 = the largest step ≤ 1/rate and ≤ one road sample interval)
   bool fixed_step = false;  // dopri5 with a constant `step` and no error control (convergence tests)
   double max_step = 0;    // s, adaptive step limit; 0 = none for dopri5 (its steps end on every road knot,
@@ -172,6 +179,10 @@ struct Workspace;
 // (solve/forces.hpp). For assessments that need more than the channels.
 using DetailedSampleSink =
     std::function<void(double t, double x, std::span<const double> values, const Workspace& workspace)>;
+
+// The static equilibrium a run starts from (its summary's initial_static):
+// on the road under the tyres at options.start_distance, without running.
+StaticState initial_static_state(const Model& model, const RoadProfile* road, const SimulationOptions& options);
 
 // road == nullptr: a flat road (then `duration` is required).
 // Throws NumericalError on a diverging integration or a non-finite state.

@@ -40,6 +40,17 @@ struct ImpactOptions {
   // machine has, more than one) the assessments' accumulations consume the
   // simulation's samples on a second thread. The figures are identical.
   int jobs = 0;
+  // Long roads run in pieces of at least this length (m), in parallel: each
+  // piece is simulated from a lead-in long enough for the start to be
+  // forgotten (27.6 decay times of the slowest of the vehicle's modes and the
+  // seat weighting's: e^-27.6 = 1e-12) and at least 10 lead-ins long, and
+  // the pieces' accumulations are joined in road order (rainflow residues,
+  // load moments, sums). The cut depends on the road, model and speed only,
+  // not on `jobs`, so the figures do not either; they differ from one
+  // uncut run by the 1e-12 left of the start. A road shorter than two
+  // pieces, a run at varying speed or of given duration, or a vehicle
+  // with a mode that does not decay runs uncut. 0: never cut.
+  double piece_length = 5000;
 };
 
 // Fatigue of one load history of the run (a tyre's contact force or an
@@ -104,6 +115,8 @@ struct ImpactReport {
   std::vector<std::string> tire_names;
   std::vector<double> tire_dlc, tire_damage_factor, tire_lift_off_share;  // whole run, per tyre
   std::vector<ImpactFatigue> fatigue;  // tyres, then elements, model order
+  std::size_t pieces = 1;  // how many pieces the run was cut into (ImpactOptions::piece_length)
+  double lead_in_s = 0;    // s, each piece's lead-in (0: one run)
 };
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "roughride/error.hpp"
 
@@ -22,6 +23,19 @@ void DissipationAccumulator::add_power(double p) {
   last_ = p;
   sum_ += p;
   ++n_;
+}
+
+void DissipationAccumulator::merge(const DissipationAccumulator& later) {
+  if (later.dt_ != dt_) throw std::invalid_argument("DissipationAccumulator::merge: the pieces differ in interval");
+  if (later.n_ == 0) return;
+  if (n_ == 0) {
+    *this = later;
+    return;
+  }
+  peak_ = std::max(peak_, later.peak_);
+  last_ = later.last_;
+  sum_ += later.sum_;
+  n_ += later.n_;
 }
 
 DissipationResult DissipationAccumulator::result(double speed_m_s) const {

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "roughride/error.hpp"
 
 namespace roughride {
 
-RainflowCounter::RainflowCounter(double hysteresis) : gate_(hysteresis) {
+RainflowCounter::RainflowCounter(double hysteresis) : RainflowCounter(hysteresis, Rule::astm) {}
+
+RainflowCounter::RainflowCounter(double hysteresis, Rule rule) : gate_(hysteresis), rule_(rule) {
   if (!(hysteresis >= 0) || !std::isfinite(hysteresis))
     throw InputError("", 0, "hysteresis", "rainflow hysteresis must be >= 0");
 }
@@ -57,6 +60,19 @@ void RainflowCounter::add(double x) {
 // first point dropped. X is the most recent range, Y the one before it.
 void RainflowCounter::push_reversal(double r) {
   stack_.push_back(r);
+  if (rule_ == Rule::four_point) {
+    // Reversals a, b, c, d on top: b–c closes a full cycle when its range
+    // is no larger than a–b's and c–d's.
+    while (stack_.size() >= 4) {
+      const std::size_t n = stack_.size();
+      const double a = stack_[n - 4], b = stack_[n - 3], c = stack_[n - 2], d = stack_[n - 1];
+      const double inner = std::abs(c - b);
+      if (inner > std::abs(b - a) || inner > std::abs(d - c)) break;
+      cycles_.push_back({inner, 0.5 * (b + c), 1.0});
+      stack_.erase(stack_.end() - 3, stack_.end() - 1);
+    }
+    return;
+  }
   while (stack_.size() >= 3) {
     const std::size_t n = stack_.size();
     const double a = stack_[n - 3], b = stack_[n - 2], c = stack_[n - 1];
@@ -85,6 +101,20 @@ void RainflowCounter::finish() {
     cycles_.push_back({std::abs(b - a), 0.5 * (a + b), 0.5});
   }
   stack_.clear();
+}
+
+void RainflowCounter::join(const RainflowCounter& later) {
+  if (rule_ != Rule::four_point || later.rule_ != Rule::four_point || gate_ != 0 || later.gate_ != 0 || finished_ ||
+      later.finished_)
+    throw std::invalid_argument("RainflowCounter::join: both counters must be four-point, without hysteresis, open");
+  cycles_.insert(cycles_.end(), later.cycles_.begin(), later.cycles_.end());
+  if (!later.started_) return;
+  // Later's residue as samples: its first sample, its open reversals, and
+  // the extremum of its last leg. Without hysteresis every sample between
+  // two of them lies on a monotone leg, so leaving those out changes no
+  // reversal of the joined history.
+  for (double p : later.stack_) add(p);
+  if (later.dir_ != 0) add(later.candidate_);
 }
 
 std::vector<RainflowCycle> rainflow_count(std::span<const double> x, double hysteresis) {
@@ -122,8 +152,9 @@ double damage_equivalent_range(std::span<const RainflowCycle> cycles, double m, 
   return std::pow(pseudo(cycles, m) / n_equivalent, 1.0 / m);
 }
 
+// The four-point rule: the same counts as ASTM's, and pieces that join (merge()).
 FatigueAccumulator::FatigueAccumulator(const FatigueOptions& options)
-    : options_(options), counter_(options.hysteresis) {
+    : options_(options), counter_(options.hysteresis, RainflowCounter::Rule::four_point) {
   check_curve(options.curve);
   if (!(options.n_equivalent >= 0)) throw InputError("", 0, "n_equivalent", "equivalent cycle count must be >= 0");
 }
@@ -142,6 +173,18 @@ void FatigueAccumulator::add(double x) {
   counter_.add(x);
   ++samples_;
   if (counter_.cycles().size() >= 256) drain();
+}
+
+void FatigueAccumulator::merge(const FatigueAccumulator& later) {
+  if (later.options_.curve.m != options_.curve.m || finished_ || later.finished_)
+    throw std::invalid_argument("FatigueAccumulator::merge: the pieces differ in S-N exponent or one is finished");
+  drain();
+  sums_.cycles += later.sums_.cycles;
+  sums_.pseudo_damage += later.sums_.pseudo_damage;
+  sums_.max_range = std::max(sums_.max_range, later.sums_.max_range);
+  samples_ += later.samples_;
+  counter_.join(later.counter_);  // later's undrained cycles come along
+  drain();
 }
 
 FatigueResult FatigueAccumulator::result() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "roughride/error.hpp"
 
@@ -39,6 +40,14 @@ void RoadDamageAccumulator::add(double load_N) {
   sum_ += w;
   peak_ = std::max(peak_, w);
   ++count_;
+}
+
+void RoadDamageAccumulator::merge(const RoadDamageAccumulator& later) {
+  if (later.static_ != static_ || later.n_exp_ != n_exp_ || later.ref_ != ref_ || later.dynamic_ != dynamic_)
+    throw std::invalid_argument("RoadDamageAccumulator::merge: the pieces differ in static load or options");
+  sum_ += later.sum_;
+  peak_ = std::max(peak_, later.peak_);
+  count_ += later.count_;
 }
 
 RoadDamageResult RoadDamageAccumulator::result() const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "roughride/error.hpp"
 
@@ -39,9 +40,34 @@ void TireLoadAccumulator::add(double force_N) {
     if (run_ == 0) ++events_;
     ++run_;
     longest_run_ = std::max(longest_run_, run_);
+    if (run_ == n_) leading_run_ = n_;
   } else {
     run_ = 0;
   }
+}
+
+void TireLoadAccumulator::merge(const TireLoadAccumulator& later) {
+  if (later.static_ != static_ || later.dt_ != dt_ || later.threshold_ != threshold_ || later.dynamic_ != dynamic_)
+    throw std::invalid_argument("TireLoadAccumulator::merge: the pieces differ in static load, interval or options");
+  if (later.n_ == 0) return;
+  if (n_ == 0) {
+    *this = later;
+    return;
+  }
+  const double na = double(n_), nb = double(later.n_), n = na + nb;
+  const double delta = later.mean_ - mean_;
+  mean_ += delta * (nb / n);
+  m2_ += later.m2_ + delta * delta * (na * nb / n);
+  min_ = std::min(min_, later.min_);
+  max_ = std::max(max_, later.max_);
+  lift_samples_ += later.lift_samples_;
+  // A lift-off running over the joint: one episode, as long as both parts.
+  const bool joined = run_ > 0 && later.leading_run_ > 0;
+  events_ += later.events_ - (joined ? 1 : 0);
+  longest_run_ = std::max({longest_run_, later.longest_run_, joined ? run_ + later.leading_run_ : 0});
+  if (leading_run_ == n_) leading_run_ += later.leading_run_;
+  run_ = later.run_ == later.n_ ? run_ + later.n_ : later.run_;
+  n_ += later.n_;
 }
 
 TireLoadResult TireLoadAccumulator::result() const {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <algorithm>
 #include <complex>
+#include <limits>
 
 #include "roughride/error.hpp"
 #include "roughride/model/element_law.hpp"
@@ -112,6 +113,15 @@ ModalResult modal_analysis(const Model& model) {
     result.modes[std::size_t(i)].damping_ratio = std::max(zeta, 1.0);
   }
   return result;
+}
+
+double slowest_decay_rate(const Model& model, double speed) {
+  const LinearModel lin = linearize(model, speed);
+  if (lin.a.rows() == 0) return 0;
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(lin.a, false).eigenvalues();
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const auto& l : lambda) slowest = std::min(slowest, -l.real());
+  return std::isfinite(slowest) ? slowest : 0.0;
 }
 
 }  // namespace roughride

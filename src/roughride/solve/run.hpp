@@ -164,7 +164,16 @@ inline double next_road_knot(const Model& model, const RoadContact& contact, dou
     double knot;
     if (s < -1e-6 * dx) knot = 0.0;
     else if (s >= length - 1e-6 * dx) continue;
-    else knot = (std::floor(s / dx + 1e-6) + 1.0) * dx;
+    else {
+      // The knot rule of sample_line, evaluated the same way (a tyre within
+      // 1e-6 of an interval short of a knot is on it and reads the interval
+      // after): the step ends on the knot the road sample read at its start
+      // says comes next, never on the one after it.
+      const double u = s > 0 ? s / dx : 0.0;
+      double i = std::floor(u);
+      if (i + 1.0 - u < 1e-6) i += 1.0;
+      knot = (i + 1.0) * dx;
+    }
     next = std::min(next, t + (knot - s) / speed);
   }
   return next;

@@ -167,6 +167,14 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
 
 }  // namespace
 
+StaticState initial_static_state(const Model& model, const RoadProfile* road, const SimulationOptions& options) {
+  if (options.rig && !road) throw InputError("", 0, "--rig", "a rig run needs the actuators' displacement histories");
+  const RoadContact contact = options.rig ? make_rig_contact(model, *road) : make_road_contact(model, road);
+  Workspace ws(model);
+  sample_road(model, contact, options.speed, options.start_distance, ws);
+  return solve_static(model, ws.road_elevation);
+}
+
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
                            const SampleSink& sink) {
   if (!sink) return run_simulation(model, road, opt, {}, false);
@@ -203,6 +211,11 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
     throw InputError("", 0, "--speed", "speed must be positive");
   }
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
+  const double start = opt.start_distance;  // m along the profile at t = 0
+  if (!(start >= 0) || !std::isfinite(start))
+    throw InputError("", 0, "start_distance", "the start must be a distance >= 0 along the profile");
+  if (start > 0 && (opt.rig || opt.longitudinal != LongitudinalMode::constant))
+    throw InputError("", 0, "start_distance", "a run starts down the road at constant speed only");
   if (!(opt.rtol > 0) || !(opt.atol > 0)) throw InputError("", 0, "--rtol", "tolerances must be positive");
   if (road && (road->samples() == 0 || !(road->dx > 0))) throw InputError(road->source, 0, "", "the road profile is empty");
 
@@ -217,12 +230,12 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   const double clock_rate = opt.rig ? 1.0 : opt.speed;
   const double bound = divergence_bound(contact);
   Workspace ws(model);
-  sample_road(model, contact, opt.speed, 0.0, ws);
+  sample_road(model, contact, opt.speed, start, ws);
   summary.initial_static = solve_static(model, ws.road_elevation);
   const StaticState& st = summary.initial_static;
 
   const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
-  const double duration = opt.duration > 0 ? opt.duration : travel / clock_rate;
+  const double duration = opt.duration > 0 ? opt.duration : (travel - start) / clock_rate;
   if (!(duration > 0)) throw InputError("", 0, "--duration", "nothing to simulate: give a road or a duration");
   summary.duration = duration;
 
@@ -232,6 +245,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   y0.head(n) = st.z;
   if (opt.initial_offset.size() == n) y0.head(n) += opt.initial_offset;
   y0.segment(2 * n, model.internal_states) = st.internal;
+  y0[distance_index] = start;
 
   // Step limits. dopri5 ends a step on every road knot (it never steps over
   // a road feature, and never has a step rejected for the slope's jump), so
@@ -331,11 +345,11 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_before, rate_before, yk = y0;
       const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
         yk.head(N) = xs + offset;
-        yk[distance_index] = clock_rate * t;
+        yk[distance_index] = start + clock_rate * t;
       };
       const auto road_at = [&](double t) {
         ws.knot_side = +1;  // the slope after a knot: the one the next step sees
-        sample_road(model, contact, opt.speed, clock_rate * t, ws);
+        sample_road(model, contact, opt.speed, start + clock_rate * t, ws);
         r = ws.road_elevation;
         rate = ws.road_rate;
       };
@@ -358,9 +372,24 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       // Steps end on every knot (at most one road interval, or one output
       // interval on a flat road, past the last), so the input is linear
       // within each; outputs inside a step are the cubic Hermite
-      // interpolant of its two exact ends (error ~ (ω·h)⁴/384 of the
-      // response at ω: 1e-6 for a 10 Hz wheel hop over 2 ms).
-      const double h_cap = road ? road_step : output_interval;
+      // interpolant of its two exact ends, whose error is ~ (ω·h)⁴/384 of
+      // the response at ω. So a knot interval longer than the output
+      // interval is cut into equal steps no longer than it — at low speed,
+      // or on a coarse profile — each aimed at the knot itself: the error
+      // at a frequency f the output resolves is then at most
+      // (2π·f/rate)⁴/384, 4e-8 for 10 Hz at 1 kHz.
+      // With a road the cap is a step and a half: the next knot, at most one
+      // interval ahead of a tyre just short of a knot (within the knot rule's
+      // 1e-6 of an interval), is always reached, so t never trails the knots.
+      const double h_cap = road ? 1.5 * road_step : output_interval;
+      const double h_output = output_interval;
+      const auto step_end = [&](double t_from) {
+        const double knot = next_road_knot(model, contact, opt.speed, t_from, start + clock_rate * t_from);
+        double end = std::min({knot, t_from + h_cap, duration});
+        const double span = end - t_from;
+        if (span > h_output * (1 + 1e-9)) end = t_from + span / std::ceil(span / h_output - 1e-9);
+        return end;
+      };
       // Channels from linear rows where the sink needs no workspace and the
       // run starts in contact (the t = 0 sample, recorded in full, gives the
       // constant column: every channel's static offset).
@@ -387,8 +416,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
         exact.derivative(x, r, rate, fa);
         bool lifted = false;
         while (k < samples) {
-          const double tb =
-              std::min({next_road_knot(model, contact, opt.speed, t, clock_rate * t), t + h_cap, duration});
+          const double tb = step_end(t);
           const double h = tb - t;
           exact.step(h, x, r, rate);
           if (!exact.in_contact_after()) {
@@ -420,7 +448,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
                 output_input.segment(N + m, m) = rate_before;
               }
               output_values.noalias() = outputs * output_input;
-              recorder.record_outputs(tk, clock_rate * tk, output_values.data(), output_values.data() + nc);
+              recorder.record_outputs(tk, start + clock_rate * tk, output_values.data(), output_values.data() + nc);
             } else {
               recorder.record(tk, yk.data());
             }

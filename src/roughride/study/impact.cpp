@@ -5,12 +5,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <functional>
-#include <mutex>
 #include <thread>
 
 #include "roughride/assess/energy.hpp"
@@ -20,7 +18,10 @@
 #include "roughride/error.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/solve/forces.hpp"
+#include "roughride/solve/modal.hpp"
 #include "roughride/solve/spectral.hpp"
+#include "block_pipeline.hpp"
+#include "roughride/parallel.hpp"
 
 namespace roughride {
 namespace {
@@ -67,17 +68,27 @@ struct SeatSums {
     }
     ++n;
   }
+  void merge(const SeatSums& later) {
+    for (std::size_t a = 0; a < kSeatAxes; ++a) {
+      raw2[a] += later.raw2[a];
+      w2[a] += later.w2[a];
+      w4[a] += later.w4[a];
+    }
+    n += later.n;
+  }
 };
 
-// Per-segment accumulators (streaming).
+// Per-segment accumulators (streaming), or a piece of a segment's: the
+// pieces of a segment cut by a parallel run merge in road order.
 struct SegmentAccumulators {
   std::vector<TireLoadAccumulator> loads;
   std::vector<RoadDamageAccumulator> damage;
   DissipationAccumulator energy;
   SeatSums seat;
+  std::size_t samples = 0;  // output samples in the segment
   double drive_energy = 0;  // J, cruise: the drive's work (sampled sum)
   DissipationSplit heat;    // J/s summed over samples: the split of `energy` by where it goes
-  SegmentAccumulators(const std::vector<double>& static_loads, double dt, double exponent) : energy(dt) {
+  SegmentAccumulators(const Eigen::VectorXd& static_loads, double dt, double exponent) : energy(dt) {
     RoadDamageOptions ro;
     ro.exponent = exponent;
     for (double s : static_loads) {
@@ -85,117 +96,70 @@ struct SegmentAccumulators {
       damage.emplace_back(s, ro);
     }
   }
+  void merge(const SegmentAccumulators& later) {
+    for (std::size_t i = 0; i < loads.size(); ++i) {
+      loads[i].merge(later.loads[i]);
+      damage[i].merge(later.damage[i]);
+    }
+    energy.merge(later.energy);
+    seat.merge(later.seat);
+    samples += later.samples;
+    drive_energy += later.drive_energy;
+    heat.dampers += later.heat.dampers;
+    heat.friction += later.heat.friction;
+    heat.tires += later.heat.tires;
+  }
 };
 
-// Records of `stride` doubles handed from a producer to a consumer in
-// blocks, in order: on a second thread (workers = 1), or inline (workers = 0,
-// the consumer runs when a block fills). Blocks are recycled, so the run
-// allocates a handful of them whatever its length. An exception in the
-// consumer is rethrown to the producer by next() or finish().
-class BlockPipeline {
- public:
-  using Consumer = std::function<void(const double* records, std::size_t count)>;
-  BlockPipeline(std::size_t stride, int workers, Consumer consumer)
-      : stride_(stride), consumer_(std::move(consumer)), threaded_(workers > 0) {
-    current_.reserve(kBlock * stride_);
-    if (threaded_) worker_ = std::thread([this] { work(); });
-  }
-  ~BlockPipeline() {
-    if (worker_.joinable()) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        closed_ = true;
-      }
-      ready_.notify_all();
-      worker_.join();
-    }
-  }
-  BlockPipeline(const BlockPipeline&) = delete;
-  BlockPipeline& operator=(const BlockPipeline&) = delete;
-
-  // Space for the next record.
-  double* next() {
-    if (current_.size() + stride_ > kBlock * stride_) hand_over();
-    current_.resize(current_.size() + stride_);
-    return current_.data() + current_.size() - stride_;
-  }
-  // Hands over what is left and waits until everything is consumed.
-  void finish() {
-    hand_over();
-    if (!threaded_) return;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      closed_ = true;
-      ready_.notify_all();
-      done_.wait(lock, [this] { return queue_.empty() && !busy_; });
-    }
-    worker_.join();
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  static constexpr std::size_t kBlock = 4096;  // records per block
-
-  void hand_over() {
-    if (current_.empty()) return;
-    if (!threaded_) {
-      consumer_(current_.data(), current_.size() / stride_);
-      current_.clear();
-      return;
-    }
-    std::vector<double> fresh;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      // At most two blocks in flight: the producer waits rather than queue the whole run.
-      done_.wait(lock, [this] { return queue_.size() < 2 || error_; });
-      if (error_) std::rethrow_exception(error_);
-      queue_.push_back(std::move(current_));
-      if (!spare_.empty()) {
-        fresh = std::move(spare_.back());
-        spare_.pop_back();
-      }
-    }
-    ready_.notify_one();
-    fresh.clear();
-    fresh.reserve(kBlock * stride_);
-    current_ = std::move(fresh);
-  }
-
-  void work() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    for (;;) {
-      ready_.wait(lock, [this] { return !queue_.empty() || closed_; });
-      if (queue_.empty()) return;
-      std::vector<double> block = std::move(queue_.front());
-      queue_.pop_front();
-      busy_ = true;
-      lock.unlock();
-      try {
-        if (!error_) consumer_(block.data(), block.size() / stride_);
-      } catch (...) {
-        lock.lock();
-        error_ = std::current_exception();
-        lock.unlock();
-      }
-      lock.lock();
-      busy_ = false;
-      spare_.push_back(std::move(block));
-      done_.notify_all();
-    }
-  }
-
-  std::size_t stride_;
-  Consumer consumer_;
-  bool threaded_;
-  std::vector<double> current_;
-  std::thread worker_;
-  std::mutex mutex_;
-  std::condition_variable ready_, done_;
-  std::deque<std::vector<double>> queue_;
-  std::vector<std::vector<double>> spare_;
-  bool closed_ = false, busy_ = false;
-  std::exception_ptr error_;
+// A piece of the run: the output samples [first, end) of the whole run
+// (global indices), simulated from sample `lead_from` on so that the start's
+// transient has died out by `first`. A run that is not cut is one piece.
+struct Piece {
+  std::size_t lead_from = 0, first = 0, end = 0;
+  double lead_in_s = 0;  // s, the lead-in's planned length
 };
+
+// What one piece accumulates: its segments' (from first_segment on, in road
+// order) and the whole-run fatigue counts of its samples.
+struct PieceAccumulators {
+  std::size_t first_segment = 0;
+  std::vector<SegmentAccumulators> segments;
+  std::vector<FatigueAccumulator> tire_fatigue, element_fatigue;
+};
+
+// How many decay times of the slowest motion a lead-in lasts (e^-27.6 =
+// 1e-12), and the least piece length in lead-ins (a lead-in costs at most
+// 10 % more simulation).
+constexpr double kLeadInDecays = 27.6;
+constexpr double kPieceLeadIns = 10;
+// The seat weightings' slowest decay: the 0.4 Hz second-order Butterworth
+// band limit of Wk, Wd and We (ISO 2631-1 Table A.2), ω/√2 (1/s).
+const double kWeightingDecayRate = 2 * M_PI * 0.4 / std::sqrt(2.0);
+
+// The pieces of a run (ImpactOptions::piece_length), as output sample
+// ranges of the whole run: fixed by the road, model, speed and rate.
+std::vector<Piece> plan_pieces(const Model& model, const SimulationOptions& opt, const ImpactOptions& options,
+                               double length, double total_time) {
+  // As simulate() counts a run's samples.
+  const std::size_t samples = std::size_t(std::floor(total_time * opt.rate + 1e-9)) + 1;
+  const std::vector<Piece> whole = {{0, 0, samples}};
+  if (!(options.piece_length > 0) || opt.longitudinal != LongitudinalMode::constant || opt.duration > 0 || opt.rig)
+    return whole;
+  const double decay = std::min(slowest_decay_rate(model, opt.speed), kWeightingDecayRate);  // 1/s
+  if (!(decay > 0)) return whole;
+  const double lead_time = kLeadInDecays / decay;  // s
+  const double piece_m = std::max(options.piece_length, kPieceLeadIns * lead_time * opt.speed);
+  const std::size_t count = std::size_t(std::floor(length / piece_m));
+  if (count < 2) return whole;
+  const std::size_t lead = std::size_t(std::ceil(lead_time * opt.rate));
+  std::vector<Piece> pieces(count);
+  for (std::size_t c = 1; c < count; ++c) {
+    const std::size_t first = std::size_t(std::ceil(double(c) * piece_m / opt.speed * opt.rate));
+    pieces[c] = {first > lead ? first - lead : 0, first, 0, lead_time};
+  }
+  for (std::size_t c = 0; c < count; ++c) pieces[c].end = c + 1 < count ? pieces[c + 1].first : samples;
+  return pieces;
+}
 
 // No verdict from NaN: every reported figure must be finite.
 void check_figures_finite(const ImpactFigures& f) {
@@ -271,120 +235,187 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   const bool stream = options.seat_weighting == ImpactOptions::SeatWeighting::streaming ||
                       (options.seat_weighting == ImpactOptions::SeatWeighting::automatic && opt.rate >= 1000.0 &&
                        total_time > 3600.0);
-  std::vector<WeightingFilter> filter;
-  for (std::size_t a = 0; a < kSeatAxes; ++a) filter.emplace_back(kSeatAxisWeighting[a], opt.rate);
-
-  // The static loads are known only after the run's static solve; the
-  // accumulators are created at the first sample.
-  std::vector<SegmentAccumulators> acc;
-  std::vector<SegmentAccumulators> whole_storage;
-  SegmentAccumulators* whole = nullptr;
-  std::array<std::vector<double>, kSeatAxes> record;  // seat record per axis (FFT weighting only)
-  std::vector<std::size_t> segment_begin;   // first sample of each segment
-  std::size_t samples = 0;
-  std::size_t current = 0;                  // segment of the latest sample
-  double next_progress = 0.1;
   if (!(options.sn_exponent > 0) || !std::isfinite(options.sn_exponent))
     throw InputError("", 0, "--sn-exponent", "the S-N exponent must be a positive number");
   FatigueOptions fatigue_options;
   fatigue_options.curve.m = options.sn_exponent;
-  std::vector<FatigueAccumulator> tire_fatigue(model.tires.size(), FatigueAccumulator(fatigue_options));
-  std::vector<FatigueAccumulator> element_fatigue(model.elements.size(), FatigueAccumulator(fatigue_options));
+  std::vector<std::size_t> axes;  // the seat axes the model has
+  for (std::size_t ax = 0; ax < kSeatAxes; ++ax)
+    if (column[ax] >= 0) axes.push_back(ax);
 
-  // The run as records of what the assessments read, one per output sample:
-  // x, the seat channels, the heat split, the drive power, the tyre loads and
-  // the element forces. The simulation produces them in blocks; the
-  // accumulations (rainflow, load statistics, seat sums) consume them in the
-  // same order on a second thread when there is one, so the figures are the
-  // same whatever the thread count.
+  const bool constant_speed = opt.longitudinal == LongitudinalMode::constant && !opt.rig;
+  const std::vector<Piece> pieces = plan_pieces(model, opt, options, length, total_time);
+  const std::size_t samples_total = pieces.back().end;
+  report.pieces = pieces.size();
+  report.lead_in_s = pieces.back().lead_in_s;
+  // The loads the run starts from (the first piece's start): every piece
+  // judges its tyres against them.
+  const Eigen::VectorXd static_loads = initial_static_state(model, &road, opt).tire_load;
+  // The seat record per axis (FFT weighting only). A run in pieces fills
+  // each piece's samples in place; one run (of a length known only at its
+  // end, when the speed varies) appends.
+  std::array<std::vector<double>, kSeatAxes> record;
+  if (!stream && pieces.size() > 1)
+    for (std::size_t ax : axes) record[ax].assign(samples_total, 0.0);
+
+  // Progress: the samples done over all pieces, told from the caller's thread.
+  std::atomic<std::size_t> samples_done{0};
+  const std::size_t samples_to_do = [&] {
+    std::size_t n = 0;
+    for (const Piece& p : pieces) n += p.end - p.lead_from;
+    return n;
+  }();
+  const std::thread::id caller = std::this_thread::get_id();
+  double next_progress = 0.1;
+  const auto tell_progress = [&](std::size_t done_here) {
+    const std::size_t done = samples_done.fetch_add(done_here) + done_here;
+    if (!options.progress || std::this_thread::get_id() != caller) return;
+    const double share = std::min(1.0, double(done) / double(samples_to_do));
+    if (share >= next_progress) {
+      options.progress(share);
+      next_progress = share + 0.01;
+    }
+  };
+
+  // One piece: its simulation from its lead-in, and the accumulations of
+  // the samples it owns. Each record holds what the assessments read: x,
+  // the seat channels, the heat split, the drive power, the tyre loads and
+  // the element forces. Within a piece they are consumed in order — on a
+  // second thread when the run is one piece and there are threads to spare,
+  // so the figures are the same whatever the thread count.
   const std::size_t nt = model.tires.size(), ne = model.elements.size();
   const std::size_t stride = 1 + kSeatAxes + 4 + nt + ne;
-  const auto consume = [&](const double* rec) {
-    const double x = rec[0];
-    const double* raw_in = rec + 1;
-    const double* heat = rec + 1 + kSeatAxes;  // dampers, friction, tires, drive power
-    const double* loads = heat + 4;
-    const double* forces = loads + nt;
-    const std::size_t k = std::min(nseg - 1, std::size_t(std::max(0.0, x - road.x0) / seg));
-    for (; current < k; ++current) segment_begin[current + 1] = samples;
-    ++samples;
-    std::array<double, kSeatAxes> raw{}, weighted{};
-    for (std::size_t a = 0; a < kSeatAxes; ++a) raw[a] = raw_in[a];
-    if (stream) {
-      for (std::size_t a = 0; a < kSeatAxes; ++a)
-        if (column[a] >= 0) weighted[a] = filter[a].process(raw[a]);
-      acc[k].seat.add(raw, weighted);
-      whole->seat.add(raw, weighted);
-    } else {
-      for (std::size_t a = 0; a < kSeatAxes; ++a)
-        if (column[a] >= 0) record[a].push_back(raw[a]);
+  const auto run_piece = [&](const Piece& piece, PieceAccumulators& out, int pipeline_workers) {
+    std::array<WeightingFilter, kSeatAxes> filter = {
+        WeightingFilter(kSeatAxisWeighting[0], opt.rate), WeightingFilter(kSeatAxisWeighting[1], opt.rate),
+        WeightingFilter(kSeatAxisWeighting[2], opt.rate), WeightingFilter(kSeatAxisWeighting[3], opt.rate),
+        WeightingFilter(kSeatAxisWeighting[4], opt.rate)};
+    out.tire_fatigue.assign(nt, FatigueAccumulator(fatigue_options));
+    out.element_fatigue.assign(ne, FatigueAccumulator(fatigue_options));
+    std::size_t sample = piece.lead_from;  // global index of the next record
+    SegmentAccumulators* current = nullptr;
+    std::size_t current_segment = 0;
+    const auto consume = [&](const double* rec) {
+      const std::size_t i = sample++;
+      const double* raw_in = rec + 1;
+      std::array<double, kSeatAxes> raw{}, weighted{};
+      for (std::size_t ax : axes) raw[ax] = raw_in[ax];
+      // The lead-in's samples only bring the weighting filters to the run's
+      // state; they belong to the piece before.
+      if (stream)
+        for (std::size_t ax : axes) weighted[ax] = filter[ax].process(raw[ax]);
+      if (i < piece.first) return;
+      // At constant speed the position of sample i is the run's x0 + v·t_i,
+      // the same bits in every piece; otherwise the run's own distance.
+      const double x = constant_speed ? road.x0 + opt.speed * std::min(double(i) / opt.rate, total_time) : rec[0];
+      const std::size_t k = std::min(nseg - 1, std::size_t(std::max(0.0, x - road.x0) / seg));
+      if (!current || k != current_segment) {
+        if (out.segments.empty()) out.first_segment = k;
+        while (out.first_segment + out.segments.size() <= k)
+          out.segments.emplace_back(static_loads, dt, options.damage_exponent);
+        current = &out.segments[k - out.first_segment];
+        current_segment = k;
+      }
+      SegmentAccumulators& acc = *current;
+      ++acc.samples;
+      if (stream)
+        acc.seat.add(raw, weighted);
+      else if (pieces.size() > 1)
+        for (std::size_t ax : axes) record[ax][i] = raw[ax];
+      else
+        for (std::size_t ax : axes) record[ax].push_back(raw[ax]);
+      const double* heat = rec + 1 + kSeatAxes;  // dampers, friction, tires, drive power
+      const double* loads = heat + 4;
+      const double* forces = loads + nt;
+      acc.heat.dampers += heat[0];
+      acc.heat.friction += heat[1];
+      acc.heat.tires += heat[2];
+      acc.energy.add_power(heat[0] + heat[1] + heat[2]);
+      acc.drive_energy += heat[3] * dt;
+      for (std::size_t e = 0; e < ne; ++e) out.element_fatigue[e].add(forces[e]);
+      for (std::size_t t = 0; t < nt; ++t) {
+        out.tire_fatigue[t].add(loads[t]);
+        acc.loads[t].add(loads[t]);
+        acc.damage[t].add(loads[t]);
+      }
+    };
+    detail::BlockPipeline pipeline(stride, pipeline_workers, [&](const double* rec, std::size_t n) {
+      for (std::size_t r = 0; r < n; ++r) consume(rec + r * stride);
+      tell_progress(n);
+    });
+    SimulationOptions po = opt;
+    if (pieces.size() > 1) {
+      // Start at the lead-in on the whole run's output grid, end on its
+      // last owned sample.
+      po.start_distance = opt.speed * (double(piece.lead_from) / opt.rate);
+      po.duration = double(piece.end - 1 - piece.lead_from) / opt.rate;
     }
-    for (DissipationSplit* h : {&acc[k].heat, &whole->heat}) {
-      h->dampers += heat[0];
-      h->friction += heat[1];
-      h->tires += heat[2];
-    }
-    const double p = heat[0] + heat[1] + heat[2];
-    for (std::size_t e = 0; e < ne; ++e) element_fatigue[e].add(forces[e]);
-    for (std::size_t i = 0; i < nt; ++i) {
-      tire_fatigue[i].add(loads[i]);
-      acc[k].loads[i].add(loads[i]);
-      acc[k].damage[i].add(loads[i]);
-      whole->loads[i].add(loads[i]);
-      whole->damage[i].add(loads[i]);
-    }
-    acc[k].energy.add_power(p);
-    whole->energy.add_power(p);
-    acc[k].drive_energy += heat[3] * dt;
-    whole->drive_energy += heat[3] * dt;
+    simulate_detailed(model, &road, po, [&](double, double x, std::span<const double> v, const Workspace& ws) {
+      double* rec = pipeline.next();
+      rec[0] = x;
+      for (std::size_t ax = 0; ax < kSeatAxes; ++ax) rec[1 + ax] = column[ax] >= 0 ? v[std::size_t(column[ax])] : 0.0;
+      const DissipationSplit split = dissipated_power_split(model, ws);
+      double* heat = rec + 1 + kSeatAxes;
+      heat[0] = split.dampers;
+      heat[1] = split.friction;
+      heat[2] = split.tires;
+      heat[3] = ws.drive_power;
+      double* loads = heat + 4;
+      double* forces = loads + nt;
+      for (std::size_t t = 0; t < nt; ++t) loads[t] = ws.tire_load[Eigen::Index(t)];
+      for (std::size_t e = 0; e < ne; ++e) forces[e] = ws.element_force[Eigen::Index(e)];
+    });
+    pipeline.finish();
+    if (pieces.size() > 1 && sample != piece.end)
+      throw NumericalError(fmt::format("piece of the run from sample {} gave {} samples, not {}", piece.first,
+                                       sample - piece.lead_from, piece.end - piece.lead_from));
   };
-  const bool second_thread = options.jobs > 1 || (options.jobs == 0 && std::thread::hardware_concurrency() > 1);
-  BlockPipeline pipeline(stride, second_thread ? 1 : 0, [&](const double* rec, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) consume(rec + i * stride);
-  });
-  simulate_detailed(model, &road, opt, [&](double t, double x, std::span<const double> v, const Workspace& ws) {
-    if (acc.empty()) {
-      std::vector<double> static_loads(ws.tire_load.data(), ws.tire_load.data() + ws.tire_load.size());
-      for (std::size_t k = 0; k < nseg; ++k) acc.emplace_back(static_loads, dt, options.damage_exponent);
-      whole_storage.emplace_back(static_loads, dt, options.damage_exponent);
-      whole = &whole_storage.front();
-      segment_begin.assign(nseg + 1, 0);
+
+  std::vector<PieceAccumulators> piece_acc(pieces.size());
+  if (pieces.size() == 1) {
+    const bool second_thread = options.jobs > 1 || (options.jobs == 0 && std::thread::hardware_concurrency() > 1);
+    run_piece(pieces.front(), piece_acc.front(), second_thread ? 1 : 0);
+  } else {
+    const auto errors = detail::parallel_for(pieces.size(), detail::worker_count(pieces.size(), options.jobs),
+                                             [&](std::size_t p) { run_piece(pieces[p], piece_acc[p], 0); });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  // The pieces joined in road order: each segment's parts, the whole run's
+  // segments, the fatigue counts.
+  std::vector<SegmentAccumulators> acc;
+  for (PieceAccumulators& p : piece_acc)
+    for (std::size_t j = 0; j < p.segments.size(); ++j) {
+      const std::size_t k = p.first_segment + j;
+      while (acc.size() <= k) acc.emplace_back(static_loads, dt, options.damage_exponent);
+      acc[k].merge(p.segments[j]);
     }
-    double* rec = pipeline.next();
-    rec[0] = x;
-    for (std::size_t a = 0; a < kSeatAxes; ++a) rec[1 + a] = column[a] >= 0 ? v[std::size_t(column[a])] : 0.0;
-    const DissipationSplit split = dissipated_power_split(model, ws);
-    double* heat = rec + 1 + kSeatAxes;
-    heat[0] = split.dampers;
-    heat[1] = split.friction;
-    heat[2] = split.tires;
-    heat[3] = ws.drive_power;
-    double* loads = heat + 4;
-    double* forces = loads + nt;
-    for (std::size_t i = 0; i < nt; ++i) loads[i] = ws.tire_load[Eigen::Index(i)];
-    for (std::size_t e = 0; e < ne; ++e) forces[e] = ws.element_force[Eigen::Index(e)];
-    if (options.progress && t >= next_progress * total_time) {
-      options.progress(t / total_time);
-      next_progress += 0.01;
-    }
-  });
-  pipeline.finish();
-  for (; current < nseg; ++current) segment_begin[current + 1] = samples;
+  while (acc.size() < nseg) acc.emplace_back(static_loads, dt, options.damage_exponent);
+  std::vector<FatigueAccumulator> tire_fatigue = std::move(piece_acc.front().tire_fatigue);
+  std::vector<FatigueAccumulator> element_fatigue = std::move(piece_acc.front().element_fatigue);
+  for (std::size_t p = 1; p < piece_acc.size(); ++p) {
+    for (std::size_t t = 0; t < nt; ++t) tire_fatigue[t].merge(piece_acc[p].tire_fatigue[t]);
+    for (std::size_t e = 0; e < ne; ++e) element_fatigue[e].merge(piece_acc[p].element_fatigue[e]);
+  }
+  piece_acc.clear();
 
   if (!stream) {
-    // Weight the whole record once, then add each sample to its segment.
+    // Weight the whole record once, then add each sample to its segment
+    // (the segments' samples are consecutive: the vehicle only goes forward).
     std::array<std::vector<double>, kSeatAxes> weighted;
-    for (std::size_t a = 0; a < kSeatAxes; ++a)
-      if (column[a] >= 0) weighted[a] = apply_weighting(record[a], opt.rate, kSeatAxisWeighting[a]);
+    for (std::size_t ax : axes) weighted[ax] = apply_weighting(record[ax], opt.rate, kSeatAxisWeighting[ax]);
     std::array<double, kSeatAxes> raw{}, w{};
+    std::size_t i = 0;
     for (std::size_t k = 0; k < nseg; ++k)
-      for (std::size_t i = segment_begin[k]; i < segment_begin[k + 1]; ++i) {
-        for (std::size_t a = 0; a < kSeatAxes; ++a)
-          if (column[a] >= 0) raw[a] = record[a][i], w[a] = weighted[a][i];
+      for (std::size_t end = i + acc[k].samples; i < end; ++i) {
+        for (std::size_t ax : axes) raw[ax] = record[ax][i], w[ax] = weighted[ax][i];
         acc[k].seat.add(raw, w);
-        whole->seat.add(raw, w);
       }
   }
+  SegmentAccumulators whole_run(static_loads, dt, options.damage_exponent);
+  for (const SegmentAccumulators& a : acc) whole_run.merge(a);
+  SegmentAccumulators* whole = &whole_run;
 
   // Fuel (cruise), per 100 km of the stretch.
   const bool cruising = opt.longitudinal == LongitudinalMode::cruise;

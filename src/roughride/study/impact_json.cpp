@@ -64,7 +64,8 @@ nlohmann::json impact_report_json(const ImpactReport& r, double segment_m, doubl
   return {{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", segment_m},
           {"exposure_s", exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
           {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
-          {"fatigue", fatigue_json(r, sn_exponent)}};
+          {"fatigue", fatigue_json(r, sn_exponent)},
+          {"pieces", {{"count", r.pieces}, {"lead_in_s", r.lead_in_s}}}};
 }
 
 }  // namespace roughride
