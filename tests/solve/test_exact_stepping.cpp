@@ -69,6 +69,22 @@ TEST(ExactStepping, TruckOnARandomRoadEqualsDopri5) {
   EXPECT_LT(worst_relative_difference(exact, reference), 1e-5);
 }
 
+// At walking pace the knots are 18 ms apart (5 cm at 10 km/h): the outputs
+// between them, quintic Hermite on the exact ends' state, rate and
+// acceleration, still equal dopri5: 3e-6 of the r.m.s. (the cubic on state
+// and rate was 3e-4 off).
+TEST(ExactStepping, SlowRunsBetweenDistantKnotsEqualDopri5) {
+  const Model m = load_model("truck-trailer-9dof");
+  GenerateOptions g;
+  g.length = 60;
+  g.seed = 9;
+  g.dx = 0.05;
+  const RoadProfile road = generate_profile(parse_psd_spec("iso8608:C"), g);
+  const RunOutput exact = run(m, &road, SolverKind::exact, 10 / 3.6);
+  const RunOutput reference = run(m, &road, SolverKind::dopri5, 10 / 3.6, 1e-11);
+  EXPECT_LT(worst_relative_difference(exact, reference), 1e-5);
+}
+
 // Channels from the linear rows (a sink of values only) against the full
 // force evaluation at every sample (a detailed sink), on the same exact
 // steps: equal to rounding, every channel kind of the truck (accelerations,

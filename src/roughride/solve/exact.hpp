@@ -47,6 +47,12 @@ class ExactStepper {
   // dx/dt at x with road r and rate r'.
   void derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,
                   Eigen::VectorXd& dxdt) const;
+  // d²x/dt² where the state's rate is dxdt and the road's rate r' is
+  // constant: A·dxdt + B_road·r'.
+  void second_derivative(const Eigen::VectorXd& dxdt, const Eigen::VectorXd& rate, Eigen::VectorXd& out) const {
+    out.noalias() = lin_.a * dxdt;
+    out.noalias() += lin_.b_road * rate;
+  }
   // Whether every tyre presses on the road at x (load > 0 and below the
   // road surface): the condition of the linear regime.
   bool in_contact(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate) const;

@@ -342,7 +342,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       Eigen::VectorXd offset = Eigen::VectorXd::Zero(N);  // the flat-road static state of the linearisation
       offset.head(n) = model.static_state.z;
       offset.tail(model.internal_states) = model.static_state.internal;
-      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), xk(N), r, rate, r_before, rate_before, yk = y0;
+      Eigen::VectorXd x = y0.head(N) - offset, xb(N), fa(N), fb(N), ga(N), gb(N), xk(N), r, rate, r_before, rate_before, yk = y0;
       const auto full_state = [&](const Eigen::VectorXd& xs, double t) {
         yk.head(N) = xs + offset;
         yk[distance_index] = start + clock_rate * t;
@@ -369,26 +369,20 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
         if (contact_since < 0) contact_since = tk;
         return tk - contact_since >= settle - 1e-12;
       };
-      // Steps end on every knot (at most one road interval, or one output
-      // interval on a flat road, past the last), so the input is linear
-      // within each; outputs inside a step are the cubic Hermite
-      // interpolant of its two exact ends, whose error is ~ (ω·h)⁴/384 of
-      // the response at ω. So a knot interval longer than the output
-      // interval is cut into equal steps no longer than it — at low speed,
-      // or on a coarse profile — each aimed at the knot itself: the error
-      // at a frequency f the output resolves is then at most
-      // (2π·f/rate)⁴/384, 4e-8 for 10 Hz at 1 kHz.
+      // Steps end on every knot (on a flat road, or past the profile's end,
+      // on every output), so the input is linear within each; outputs
+      // inside a step are the quintic Hermite interpolant of its two exact
+      // ends (state, rate and acceleration of the linear system), whose
+      // error is about (ω·h)⁶/46080 of the response at ω: for the truck at
+      // 10 km/h over knots 5 cm (18 ms) apart, 3e-6 of the r.m.s. (the
+      // cubic on state and rate, (ω·h)⁴/384, was 3e-4 there).
       // With a road the cap is a step and a half: the next knot, at most one
       // interval ahead of a tyre just short of a knot (within the knot rule's
       // 1e-6 of an interval), is always reached, so t never trails the knots.
       const double h_cap = road ? 1.5 * road_step : output_interval;
-      const double h_output = output_interval;
       const auto step_end = [&](double t_from) {
         const double knot = next_road_knot(model, contact, opt.speed, t_from, start + clock_rate * t_from);
-        double end = std::min({knot, t_from + h_cap, duration});
-        const double span = end - t_from;
-        if (span > h_output * (1 + 1e-9)) end = t_from + span / std::ceil(span / h_output - 1e-9);
-        return end;
+        return std::min({knot, t_from + h_cap, duration});
       };
       // Channels from linear rows where the sink needs no workspace and the
       // run starts in contact (the t = 0 sample, recorded in full, gives the
@@ -431,11 +425,18 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
           r_before = r;
           road_at(tb);
           const double tb_low = tb * (1 - 1e-14) - 1e-15;
+          if (k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15) {
+            // Accelerations at both ends (the input's rate is constant in the step).
+            exact.second_derivative(fa, rate_before, ga);
+            exact.second_derivative(fb, rate_before, gb);
+          }
           for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
             const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
-            const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-            const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-            xk = h00 * x + (h10 * h) * fa + h01 * xb + (h11 * h) * fb;
+            const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+            const double h0 = 1 - 10 * u3 + 15 * u4 - 6 * u5, h1 = u - 6 * u3 + 8 * u4 - 3 * u5;
+            const double h2 = 0.5 * (u2 - 3 * u3 + 3 * u4 - u5), h5 = 10 * u3 - 15 * u4 + 6 * u5;
+            const double h4 = -4 * u3 + 7 * u4 - 3 * u5, h3 = 0.5 * (u3 - 2 * u4 + u5);
+            xk = h0 * x + (h1 * h) * fa + (h2 * h * h) * ga + h5 * xb + (h4 * h) * fb + (h3 * h * h) * gb;
             full_state(xk, tk);
             check_state(yk, n, tk, bound);
             if (linear_outputs) {
