@@ -27,7 +27,8 @@ ExactStepper::ExactStepper(const Model& model, double speed) : model_(model), li
   const Eigen::Index N = lin_.a.rows(), m = Eigen::Index(model.tires.size());
   input_ = Eigen::VectorXd::Zero(N + 2 * m + 1);
   input_[N + 2 * m] = 1.0;
-  after_ = Eigen::VectorXd::Zero(2 * N + 2 * m);
+  after_ = Eigen::VectorXd::Zero(3 * N + 2 * m);
+  acceleration_rate_ = lin_.a * lin_.b_rate + lin_.b_road;
 }
 
 const ExactStepper::Transition& ExactStepper::transition(double h) {
@@ -64,8 +65,12 @@ const ExactStepper::Transition& ExactStepper::transition(double h) {
     deflection_rate.middleCols(N + m, m) -= Eigen::MatrixXd::Identity(m, m);
     Eigen::MatrixXd load = -(lin_.tire_stiffness.asDiagonal() * deflection) - lin_.tire_damping.asDiagonal() * deflection_rate;
     load.col(N + 2 * m) += model_.static_state.tire_load;
-    Transition t(2 * N + 2 * m, N + 2 * m + 1);
-    t << to_state, lin_.a * to_state + at_end, deflection, load;
+    // d²x/dt² at b = A·(dx/dt at b) + B_road·r' (r' constant in the step).
+    const Eigen::MatrixXd rate_at_end = lin_.a * to_state + at_end;
+    Eigen::MatrixXd acceleration_at_end = lin_.a * rate_at_end;
+    acceleration_at_end.middleCols(N + m, m) += lin_.b_road;
+    Transition t(3 * N + 2 * m, N + 2 * m + 1);
+    t << to_state, rate_at_end, acceleration_at_end, deflection, load;
     it = cache_.emplace(key, std::move(t)).first;
   }
   last_key_ = key;
@@ -86,7 +91,7 @@ bool ExactStepper::in_contact_after() const {
   const Eigen::Index N = size(), m = Eigen::Index(model_.tires.size());
   const StaticState& st = model_.static_state;
   for (Eigen::Index i = 0; i < m; ++i) {
-    const double deflection = after_[2 * N + i], load = after_[2 * N + m + i];
+    const double deflection = after_[3 * N + i], load = after_[3 * N + m + i];
     if (!(load > 0) || !(st.tire_deflection[i] + deflection < 0)) return false;
   }
   return true;

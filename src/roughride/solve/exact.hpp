@@ -39,10 +39,13 @@ class ExactStepper {
   // every tyre still presses on the road there.
   auto state_after() const { return after_.head(size()); }
   auto derivative_after() const { return after_.segment(size(), size()); }
+  auto acceleration_after() const { return after_.segment(2 * size(), size()); }  // d²x/dt² (rate r')
   bool in_contact_after() const;
-  // dx/dt changes by B_rate·Δr' where the road's slope changes at a knot.
-  void add_rate_change(const Eigen::VectorXd& rate_change, Eigen::VectorXd& dxdt) const {
+  // Where the road's slope changes at a knot, dx/dt changes by B_rate·Δr'
+  // and d²x/dt² by (A·B_rate + B_road)·Δr'.
+  void add_rate_change(const Eigen::VectorXd& rate_change, Eigen::VectorXd& dxdt, Eigen::VectorXd& d2xdt2) const {
     dxdt.noalias() += lin_.b_rate * rate_change;
+    d2xdt2.noalias() += acceleration_rate_ * rate_change;
   }
   // dx/dt at x with road r and rate r'.
   void derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& r, const Eigen::VectorXd& rate,
@@ -65,8 +68,8 @@ class ExactStepper {
   Eigen::MatrixXd output_map(const std::vector<int>& channels) const;
 
  private:
-  // Rows: x_b (N), dx/dt at b (N), dynamic tyre deflection (m), tyre
-  // load (m); columns: x_a (N), r (m), r' (m), 1.
+  // Rows: x_b (N), dx/dt at b (N), d²x/dt² at b (N), dynamic tyre
+  // deflection (m), tyre load (m); columns: x_a (N), r (m), r' (m), 1.
   using Transition = Eigen::MatrixXd;
   const Transition& transition(double h);
 
@@ -76,6 +79,7 @@ class ExactStepper {
   long long last_key_ = -1;
   const Transition* last_ = nullptr;
   Eigen::VectorXd input_, after_;  // [x_a; r; r'; 1] and the stacked result
+  Eigen::MatrixXd acceleration_rate_;  // A·B_rate + B_road
 };
 
 }  // namespace roughride::detail

@@ -408,6 +408,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       while (k < samples) {
         road_at(t);
         exact.derivative(x, r, rate, fa);
+        exact.second_derivative(fa, rate, ga);
         bool lifted = false;
         while (k < samples) {
           const double tb = step_end(t);
@@ -419,17 +420,13 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
           }
           xb = exact.state_after();
           fb = exact.derivative_after();
+          gb = exact.acceleration_after();
           // The road from the step's end on (at a knot, the slope after it:
           // what a sample there reads).
           rate_before = rate;
           r_before = r;
           road_at(tb);
           const double tb_low = tb * (1 - 1e-14) - 1e-15;
-          if (k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15) {
-            // Accelerations at both ends (the input's rate is constant in the step).
-            exact.second_derivative(fa, rate_before, ga);
-            exact.second_derivative(fb, rate_before, gb);
-          }
           for (; k < samples && output_time(k) <= tb * (1 + 1e-14) + 1e-15; ++k) {
             const double tk = output_time(k), u = std::clamp((tk - t) / h, 0.0, 1.0);
             const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
@@ -459,7 +456,8 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
           t = tb;
           // The derivative at the step's end, with the next interval's slope.
           fa.swap(fb);
-          exact.add_rate_change(rate - rate_before, fa);
+          ga.swap(gb);
+          exact.add_rate_change(rate - rate_before, fa, ga);
           ++summary.steps;
         }
         if (!lifted) break;
