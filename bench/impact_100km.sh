@@ -11,3 +11,8 @@ trap 'rm -rf "$dir"' EXIT
 /usr/bin/time -f "impact ${length} m: %e s wall, peak RSS %M kB" "$build/roughride" impact truck-trailer-9dof \
   --road iso8608:C --length "$length" --dx 0.05 --seed 1 --speed 80 --segment 1000 --quiet --json > "$dir/impact.json"
 awk -v l="$length" 'BEGIN { printf "simulated time: %.0f s\n", l / (80 / 3.6) }'
+# The same run uncut (one simulation, the accumulations on a second thread):
+# what the parallel pieces (--piece, docs/impacts.md) gain.
+/usr/bin/time -f "impact ${length} m uncut (--piece 0): %e s wall, peak RSS %M kB" "$build/roughride" impact \
+  truck-trailer-9dof --road iso8608:C --length "$length" --dx 0.05 --seed 1 --speed 80 --segment 1000 --piece 0 \
+  --quiet --json > "$dir/impact_uncut.json"
