@@ -380,10 +380,6 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
       // interval ahead of a tyre just short of a knot (within the knot rule's
       // 1e-6 of an interval), is always reached, so t never trails the knots.
       const double h_cap = road ? 1.5 * road_step : output_interval;
-      const auto step_end = [&](double t_from) {
-        const double knot = next_road_knot(model, contact, opt.speed, t_from, start + clock_rate * t_from);
-        return std::min({knot, t_from + h_cap, duration});
-      };
       // Channels from linear rows where the sink needs no workspace and the
       // run starts in contact (the t = 0 sample, recorded in full, gives the
       // constant column: every channel's static offset).
@@ -411,7 +407,8 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
         exact.second_derivative(fa, rate, ga);
         bool lifted = false;
         while (k < samples) {
-          const double tb = step_end(t);
+          const double tb =
+              std::min({next_road_knot(model, contact, opt.speed, t, start + clock_rate * t), t + h_cap, duration});
           const double h = tb - t;
           exact.step(h, x, r, rate);
           if (!exact.in_contact_after()) {

@@ -413,9 +413,8 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
         acc[k].seat.add(raw, w);
       }
   }
-  SegmentAccumulators whole_run(static_loads, dt, options.damage_exponent);
-  for (const SegmentAccumulators& a : acc) whole_run.merge(a);
-  SegmentAccumulators* whole = &whole_run;
+  SegmentAccumulators whole(static_loads, dt, options.damage_exponent);
+  for (const SegmentAccumulators& a : acc) whole.merge(a);
 
   // Fuel (cruise), per 100 km of the stretch.
   const bool cruising = opt.longitudinal == LongitudinalMode::cruise;
@@ -508,7 +507,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   }
   report.total.start_m = road.x0;
   report.total.end_m = road.x0 + length;
-  fill(report.total, *whole);
+  fill(report.total, whole);
   if (cruising) {
     report.total.fuel_smooth_l_per_100km = fuel_per_100km(smooth_total, length);
     report.total.fuel_roughness_l_per_100km = report.total.fuel_l_per_100km - report.total.fuel_smooth_l_per_100km;
@@ -516,10 +515,10 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   for (std::size_t tr = 0; tr < road.tracks.size(); ++tr) report.total.iri.push_back(iri(road, int(tr)));
   if (road.tracks.size() == 2) report.total.hri = hri(road);
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
-    const TireLoadResult l = whole->loads[i].result();
+    const TireLoadResult l = whole.loads[i].result();
     report.tire_dlc.push_back(l.dlc);
     report.tire_lift_off_share.push_back(l.liftoff_share);
-    report.tire_damage_factor.push_back(whole->damage[i].result().damage_factor);
+    report.tire_damage_factor.push_back(whole.damage[i].result().damage_factor);
   }
   // Equivalent ranges at one cycle per second of the run.
   const double n_eq = std::max(1.0, report.total.duration_s);
