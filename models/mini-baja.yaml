@@ -72,6 +72,10 @@ bodies:
   wheel_rr: {mass: m_wheel, position: [x_rear, y_right, r_wheel], dofs: [z]}
 points:
   cg:        {body: body, position: [0, 0, h_cg]}   # whole-vehicle CG, on the sprung body
+  # The engine (a single cylinder, 3 600 rpm governed: a 60 Hz shake; apply
+  # it with simulate --force engine:z=AMPLITUDE@60), ahead of the rear axle
+  # behind the driver, on the sprung body (representative place).
+  engine:    {body: body, position: [x_rear + 0.3, 0, 0.45]}
   mount_fl:  {body: body, position: [x_front, y_left, h_sprung]}
   mount_fr:  {body: body, position: [x_front, y_right, h_sprung]}
   mount_rl:  {body: body, position: [x_rear, y_left, h_sprung]}

@@ -12,6 +12,7 @@
 #include "roughride/study/unevenness.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/io/units.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/solve/rig.hpp"
@@ -21,8 +22,8 @@ namespace roughride::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive, rig;
-  std::vector<std::string> sets;
+  std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive, rig, units = "si";
+  std::vector<std::string> sets, forces;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
   double rig_rate = 1000;
@@ -45,7 +46,8 @@ std::vector<int> select_channels(const Model& m, const std::string& list) {
 
 // One simulation at `speed`: the JSON object and the text block (with a
 // km/h column when `several`).
-std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Model& model, const RoadProfile& road,
+// `road` null: a standing vehicle under --force inputs, on a flat road.
+std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Model& model, const RoadProfile* road,
                                                 double speed, bool several) {
   SimulationOptions opt;
   opt.solver = parse_solver(a.solver);
@@ -73,6 +75,14 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   // travel (beyond a file's end the road continues flat); --distance too.
   opt.distance = opt.rig ? 0.0 : a.distance > 0 ? a.distance : a.road.length;
   opt.channels = select_channels(model, a.channels);
+  for (const std::string& spec : a.forces) opt.forces.push_back(parse_force_input(spec));
+  // --units: each reported channel's factor from SI (accelerations in g).
+  const OutputUnits units = parse_output_units(a.units, "--output-units");
+  std::vector<int> reported = opt.channels;
+  if (reported.empty())
+    for (std::size_t i = 0; i < model.channels.size(); ++i) reported.push_back(int(i));
+  std::vector<double> scale;
+  for (int i : reported) scale.push_back(output_scale(model.channels[std::size_t(i)], units));
 
   std::optional<AtomicOutputFile> file;
   fmt::memory_buffer buffer;
@@ -88,7 +98,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     file->stream() << fmt::format("{}\n", fmt::join(header, ","));
     sink = [&](double t, double x, std::span<const double> values) {
       fmt::format_to(std::back_inserter(buffer), "{:.6f},{:.6f}", t, x);
-      for (double v : values) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", v);
+      for (std::size_t k = 0; k < values.size(); ++k) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", values[k] * scale[k]);
       buffer.push_back('\n');
       if (buffer.size() > (1 << 20)) {
         file->stream().write(buffer.data(), std::streamsize(buffer.size()));
@@ -97,7 +107,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     };
   }
   const auto started = std::chrono::steady_clock::now();
-  const SimulationSummary s = simulate(model, &road, opt, sink);
+  const SimulationSummary s = simulate(model, road, opt, sink);
   const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (file) {
     file->stream().write(buffer.data(), std::streamsize(buffer.size()));
@@ -110,23 +120,38 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                                opt.rig ? std::string(" on the rig") : fmt::format(" at {:g} km/h", speed * 3.6));
 
   nlohmann::json json = simulation_summary_json(model, opt, s, compute_s);
-  if (opt.rig) json["rig"] = road.source;
+  if (units != OutputUnits::si) {
+    json["units"] = a.units;
+    for (std::size_t k = 0; k < s.channels.size(); ++k) {
+      const Channel& ch = model.channels[std::size_t(s.channels[k])];
+      nlohmann::json& c = json["channels"][ch.name];
+      for (const char* field : {"mean", "rms", "std", "min", "max"}) c[field] = c[field].get<double>() * scale[k];
+      c["unit"] = output_unit(ch, units);
+    }
+  }
+  if (opt.rig) json["rig"] = road->source;
+  if (!a.forces.empty()) json["forces"] = a.forces;
   const LongitudinalSummary& l = s.longitudinal;
   std::optional<UnevennessCost> uneven;
   if (a.unevenness) {
-    uneven = unevenness_cost(model, road, opt, l);
+    if (!road) throw InputError("", 0, "--unevenness", "the unevenness cost needs a road");
+    uneven = unevenness_cost(model, *road, opt, l);
     json["longitudinal"]["unevenness"] = {{"e_kg_smooth", uneven->smooth.e_kg}, {"e_kg", uneven->e_kg},
                                           {"share", uneven->share}, {"drive_energy_j", uneven->drive_energy}};
   }
   std::string text;
   if (!several) {
     if (opt.rig)
-      text += fmt::format("{} on the rig {}: {:.2f} s, {} samples, solver {} ({} steps)\n", model.name, road.source,
+      text += fmt::format("{} on the rig {}: {:.2f} s, {} samples, solver {} ({} steps)\n", model.name, road->source,
                           s.duration, s.samples, s.solver, s.steps);
+    else if (!road)
+      text += fmt::format("{} standing: {:.2f} s, {} samples, solver {} ({} steps)\n", model.name, s.duration,
+                          s.samples, s.solver, s.steps);
     else
       text += fmt::format("{} at {:.1f} km/h over {} ({:.1f} m): {:.2f} s, {} samples, solver {} ({} steps)\n",
-                          model.name, opt.speed * 3.6, road.source, l.distance, s.duration, s.samples,
+                          model.name, opt.speed * 3.6, road->source, l.distance, s.duration, s.samples,
                           s.solver, s.steps);
+    for (const std::string& spec : a.forces) text += fmt::format("force input {}\n", spec);
     if (opt.longitudinal != LongitudinalMode::constant) {
       text += fmt::format("{}: {:.2f} -> {:.2f} km/h over {:.1f} m{}; E_kg {:.3f} J/kg =", longitudinal_name(l.mode),
                           l.v_initial * 3.6, l.v_final * 3.6, l.distance, l.stopped ? " (stopped)" : "", l.e_kg);
@@ -158,9 +183,10 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   for (std::size_t k = 0; k < s.channels.size(); ++k) {
     const Statistics& st = s.channel_stats[k];
     const Channel& ch = model.channels[std::size_t(s.channels[k])];
+    const double f = scale[k];
     if (several) text += fmt::format("{:>7.1f} ", opt.speed * 3.6);
-    text += fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean, st.rms,
-                        st.std, st.min, st.max, ch.unit);
+    text += fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean * f,
+                        st.rms * f, st.std * f, st.min * f, st.max * f, output_unit(ch, units));
   }
   return {json, text};
 }
@@ -185,6 +211,13 @@ void register_simulate_verb(CLI::App& app) {
       "ramp:height=M,time=S[,duration=S] (the quasi-static load case); tyres not listed stay at 0. Point tyres");
   rig->excludes(speed);
   cmd->add_option("--rig-rate", a->rig_rate, "Sampling rate of a generated --rig input, Hz")->capture_default_str();
+  cmd->add_option("--force", a->forces,
+                  "A force or moment applied over time, beside the road or the rig (repeatable; docs/engine.md, force "
+                  "inputs): AT:AXIS=AMPLITUDE@HZ[,PHASE_DEG] (a harmonic, N or N·m: engine:z=450@60) or AT:AXIS=FILE "
+                  "(a CSV history: t in s and force in N or moment in N·m, linear between rows, held beyond the ends). "
+                  "AT: a model point or a body (its centre of gravity); AXIS: x, y, z (a force along the vehicle "
+                  "frame's axis) or rx, ry, rz (a moment about it, right-handed). Constant speed; without --road and "
+                  "--rig the vehicle stands (give --duration). Solved by dopri5 under --solver auto");
   cmd->add_option("--rate", a->rate, "Output sample rate, Hz")->capture_default_str();
   cmd->add_option("--solver", a->solver, "auto (exact where it applies, dopri5 otherwise; the JSON summary's `solver` says which ran), dopri5 "
                   "(adaptive Dormand-Prince 5(4)), rk4 (fixed step), implicit (CVODE BDF) or exact (linear models with "
@@ -214,6 +247,11 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->add_option("--output-units", a->units,
+                  "Units of the reported channels: si (m/s², the default) or g (translational accelerations in g = "
+                  "9.80665 m/s², in the table, the JSON statistics, with each channel's \"unit\", and -o's CSV; "
+                  "displacements, forces and rad/s² unchanged)")
+      ->capture_default_str();
   cmd->add_flag("--unevenness", a->unevenness,
                 "Forward runs: also run on the profile smoothed over 30 m (grades kept) and report the E_kg and drive "
                 "work the unevenness costs (JSON longitudinal.unevenness)");
@@ -223,17 +261,26 @@ void register_simulate_verb(CLI::App& app) {
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const bool on_rig = !a->rig.empty();
+    // Standing under force inputs: no road, no rig, no speed.
+    const bool standing = !on_rig && a->road.road.empty() && !a->forces.empty();
     if (on_rig && !a->road.road.empty()) throw InputError("", 0, "--rig", "--rig replaces the road: give one of them");
-    if (!on_rig && a->road.road.empty()) throw InputError("", 0, "--road", "give --road and --speed (or --rig)");
-    if (!on_rig && a->speed.empty()) throw InputError("", 0, "--speed", "--road needs --speed");
-    const RoadProfile road = on_rig ? load_rig_inputs(a->rig, model, a->rig_rate) : load_road_for(model, a->road);
-    const std::vector<double> speeds = on_rig ? std::vector<double>{0.0} : parse_speed_list(a->speed);
+    if (standing && !a->speed.empty())
+      throw InputError("", 0, "--speed", "--speed needs --road (without a road the vehicle stands under --force)");
+    if (standing && !(a->duration > 0))
+      throw InputError("", 0, "--duration", "a standing vehicle under --force needs --duration");
+    if (!on_rig && !standing && a->road.road.empty())
+      throw InputError("", 0, "--road", "give --road and --speed (or --rig, or --force and --duration)");
+    if (!on_rig && !standing && a->speed.empty()) throw InputError("", 0, "--speed", "--road needs --speed");
+    std::optional<RoadProfile> road;
+    if (on_rig) road = load_rig_inputs(a->rig, model, a->rig_rate);
+    else if (!standing) road = load_road_for(model, a->road);
+    const std::vector<double> speeds = on_rig || standing ? std::vector<double>{0.0} : parse_speed_list(a->speed);
     if (speeds.size() > 1 && !a->output.empty())
       throw InputError("", 0, "-o", "-o writes one run's time series: give one --speed (or run once per speed)");
     std::vector<nlohmann::json> results;
     std::vector<std::string> rows;
     for (double speed : speeds) {
-      const auto [json, text] = run_once(*a, model, road, speed, speeds.size() > 1);
+      const auto [json, text] = run_once(*a, model, road ? &*road : nullptr, speed, speeds.size() > 1);
       results.push_back(json);
       rows.push_back(text);
     }

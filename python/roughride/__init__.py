@@ -150,7 +150,7 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
              add: Sequence[str] = (), rate: float = 1000.0, solver: str = "auto", rtol: float = 1e-3,
              atol: float = 1e-6, step: float = 0.0, duration: float = 0.0, distance: float = 0.0,
              channels: Union[None, str, Sequence[str]] = None, longitudinal: str = "constant",
-             wind: float = 0.0, bsfc: float = 200.0):
+             wind: float = 0.0, bsfc: float = 200.0, forces: Sequence[str] = ()):
     """Time-domain response of `model` driven over `road` (``roughride simulate``).
 
     road: a generator spec ("iso8608:C", "hac:...", "flat"), a profile file
@@ -159,7 +159,8 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
     string such as "90kmh" / "25m/s"; a list gives one run per speed (a list
     of results). length: the length of a generated road and, for any road, the
     distance to travel (0: the whole profile), as the CLI's --length. The
-    other keywords are the CLI's options of the same names (wind in km/h).
+    other keywords are the CLI's options of the same names (wind in km/h;
+    forces: --force's inputs, e.g. ["engine:z=200@60"]).
     Returns a :class:`SimulationResult` (a list of them for several speeds).
     """
     road, _ = _road_kwargs(road, {})
@@ -167,7 +168,7 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
                           coherence=coherence, track_width=track_width, units=units, strict=strict,
                           same_track=same_track, add=list(add), rate=rate, solver=solver, rtol=rtol,
                           atol=atol, step=step, duration=duration, distance=distance, channels=channels,
-                          longitudinal=longitudinal, wind=wind, bsfc=bsfc)
+                          longitudinal=longitudinal, wind=wind, bsfc=bsfc, forces=list(forces))
     results = [SimulationResult(r) for r in runs]
     for r in results:
         for tyre, s in r.summary["tires"].items():
@@ -181,16 +182,19 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
 
 def rig(model: Model, inputs: str, *, rig_rate: float = 1000.0, rate: float = 1000.0, solver: str = "auto",
         rtol: float = 1e-3, atol: float = 1e-6, duration: float = 0.0,
-        channels: Union[None, str, Sequence[str]] = None):
+        channels: Union[None, str, Sequence[str]] = None, forces: Sequence[str] = ()):
     """The vehicle on a rig (``roughride simulate --rig``): each tyre on an
     actuator whose vertical displacement follows `inputs`, a CSV file (t in s,
     then one column per tyre named after it, m) or a generated input
     ("sine:f=2,amplitude=0.005,duration=10", "sweep:…", "step:…", "ramp:…";
     docs/engine.md, rig runs) sampled at `rig_rate` Hz. No road, no speed.
-    Returns a :class:`SimulationResult` (its position `x` is 0).
+    forces: force inputs as --force takes them (a seven-post rig's
+    force-controlled body actuators). Returns a :class:`SimulationResult`
+    (its position `x` is 0).
     """
     result = SimulationResult(_core.rig(model, inputs, rig_rate=rig_rate, rate=rate, solver=solver, rtol=rtol,
-                                        atol=atol, duration=duration, channels=channels))
+                                        atol=atol, duration=duration, channels=channels,
+                                        forces=list(forces)))
     for tyre, s in result.summary["tires"].items():
         if s["lift_off_events"] > 0:
             warnings.warn(f"tyre '{tyre}' lost contact {s['lift_off_events']} time(s), "

@@ -25,6 +25,7 @@ struct SimArgs {
   double rate = 1000, rtol = 1e-3, atol = 1e-6, step = 0, duration = 0, distance = 0, wind_kmh = 0, bsfc = 200;
   std::string solver = "auto", longitudinal = "constant";
   bool rig = false;  // `road` holds actuator histories (SimulationOptions::rig)
+  std::vector<std::string> forces;  // force inputs in the CLI's form (simulate --force)
 };
 
 // One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
@@ -45,6 +46,7 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   opt.duration = a.duration;
   opt.distance = a.rig ? 0.0 : a.distance > 0 ? a.distance : road_length;
   opt.channels = channels;
+  for (const std::string& spec : a.forces) opt.forces.push_back(parse_force_input(spec, "forces"));
 
   std::vector<int> ids = channels;
   if (ids.empty())
@@ -121,7 +123,7 @@ void register_simulate(py::module_& m) {
          int tracks, const std::string& coherence, double track_width, const std::string& units, bool strict,
          bool same_track, const std::vector<std::string>& add, double rate, const std::string& solver, double rtol,
          double atol, double step, double duration, double distance, py::object channels,
-         const std::string& longitudinal, double wind, double bsfc) {
+         const std::string& longitudinal, double wind, double bsfc, const std::vector<std::string>& forces) {
         const std::vector<int> ids = channel_indices(model, channels, "channels");
         const std::vector<double> speeds = parse_speed_list_arg(speed);
         std::optional<RoadProfile> storage;
@@ -139,6 +141,7 @@ void register_simulate(py::module_& m) {
         a.longitudinal = longitudinal;
         a.wind_kmh = wind;
         a.bsfc = bsfc;
+        a.forces = forces;
         py::list runs;
         for (double v : speeds) runs.append(run_once(model, profile, a, ids, v, length));
         return runs;
@@ -149,13 +152,13 @@ void register_simulate(py::module_& m) {
       py::arg("add") = std::vector<std::string>{}, py::arg("rate") = 1000.0, py::arg("solver") = "auto",
       py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("step") = 0.0, py::arg("duration") = 0.0,
       py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
-      py::arg("wind") = 0.0, py::arg("bsfc") = 200.0,
+      py::arg("wind") = 0.0, py::arg("bsfc") = 200.0, py::arg("forces") = std::vector<std::string>{},
       "Low-level `roughride simulate`: a list of run dicts, one per speed (roughride.simulate wraps it).");
 
   m.def(
       "rig",
       [](const Model& model, const std::string& inputs, double rig_rate, double rate, const std::string& solver,
-         double rtol, double atol, double duration, py::object channels) {
+         double rtol, double atol, double duration, py::object channels, const std::vector<std::string>& forces) {
         const std::vector<int> ids = channel_indices(model, channels, "channels");
         const RoadProfile histories = load_rig_inputs(inputs, model, rig_rate);
         SimArgs a;
@@ -165,13 +168,14 @@ void register_simulate(py::module_& m) {
         a.rtol = rtol;
         a.atol = atol;
         a.duration = duration;
+        a.forces = forces;
         py::dict run = run_once(model, histories, a, ids, 0.0, 0.0);
         run["rig"] = histories.source;
         return run;
       },
       py::arg("model"), py::arg("inputs"), py::arg("rig_rate") = 1000.0, py::arg("rate") = 1000.0,
       py::arg("solver") = "auto", py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("duration") = 0.0,
-      py::arg("channels") = py::none(),
+      py::arg("channels") = py::none(), py::arg("forces") = std::vector<std::string>{},
       "Low-level `roughride simulate --rig`: one run dict (roughride.rig wraps it).");
 
   m.def(

@@ -138,3 +138,20 @@ def test_rig_is_the_cli_rig_and_the_quarter_cars_frequency_response(cli, tmp_pat
     bad.write_text("t,wheel\n0,0\n0.01,0\n")
     with pytest.raises(roughride.InputError, match="no column for tyre 'tire'"):
         roughride.rig(m, str(bad))
+
+
+def test_force_inputs_shake_the_body_on_the_rig_as_the_closed_form_says():
+    """forces= on a rig whose posts stand still: a 60 Hz force on the body of
+    the quarter car reaches the steady state (K − ω²M + iωC)⁻¹·F; a bad spec
+    is an error naming the keyword."""
+    m = roughride.load_model("quarter-car")
+    r = roughride.rig(m, "step:height=0,duration=6", rig_rate=1000, rate=2400, rtol=1e-9, atol=1e-12,
+                      forces=["body:z=450@60"], channels="body.az")
+    assert r.summary["solver"] == "dopri5"
+    ms, mu, ks, cs, kt, f0, w = 250.0, 35.0, 16000.0, 1000.0, 160000.0, 450.0, 2 * np.pi * 60.0
+    a11, a12 = -ms * w**2 + 1j * w * cs + ks, -(1j * w * cs + ks)
+    a22 = -mu * w**2 + 1j * w * cs + ks + kt
+    expected = w**2 * abs(a22 * f0 / (a11 * a22 - a12**2))
+    assert np.max(np.abs(r["body.az"][-2400:])) == pytest.approx(expected, rel=1e-3)
+    with pytest.raises(Exception, match="unknown axis"):
+        roughride.rig(m, "step:height=0,duration=1", forces=["body:q=1@60"])

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -286,4 +287,41 @@ TEST(SimulateCli, CoastdownJsonHasTheLongitudinalBlockOfTheInterface) {
   EXPECT_EQ(run_cli("simulate quarter-car --road flat --length 50 --speed 30 --longitudinal coastdown --solver implicit")
                 .status,
             0);
+}
+
+TEST(SimulateCli, OutputUnitsGDividesTranslationalAccelerationsByStandardGravity) {
+  // --output-units g: accelerations ÷ 9.80665 in the JSON statistics and the CSV,
+  // with the unit named; a deflection stays in m; a bad unit exits 2.
+  const std::string base = "simulate quarter-car --road iso8608:C --length 100 --speed 36 --rate 200";
+  const auto si = run_cli(base + " --json", false), g = run_cli(base + " --output-units g --json", false);
+  ASSERT_EQ(si.status, 0) << si.out;
+  ASSERT_EQ(g.status, 0) << g.out;
+  const auto a = nlohmann::json::parse(si.out), b = nlohmann::json::parse(g.out);
+  EXPECT_EQ(b["units"], "g");
+  for (const char* field : {"rms", "min", "max"}) {
+    EXPECT_NEAR(b["channels"]["body.az"][field].get<double>() * 9.80665, a["channels"]["body.az"][field].get<double>(),
+                1e-12 * std::abs(a["channels"]["body.az"][field].get<double>()));
+    EXPECT_EQ(b["channels"]["susp.travel"][field], a["channels"]["susp.travel"][field]);
+  }
+  EXPECT_EQ(b["channels"]["body.az"]["unit"], "g");
+  EXPECT_EQ(b["channels"]["susp.travel"]["unit"], "m");
+  const auto out_si = temp_dir() / "si.csv", out_g = temp_dir() / "g.csv";
+  ASSERT_EQ(run_cli(base + " --channels body.az,susp.travel -o '" + out_si.string() + "'").status, 0);
+  ASSERT_EQ(run_cli(base + " --channels body.az,susp.travel --output-units g -o '" + out_g.string() + "'").status, 0);
+  std::ifstream fs(out_si), fg(out_g);
+  std::string ls, lg;
+  std::getline(fs, ls), std::getline(fg, lg);
+  int rows = 0;
+  while (std::getline(fs, ls) && std::getline(fg, lg)) {
+    std::stringstream s(ls), t(lg);
+    std::string c[4], d[4];
+    for (int i = 0; i < 4; ++i) std::getline(s, c[i], ','), std::getline(t, d[i], ',');
+    EXPECT_NEAR(std::stod(d[2]) * 9.80665, std::stod(c[2]), 3e-8 * (1e-6 + std::abs(std::stod(c[2])))) << rows;
+    EXPECT_EQ(d[3], c[3]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2001);  // 10 s at 200 Hz, t = 0 included
+  const auto bad = run_cli(base + " --output-units furlong");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--output-units"), std::string::npos) << bad.out;
 }

@@ -187,3 +187,24 @@ channels:
   EXPECT_NEAR((*copy.tire_line[2])[20], 0.01 * 20 * (1 + m.tires[2].position.y()), 1e-7);
   std::filesystem::remove(p);
 }
+
+TEST(SurfaceTyres, ARunOnAContactMadeBeforehandRisesAsOneThatMakesItsOwn) {
+  // Runs over one road can share a contact (impact's pieces do): the
+  // surface line is then interpolated once. The tyre at y = 0.45 rises by
+  // its 0.75 share of the ramp from the shared line too; a rig's contact is
+  // refused by a road run.
+  const RoadProfile road = ramp_on_the_left();
+  const Model m = test::model_from_yaml(wheel_at(0.45, "surface"));
+  const RoadContact contact = make_road_contact(m, &road);
+  SimulationOptions opt;
+  opt.speed = 10;
+  opt.channels = {m.find_channel("z")};
+  double last = 0;
+  simulate_detailed(m, contact, opt, [&](double, double, std::span<const double> v, const Workspace&) { last = v[0]; });
+  EXPECT_NEAR(last, 0.1 * 0.75, 2e-4);
+  EXPECT_DOUBLE_EQ(last, final_displacement(m, road));
+  EXPECT_EQ(initial_static_state(m, contact, opt).z, initial_static_state(m, &road, opt).z);
+  RoadContact rig = contact;
+  rig.rig = true;
+  EXPECT_THROW(simulate_detailed(m, rig, opt, {}), InputError);
+}

@@ -11,6 +11,7 @@
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/study/impact.hpp"
+#include "test_util.hpp"
 
 using namespace roughride;
 
@@ -112,4 +113,39 @@ TEST(ImpactPieces, ThreadCountDoesNotChangeThePiecesFigures) {
   const ImpactReport a = assess_impact(model, road, sim, one), b = assess_impact(model, road, sim, three);
   EXPECT_EQ(a.pieces, 2u);
   expect_same_report(a, b, 0.0);
+}
+
+TEST(ImpactPieces, EnvelopingTyresInPiecesEqualOneRun) {
+  // An enveloping tyre reads the tandem-cam effective road, made once for
+  // the run and shared by its pieces (one RoadContact): the pieces agree
+  // with one uncut run through dopri5.
+  const Model model = test::model_from_yaml(R"(
+name: enveloping-quarter-car
+parameters: {ms: 400, mu: 50}
+bodies:
+  sprung: {mass: ms, position: [0, 0, 0.6], dofs: [z]}
+  unsprung: {mass: mu, position: [0, 0, 0.3], dofs: [z]}
+points:
+  top: {body: sprung, position: [0, 0, 0.6]}
+  hub: {body: unsprung, position: [0, 0, 0.3]}
+elements:
+  suspension: {type: spring_damper, from: top, to: hub, axis: z, stiffness: 20000, damping: 1500}
+tires:
+  tire: {point: hub, kind: enveloping, stiffness: 200000, damping: 100,
+         cams: {half_length: 0.25, height: 0.3, exponent: 1.8, spacing: 0.12}}
+channels:
+  az: {quantity: acceleration, body: sprung, dof: z}
+)");
+  const RoadProfile road = road_of("iso8608:C", 8000, 11);  // lead-in 17.5 s (1.58 /s): 2 pieces
+  SimulationOptions sim;
+  sim.speed = 20;
+  sim.rtol = 1e-10;
+  sim.atol = 1e-12;
+  ImpactOptions cut, whole;
+  cut.segment_length = whole.segment_length = 1000;
+  cut.piece_length = 1000;
+  whole.piece_length = 0;
+  const ImpactReport a = assess_impact(model, road, sim, whole), b = assess_impact(model, road, sim, cut);
+  EXPECT_GE(b.pieces, 2u);
+  expect_same_report(a, b, 1e-6);
 }

@@ -168,6 +168,9 @@ struct Model {
   };
   std::vector<SketchPoint> sketch_points;
   RowMatrix sketch_rows;  // (3·points) × full coordinates
+  // Per body (body_names order), 3 rows: its small rotation vector (rad,
+  // about x, y, z of the vehicle frame) = rows · z, independent coordinates.
+  RowMatrix body_rotation_rows;
 
   int dof() const { return int(mass.rows()); }
   int state_size() const { return 2 * dof() + internal_states + 1; }  // z, z', internal, travelled distance

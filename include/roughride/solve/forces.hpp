@@ -40,6 +40,11 @@ struct Workspace {
   Eigen::VectorXd state;                                            // y at the latest output sample (the
                                                                     // recorder sets it; not per step)
   Eigen::VectorXd generalized_force;                                // N
+  // The run's applied forces and moments (solve/excitation.hpp) as a
+  // generalised force (N, N·m), set by the solver at each evaluation's time
+  // and added by compute_derivative while `external_active`.
+  Eigen::VectorXd external_force;
+  bool external_active = false;
   // The force kernel's stacked buffers (Model::motion_rows, force_response).
   Eigen::Matrix<double, Eigen::Dynamic, 2> motion;                  // [deflection, rate] per element, then tyre
   Eigen::VectorXd stacked_force, response;                          // [F; N] and [Q; z̈]

@@ -16,6 +16,7 @@
 
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
+#include "roughride/solve/excitation.hpp"
 #include "roughride/signal/statistics.hpp"
 
 namespace roughride {
@@ -105,6 +106,10 @@ struct SimulationOptions {
                           // so no road feature is stepped over), the larger of one road sample interval and
                           // the output interval for the implicit solver
   std::vector<int> channels;      // indices into Model::channels; empty = all
+  // Forces and moments applied over time (solve/excitation.hpp), beside the
+  // road or the rig: at constant speed (or standing: speed 0 on a flat road
+  // for a given duration); solved by dopri5 (or rk4, implicit), not exactly.
+  std::vector<ForceInput> forces;
   Eigen::VectorXd initial_offset;  // independent coordinates added to static equilibrium at t = 0 (free-decay tests)
 };
 
@@ -173,6 +178,7 @@ struct SimulationSummary {
 using SampleSink = std::function<void(double t, double x, std::span<const double> values)>;
 
 struct Workspace;
+struct RoadContact;  // solve/forces.hpp
 
 // A sink that also sees the run's workspace at each output sample: every
 // element's deflection, rate and force, every tyre's load and road input
@@ -183,12 +189,21 @@ using DetailedSampleSink =
 // The static equilibrium a run starts from (its summary's initial_static):
 // on the road under the tyres at options.start_distance, without running.
 StaticState initial_static_state(const Model& model, const RoadProfile* road, const SimulationOptions& options);
+StaticState initial_static_state(const Model& model, const RoadContact& contact, const SimulationOptions& options);
 
 // road == nullptr: a flat road (then `duration` is required).
 // Throws NumericalError on a diverging integration or a non-finite state.
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& options,
                            const SampleSink& sink = {});
 SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road, const SimulationOptions& options,
+                                    const DetailedSampleSink& sink);
+// The same run on a contact made beforehand (make_road_contact or
+// make_rig_contact, of this model; its road must outlive the call): runs
+// over the same road share one, so the pass over the whole road that a
+// `surface` tyre's line or an enveloping tyre's effective road takes is
+// made once, not once per run (impact's pieces). contact.rig must match
+// options.rig.
+SimulationSummary simulate_detailed(const Model& model, const RoadContact& contact, const SimulationOptions& options,
                                     const DetailedSampleSink& sink);
 
 }  // namespace roughride

@@ -336,6 +336,11 @@ class Compiler {
     for (std::size_t i = 0; i < pts.size(); ++i)
       m_.sketch_rows.middleRows(Eigen::Index(3 * i), 3) = point_jacobian(pts[i].body, pts[i].position);
     m_.sketch_points = std::move(pts);
+    // Each body's rotation vector over the independent coordinates: what a
+    // moment applied to the body works through (solve/excitation.hpp).
+    m_.body_rotation_rows.resize(Eigen::Index(3 * d_.bodies.size()), m_.dof());
+    for (std::size_t b = 0; b < d_.bodies.size(); ++b)
+      m_.body_rotation_rows.middleRows(Eigen::Index(3 * b), 3) = rotation_jacobian(int(b)) * m_.coordinate_map;
   }
 
   void build_tires() {

@@ -77,6 +77,7 @@ CsvTable parse_csv_table(const std::string& text, const std::string& source) {
       have_header = true;
       t.columns.assign(fields.size(), {});
       if (!numeric) {
+        t.header_line = lineno;
         for (auto& f : fields) {
           if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
           t.names.push_back(f);

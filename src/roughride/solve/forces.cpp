@@ -41,6 +41,7 @@ Workspace::Workspace(const Model& model) {
   contact_slope.setZero(nt);
   state.setZero(model.state_size());
   generalized_force.setZero(n);
+  external_force.setZero(n);
   motion.setZero(ne + nt, 2);
   stacked_force.setZero(ne + nt);
   response.setZero(2 * n);
@@ -308,12 +309,14 @@ void compute_derivative(const Model& model, const RoadContact& contact, double s
   ws.response = model.force_offset;
   ws.response.noalias() += model.force_response * ws.stacked_force;
   ws.generalized_force = ws.response.head(n);
+  if (ws.external_active) ws.generalized_force += ws.external_force;
   if (model.tires_horizontal) {
     ws.generalized_force.noalias() += model.tire_longitudinal_rows.transpose() * ws.tire_longitudinal_force;
     ws.generalized_force.noalias() += model.tire_lateral_rows.transpose() * ws.tire_lateral_force;
     ws.acceleration.noalias() = model.mass_inverse * ws.generalized_force;
   } else {
     ws.acceleration = ws.response.tail(n);
+    if (ws.external_active) ws.acceleration.noalias() += model.mass_inverse * ws.external_force;
   }
 
   std::copy(y + n, y + 2 * n, dydt);

@@ -24,7 +24,7 @@ namespace roughride::detail {
 class Recorder {
  public:
   // derivative: the run's dy/dt (it fills the workspace the channels read).
-  using Derivative = std::function<void(const double* y, Workspace& ws, double* dydt)>;
+  using Derivative = std::function<void(double t, const double* y, Workspace& ws, double* dydt)>;
   Recorder(const Model& model, const RoadProfile* road, Derivative derivative, int state_size,
            const StaticState& st, const DetailedSampleSink& sink, SimulationSummary& summary)
       : model_(model), road_(road), derivative_(std::move(derivative)), st_(st), sink_(sink), summary_(summary),
@@ -41,7 +41,7 @@ class Recorder {
   }
 
   void record(double t, const double* y) {
-    derivative_(y, ws_, dydt_.data());
+    derivative_(t, y, ws_, dydt_.data());
     std::copy(y, y + model_.state_size(), ws_.state.data());
     const int n = model_.dof();
     Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n);

@@ -78,11 +78,20 @@ struct CvodeData {
   // half of the interval read the slope after its start, those in the second
   // half the slope before its end (the stop itself).
   double side_split = -std::numeric_limits<double>::infinity();
+  const Excitation* excitation = nullptr;  // the applied forces, or none
 };
+
+// The applied forces at t into the workspace (nothing without any).
+void excite(const Excitation& excitation, double t, Workspace& ws) {
+  if (excitation.empty()) return;
+  ws.external_active = true;
+  excitation.generalized_force(t, ws.external_force);
+}
 
 int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<CvodeData*>(user);
   d->ws->knot_side = t > d->side_split ? -1 : +1;
+  if (d->excitation) excite(*d->excitation, t, *d->ws);
   compute_derivative(*d->model, *d->contact, d->speed, N_VGetArrayPointer(y), *d->ws, N_VGetArrayPointer(ydot));
   return 0;
 }
@@ -162,14 +171,27 @@ namespace {
 // The run. `sink_reads_workspace`: whether the sink reads the workspace (a
 // detailed sink) or only the channel values, which lets exact stepping
 // report its channels from linear rows instead of a full force evaluation.
+// `prebuilt`: the run's contact, made by the caller; nullptr: made here.
 SimulationSummary run_simulation(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
-                                 const DetailedSampleSink& sink, bool sink_reads_workspace);
+                                 const DetailedSampleSink& sink, bool sink_reads_workspace,
+                                 const RoadContact* prebuilt = nullptr);
+
+void check_contact_matches(const RoadContact& contact, const SimulationOptions& options) {
+  if (contact.rig != options.rig)
+    throw InputError("", 0, "--rig",
+                     contact.rig ? "a rig's contact given to a run on a road" : "a road's contact given to a rig run");
+}
 
 }  // namespace
 
 StaticState initial_static_state(const Model& model, const RoadProfile* road, const SimulationOptions& options) {
   if (options.rig && !road) throw InputError("", 0, "--rig", "a rig run needs the actuators' displacement histories");
-  const RoadContact contact = options.rig ? make_rig_contact(model, *road) : make_road_contact(model, road);
+  return initial_static_state(model, options.rig ? make_rig_contact(model, *road) : make_road_contact(model, road),
+                              options);
+}
+
+StaticState initial_static_state(const Model& model, const RoadContact& contact, const SimulationOptions& options) {
+  check_contact_matches(contact, options);
   Workspace ws(model);
   sample_road(model, contact, options.speed, options.start_distance, ws);
   return solve_static(model, ws.road_elevation);
@@ -188,27 +210,45 @@ SimulationSummary simulate_detailed(const Model& model, const RoadProfile* road,
   return run_simulation(model, road, opt, sink, true);
 }
 
+SimulationSummary simulate_detailed(const Model& model, const RoadContact& contact, const SimulationOptions& opt,
+                                    const DetailedSampleSink& sink) {
+  check_contact_matches(contact, opt);
+  return run_simulation(model, contact.road, opt, sink, true, &contact);
+}
+
 namespace {
 
 SimulationSummary run_simulation(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
-                                 const DetailedSampleSink& sink, bool sink_reads_workspace) {
+                                 const DetailedSampleSink& sink, bool sink_reads_workspace,
+                                 const RoadContact* prebuilt) {
   if (opt.solver == SolverKind::automatic) {
     // Exact stepping where it applies, dopri5 otherwise (the same answer
     // within dopri5's tolerance, at a fraction of the cost).
     SimulationOptions resolved = opt;
-    resolved.solver = opt.longitudinal == LongitudinalMode::constant && !opt.fixed_step &&
+    resolved.solver = opt.longitudinal == LongitudinalMode::constant && !opt.fixed_step && opt.forces.empty() &&
                               detail::exact_stepping_applies(model, nullptr)
                           ? SolverKind::exact
                           : SolverKind::dopri5;
-    return run_simulation(model, road, resolved, sink, sink_reads_workspace);
+    return run_simulation(model, road, resolved, sink, sink_reads_workspace, prebuilt);
   }
   if (opt.rig) {
     if (!road) throw InputError("", 0, "--rig", "a rig run needs the actuators' displacement histories");
     if (opt.speed != 0) throw InputError("", 0, "--speed", "a vehicle on a rig stands still: no speed");
     if (opt.longitudinal != LongitudinalMode::constant)
       throw InputError("", 0, "--longitudinal", "a vehicle on a rig stands still: no longitudinal motion");
-  } else if (!(opt.speed > 0)) {
-    throw InputError("", 0, "--speed", "speed must be positive");
+  } else if (!(opt.speed > 0) && !(opt.speed == 0 && !opt.forces.empty())) {
+    throw InputError("", 0, "--speed",
+                     opt.forces.empty() ? "speed must be positive"
+                                        : "speed must be positive, or 0 for a standing vehicle under the force inputs");
+  }
+  if (!opt.forces.empty()) {
+    if (opt.longitudinal != LongitudinalMode::constant)
+      throw InputError("", 0, "--force", "force inputs act at constant speed (or on a standing vehicle), not in a " +
+                                             std::string(longitudinal_name(opt.longitudinal)));
+    if (opt.solver == SolverKind::exact)
+      throw InputError("", 0, "--solver", "exact stepping follows the road's input only, not force inputs: use dopri5");
+    if (opt.speed == 0 && !opt.rig && !(opt.duration > 0))
+      throw InputError("", 0, "--duration", "a standing vehicle (speed 0) under force inputs needs a duration");
   }
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
   const double start = opt.start_distance;  // m along the profile at t = 0
@@ -225,13 +265,16 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   if (summary.channels.empty())
     for (std::size_t i = 0; i < model.channels.size(); ++i) summary.channels.push_back(int(i));
 
-  const RoadContact contact = opt.rig ? make_rig_contact(model, *road) : make_road_contact(model, road);
+  RoadContact own_contact;
+  if (!prebuilt) own_contact = opt.rig ? make_rig_contact(model, *road) : make_road_contact(model, road);
+  const RoadContact& contact = prebuilt ? *prebuilt : own_contact;
   // The rate of the distance state: the speed, or on a rig its clock's 1.
   const double clock_rate = opt.rig ? 1.0 : opt.speed;
   const double bound = divergence_bound(contact);
   Workspace ws(model);
   sample_road(model, contact, opt.speed, start, ws);
   summary.initial_static = solve_static(model, ws.road_elevation);
+  const Excitation excitation(model, opt.forces);
   const StaticState& st = summary.initial_static;
 
   const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
@@ -252,7 +295,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   // it needs no other limit; CVODE (which would restart at every stop) takes
   // the output interval as its largest step and resolves the input by its
   // error control.
-  const double road_step = road ? road->dx / clock_rate : duration / 10.0;
+  const double road_step = road && clock_rate > 0 ? road->dx / clock_rate : duration / 10.0;
   const double output_interval = 1.0 / opt.rate;
   const double max_step = opt.max_step > 0 ? opt.max_step : duration / 10.0;
   const double implicit_max_step =
@@ -270,9 +313,16 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   summary.longitudinal.distance = opt.speed * duration;
 
   Recorder recorder(
-      model, road, [&](const double* y, Workspace& w, double* dydt) { compute_derivative(model, contact, opt.speed, y, w, dydt); },
+      model, road,
+      [&](double t, const double* y, Workspace& w, double* dydt) {
+        excite(excitation, t, w);
+        compute_derivative(model, contact, opt.speed, y, w, dydt);
+      },
       model.state_size(), st, sink, summary);
-  auto rhs = [&](double, const double* y, double* dydt) { compute_derivative(model, contact, opt.speed, y, ws, dydt); };
+  auto rhs = [&](double t, const double* y, double* dydt) {
+    excite(excitation, t, ws);
+    compute_derivative(model, contact, opt.speed, y, ws, dydt);
+  };
   Eigen::VectorXd out(model.state_size());
   recorder.standing = opt.rig;
   recorder.record(0.0, y0.data());
@@ -499,6 +549,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
     }
     case SolverKind::implicit: {
       CvodeData data{&model, &contact, opt.speed, &ws, {}};
+      data.excitation = &excitation;
       CvodeRun run;
       if (SUNContext_Create(nullptr, &run.ctx) != 0) throw NumericalError("cannot create a SUNDIALS context");
       const sunindextype size = model.state_size();

@@ -171,7 +171,7 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
   Workspace ws(model);
   auto rhs = [&](double, const double* y, double* dydt) { forward.derivative(y, ws, dydt); };
   Recorder recorder(
-      model, road, [&](const double* y, Workspace& w, double* dydt) { forward.derivative(y, w, dydt); }, size,
+      model, road, [&](double, const double* y, Workspace& w, double* dydt) { forward.derivative(y, w, dydt); }, size,
       summary.initial_static, sink, summary);
   recorder.record(0.0, y0.data());
 

@@ -143,7 +143,8 @@ std::vector<Piece> plan_pieces(const Model& model, const SimulationOptions& opt,
   // As simulate() counts a run's samples.
   const std::size_t samples = std::size_t(std::floor(total_time * opt.rate + 1e-9)) + 1;
   const std::vector<Piece> whole = {{0, 0, samples}};
-  if (!(options.piece_length > 0) || opt.longitudinal != LongitudinalMode::constant || opt.duration > 0 || opt.rig)
+  if (!(options.piece_length > 0) || opt.longitudinal != LongitudinalMode::constant || opt.duration > 0 || opt.rig ||
+      !opt.forces.empty())
     return whole;
   const double decay = std::min(slowest_decay_rate(model, opt.speed), kWeightingDecayRate);  // 1/s
   if (!(decay > 0)) return whole;
@@ -250,7 +251,10 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   report.lead_in_s = pieces.back().lead_in_s;
   // The loads the run starts from (the first piece's start): every piece
   // judges its tyres against them.
-  const Eigen::VectorXd static_loads = initial_static_state(model, &road, opt).tire_load;
+  // One contact for every piece: a `surface` tyre's line and an enveloping
+  // tyre's effective road are passes over the whole road, made once.
+  const RoadContact contact = opt.rig ? make_rig_contact(model, road) : make_road_contact(model, &road);
+  const Eigen::VectorXd static_loads = initial_static_state(model, contact, opt).tire_load;
   // The seat record per axis (FFT weighting only). A run in pieces fills
   // each piece's samples in place; one run (of a length known only at its
   // end, when the speed varies) appends.
@@ -350,7 +354,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       po.start_distance = opt.speed * (double(piece.lead_from) / opt.rate);
       po.duration = double(piece.end - 1 - piece.lead_from) / opt.rate;
     }
-    simulate_detailed(model, &road, po, [&](double, double x, std::span<const double> v, const Workspace& ws) {
+    simulate_detailed(model, contact, po, [&](double, double x, std::span<const double> v, const Workspace& ws) {
       double* rec = pipeline.next();
       rec[0] = x;
       for (std::size_t ax = 0; ax < kSeatAxes; ++ax) rec[1 + ax] = column[ax] >= 0 ? v[std::size_t(column[ax])] : 0.0;

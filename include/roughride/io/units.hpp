@@ -1,0 +1,38 @@
+// The units channels are written in (issue 13 §1: results in g as well as
+// m/s²). Inside, everything stays SI; only outputs and reports convert.
+#pragma once
+
+#include <string>
+
+#include "roughride/error.hpp"
+#include "roughride/model/model.hpp"
+
+namespace roughride {
+
+// Standard gravity, g₀ = 9.806 65 m/s² (3rd CGPM 1901; ISO 80000-3): what an
+// accelerometer's "1 g" means, not the model's local gravity.
+inline constexpr double kStandardGravity = 9.80665;
+
+enum class OutputUnits { si, g };
+
+// "si" or "g"; InputError(option) otherwise.
+inline OutputUnits parse_output_units(const std::string& name, const std::string& option = "--units") {
+  if (name == "si") return OutputUnits::si;
+  if (name == "g") return OutputUnits::g;
+  throw InputError("", 0, option, "'" + name + "': units are si (m/s², the default) or g (accelerations in g)");
+}
+
+// What a channel's SI value is multiplied by in `units`, and the unit it is
+// then in: translational accelerations in g (÷ g₀); every other channel
+// (displacements, forces, rotational accelerations in rad/s²) unchanged.
+inline bool converts_to_g(const Channel& channel) {
+  return channel.quantity == ChannelQuantity::acceleration && !channel.rotational && channel.unit == "m/s^2";
+}
+inline double output_scale(const Channel& channel, OutputUnits units) {
+  return units == OutputUnits::g && converts_to_g(channel) ? 1.0 / kStandardGravity : 1.0;
+}
+inline std::string output_unit(const Channel& channel, OutputUnits units) {
+  return units == OutputUnits::g && converts_to_g(channel) ? "g" : channel.unit;
+}
+
+}  // namespace roughride
