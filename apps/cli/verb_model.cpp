@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "roughride/error.hpp"
 #include "roughride/model/builtin.hpp"
+#include "roughride/model/kinematics.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/modal.hpp"
 
@@ -18,7 +19,47 @@ struct ModelArgs {
   std::vector<std::string> sets;
   bool json = false;
   bool matrices = false;
+  std::string sprung;  // model check: the body held for the suspension kinematics
 };
+
+// model check's suspension table: per tyre, wheel rate, camber gain, track
+// change, roll centre and each moving element's motion ratio.
+nlohmann::json kinematics_json(const SuspensionKinematics& k) {
+  nlohmann::json corners = nlohmann::json::object();
+  for (const CornerKinematics& c : k.corners) {
+    nlohmann::json ratios = nlohmann::json::object();
+    for (const auto& [element, mr] : c.motion_ratios) ratios[element] = mr;
+    nlohmann::json j = {{"moves", c.moves}, {"wheel_rate_n_per_m", c.wheel_rate}, {"motion_ratios", ratios}};
+    if (c.independent) {
+      j["camber_gain_deg_per_m"] = c.camber_gain;
+      j["track_change_m_per_m"] = c.track_change;
+      j["roll_centre_height_m"] = c.roll_centre_height;
+    }
+    corners[c.tire] = j;
+  }
+  return {{"sprung_body", k.sprung_body}, {"corners", corners}};
+}
+
+std::string kinematics_text(const SuspensionKinematics& k) {
+  std::string s = fmt::format("suspension kinematics (wheel travel with '{}' and the other wheels held):\n",
+                              k.sprung_body);
+  s += fmt::format("  {:<16} {:>12} {:>12} {:>10} {:>9}  {}\n", "tyre", "rate N/m", "camber °/m", "track m/m",
+                   "RC m", "motion ratios");
+  for (const CornerKinematics& c : k.corners) {
+    if (!c.moves) {
+      s += fmt::format("  {:<16} (cannot move with the body held)\n", c.tire);
+      continue;
+    }
+    std::string ratios;
+    for (const auto& [element, mr] : c.motion_ratios) ratios += fmt::format("{}{} {:.4f}", ratios.empty() ? "" : ", ", element, mr);
+    if (c.independent)
+      s += fmt::format("  {:<16} {:>12.1f} {:>12.3f} {:>10.4f} {:>9.4f}  {}\n", c.tire, c.wheel_rate, c.camber_gain,
+                       c.track_change, c.roll_centre_height, ratios);
+    else
+      s += fmt::format("  {:<16} {:>12.1f} {:>12} {:>10} {:>9}  {}\n", c.tire, c.wheel_rate, "-", "-", "-", ratios);
+  }
+  return s;
+}
 
 // The compiled equations as plain numbers, so an external program (the scipy
 // comparison in bench/) integrates exactly the same model.
@@ -126,13 +167,18 @@ void register_model_verbs(CLI::App& app) {
   }
   {
     auto a = std::make_shared<ModelArgs>();
-    auto* cmd = model->add_subcommand("check", "Compile a model: DOF count, total mass, static tyre loads");
+    auto* cmd = model->add_subcommand(
+        "check", "Compile a model: DOF count, total mass, static tyre loads, and each wheel's suspension kinematics "
+                 "(wheel rate, motion ratios, camber gain, track change, roll centre; docs/model-files.md)");
     add_model_args(cmd, *a);
     cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->add_option("--sprung", a->sprung,
+                    "The body held while each wheel travels (default: the heaviest body; `ground`: none)");
     cmd->add_flag("--matrices", a->matrices,
                   "With --json: add the compiled equations (mass matrix, element and tyre rows, parameters; linear models)");
     cmd->callback([a] {
       const Model m = load_model(a->model, parse_set_options(a->sets));
+      const SuspensionKinematics kinematics = suspension_kinematics(m, a->sprung);
       nlohmann::json loads = nlohmann::json::object();
       double sum = 0;
       for (std::size_t i = 0; i < m.tires.size(); ++i) {
@@ -143,7 +189,8 @@ void register_model_verbs(CLI::App& app) {
         std::vector<std::string> channel_names;
         for (const auto& ch : m.channels) channel_names.push_back(ch.name);
         nlohmann::json out = {{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass},
-                              {"static_tire_loads", loads}, {"coordinates", m.dof_names}, {"channels", channel_names}};
+                              {"static_tire_loads", loads}, {"coordinates", m.dof_names}, {"channels", channel_names},
+                              {"suspension", kinematics_json(kinematics)}};
         if (a->matrices) out["matrices"] = matrices_json(m);
         print_model_json(m.source, out);
         return;
@@ -153,7 +200,7 @@ void register_model_verbs(CLI::App& app) {
       std::cout << "static tyre loads:\n";
       for (std::size_t i = 0; i < m.tires.size(); ++i)
         std::cout << fmt::format("  {:<16} {:>10.1f} N\n", m.tire_names[i], m.static_state.tire_load[Eigen::Index(i)]);
-      std::cout << fmt::format("  {:<16} {:>10.1f} N\nchannels: ", "sum", sum);
+      std::cout << fmt::format("  {:<16} {:>10.1f} N\n", "sum", sum) << kinematics_text(kinematics) << "channels: ";
       for (const auto& ch : m.channels) std::cout << ch.name << " ";
       std::cout << "\nok\n";
     });

@@ -169,3 +169,21 @@ TEST(ModelCli, SetChangesModes) {
   const double ratio = soft["modes"][0]["undamped_hz"].get<double>() / base["modes"][0]["undamped_hz"].get<double>();
   EXPECT_NEAR(ratio, modes_hz(4000).first / modes_hz(16000).first, 1e-9);
 }
+
+TEST(ModelCli, CheckReportsTheLinkagesMotionRatios) {
+  // model check: each wheel's rate, motion ratios, camber gain and roll
+  // centre from the linkage's geometry; --sprung names the body held.
+  const auto r = roughride::test::run_cli("model check mini-baja-linkage --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fl = j["suspension"]["corners"]["tire_fl"];
+  EXPECT_EQ(j["suspension"]["sprung_body"], "body");
+  EXPECT_NEAR(fl["motion_ratios"]["fl_coil"].get<double>(), 0.7217, 1e-4);
+  EXPECT_LT(fl["camber_gain_deg_per_m"].get<double>(), 0.0);  // the top tilts in under bump
+  EXPECT_NEAR(j["suspension"]["corners"]["tire_rl"]["motion_ratios"]["rl_coil"].get<double>(), 0.8, 1e-12);
+  const auto text = roughride::test::run_cli("model check mini-baja-linkage");
+  EXPECT_NE(text.out.find("fl_coil 0.7217"), std::string::npos) << text.out;
+  const auto bad = roughride::test::run_cli("model check mini-baja --sprung chassis");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("no body 'chassis'"), std::string::npos) << bad.out;
+}
