@@ -19,6 +19,7 @@
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "roughride/solve/spectral.hpp"
+#include "roughride/tire/enveloping.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;
@@ -207,4 +208,48 @@ TEST(SurfaceTyres, ARunOnAContactMadeBeforehandRisesAsOneThatMakesItsOwn) {
   RoadContact rig = contact;
   rig.rig = true;
   EXPECT_THROW(simulate_detailed(m, rig, opt, {}), InputError);
+}
+
+TEST(SurfaceTyres, ALongRoadsContactIsMadeOnAllCoresAsOneCoreMakesIt) {
+  // Over a long road the surface lines and the enveloping tyres' effective
+  // roads are made in parallel: each equals the one made directly, bit for
+  // bit, and tyres on the same line with the same cams share one.
+  RoadProfile road;
+  road.source = "long";
+  road.dx = 0.05;
+  road.track_names = {"left", "right"};
+  road.track_offsets = {0.9, -0.9};
+  road.tracks.assign(2, std::vector<double>(60001, 0.0));
+  for (std::size_t i = 0; i < road.tracks[0].size(); ++i) {
+    road.tracks[0][i] = 0.01 * std::sin(0.37 * double(i)) + 0.002 * std::sin(0.011 * double(i));
+    road.tracks[1][i] = 0.01 * std::cos(0.29 * double(i));
+  }
+  const Model m = test::model_from_yaml(R"(
+name: three-wheels
+bodies:
+  body: {mass: 3000, inertia: {roll: 800}, position: [0, 0, 0.5], dofs: [z, roll]}
+points:
+  a: {body: body, position: [0, 0.45, 0.5]}
+  b: {body: body, position: [0, -0.2, 0.5]}
+  c: {body: body, position: [0, 0.45, 0.5]}
+tires:
+  ta: {point: a, track: surface, kind: enveloping, stiffness: 400000, cams: {half_length: 0.3, height: 0.3, exponent: 1.8, spacing: 0.15}}
+  tb: {point: b, track: surface, kind: enveloping, stiffness: 400000, cams: {half_length: 0.3, height: 0.3, exponent: 1.8, spacing: 0.15}}
+  tc: {point: c, track: surface, kind: enveloping, stiffness: 400000, cams: {half_length: 0.3, height: 0.3, exponent: 1.8, spacing: 0.15}}
+channels:
+  z: {quantity: displacement, body: body, dof: z}
+)");
+  const RoadContact c = make_road_contact(m, &road);
+  ASSERT_EQ(c.surface_lines->size(), 2u);  // a and c share their line
+  ASSERT_EQ(c.effective_roads.size(), 2u);
+  EXPECT_EQ(c.tire_effective[0], c.tire_effective[2]);
+  for (std::size_t t : {0u, 1u}) {
+    const std::vector<double> line = surface_line(road, m.tires[t].position.y());
+    EXPECT_EQ(*c.tire_line[t], line);
+    const TrackView view{line.data(), line.size(), road.dx, c.reference_elevation};
+    const EffectiveRoad direct = tandem_cam_effective_road(view, {0.3, 0.3, 1.8, 0.15});
+    const EffectiveRoad& made = c.effective_roads[std::size_t(c.tire_effective[t])];
+    EXPECT_EQ(made.height, direct.height);
+    EXPECT_EQ(made.slope, direct.slope);
+  }
 }

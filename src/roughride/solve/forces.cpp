@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "roughride/error.hpp"
+#include "roughride/parallel.hpp"
 #include "roughride/model/element_law.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/tire/contact.hpp"
@@ -83,18 +84,26 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
     for (std::size_t k = 0; k < line_at.size(); ++k)
       if (std::abs(line_at[k] - v) < 1e-3) tire_surface[i] = int(k);
     if (tire_surface[i] < 0) {
-      lines->push_back(surface_line(*road, v));
       line_at.push_back(v);
-      tire_surface[i] = int(lines->size() - 1);
+      tire_surface[i] = int(line_at.size() - 1);
     }
   }
+  // The lines, and below the effective roads, are passes over the whole
+  // road, independent of each other: on all cores for a long road (each
+  // writes its own slot, so the contact is the same for any thread count).
+  const std::size_t workers =
+      road->samples() * (line_at.size() + model.tires.size()) > 200000 ? detail::worker_count(64, 0) : 1;
+  lines->resize(line_at.size());
+  for (const auto& e : detail::parallel_for(line_at.size(), std::min(workers, line_at.size()),
+                                            [&](std::size_t k) { (*lines)[k] = surface_line(*road, line_at[k]); }))
+    if (e) std::rethrow_exception(e);
   c.surface_lines = lines;  // no reallocation from here on: the pointers stay valid
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     if (tire_surface[i] >= 0) c.tire_line[i] = &(*lines)[std::size_t(tire_surface[i])];
     const std::vector<double>& z = *c.tire_line[i];
     if (!z.empty()) c.tire_view[i] = TrackView{z.data(), z.size(), road->dx, c.reference_elevation};
   }
-  std::vector<std::pair<std::size_t, std::size_t>> made;  // (tyre that made it, index)
+  std::vector<std::pair<std::size_t, std::size_t>> made;  // (tyre that makes it, index)
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Tire& t = model.tires[i];
     if (t.kind != TireKind::enveloping || c.tire_view[i].z == kFlatSamples) continue;
@@ -105,11 +114,18 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
         c.tire_effective[i] = int(k);
     }
     if (c.tire_effective[i] >= 0) continue;
-    const TandemCamParameters cams{t.cams.half_length, t.cams.height, t.cams.exponent, t.cams.spacing};
-    c.effective_roads.push_back(tandem_cam_effective_road(c.tire_view[i], cams));
-    c.tire_effective[i] = int(c.effective_roads.size() - 1);
-    made.emplace_back(i, c.effective_roads.size() - 1);
+    c.tire_effective[i] = int(made.size());
+    made.emplace_back(i, made.size());
   }
+  c.effective_roads.resize(made.size());
+  for (const auto& e : detail::parallel_for(made.size(), std::min(workers, std::max<std::size_t>(1, made.size())),
+                                            [&](std::size_t k) {
+                                              const Tire& t = model.tires[made[k].first];
+                                              const TandemCamParameters cams{t.cams.half_length, t.cams.height,
+                                                                             t.cams.exponent, t.cams.spacing};
+                                              c.effective_roads[k] = tandem_cam_effective_road(c.tire_view[made[k].first], cams);
+                                            }))
+    if (e) std::rethrow_exception(e);
   return c;
 }
 
