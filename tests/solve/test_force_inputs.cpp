@@ -17,6 +17,7 @@
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/solve/excitation.hpp"
+#include "roughride/solve/forces.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "test_util.hpp"
 
@@ -246,4 +247,40 @@ TEST(ForceInputs, TheCommandLineFormParsesAndBadInputIsNamed) {
   o.speed = 10;
   o.longitudinal = LongitudinalMode::coastdown;
   EXPECT_THROW(simulate(m, nullptr, o), InputError);
+}
+
+TEST(ForceInputs, SevenPostRigsAeroActuatorsLoadTheTyresByTheLeverRule) {
+  // A seven-post rig: the four posts hold still and the body actuators are
+  // force inputs. 1 000 N pulled down at the whole-vehicle CG of the Mini
+  // Baja (x = 0) settles as 1 000 N more on the posts, split between the
+  // axles by the lever rule: b/(a + b) on the front.
+  const Model m = load_model("mini-baja");
+  RoadProfile posts;
+  posts.source = "posts";
+  posts.dx = 0.01;
+  for (const std::string& t : m.tire_names) {
+    posts.track_names.push_back(t);
+    posts.tracks.push_back(std::vector<double>(801, 0.0));
+  }
+  ForceInput aero;
+  aero.at = "cg";
+  aero.axis = 2;
+  aero.t = {0, 1};
+  aero.value = {0, -1000};
+  SimulationOptions o;
+  o.rig = true;
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  o.forces = {aero};
+  Eigen::VectorXd loads;
+  const SimulationSummary s = simulate_detailed(m, &posts, o, [&](double, double, std::span<const double>, const Workspace& ws) {
+    loads = ws.tire_load;
+  });
+  EXPECT_EQ(s.solver, "dopri5");
+  const Eigen::VectorXd extra = loads - m.static_state.tire_load;
+  const double a = 0.872, b = 0.653;
+  EXPECT_NEAR(extra.sum(), 1000, 1e-3);
+  const double front = extra[m.find_tire("tire_fl")] + extra[m.find_tire("tire_fr")];
+  EXPECT_NEAR(front, 1000 * b / (a + b), 1e-3);
+  EXPECT_NEAR(extra[m.find_tire("tire_fl")], extra[m.find_tire("tire_fr")], 1e-6);
 }
