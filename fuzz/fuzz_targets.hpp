@@ -161,6 +161,11 @@ inline void drive(const std::uint8_t* data, std::size_t size) {
     const roughride::DriveHistory d = roughride::parse_drive_history(text, "fuzz.csv");
     roughride::validate_drive_history(d);
   });
+  // The same kind of file as a force input's history (simulate --force AT:AXIS=FILE).
+  expect_input_errors_only([&] {
+    roughride::ForceInput f;
+    roughride::parse_force_history(text, "fuzz.csv", f);
+  });
 }
 
 // Road and PSD spec strings. Line 1: the road (or PSD) spec; line 2: a
@@ -174,6 +179,9 @@ inline void specs(const std::uint8_t* data, std::size_t size) {
   for (std::size_t i = 1; i < lines.size(); ++i) {
     expect_input_errors_only([&] { (void)roughride::parse_feature(lines[i]); });
     expect_input_errors_only([&] { (void)roughride::parse_coherence(lines[i], 1.8); });
+    // A force input's harmonic form only: the file form would open what the line names.
+    if (const auto eq = lines[i].find('='); eq != std::string::npos && lines[i].find('@', eq) != std::string::npos)
+      expect_input_errors_only([&] { (void)roughride::parse_force_input(lines[i]); });
   }
   roughride::RoadLoadOptions o;
   o.length = 50;

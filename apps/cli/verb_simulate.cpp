@@ -1,6 +1,7 @@
 // simulate: time-domain response of a model over a road.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -16,6 +17,8 @@
 #include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/solve/rig.hpp"
+#include "roughride/signal/statistics.hpp"
+#include "roughride/signal/timeseries.hpp"
 #include "roughride/solve/simulate.hpp"
 
 namespace roughride::cli {
@@ -23,12 +26,35 @@ namespace {
 
 struct SimulateArgs {
   std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive, rig, units = "si";
-  std::vector<std::string> sets, forces;
+  std::vector<std::string> sets, forces, measured;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
   double rig_rate = 1000;
   bool json = false, unevenness = false;
 };
+
+// --measured SPEED:FILE: a measured run at that speed, its channels' r.m.s.
+// beside the simulated ones (issue 13 §3: r.m.s. against speed).
+struct MeasuredRun {
+  double speed = 0;  // m/s
+  std::string file;
+  CsvTable table;
+};
+
+std::vector<MeasuredRun> load_measured_runs(const std::vector<std::string>& specs) {
+  std::vector<MeasuredRun> runs;
+  for (const std::string& spec : specs) {
+    const auto colon = spec.find(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == spec.size())
+      throw InputError("", 0, "--measured", fmt::format("'{}': expected SPEED:FILE, e.g. 60:run60.csv", spec));
+    MeasuredRun r;
+    r.speed = parse_speed(spec.substr(0, colon), "--measured");
+    r.file = spec.substr(colon + 1);
+    r.table = read_csv_table(r.file);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
 
 std::vector<int> select_channels(const Model& m, const std::string& list) {
   std::vector<int> out;
@@ -247,6 +273,11 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->add_option("--measured", a->measured,
+                  "A measured run at one of the speeds, SPEED:FILE (repeatable, or comma-separated): the r.m.s. of "
+                  "its columns named after the reported channels beside the simulated r.m.s. and the difference in % "
+                  "(r.m.s. against speed from measured runs; the file in the output's units; JSON `measured`)")
+      ->delimiter(',');
   cmd->add_option("--output-units", a->units,
                   "Units of the reported channels: si (m/s², the default) or g (translational accelerations in g = "
                   "9.80665 m/s², in the table, the JSON statistics, with each channel's \"unit\", and -o's CSV; "
@@ -277,10 +308,35 @@ void register_simulate_verb(CLI::App& app) {
     const std::vector<double> speeds = on_rig || standing ? std::vector<double>{0.0} : parse_speed_list(a->speed);
     if (speeds.size() > 1 && !a->output.empty())
       throw InputError("", 0, "-o", "-o writes one run's time series: give one --speed (or run once per speed)");
+    const std::vector<MeasuredRun> measured = load_measured_runs(a->measured);
+    for (const MeasuredRun& m : measured)
+      if (std::none_of(speeds.begin(), speeds.end(), [&](double v) { return std::abs(v - m.speed) < 1e-9 * v; }))
+        throw InputError("", 0, "--measured",
+                         fmt::format("{} is at {:g} km/h, which is not among --speed", m.file, m.speed * 3.6));
     std::vector<nlohmann::json> results;
     std::vector<std::string> rows;
+    std::string comparison;
     for (double speed : speeds) {
-      const auto [json, text] = run_once(*a, model, road ? &*road : nullptr, speed, speeds.size() > 1);
+      auto [json, text] = run_once(*a, model, road ? &*road : nullptr, speed, speeds.size() > 1);
+      // The measured runs at this speed: the same channels' r.m.s. (in the
+      // file's units, which must be the output's), and the simulation's
+      // difference from them in %.
+      for (const MeasuredRun& m : measured) {
+        if (std::abs(m.speed - speed) >= 1e-9 * speed) continue;
+        nlohmann::json channels = nlohmann::json::object();
+        for (auto& [name, stats] : json["channels"].items()) {
+          if (m.table.find(name) < 0) continue;
+          const Statistics st = compute_statistics(m.table.column(name));
+          const double sim = stats["rms"].get<double>();
+          const double diff = st.rms != 0 ? 100.0 * (sim - st.rms) / st.rms : std::nan("");
+          channels[name] = {{"rms", st.rms}, {"simulated_rms", sim}, {"diff_pct", std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json()}};
+          comparison += fmt::format("{:>7.1f} {:<20} {:>12.5g} {:>12.5g} {:>9.2f}  {}\n", speed * 3.6, name, sim, st.rms,
+                                    diff, m.file);
+        }
+        if (channels.empty())
+          throw InputError(m.file, 0, "--measured", "the measured run has no column named after a reported channel");
+        json["measured"].push_back({{"file", m.file}, {"channels", channels}});
+      }
       results.push_back(json);
       rows.push_back(text);
     }
@@ -295,6 +351,10 @@ void register_simulate_verb(CLI::App& app) {
       std::cout << fmt::format("{:>7} {:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "km/h", "channel", "mean", "rms",
                                "std", "min", "max");
     for (const auto& r : rows) std::cout << r;
+    if (!comparison.empty())
+      std::cout << fmt::format("\nr.m.s. against measured runs (difference: simulated from measured, %):\n"
+                               "{:>7} {:<20} {:>12} {:>12} {:>9}  {}\n{}",
+                               "km/h", "channel", "simulated", "measured", "diff %", "file", comparison);
     if (!a->output.empty()) std::cout << "wrote " << a->output << "\n";
   });
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -324,4 +325,43 @@ TEST(SimulateCli, OutputUnitsGDividesTranslationalAccelerationsByStandardGravity
   const auto bad = run_cli(base + " --output-units furlong");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.out.find("--output-units"), std::string::npos) << bad.out;
+}
+
+TEST(SimulateCli, MeasuredRunsAtSeveralSpeedsStandBesideTheSimulatedRms) {
+  // Two "measured" runs (a softer car, at 36 and 72 km/h, written by -o);
+  // the nominal car at both speeds with --measured: each measured r.m.s. is
+  // the one the softer run's own JSON gives (to the CSV's nine digits), and
+  // the difference is 100·(sim − meas)/meas.
+  const std::string road = " --road iso8608:C --length 300 --seed 2 --rate 200";
+  std::map<int, double> truth;
+  for (int v : {36, 72}) {
+    const auto file = temp_dir() / ("meas" + std::to_string(v) + ".csv");
+    const std::string run = "simulate quarter-car --set ks=22000 --channels body.az,susp.travel" + road +
+                            " --speed " + std::to_string(v);
+    ASSERT_EQ(run_cli(run + " -o '" + file.string() + "'").status, 0);
+    truth[v] = nlohmann::json::parse(run_cli(run + " --json", false).out)["channels"]["body.az"]["rms"].get<double>();
+  }
+  const std::string measured = " --measured 36:" + (temp_dir() / "meas36.csv").string() + ",72:" +
+                               (temp_dir() / "meas72.csv").string();
+  const auto r = run_cli("simulate quarter-car --channels body.az,tire.force" + road + " --speed 36,72 --json" +
+                             measured, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["results"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& res = j["results"][k];
+    const int v = k == 0 ? 36 : 72;
+    const auto& m = res["measured"][0]["channels"];
+    EXPECT_FALSE(m.contains("tire.force"));  // not in the measured file
+    const double meas = m["body.az"]["rms"].get<double>(), sim = res["channels"]["body.az"]["rms"].get<double>();
+    EXPECT_NEAR(meas, truth[v], 1e-8 * truth[v]) << v;
+    EXPECT_NEAR(m["body.az"]["diff_pct"].get<double>(), 100 * (sim - meas) / meas, 1e-9) << v;
+    EXPECT_NE(sim, meas);
+  }
+  const auto text = run_cli("simulate quarter-car --channels body.az" + road + " --speed 36,72" + measured);
+  EXPECT_NE(text.out.find("r.m.s. against measured runs"), std::string::npos) << text.out;
+  const auto bad = run_cli("simulate quarter-car" + road + " --speed 36 --measured 50:" +
+                           (temp_dir() / "meas36.csv").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("not among --speed"), std::string::npos) << bad.out;
 }
