@@ -25,7 +25,7 @@ const std::map<std::string, std::function<void(SignalRun&)>>& operations() {
       {"psd", signal_spectrum},      {"periodogram", signal_spectrum}, {"spectrum", signal_spectrum},
       {"bands", signal_bands},       {"smooth", signal_smooth},     {"integrate", signal_integrate},
       {"resample", signal_resample}, {"distance", signal_distance}, {"average", signal_average},
-      {"fatigue", signal_fatigue},   {"refine", signal_refine},     {"csd", signal_cross},
+      {"fatigue", signal_fatigue},   {"refine", signal_refine},     {"lag", signal_lag},     {"csd", signal_cross},
       {"coherence", signal_cross},   {"frf", signal_cross}};
   return ops;
 }
@@ -144,6 +144,9 @@ void register_signal_verbs(CLI::App& app) {
         "               FILE resampled at x + shift(x); output x, COL, shift. Exit 2 when the run does not\n"
         "               correlate with the reference\n"
         "  average      mean and spread of this file and --runs FILE2,FILE3 aligned on --align t|COL\n"
+        "  lag          the lag of FILE's --column against --reference REF's (--ref-column) on the same\n"
+        "               sampling, by cross-correlation (sub-sample peak, within --max-shift, default a quarter\n"
+        "               of the record); -o writes the column on its abscissa less the lag, aligned with REF\n"
         "  crop         rows with --from <= abscissa <= --to (t, x, or --by COL), every column; --shift S\n"
         "               adds S to that column (the study's \"first 65 m ignored\": crop --by x --from 65)\n"
         "  table        statistics of every --column C1,C2 of FILE and of --with F2,F3 side by side, with\n"
@@ -169,10 +172,10 @@ void register_signal_verbs(CLI::App& app) {
     sub->add_option("file", o->file, "CSV time series")->required();
     sub->add_option("operation", o->operation, "stats | filter | pdf | psd | periodogram | spectrum | bands | smooth | "
                                                "integrate | resample | distance | refine | average | fatigue | "
-                                               "crop | table | csd | coherence | frf")
+                                               "crop | table | csd | coherence | frf | lag")
         ->check(CLI::IsMember({"stats", "filter", "pdf", "psd", "periodogram", "spectrum", "bands", "smooth",
                                "integrate", "resample", "distance", "average", "fatigue", "refine", "crop", "table",
-                               "csd", "coherence", "frf"}));
+                               "csd", "coherence", "frf", "lag"}));
     sub->add_option("--column,-c", o->column,
                   "column name (or 1-based number); table and pdf take several, C1,C2 (not needed by crop)");
     sub->add_option("--rate", o->rate, "sampling rate in Hz when the file has no 't' column (overrides it)");
@@ -202,7 +205,10 @@ void register_signal_verbs(CLI::App& app) {
     sub->add_option("--lowpass-wavenumber", o->lowpass_wavenumber,
                     "zero-phase Butterworth low-pass in the distance domain, cycles/m (order --order per pass)");
     sub->add_option("--reference", o->reference, "refine: distance-domain CSV (x and the column) to align to");
-    sub->add_option("--ref-column", o->ref_column, "refine: the reference's column (default: --column)");
+    sub->add_option("--ref-column", o->ref_column, "refine, lag: the reference's column (default: --column)");
+    sub->add_option("--max-shift", o->max_shift,
+                    "lag: the largest lag searched either way, s (m for a distance-domain file; default a quarter of "
+                    "the shorter record)");
     sub->add_option("--window-length", o->window_length, "refine: correlation window, m")->capture_default_str();
     sub->add_option("--window-step", o->window_step, "refine: spacing of window centres, m (default half a window)");
     sub->add_option("--max-lag", o->max_lag, "refine: largest shift searched either way, m")->capture_default_str();

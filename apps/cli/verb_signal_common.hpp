@@ -75,6 +75,7 @@ struct SignalOptions {
   // refine
   std::string reference, ref_column;
   double window_length = 20, window_step = 0, max_lag = 0.5, min_correlation = 0.5;
+  double max_shift = 0;  // lag: the largest lag searched, s (m); 0 = a quarter of the shorter record
   std::string align;  // "": the file's abscissa (t, or x for a distance-domain file)
   double sn_exponent = 3, hysteresis = 0, n_equivalent = 0;
   // workbench: shared-bin densities, tables, cropping, cross-spectra
@@ -124,6 +125,7 @@ std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double
                                       const std::string& abscissa, std::vector<std::string>& steps);
 // verb_signal_position.cpp
 void signal_refine(SignalRun& r);
+void signal_lag(SignalRun& r);  // the record's lag against --reference, by cross-correlation
 // Reads FILE's distance column ('x', evenly spaced) and `column`, low-passed
 // at --lowpass-wavenumber when given; InputError for a time-domain file.
 struct DistanceChannel {

@@ -156,4 +156,58 @@ void signal_refine(SignalRun& r) {
   if (!o.output.empty()) write_columns(o.output, {"x", o.column, "shift"}, {p.series.x, p.series.value, shift});
 }
 
+void signal_lag(SignalRun& r) {
+  const SignalOptions& o = r.o;
+  if (o.reference.empty()) throw InputError("", 0, "--reference", "lag needs --reference FILE (the record to align to)");
+  const std::string ref_column = o.ref_column.empty() ? o.column : o.ref_column;
+  const SignalChannel ref = load_channel(o.reference, ref_column, o.rate);
+  if (ref.abscissa != r.ch.abscissa || std::abs(ref.sampling.fs - r.fs) > 1e-9 * r.fs)
+    throw InputError(o.reference, 0, ref_column,
+                     fmt::format("the reference is sampled at {:g} per {}, the file at {:g} per {}: resample one onto "
+                                 "the other first (signal FILE resample --onto REF)",
+                                 ref.sampling.fs, ref.abscissa == "x" ? "m" : "s", r.fs, r.ch.abscissa == "x" ? "m" : "s"));
+  // The reference with the file's pre-processing, so a filter cancels.
+  std::vector<std::string> steps;
+  const std::vector<double> b = preprocess_signal(o, ref.values, r.fs, ref.abscissa, steps);
+  if (!(o.max_shift >= 0) || !std::isfinite(o.max_shift))
+    throw InputError("", 0, "--max-shift", "the largest lag must be a number >= 0");
+  const long shorter = long(std::min(r.x.size(), b.size()));
+  const long max_lag = o.max_shift > 0 ? long(std::ceil(o.max_shift * r.fs)) : std::max(1L, shorter / 4);
+  RecordLag lag;
+  try {
+    // Lag of the file against the reference: file[i + k] ≈ reference[i].
+    lag = record_lag(b, r.x, max_lag);
+  } catch (const InputError& e) {
+    throw InputError(o.file, 0, "--max-shift", e.detail());
+  }
+  const double seconds = lag.lag / r.fs;
+  // Where the two start on the abscissa: the lag is of the features, so the
+  // file's own offset from the reference's start counts too.
+  const double offset = r.t.front() - ref.axis().front();
+  const double shift = seconds + offset;  // subtract from the file's abscissa to align it with REF
+  const char* unit = r.ch.abscissa == "x" ? "m" : "s";
+  r.j["reference"] = o.reference;
+  r.j["reference_column"] = ref_column;
+  r.j["lag_samples"] = lag.lag;
+  r.j["lag"] = seconds;
+  r.j["shift"] = shift;
+  r.j["correlation"] = lag.correlation;
+  r.j["at_limit"] = lag.at_limit;
+  r.j["max_lag_samples"] = max_lag;
+  if (r.human) {
+    std::cout << fmt::format("  against {} '{}': {} lags by {:.6g} {} ({:.3f} samples), peak correlation {:.4f}{}\n",
+                             o.reference, ref_column, o.column, seconds, unit, lag.lag, lag.correlation,
+                             lag.at_limit ? " AT THE SEARCH LIMIT (widen --max-shift)" : "");
+    std::cout << fmt::format("  aligned with the reference: {} − {:.6g} {}\n", r.ch.abscissa, shift, unit);
+  }
+  if (lag.at_limit)
+    std::cerr << fmt::format("roughride: warning: the correlation peaks at the ±{} sample search limit: no lag "
+                             "within it lines the records up\n", max_lag);
+  if (!o.output.empty()) {
+    std::vector<double> axis(r.t);
+    for (double& v : axis) v -= shift;
+    write_columns(o.output, {r.ch.abscissa, o.column}, {axis, r.x});
+  }
+}
+
 }  // namespace roughride::cli

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <filesystem>
+#include <fstream>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -185,4 +186,37 @@ TEST(SignalWorkbenchCli, BadInputExitsWithStatusTwoAndWritesNothing) {
   EXPECT_NE(m.out.find("bad.csv"), std::string::npos) << m.out;
   EXPECT_NE(m.out.find("bad.csv:"), std::string::npos) << m.out;  // file:line:
   EXPECT_NE(m.out.find("'a'"), std::string::npos) << m.out;
+}
+
+TEST(WorkbenchCli, LagFindsTheDelayAndWritesTheAlignedRecord) {
+  // A "measured" record 0.25 s late against the simulated one: lag reports
+  // it; -o writes the column on t − 0.25, which then lines up with the
+  // reference sample by sample.
+  const auto ref = dir() / "lag_ref.csv", late = dir() / "lag_late.csv", out = dir() / "lag_out.csv";
+  const auto write = [](const fs::path& p, double delay) {
+    std::ofstream f(p);
+    f << "t,a\n";
+    for (int i = 0; i < 3000; ++i) {
+      const double t = i / 100.0, u = t - delay;
+      f << fmt::format("{:.2f},{:.12g}\n", t, std::sin(2.1 * u) + 0.5 * std::sin(7.3 * u + 1) + 0.3 * std::sin(19.7 * u));
+    }
+  };
+  write(ref, 0.0);
+  write(late, 0.25);
+  const CliRun r = run_cli("signal " + late.string() + " lag --column a --reference " + ref.string() + " --json -o " +
+                               out.string(), false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["lag"].get<double>(), 0.25, 0.002);
+  EXPECT_NEAR(j["shift"].get<double>(), 0.25, 0.002);
+  EXPECT_GT(j["correlation"].get<double>(), 0.99);
+  std::ifstream in(out);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,a");
+  std::getline(in, line);
+  EXPECT_NEAR(std::stod(line.substr(0, line.find(','))), -0.25, 0.002);
+  const CliRun bad = run_cli("signal " + late.string() + " lag --column a");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--reference"), std::string::npos) << bad.out;
 }

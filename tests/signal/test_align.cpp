@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "roughride/error.hpp"
@@ -93,4 +95,40 @@ TEST(Align, DistanceColumnIsTheAbscissaWhenThereIsNoTime) {
   EXPECT_DOUBLE_EQ(a.sampling.t0, 10.0);
   EXPECT_EQ(table_abscissa(parse_csv_table("t,v\n0,1\n0.1,2\n", "t.csv"), std::nullopt).name, "t");
   EXPECT_THROW(table_abscissa(parse_csv_table("x,v\n0,1\n1,2\n5,3\n", "u.csv"), std::nullopt), InputError);
+}
+
+TEST(RecordLag, FindsAKnownSubSampleDelayOfABroadbandRecord) {
+  // A sum of 40 sines (0.3–30 Hz, random phases) at 200 Hz and the same sum
+  // delayed by τ = 0.3137 s (62.74 samples), each evaluated exactly: the lag
+  // is τ to 0.05 sample either way round, and a record against unrelated
+  // noise correlates weakly.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> freq(0.3, 30.0), phase(0.0, 2 * M_PI);
+  std::vector<std::pair<double, double>> parts(40);
+  for (auto& p : parts) p = {freq(rng), phase(rng)};
+  const double fs = 200, tau = 0.3137;
+  const auto signal = [&](double t) {
+    double s = 0;
+    for (auto [f, ph] : parts) s += std::sin(2 * M_PI * f * t + ph) / std::sqrt(f);
+    return s;
+  };
+  std::vector<double> a(4000), b(4000), noise(4000);
+  std::normal_distribution<double> gauss;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double t = double(i) / fs;
+    a[i] = signal(t);
+    b[i] = signal(t - tau);  // b's features come τ later
+    noise[i] = gauss(rng);
+  }
+  const RecordLag later = record_lag(a, b, 200), earlier = record_lag(b, a, 200);
+  EXPECT_NEAR(later.lag, tau * fs, 0.05);
+  EXPECT_NEAR(earlier.lag, -tau * fs, 0.05);
+  EXPECT_GT(later.correlation, 0.99);
+  EXPECT_FALSE(later.at_limit);
+  EXPECT_LT(record_lag(a, noise, 200).correlation, 0.2);
+  // A search narrower than the delay misses it: a lower, wrong peak.
+  const RecordLag narrow = record_lag(a, b, 20);
+  EXPECT_LT(narrow.correlation, later.correlation - 0.1);
+  EXPECT_GT(std::abs(narrow.lag - tau * fs), 40.0);
+  EXPECT_THROW(record_lag(std::vector<double>(5, 1.0), b, 3), InputError);
 }

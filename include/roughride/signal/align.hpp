@@ -61,4 +61,20 @@ struct AlignedSignals {
 AlignedSignals align_signals(const AlignSource& measured, const AlignSource& simulated, Alignment how,
                              double dx = 0);
 
+// The lag of one record against another on the same sampling (issue 13 §3,
+// aligning runs by time): the whole-sample lag k, |k| ≤ max_lag, that
+// maximises the normalised correlation of a[i] with b[i + k] over their
+// overlap (position_refine.hpp normalised_correlation), refined to a
+// fraction of a sample by the parabola through the peak and its two
+// neighbours. lag > 0: b's features come `lag` samples after a's. The
+// overlap is kept to at least half the shorter record (max_lag is cut to
+// it), so a lag is never found from a sliver. Throws InputError (field
+// "max_lag") for a record too short or a max_lag < 1.
+struct RecordLag {
+  double lag = 0;           // samples
+  double correlation = 0;   // at the whole-sample peak
+  bool at_limit = false;    // the peak sits on ±max_lag: no maximum inside the search
+};
+RecordLag record_lag(std::span<const double> a, std::span<const double> b, long max_lag);
+
 }  // namespace roughride

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/signal/position_refine.hpp"
 #include "roughride/signal/resample.hpp"
 
 namespace roughride {
@@ -141,6 +142,31 @@ AlignedSignals align_signals(const AlignSource& measured, const AlignSource& sim
   if (how == Alignment::distance) return by_distance(measured, simulated, dx);
   AlignedSignals r = by_time(measured, simulated, how == Alignment::samples);
   return r;
+}
+
+RecordLag record_lag(std::span<const double> a, std::span<const double> b, long max_lag) {
+  const long shorter = long(std::min(a.size(), b.size()));
+  if (shorter < 8) throw InputError("", 0, "max_lag", fmt::format("records of {} samples are too short to correlate", shorter));
+  if (max_lag < 1) throw InputError("", 0, "max_lag", "the largest lag searched must be at least one sample");
+  // The overlap a[i]·b[i + k] has min(na, nb − k) − max(0, −k) samples.
+  const long na = long(a.size()), nb = long(b.size());
+  const auto overlap = [&](long k) { return std::min(na, nb - k) - std::max(0L, -k); };
+  long lo = -max_lag, hi = max_lag;
+  while (lo < 0 && overlap(lo) < shorter / 2) ++lo;
+  while (hi > 0 && overlap(hi) < shorter / 2) --hi;
+  std::vector<double> rho(std::size_t(hi - lo + 1));
+  for (long k = lo; k <= hi; ++k) rho[std::size_t(k - lo)] = normalised_correlation(a, b, k);
+  const std::size_t p = std::size_t(std::max_element(rho.begin(), rho.end()) - rho.begin());
+  RecordLag out;
+  out.correlation = rho[p];
+  out.at_limit = p == 0 || p + 1 == rho.size();
+  double delta = 0;
+  if (!out.at_limit) {
+    const double rm = rho[p - 1], r0 = rho[p], rp = rho[p + 1], den = rm - 2 * r0 + rp;
+    if (den < 0) delta = std::clamp(0.5 * (rm - rp) / den, -0.5, 0.5);
+  }
+  out.lag = double(long(p) + lo) + delta;
+  return out;
 }
 
 }  // namespace roughride
