@@ -46,6 +46,8 @@ from ._core import (  # noqa: F401  (re-exported)
     modes,
     psd,
     read_profile,
+    record_lag,
+    resample_onto,
     stats,
     sweep,
     third_octave,
@@ -61,7 +63,7 @@ __all__ = [
     "load_model", "models", "model_text", "modes", "simulate", "rig", "spectral", "frf", "impact",
     "read_profile", "load_road", "generate", "iri", "analyze",
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
-    "cross_spectra", "densities",
+    "cross_spectra", "densities", "resample_onto", "record_lag",
     "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",
 ]
 

@@ -19,6 +19,8 @@
 #include "roughride/signal/frf_estimate.hpp"
 #include "roughride/signal/spectrum.hpp"
 #include "roughride/signal/statistics.hpp"
+#include "roughride/signal/align.hpp"
+#include "roughride/signal/resample.hpp"
 
 namespace roughride::python {
 
@@ -231,6 +233,40 @@ void register_signals(py::module_& m) {
       py::arg("signals"), py::arg("bins") = 0, py::arg("range") = py::none(),
       "`roughride signal FILE pdf --with ... --json`: histogram densities of several signals on shared bins "
       "(over `range` (lo, hi) or the pooled extremes; bins = 0: Freedman-Diaconis), each beside its Gaussian.");
+
+  m.def(
+      "resample_onto",
+      [](const ArrayIn& axis, const std::vector<ArrayIn>& columns, const ArrayIn& onto, bool crop) {
+        std::vector<std::span<const double>> spans;
+        for (std::size_t i = 0; i < columns.size(); ++i) spans.push_back(span_of(columns[i], fmt::format("columns[{}]", i)));
+        ResampledColumns r = resample_onto(span_of(axis, "axis"), spans, span_of(onto, "onto"), crop);
+        py::list out;
+        for (auto& c : r.columns) out.append(owned_array(std::move(c)));
+        py::dict d;
+        d["first"] = r.rows.first;
+        d["last"] = r.rows.last;
+        d["columns"] = out;
+        return d;
+      },
+      py::arg("axis"), py::arg("columns"), py::arg("onto"), py::arg("crop") = false,
+      "`roughride signal FILE resample --onto REF`: columns sampled at `axis` linearly onto `onto` (both "
+      "increasing; no extrapolation: InputError unless crop, which keeps onto[first:last]). Returns {first, last, "
+      "columns}.");
+
+  m.def(
+      "record_lag",
+      [](const ArrayIn& reference, const ArrayIn& record, long max_lag) {
+        const RecordLag l = record_lag(span_of(reference, "reference"), span_of(record, "record"), max_lag);
+        py::dict d;
+        d["lag"] = l.lag;
+        d["correlation"] = l.correlation;
+        d["at_limit"] = l.at_limit;
+        return d;
+      },
+      py::arg("reference"), py::arg("record"), py::arg("max_lag"),
+      "`roughride signal FILE lag --reference REF`: the lag in samples (sub-sample) of `record` against "
+      "`reference` on the same sampling, by normalised cross-correlation within ±max_lag samples: "
+      "record[i + lag] ≈ reference[i]. Returns {lag, correlation, at_limit}.");
 
   m.def(
       "stats",

@@ -81,3 +81,24 @@ def test_quarter_car_frf_estimated_from_a_random_road_matches_the_model():
     assert inside.mean() > 0.85
     err_db = 20 * np.log10(np.abs(est["h1"][band]) / mag_model)
     assert np.sqrt(np.mean(err_db ** 2)) < 0.5
+
+
+def test_resample_onto_and_record_lag_are_the_cli_operations():
+    """resample_onto interpolates linearly (exact on a line) and refuses to
+    extrapolate unless crop; record_lag finds a known sub-sample delay."""
+    import numpy as np
+    import roughride
+    axis = np.linspace(0.0, 10.0, 101)
+    onto = np.array([-1.0, 0.05, 3.33, 9.99, 12.0])
+    r = roughride.resample_onto(axis, [2.0 * axis + 1.0], onto, crop=True)
+    assert (r["first"], r["last"]) == (1, 4)
+    np.testing.assert_allclose(r["columns"][0], 2.0 * onto[1:4] + 1.0, rtol=1e-14)
+    with pytest.raises(roughride.InputError):
+        roughride.resample_onto(axis, [axis], onto)
+    t = np.arange(4000) / 200.0
+    rng = np.random.default_rng(3)
+    f, ph = rng.uniform(0.3, 30.0, 40), rng.uniform(0, 2 * np.pi, 40)
+    sig = lambda u: (np.sin(2 * np.pi * f[:, None] * u + ph[:, None]) / np.sqrt(f[:, None])).sum(axis=0)
+    lag = roughride.record_lag(sig(t), sig(t - 0.2113), 200)
+    assert lag["lag"] == pytest.approx(0.2113 * 200, abs=0.05)
+    assert lag["correlation"] > 0.99 and not lag["at_limit"]
