@@ -323,15 +323,18 @@ void register_spectral(CLI::App& app) {
 
 void register_frf(CLI::App& app) {
   auto a = std::make_shared<FrfArgs>();
-  auto* cmd = app.add_subcommand("frf", "Frequency response function of one channel to road input (magnitude, phase)");
+  auto* cmd = app.add_subcommand("frf", "Frequency response function of one channel to road or force input (magnitude, phase)");
   cmd->footer(
       "The response of the linearised model to a unit road displacement at one tyre (--input TYRE), or\n"
-      "to one road under every tyre with the wheelbase delays at --speed (--input road). Magnitude is in\n"
-      "the channel's unit per metre of road; phase in degrees in (-180, 180], positive leading the road.\n"
-      "CSV columns: f,magnitude,phase_deg.");
+      "to one road under every tyre with the wheelbase delays at --speed (--input road), or to a unit\n"
+      "force or moment (--input force:AT:AXIS, as simulate --force: a point or body, x y z or rx ry rz).\n"
+      "Magnitude is in the channel's unit per metre of road (per N, per N·m); phase in degrees in\n"
+      "(-180, 180], positive leading the input. CSV columns: f,magnitude,phase_deg.");
   cmd->add_option("MODEL", a->model, "Built-in model name or model file")->required();
   cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)")->allow_extra_args(false);
-  cmd->add_option("--input", a->input, "Tyre name, or 'road' (every tyre, delayed; needs --speed)")->required();
+  cmd->add_option("--input", a->input,
+                  "Tyre name, 'road' (every tyre, delayed; needs --speed) or force:AT:AXIS (a unit force or moment)")
+      ->required();
   cmd->add_option("--channel", a->channel, "Output channel name")->required();
   cmd->add_option("--speed", a->speed, "Speed for --input road: km/h (90, 90kmh) or m/s (25m/s)");
   cmd->add_option("--band", a->band, "Frequency band FMIN:FMAX in Hz")->capture_default_str();
@@ -343,7 +346,12 @@ void register_frf(CLI::App& app) {
     const int channel = find_channel_or_throw(model, a->channel, "--channel");
     int tyre = -1;
     double speed = 0;
-    if (a->input == "road") {
+    std::optional<ForceInput> force;
+    if (a->input.rfind("force:", 0) == 0) {
+      force = parse_force_input(a->input.substr(6) + "=1@0", "--input");
+      force->source = "--input " + a->input;
+      if (!a->speed.empty()) speed = parse_speed(a->speed);
+    } else if (a->input == "road") {
       if (a->speed.empty()) throw InputError("", 0, "--speed", "--input road needs --speed");
       speed = parse_speed(a->speed);
     } else {
@@ -356,13 +364,18 @@ void register_frf(CLI::App& app) {
       }
     }
     const auto [f_min, f_max] = parse_range(a->band, "--band");
-    const FrfCurve curve = channel_frf(model, channel, tyre, speed, f_min, f_max, check_points(a->points));
+    const auto frf_at = [&](std::span<const double> f) {
+      return force ? force_frf(model, channel, *force, speed, f) : channel_frf(model, channel, tyre, speed, f);
+    };
+    const std::vector<double> grid = log_frequency_grid(f_min, f_max, check_points(a->points));
+    const FrfCurve curve = frf_at(grid);
     const auto phase = [](std::complex<double> h) { return std::arg(h) * 180.0 / M_PI; };
     std::size_t peak = 0;
     for (std::size_t i = 0; i < curve.response.size(); ++i)
       if (std::abs(curve.response[i]) > std::abs(curve.response[peak])) peak = i;
     const Channel& ch = model.channels[std::size_t(channel)];
-    const std::string unit = fmt::format("{}/m", ch.unit.empty() ? "1" : ch.unit);
+    const std::string unit =
+        fmt::format("{}/{}", ch.unit.empty() ? "1" : ch.unit, force ? (force->moment ? "(N·m)" : "N") : "m");
 
     if (!a->output.empty()) {
       AtomicOutputFile file(a->output);
@@ -386,13 +399,17 @@ void register_frf(CLI::App& app) {
                           {"frequency_hz", curve.frequency},
                           {"magnitude", mag},
                           {"phase_deg", ph}};
-      if (tyre < 0) j["speed_kmh"] = speed * 3.6;
+      if (tyre < 0 && !force) j["speed_kmh"] = speed * 3.6;
       print_json(j);
       return;
     }
-    std::cout << fmt::format("{}: {} per metre of road at {}{}\n", model.name, ch.name,
-                             tyre >= 0 ? "tyre " + a->input : "every tyre",
-                             tyre >= 0 ? "" : fmt::format(" (delayed, {} km/h)", fmt_speed(speed)));
+    if (force)
+      std::cout << fmt::format("{}: {} per unit {} at {} along {}\n", model.name, ch.name,
+                               force->moment ? "moment" : "force", force->at, a->input.substr(a->input.rfind(':') + 1));
+    else
+      std::cout << fmt::format("{}: {} per metre of road at {}{}\n", model.name, ch.name,
+                               tyre >= 0 ? "tyre " + a->input : "every tyre",
+                               tyre >= 0 ? "" : fmt::format(" (delayed, {} km/h)", fmt_speed(speed)));
     std::cout << fmt::format("{:>10} {:>14} {:>10}\n", "f (Hz)", fmt::format("|H| ({})", unit), "phase (°)");
     // A readable summary at the one-third-octave centres; the full curve goes to -o or --json.
     std::vector<double> centres;
@@ -401,7 +418,7 @@ void register_frf(CLI::App& app) {
       if (c >= f_min * (1 - 1e-9) && c <= f_max * (1 + 1e-9)) centres.push_back(c);
     }
     if (!centres.empty()) {
-      const FrfCurve at = channel_frf(model, channel, tyre, speed, centres);
+      const FrfCurve at = frf_at(centres);
       for (std::size_t i = 0; i < centres.size(); ++i)
         std::cout << fmt::format("{:>10.4g} {:>14.5g} {:>10.1f}\n", centres[i], std::abs(at.response[i]),
                                  phase(at.response[i]));

@@ -61,3 +61,12 @@ TEST(ForceCli, RefusalsExitTwoAndNameTheOption) {
   refused("--force body:z=1@60 --duration 1 --solver exact", "exact stepping");
   refused("--force body:z=1@60 --duration 1 --speed 50", "--speed needs --road");
 }
+
+TEST(ForceCli, FrfToAForceInputIsPerNewton) {
+  const CliRun r = run_cli("frf quarter-car --input force:body:z --channel body.az --band 59:61 --points 3 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["unit"], "m/s^2/N");
+  EXPECT_NEAR(j["magnitude"][1].get<double>(), body_amplitude(1.0, j["frequency_hz"][1].get<double>()), 1e-9);
+  EXPECT_EQ(run_cli("frf quarter-car --input force:engine:z --channel body.az").status, 2);
+}

@@ -19,6 +19,7 @@
 #include "roughride/solve/excitation.hpp"
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/solve/spectral.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;
@@ -283,4 +284,32 @@ TEST(ForceInputs, SevenPostRigsAeroActuatorsLoadTheTyresByTheLeverRule) {
   const double front = extra[m.find_tire("tire_fl")] + extra[m.find_tire("tire_fr")];
   EXPECT_NEAR(front, 1000 * b / (a + b), 1e-3);
   EXPECT_NEAR(extra[m.find_tire("tire_fl")], extra[m.find_tire("tire_fr")], 1e-6);
+}
+
+TEST(ForceInputs, TheForcesFrequencyResponseIsTheClosedFormAndTheTimeDomainsSteadyState) {
+  // force_frf: the quarter car's body acceleration per newton on its body,
+  // −ω²·a22/(a11·a22 − a12²), at 2, 11 and 60 Hz; and at 60 Hz the
+  // standing run's steady state of the first test, per newton.
+  const Model m = test::model_from_yaml(kQuarterCar);
+  const std::vector<double> f = {2.0, 11.0, 60.0};
+  const FrfCurve h = force_frf(m, m.find_channel("body.az"), harmonic("body", 2, 1, 0), 0.0, f);
+  using C = std::complex<double>;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double w = 2 * std::numbers::pi * f[i];
+    const C a11 = kKs - w * w * kMs + C(0, w * kCs), a12 = -kKs - C(0, w * kCs);
+    const C a22 = kKs + kKt - w * w * kMu + C(0, w * kCs);
+    const C expected = -w * w * a22 / (a11 * a22 - a12 * a12);
+    EXPECT_NEAR(std::abs(h.response[i] - expected), 0.0, 1e-10 * std::abs(expected)) << f[i];
+  }
+  SimulationOptions o;
+  o.speed = 0;
+  o.duration = 8;
+  o.rate = 2400;
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  o.forces = {harmonic("body_mount", 2, 450, 60)};
+  const auto [s, c] = harmonic_fit(channel(m, nullptr, o, "body.az"), o.rate, 60, 7 * 2400);
+  // a = Im(H·F0·e^{jωt}) = F0·(Re H·sin ωt + Im H·cos ωt)
+  EXPECT_NEAR(s, 450 * h.response[2].real(), 1e-4 * 450 * std::abs(h.response[2]));
+  EXPECT_NEAR(c, 450 * h.response[2].imag(), 1e-4 * 450 * std::abs(h.response[2]));
 }

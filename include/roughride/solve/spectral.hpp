@@ -19,6 +19,7 @@
 
 #include "roughride/assess/weighting.hpp"
 #include "roughride/model/model.hpp"
+#include "roughride/solve/excitation.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/solve/linearize.hpp"
@@ -215,5 +216,11 @@ FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, do
                      int points);
 // The same at given frequencies (Hz, > 0).
 FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, std::span<const double> frequencies);
+// Response of `channel` to a unit force (N) or moment (N·m) input
+// (solve/excitation.hpp; its time law is ignored) with every tyre on a
+// still road, linearised at `speed`: the frequency domain of simulate
+// --force, H = (c + jω·c')·(jωI − A)⁻¹·b with b = [0; M⁻¹·row; 0].
+FrfCurve force_frf(const Model& model, int channel, const ForceInput& input, double speed,
+                   std::span<const double> frequencies);
 
 }  // namespace roughride

@@ -495,4 +495,28 @@ FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, st
   return out;
 }
 
+FrfCurve force_frf(const Model& model, int channel, const ForceInput& input, double speed,
+                   std::span<const double> frequencies) {
+  if (channel < 0 || channel >= int(model.channels.size()))
+    throw InputError("", 0, "--channel", fmt::format("channel index {} out of range", channel));
+  const Excitation excitation(model, {input});
+  const LinearModel lin = linearize(model, speed);
+  const Eigen::Index n = model.dof(), ns = lin.a.rows();
+  Eigen::VectorXcd b = Eigen::VectorXcd::Zero(ns);
+  b.segment(n, n) = (model.mass_inverse * excitation.rows().col(0)).cast<cpx>();
+  const ChannelRow& row = lin.channels[std::size_t(channel)];
+  FrfCurve out;
+  out.frequency.assign(frequencies.begin(), frequencies.end());
+  for (double fi : out.frequency) {
+    if (!(fi > 0) || !std::isfinite(fi)) throw InputError("", 0, "--band", "frequencies must be positive");
+    const cpx jw(0.0, 2.0 * M_PI * fi);
+    Eigen::MatrixXcd sys = -lin.a.cast<cpx>();
+    sys.diagonal().array() += jw;
+    const Eigen::VectorXcd x = sys.partialPivLu().solve(b);
+    const Eigen::RowVectorXcd on_x = row.state.cast<cpx>() + jw * row.state_rate.cast<cpx>();
+    out.response.push_back((on_x * x)(0));
+  }
+  return out;
+}
+
 }  // namespace roughride
