@@ -91,31 +91,45 @@ ForceInput harmonic(const char* at, int axis, double amplitude, double f) {
   return in;
 }
 
+// The quarter car's body acceleration per newton on its body at f (Hz):
+// X = (K − ω²M + iωC)⁻¹·F solved by hand, a = −ω²·X1.
+std::complex<double> body_per_newton(double f) {
+  using C = std::complex<double>;
+  const double w = 2 * std::numbers::pi * f;
+  const C a11 = kKs - w * w * kMs + C(0, w * kCs), a12 = -kKs - C(0, w * kCs);
+  const C a22 = kKs + kKt - w * w * kMu + C(0, w * kCs);
+  return -w * w * a22 / (a11 * a22 - a12 * a12);
+}
+
+// A standing vehicle (speed 0, no road) for `duration` s, at tight tolerances.
+SimulationOptions standing(double duration, double rate, std::vector<ForceInput> forces) {
+  SimulationOptions o;
+  o.speed = 0;
+  o.duration = duration;
+  o.rate = rate;
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  o.forces = std::move(forces);
+  return o;
+}
+
 }  // namespace
 
 TEST(ForceInputs, QuarterCarShakenAt60HzReachesTheClosedFormSteadyState) {
   // F0·sin(ωt) on the body of a standing quarter car: X = (K − ω²M + iωC)⁻¹·F,
   // and the body's acceleration −ω²·(Re X1·sin ωt + Im X1·cos ωt).
   const Model m = test::model_from_yaml(kQuarterCar);
-  const double f = 60, w = 2 * std::numbers::pi * f, f0 = 450;
-  using C = std::complex<double>;
-  const C a11 = kKs - w * w * kMs + C(0, w * kCs), a12 = -kKs - C(0, w * kCs);
-  const C a22 = kKs + kKt - w * w * kMu + C(0, w * kCs);
-  const C x1 = a22 * f0 / (a11 * a22 - a12 * a12);
-  SimulationOptions o;
-  o.speed = 0;  // standing
-  o.duration = 8;
-  o.rate = 2400;
-  o.rtol = 1e-9;
-  o.atol = 1e-12;
-  o.forces = {harmonic("body_mount", 2, f0, f)};
+  const double f = 60, f0 = 450;
+  const std::complex<double> a60 = f0 * body_per_newton(f);
+  SimulationOptions o = standing(8, 2400, {harmonic("body_mount", 2, f0, f)});
   const std::vector<double> a = channel(m, nullptr, o, "body.az");
   ASSERT_EQ(a.size(), 8u * 2400 + 1);
-  // The body mode (1.2 Hz, decay 2.3 /s) has died out to 1e-7 after 7 s.
+  // The body mode (1.2 Hz, decay 2.3 /s) has died out to 1e-7 after 7 s;
+  // a = Im(A·e^{jωt}) = Re A·sin ωt + Im A·cos ωt.
   const auto [s, c] = harmonic_fit(a, o.rate, f, 7 * 2400);
-  const double amplitude = w * w * std::abs(x1);
-  EXPECT_NEAR(s, -w * w * x1.real(), 1e-4 * amplitude);
-  EXPECT_NEAR(c, -w * w * x1.imag(), 1e-4 * amplitude);
+  const double amplitude = std::abs(a60);
+  EXPECT_NEAR(s, a60.real(), 1e-4 * amplitude);
+  EXPECT_NEAR(c, a60.imag(), 1e-4 * amplitude);
   // Above both modes the body moves as a free mass, nearly: |a| ≈ F0/ms.
   EXPECT_NEAR(amplitude, f0 / kMs, 0.05 * f0 / kMs);
   // The same through the implicit solver and rk4 (their own steps, the same law).
@@ -293,21 +307,11 @@ TEST(ForceInputs, TheForcesFrequencyResponseIsTheClosedFormAndTheTimeDomainsStea
   const Model m = test::model_from_yaml(kQuarterCar);
   const std::vector<double> f = {2.0, 11.0, 60.0};
   const FrfCurve h = force_frf(m, m.find_channel("body.az"), harmonic("body", 2, 1, 0), 0.0, f);
-  using C = std::complex<double>;
   for (std::size_t i = 0; i < f.size(); ++i) {
-    const double w = 2 * std::numbers::pi * f[i];
-    const C a11 = kKs - w * w * kMs + C(0, w * kCs), a12 = -kKs - C(0, w * kCs);
-    const C a22 = kKs + kKt - w * w * kMu + C(0, w * kCs);
-    const C expected = -w * w * a22 / (a11 * a22 - a12 * a12);
+    const std::complex<double> expected = body_per_newton(f[i]);
     EXPECT_NEAR(std::abs(h.response[i] - expected), 0.0, 1e-10 * std::abs(expected)) << f[i];
   }
-  SimulationOptions o;
-  o.speed = 0;
-  o.duration = 8;
-  o.rate = 2400;
-  o.rtol = 1e-9;
-  o.atol = 1e-12;
-  o.forces = {harmonic("body_mount", 2, 450, 60)};
+  const SimulationOptions o = standing(8, 2400, {harmonic("body_mount", 2, 450, 60)});
   const auto [s, c] = harmonic_fit(channel(m, nullptr, o, "body.az"), o.rate, 60, 7 * 2400);
   // a = Im(H·F0·e^{jωt}) = F0·(Re H·sin ωt + Im H·cos ωt)
   EXPECT_NEAR(s, 450 * h.response[2].real(), 1e-4 * 450 * std::abs(h.response[2]));
