@@ -73,8 +73,9 @@ std::vector<int> select_channels(const Model& m, const std::string& list) {
 // One simulation at `speed`: the JSON object and the text block (with a
 // km/h column when `several`).
 // `road` null: a standing vehicle under --force inputs, on a flat road.
+// `forces`: --force's inputs, read once for every speed.
 std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Model& model, const RoadProfile* road,
-                                                double speed, bool several) {
+                                                const std::vector<ForceInput>& forces, double speed, bool several) {
   SimulationOptions opt;
   opt.solver = parse_solver(a.solver);
   opt.longitudinal = parse_longitudinal(a.longitudinal);
@@ -101,7 +102,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   // travel (beyond a file's end the road continues flat); --distance too.
   opt.distance = opt.rig ? 0.0 : a.distance > 0 ? a.distance : a.road.length;
   opt.channels = select_channels(model, a.channels);
-  for (const std::string& spec : a.forces) opt.forces.push_back(parse_force_input(spec));
+  opt.forces = forces;
   // --units: each reported channel's factor from SI (accelerations in g).
   const OutputUnits units = parse_output_units(a.units, "--output-units");
   std::vector<int> reported = opt.channels;
@@ -308,6 +309,8 @@ void register_simulate_verb(CLI::App& app) {
     const std::vector<double> speeds = on_rig || standing ? std::vector<double>{0.0} : parse_speed_list(a->speed);
     if (speeds.size() > 1 && !a->output.empty())
       throw InputError("", 0, "-o", "-o writes one run's time series: give one --speed (or run once per speed)");
+    std::vector<ForceInput> forces;
+    for (const std::string& spec : a->forces) forces.push_back(parse_force_input(spec));
     const std::vector<MeasuredRun> measured = load_measured_runs(a->measured);
     for (const MeasuredRun& m : measured)
       if (std::none_of(speeds.begin(), speeds.end(), [&](double v) { return std::abs(v - m.speed) < 1e-9 * v; }))
@@ -317,7 +320,7 @@ void register_simulate_verb(CLI::App& app) {
     std::vector<std::string> rows;
     std::string comparison;
     for (double speed : speeds) {
-      auto [json, text] = run_once(*a, model, road ? &*road : nullptr, speed, speeds.size() > 1);
+      auto [json, text] = run_once(*a, model, road ? &*road : nullptr, forces, speed, speeds.size() > 1);
       // The measured runs at this speed: the same channels' r.m.s. (in the
       // file's units, which must be the output's), and the simulation's
       // difference from them in %.
@@ -330,8 +333,8 @@ void register_simulate_verb(CLI::App& app) {
           const double sim = stats["rms"].get<double>();
           const double diff = st.rms != 0 ? 100.0 * (sim - st.rms) / st.rms : std::nan("");
           channels[name] = {{"rms", st.rms}, {"simulated_rms", sim}, {"diff_pct", std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json()}};
-          comparison += fmt::format("{:>7.1f} {:<20} {:>12.5g} {:>12.5g} {:>9.2f}  {}\n", speed * 3.6, name, sim, st.rms,
-                                    diff, m.file);
+          comparison += fmt::format("{:>7.1f} {:<20} {:>12.5g} {:>12.5g} {:>9}  {}\n", speed * 3.6, name, sim, st.rms,
+                                    std::isfinite(diff) ? fmt::format("{:.2f}", diff) : "-", m.file);
         }
         if (channels.empty())
           throw InputError(m.file, 0, "--measured", "the measured run has no column named after a reported channel");

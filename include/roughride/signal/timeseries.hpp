@@ -17,7 +17,8 @@ struct CsvTable {
   std::vector<std::string> names;           // header names, in file order
   std::vector<std::vector<double>> columns; // columns[i] is named names[i]
   std::vector<int> lines;                   // 1-based file line of each data row
-  int header_line = 0;                      // 1-based file line of the header (0: none)
+  int header_line = 0;                      // 1-based file line the names come from: the header, or the
+                                            // first row of a file without one (0: an empty file)
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
   // Index of a column by name, or by 1-based number ("3"); -1 when absent.

@@ -75,9 +75,9 @@ CsvTable parse_csv_table(const std::string& text, const std::string& source) {
       const bool numeric = std::all_of(fields.begin(), fields.end(),
                                        [&](const std::string& f) { return parse_double(f, dummy); });
       have_header = true;
+      t.header_line = lineno;
       t.columns.assign(fields.size(), {});
       if (!numeric) {
-        t.header_line = lineno;
         for (auto& f : fields) {
           if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
           t.names.push_back(f);

@@ -172,16 +172,6 @@ namespace roughride {
 namespace {
 const char* abscissa_name(DriveHistory::Abscissa a) { return a == DriveHistory::Abscissa::time ? "t" : "x"; }
 
-// The header's line: the first that is neither blank nor a comment.
-int header_line(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first != std::string::npos && line[first] != '#') return n;
-  }
-  return 0;
-}
 }  // namespace
 
 const char* drive_quantity_name(DriveHistory::Quantity quantity) {
@@ -211,7 +201,7 @@ void validate_drive_history(const DriveHistory& d) {
 
 DriveHistory parse_drive_history(const std::string& text, const std::string& source) {
   const CsvTable table = parse_csv_table(text, source);
-  const int header = header_line(text);
+  const int header = table.header_line;
   DriveHistory d;
   d.source = source;
   int abscissa = -1, quantity = -1;
