@@ -32,6 +32,8 @@
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/signal/timeseries.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
 
 namespace fuzz {
@@ -182,6 +184,25 @@ inline void specs(const std::uint8_t* data, std::size_t size) {
     // A force input's harmonic form only: the file form would open what the line names.
     if (const auto eq = lines[i].find('='); eq != std::string::npos && lines[i].find('@', eq) != std::string::npos)
       expect_input_errors_only([&] { (void)roughride::parse_force_input(lines[i]); });
+    // A rig's generated input, on a model with a body post (tyres= and
+    // posts= name things); at 10 Hz, so a long duration stays small. The
+    // file form is left out, as above.
+    for (const char* kind : {"sine:", "sweep:", "step:", "ramp:"})
+      if (lines[i].rfind(kind, 0) == 0) {
+        static const roughride::Model rig_model = roughride::compile_model(roughride::parse_model(R"(
+name: fuzz-post
+bodies: {body: {mass: 10, position: [0, 0, 0.5], dofs: [z]}}
+points:
+  hub:  {body: body, position: [0, 0, 0.5]}
+  post: {body: ground, position: [0, 0, 1]}
+elements: {act: {type: spring, from: hub, to: post, axis: z, stiffness: 1000}}
+tires: {tire: {point: hub, stiffness: 10000}}
+)", "fuzz-post.yaml"));
+        expect_input_errors_only([&] {
+          const roughride::RoadProfile histories = roughride::load_rig_inputs(lines[i], rig_model, 10.0);
+          (void)roughride::make_rig_contact(rig_model, histories);
+        });
+      }
   }
   roughride::RoadLoadOptions o;
   o.length = 50;

@@ -16,7 +16,10 @@
 #include "roughride/io/units.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
+#include "roughride/model/kinematics.hpp"
+#include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
+#include "roughride/solve/rig_rates.hpp"
 #include "roughride/signal/statistics.hpp"
 #include "roughride/signal/timeseries.hpp"
 #include "roughride/solve/simulate.hpp"
@@ -133,8 +136,22 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
       }
     };
   }
+  // The quasi-static load case (a ramp on the rig): the first and the last
+  // sample's equilibria, for the rates at each wheel.
+  const bool ramp = opt.rig && a.rig.rfind("ramp:", 0) == 0;
+  std::optional<RigEquilibrium> first;
+  RigEquilibrium last;
   const auto started = std::chrono::steady_clock::now();
-  const SimulationSummary s = simulate(model, road, opt, sink);
+  const SimulationSummary s =
+      !ramp ? simulate(model, road, opt, sink)
+            : simulate_detailed(model, road, opt,
+                                [&](double t, double x, std::span<const double> v, const Workspace& ws) {
+                                  if (sink) sink(t, x, v);
+                                  RigEquilibrium& e = first ? last : first.emplace();
+                                  e.z = ws.state.head(model.dof());
+                                  e.tire_load = ws.tire_load;
+                                  e.pad = ws.road_elevation;
+                                });
   const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (file) {
     file->stream().write(buffer.data(), std::streamsize(buffer.size()));
@@ -157,6 +174,31 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     }
   }
   if (opt.rig) json["rig"] = road->source;
+  std::string rates_text;
+  if (ramp && first) {
+    const RigRates rates = rig_rates(model, *first, last);
+    const SuspensionKinematics geometry = suspension_kinematics(model);
+    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    nlohmann::json corners = nlohmann::json::array();
+    rates_text = fmt::format("quasi-static rates (from the first to the last sample; suspension travel against '{}'):\n"
+                             "{:<12} {:>9} {:>10} {:>9} {:>11} {:>11} {:>11}\n",
+                             rates.sprung_body, "tyre", "pad mm", "load N", "susp mm", "ride N/m", "wheel N/m",
+                             "geometry");
+    for (std::size_t t = 0; t < rates.corners.size(); ++t) {
+      const RigCornerRates& c = rates.corners[t];
+      const CornerKinematics& g = geometry.corners[t];
+      const double geometric = g.moves ? g.wheel_rate : std::nan("");
+      corners.push_back({{"tire", c.tire}, {"pad_travel_m", c.pad_travel}, {"load_change_n", c.load_change},
+                         {"wheel_travel_m", c.wheel_travel}, {"suspension_travel_m", c.suspension_travel},
+                         {"ride_rate_n_per_m", number(c.ride_rate)}, {"wheel_rate_n_per_m", number(c.wheel_rate)},
+                         {"geometric_wheel_rate_n_per_m", number(geometric)}});
+      const auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{:.5g}", v) : std::string("-"); };
+      rates_text += fmt::format("{:<12} {:>9.3f} {:>10.2f} {:>9.3f} {:>11} {:>11} {:>11}\n", c.tire, 1e3 * c.pad_travel,
+                                c.load_change, 1e3 * c.suspension_travel, cell(c.ride_rate), cell(c.wheel_rate),
+                                cell(geometric));
+    }
+    json["ramp_rates"] = {{"sprung_body", rates.sprung_body}, {"corners", corners}};
+  }
   if (!a.forces.empty()) json["forces"] = a.forces;
   const LongitudinalSummary& l = s.longitudinal;
   std::optional<UnevennessCost> uneven;
@@ -205,6 +247,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                             l.traction_energy / 1e3, l.drive_power_mean / 1e3, l.drive_force_mean,
                             l.fuel_l_per_100km, opt.bsfc);
     }
+    text += rates_text;
     text += fmt::format("{:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "channel", "mean", "rms", "std", "min", "max");
   }
   for (std::size_t k = 0; k < s.channels.size(); ++k) {
@@ -233,9 +276,11 @@ void register_simulate_verb(CLI::App& app) {
       "--rig", a->rig,
       "Instead of a road: the vehicle stands on a rig, each tyre on an actuator whose vertical displacement follows "
       "a history (docs/engine.md, rig runs). A CSV file (t in s, evenly spaced, then one column per tyre named after "
-      "it, m: a four-post rig) or sine:f=HZ,amplitude=M[,duration=S][,phase=DEG][,tyres=A;B], "
+      "it, m: a four-post rig; and a column per body post, a point on ground of the model whose elements are the "
+      "actuator: a seven-post rig) or sine:f=HZ,amplitude=M[,duration=S][,phase=DEG][,tyres=A;B][,posts=P;Q], "
       "sweep:f0=HZ,f1=HZ,amplitude=M,duration=S, step:height=M[,at=S][,duration=S] or "
-      "ramp:height=M,time=S[,duration=S] (the quasi-static load case); tyres not listed stay at 0. Point tyres");
+      "ramp:height=M,time=S[,duration=S] (the quasi-static load case: reports each wheel's ride and wheel rate); "
+      "tyres not listed stay at 0 (tyres= empty: none), posts not listed too. Point tyres");
   rig->excludes(speed);
   cmd->add_option("--rig-rate", a->rig_rate, "Sampling rate of a generated --rig input, Hz")->capture_default_str();
   cmd->add_option("--force", a->forces,

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli_util.hpp"
+#include "solve/post_car.hpp"
 
 namespace {
 
@@ -76,4 +79,55 @@ TEST(RigCli, RefusalsExitTwoAndWriteNothing) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("no column for tyre 'tire'"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(rig), std::string::npos) << r.out;
+}
+
+// The quasi-static load case from the CLI: a slow ramp under one wheel
+// reports each wheel's rates; the ramped corner's wheel rate is the one
+// model check gives from the geometry (the Mini Baja's corner spring), and
+// a wheel whose pad did not move has no ride rate.
+TEST(RigCli, ARampReportsTheWheelRates) {
+  const CliRun r =
+      run("simulate mini-baja --rig ramp:height=0.01,time=10,duration=15,tyres=tire_fl --rig-rate 200 --rate 50 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fl = j["ramp_rates"]["corners"][0];
+  EXPECT_EQ(j["ramp_rates"]["sprung_body"], "body");
+  EXPECT_EQ(fl["tire"], "tire_fl");
+  EXPECT_NEAR(fl["pad_travel_m"].get<double>(), 0.01, 1e-12);
+  const double geometric = fl["geometric_wheel_rate_n_per_m"].get<double>();
+  EXPECT_NEAR(fl["wheel_rate_n_per_m"].get<double>(), geometric, 1e-3 * geometric);
+  EXPECT_GT(fl["ride_rate_n_per_m"].get<double>(), 0.0);
+  EXPECT_TRUE(j["ramp_rates"]["corners"][1]["ride_rate_n_per_m"].is_null());
+  const CliRun text = run("simulate mini-baja --rig ramp:height=0.01,time=10,duration=15,tyres=tire_fl --rig-rate 200 --rate 50");
+  ASSERT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("quasi-static rates"), std::string::npos) << text.out;
+}
+
+// A body post from a file: the quarter car with an actuator from a ground
+// point to its body, the post's column beside the tyre's, solved by dopri5;
+// a column naming no tyre and no ground point is refused naming it.
+TEST(RigCli, ABodyPostFromAFile) {
+  const std::string model = temp_path("post.yaml");
+  std::ofstream(model) << roughride::test::kQuarterCarWithPost;
+  const std::string rig = temp_path("post.csv");
+  {
+    std::ofstream f(rig);
+    f << "t,tire,post\n";
+    for (int k = 0; k <= 200; ++k) f << k * 0.01 << ",0," << (k >= 50 ? 0.01 : 0.0) << "\n";
+  }
+  const CliRun r = run("simulate " + model + " --rig " + rig + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["solver"], "dopri5");
+  // Raised 1 cm at 0.5 s: the post then carries kp·(1 cm − the body's
+  // rise) = 136 N more (linear statics), after a transient.
+  const auto& force = j["channels"]["actuator.force"];
+  EXPECT_GT(std::max(std::abs(force["max"].get<double>()), std::abs(force["min"].get<double>())), 100.0);
+
+  const std::string wrong = temp_path("pillar.csv");
+  std::ofstream(wrong) << "t,tire,pillar\n0,0,0\n0.01,0,0\n";
+  const CliRun bad = run_with_stderr("simulate " + model + " --rig " + wrong);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("column 'pillar' names no tyre and no ground point"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("ground points: post"), std::string::npos) << bad.out;
 }

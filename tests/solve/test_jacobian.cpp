@@ -7,17 +7,16 @@
 #include <Eigen/Dense>
 
 #include "roughride/solve/forces.hpp"
+#include "solve/post_car.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;
 
 namespace {
 
-void check_jacobian(const Model& m, const RoadProfile* road, const Eigen::VectorXd& y) {
-  const RoadContact contact = make_road_contact(m, road);
+void check_jacobian(const Model& m, const RoadContact& contact, const Eigen::VectorXd& y, double speed = 12) {
   Workspace ws(m);
   const int ns = m.state_size();
-  const double speed = 12;
   Eigen::MatrixXd analytic(ns, ns);
   compute_jacobian(m, contact, speed, y.data(), ws, analytic.data());
   Eigen::MatrixXd numeric(ns, ns);
@@ -36,7 +35,32 @@ void check_jacobian(const Model& m, const RoadProfile* road, const Eigen::Vector
           << "d(rate " << i << ")/d(state " << j << ")";
 }
 
+void check_jacobian(const Model& m, const RoadProfile* road, const Eigen::VectorXd& y) {
+  check_jacobian(m, make_road_contact(m, road), y);
+}
+
 }  // namespace
+
+// On a rig whose clock moves a body post: the post's element enters the
+// clock's column through its stiffness times the post's velocity.
+TEST(Jacobian, ABodyPostOnARigMatchesFiniteDifferences) {
+  // The shared post car with its actuator tilted (a non-unit share of the post's motion).
+  std::string text = test::kQuarterCarWithPost;
+  const std::string vertical = "to: body_mount, axis: z";
+  text.replace(text.find(vertical), vertical.size(), "to: body_mount, axis: [0, 0.6, 0.8]");
+  const Model m = test::model_from_yaml(text);
+
+  RoadProfile histories = test::make_road(2, 0.01, [](double t) { return 0.01 * std::sin(3 * t); });
+  histories.track_names = {"tire", "post"};
+  histories.tracks.push_back(histories.tracks[0]);
+  for (double& z : histories.tracks[0]) z *= -0.5;
+  const RoadContact contact = make_rig_contact(m, histories);
+  ASSERT_EQ(contact.element_bases.size(), 1u);
+  EXPECT_DOUBLE_EQ(contact.element_bases[0].coefficient, 0.8);  // a `from` end: +axis_z
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(m.state_size());
+  y << -0.002, 0.001, 0.03, -0.02, 0.755;  // the clock mid-interval
+  check_jacobian(m, contact, y, 0.0);
+}
 
 TEST(Jacobian, TatraWithStickSlipFrictionMatchesFiniteDifferences) {
   const Model m = load_model("tatra-815");

@@ -48,6 +48,11 @@ struct SuspensionKinematics {
   std::vector<CornerKinematics> corners;  // one per tyre, in model order
 };
 
+// The body a suspension's travel is measured against: `name`, or the
+// heaviest body for an empty name; −1 for "ground" (nothing held). Throws
+// InputError naming --sprung for an unknown body.
+int sprung_body_index(const Model& model, const std::string& name);
+
 // `sprung_body`: a body name, or empty for the heaviest body. Throws
 // InputError naming --sprung for an unknown body.
 SuspensionKinematics suspension_kinematics(const Model& model, const std::string& sprung_body = "");

@@ -122,6 +122,18 @@ struct Model {
   std::vector<ElementType> element_types;
   std::vector<ForceElement> elements;
   RowMatrix element_rows;  // deflection d = row·z
+  // Element ends on a point of `ground` (not `ground` itself): a rig may
+  // drive such a point vertically (a seven-post rig's body posts, solve/rig.hpp),
+  // and the element's deflection then gains coefficient·u, u the point's
+  // vertical displacement (m): d = axis·(u_from − u_to), so coefficient is
+  // +axis_z for a `from` end and −axis_z for a `to` end.
+  struct GroundEnd {
+    int element = -1;
+    std::string point;
+    double coefficient = 0;
+  };
+  std::vector<GroundEnd> ground_ends;  // in element order; ends with axis_z = 0 left out
+  std::vector<std::string> ground_points;  // every point on `ground`, in file order
   std::vector<double> curve_x, curve_f;
   int internal_states = 0;  // elements' and tyres' internal states (each names its own index)
 

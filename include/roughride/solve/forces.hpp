@@ -22,6 +22,9 @@ struct Workspace {
 
   Eigen::VectorXd element_deflection, element_rate, element_force;  // per element
   Eigen::VectorXd element_state;                                    // per element: its internal state (0 if none)
+  Eigen::VectorXd element_base, element_base_rate;                  // per element: what a rig's driven ground
+                                                                    // points add to its deflection and rate
+                                                                    // (m, m/s; 0 elsewhere)
   Eigen::VectorXd tire_deflection, tire_rate, tire_load;            // per tyre; load ≥ 0 (vertical, N)
   Eigen::VectorXd tire_longitudinal_force, tire_lateral_force;      // per tyre, N, on the wheel at its contact
                                                                     // point (+x forward, +y left)
@@ -89,6 +92,15 @@ struct RoadContact {
   // index into it (−1: not enveloping, or a flat road).
   std::vector<EffectiveRoad> effective_roads;
   std::vector<int> tire_effective;
+  // A rig's driven ground points (Model::ground_ends): per element end on
+  // one, its history (m over the rig's clock); the element's deflection
+  // gains coefficient·u(t) and its rate coefficient·u̇(t).
+  struct ElementBase {
+    int element = -1;
+    double coefficient = 0;
+    const std::vector<double>* line = nullptr;
+  };
+  std::vector<ElementBase> element_bases;
 };
 
 // Resolves each tyre's line on this road (left/right on two-track roads; the
@@ -98,8 +110,10 @@ struct RoadContact {
 // elevation (the first track's elevation at the profile start).
 RoadContact make_road_contact(const Model& model, const RoadProfile* road);
 // A rig's contact: `histories` holds one track per tyre, named after it
-// (point tyres only), its abscissa time. InputError names the file and the
-// tyre or column that does not match.
+// (point tyres only), and optionally one per driven ground point (a body
+// post: its elements' ends follow it; ground points without a column stay
+// put), its abscissa time. InputError names the file and the tyre or
+// column that does not match.
 RoadContact make_rig_contact(const Model& model, const RoadProfile& histories);
 
 // Evaluates every element and tyre at state y = [z, z', internal, distance]
@@ -132,7 +146,8 @@ double stored_energy(const Model& model, const Workspace& ws);
 double mechanical_energy(const Model& model, const Workspace& ws, const double* y);
 
 // The road elevation (relative to the contact's reference) and its rate under
-// each tyre at travelled distance `distance`, into the workspace.
+// each tyre at travelled distance `distance`, into the workspace; on a rig
+// also what its driven ground points add to their elements (element_base).
 void sample_road(const Model& model, const RoadContact& contact, double speed, double distance, Workspace& ws);
 
 }  // namespace roughride

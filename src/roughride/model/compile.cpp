@@ -132,6 +132,7 @@ class Compiler {
       point_index_[p.name] = int(point_body_.size());
       point_body_.push_back(body_of(p.body, p.where, p.where.field + ".body", true));
       point_position_.push_back(p.position);
+      if (point_body_.back() < 0) m_.ground_points.push_back(p.name);
     }
   }
 
@@ -277,6 +278,10 @@ class Compiler {
         const int p1 = point_of(e.from, e.where, e.where.field + ".from", false);
         const int p2 = point_of(e.to, e.where, e.where.field + ".to", true);
         row = e.axis.transpose() * (point_jacobian(p1) - point_jacobian(p2));
+        // Ends on a ground point: what a rig driving that point adds.
+        for (auto [p, sign] : {std::pair{p1, 1.0}, std::pair{p2, -1.0}})
+          if (p >= 0 && point_body_[std::size_t(p)] < 0 && std::abs(e.axis.z()) > 1e-12)
+            m_.ground_ends.push_back({int(i), d_.points[std::size_t(p)].name, sign * e.axis.z()});
       }
       if (row.norm() < 1e-12)
         fail(e.where, "", fmt::format("element '{}' cannot deflect: its axis is not along any active DOF of its bodies", e.name));

@@ -35,24 +35,27 @@ Eigen::MatrixXd cg_rows(const Model& model, int body) {
 
 }  // namespace
 
+int sprung_body_index(const Model& model, const std::string& name) {
+  if (name == "ground") return -1;
+  int sprung = -1;
+  if (!name.empty()) {
+    for (std::size_t b = 0; b < model.body_names.size(); ++b)
+      if (model.body_names[b] == name) sprung = int(b);
+    if (sprung < 0)
+      throw InputError(model.source, 0, "--sprung", fmt::format("model '{}' has no body '{}' (or give ground)", model.name, name));
+    return sprung;
+  }
+  for (std::size_t b = 0; b < model.body_names.size(); ++b)
+    if (sprung < 0 || model.body_mass[b] > model.body_mass[std::size_t(sprung)]) sprung = int(b);
+  return sprung;
+}
+
 SuspensionKinematics suspension_kinematics(const Model& model, const std::string& sprung_body) {
   SuspensionKinematics out;
   const Eigen::Index n = model.dof(), nt = Eigen::Index(model.tires.size());
   // The body held: named, or the heaviest; "ground" holds none.
-  int sprung = -1;
-  if (sprung_body == "ground") {
-    out.sprung_body = "ground";
-  } else if (!sprung_body.empty()) {
-    for (std::size_t b = 0; b < model.body_names.size(); ++b)
-      if (model.body_names[b] == sprung_body) sprung = int(b);
-    if (sprung < 0)
-      throw InputError(model.source, 0, "--sprung",
-                       fmt::format("model '{}' has no body '{}' (or give ground)", model.name, sprung_body));
-  } else {
-    for (std::size_t b = 0; b < model.body_names.size(); ++b)
-      if (sprung < 0 || model.body_mass[b] > model.body_mass[std::size_t(sprung)]) sprung = int(b);
-  }
-  if (sprung >= 0) out.sprung_body = model.body_names[std::size_t(sprung)];
+  const int sprung = sprung_body_index(model, sprung_body);
+  out.sprung_body = sprung >= 0 ? model.body_names[std::size_t(sprung)] : "ground";
 
   const Eigen::VectorXd k = quasi_static_stiffness(model);
   const Eigen::MatrixXd stiffness = model.element_rows.transpose() * k.asDiagonal() * model.element_rows;

@@ -27,9 +27,11 @@ struct Residual {
   Eigen::VectorXd d, f, h, load;
 };
 
-Residual residual(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road) {
+Residual residual(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road,
+                  const Eigen::VectorXd& base) {
   Residual out;
   out.d = model.element_rows * z;
+  if (base.size()) out.d += base;
   out.f.resize(out.d.size());
   for (Eigen::Index i = 0; i < out.d.size(); ++i) {
     double t;
@@ -69,8 +71,10 @@ Eigen::VectorXd contact_stiffness(const Model& model, const Eigen::VectorXd& h) 
 
 }  // namespace
 
-Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road) {
-  const Eigen::VectorXd d = model.element_rows * z;
+Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, const Eigen::VectorXd& road,
+                                  const Eigen::VectorXd& element_base) {
+  Eigen::VectorXd d = model.element_rows * z;
+  if (element_base.size()) d += element_base;
   Eigen::VectorXd kd(d.size());
   for (Eigen::Index i = 0; i < d.size(); ++i) static_force(model, model.elements[std::size_t(i)], d[i], &kd[i]);
   Eigen::MatrixXd k = model.element_rows.transpose() * kd.asDiagonal() * model.element_rows;
@@ -81,7 +85,11 @@ Eigen::MatrixXd tangent_stiffness(const Model& model, const Eigen::VectorXd& z, 
   return k;
 }
 
-StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevation) {
+StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevation,
+                         const Eigen::VectorXd& element_base) {
+  if (element_base.size() && element_base.size() != Eigen::Index(model.elements.size()))
+    throw NumericalError("solve_static: element_base needs one entry per element");
+  const Eigen::VectorXd& base = element_base;
   const Eigen::VectorXd road =
       road_elevation.size() ? road_elevation : Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
   // Start from the solution with every tyre touching and the elements at
@@ -90,19 +98,19 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
   // (from z = 0 every tyre would be airborne and damped Newton would creep).
   Eigen::VectorXd z = Eigen::VectorXd::Zero(model.dof());
   {
-    const Residual at_design = residual(model, z, road);
+    const Residual at_design = residual(model, z, road, base);
     const Eigen::VectorXd kt = contact_stiffness(model, Eigen::VectorXd::Zero(road.size()));
     // Residual with unclamped (linear) tyres: the contact force k·(road − wheel) at z = 0.
     const Eigen::VectorXd r_contact = at_design.r - model.tire_rows.transpose() * at_design.load +
                                       model.tire_rows.transpose() * kt.cwiseProduct(road);
-    z = newton_step(tangent_stiffness(model, z, road), r_contact, nullptr);
+    z = newton_step(tangent_stiffness(model, z, road, base), r_contact, nullptr);
   }
-  Residual res = residual(model, z, road);
+  Residual res = residual(model, z, road, base);
   const double scale = model.gravity_force.norm() + 1.0;
   bool converged = false;
   for (int iter = 0; iter < 100 && !converged; ++iter) {
     double unbalanced = 0;
-    const Eigen::VectorXd step = newton_step(tangent_stiffness(model, z, road), res.r, &unbalanced);
+    const Eigen::VectorXd step = newton_step(tangent_stiffness(model, z, road, base), res.r, &unbalanced);
     if (unbalanced > 1e-9 * scale)
       throw NumericalError(fmt::format(
           "no static equilibrium: {:.3g} N of load acts along a direction that no spring or tyre resists at rest "
@@ -110,10 +118,10 @@ StaticState solve_static(const Model& model, const Eigen::VectorXd& road_elevati
     // Damped Newton: halve the step until the residual falls (piecewise
     // force laws such as bump stops and tyre lift-off make plain Newton cycle).
     double alpha = 1.0;
-    Residual trial = residual(model, z + step, road);
+    Residual trial = residual(model, z + step, road, base);
     for (int k2 = 0; k2 < 40 && trial.r.norm() > res.r.norm() && trial.r.norm() > 1e-12 * scale; ++k2) {
       alpha *= 0.5;
-      trial = residual(model, z + alpha * step, road);
+      trial = residual(model, z + alpha * step, road, base);
     }
     z += alpha * step;
     res = std::move(trial);

@@ -21,6 +21,8 @@ Workspace::Workspace(const Model& model) {
   element_rate.setZero(ne);
   element_force.setZero(ne);
   element_state.setZero(ne);
+  element_base.setZero(ne);
+  element_base_rate.setZero(ne);
   tire_deflection.setZero(nt);
   tire_rate.setZero(nt);
   tire_load.setZero(nt);
@@ -146,11 +148,25 @@ RoadContact make_rig_contact(const Model& model, const RoadProfile& histories) {
                                    "{})", name, fmt::join(model.tire_names, ", ")));
     c.tire_line[i] = &histories.tracks[std::size_t(k)];
   }
-  for (const std::string& column : histories.track_names)
-    if (std::find(model.tire_names.begin(), model.tire_names.end(), column) == model.tire_names.end())
+  for (std::size_t k = 0; k < histories.track_names.size(); ++k) {
+    const std::string& column = histories.track_names[k];
+    if (std::find(model.tire_names.begin(), model.tire_names.end(), column) != model.tire_names.end()) continue;
+    // A body post: a point on the ground that the rig moves, and with it the
+    // ends of the elements attached there (the actuator's own stiffness and
+    // damping are those elements').
+    if (std::find(model.ground_points.begin(), model.ground_points.end(), column) == model.ground_points.end())
       throw InputError(histories.source, 0, column,
-                       fmt::format("column '{}' names no tyre of model '{}' (tyres: {})", column, model.name,
-                                   fmt::join(model.tire_names, ", ")));
+                       fmt::format("column '{}' names no tyre and no ground point of model '{}' (tyres: {}; ground "
+                                   "points: {})", column, model.name, fmt::join(model.tire_names, ", "),
+                                   model.ground_points.empty() ? "none" : fmt::format("{}", fmt::join(model.ground_points, ", "))));
+    const std::size_t before = c.element_bases.size();
+    for (const Model::GroundEnd& end : model.ground_ends)
+      if (end.point == column) c.element_bases.push_back({end.element, end.coefficient, &histories.tracks[k]});
+    if (c.element_bases.size() == before)
+      throw InputError(histories.source, 0, column,
+                       fmt::format("ground point '{}' has no element with a vertical component attached: moving it "
+                                   "would drive nothing", column));
+  }
   c.reference_elevation = 0;  // actuator displacements are absolute about their rest position
   return c;
 }
@@ -181,6 +197,15 @@ RoadPoint sample_line(const std::vector<double>& z, double dx, double s, int sid
 void sample_road(const Model& model, const RoadContact& contact, double speed, double distance, Workspace& ws) {
   if (!contact.road) return;  // flat: the workspace's zeros
   const double dx = contact.road->dx;
+  for (const RoadContact::ElementBase& b : contact.element_bases) {
+    ws.element_base[b.element] = 0, ws.element_base_rate[b.element] = 0;
+  }
+  for (const RoadContact::ElementBase& b : contact.element_bases) {
+    // A driven ground point at the rig's clock (an element may have both ends on posts).
+    const RoadPoint p = sample_line(*b.line, dx, distance, ws.knot_side);
+    ws.element_base[b.element] += b.coefficient * p.elevation;
+    ws.element_base_rate[b.element] += b.coefficient * p.slope;
+  }
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Eigen::Index k = Eigen::Index(i);
     const double s = distance - model.tires[i].offset;
@@ -229,8 +254,13 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
   // (coefficient-wise: the matrices are small, a blocked product's set-up
   // would cost more than the arithmetic).
   ws.motion.noalias() = model.motion_rows.lazyProduct(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2>>(y, n, 2));
+  sample_road(model, contact, speed, distance, ws);
   ws.element_deflection = ws.motion.col(0).head(ne);
   ws.element_rate = ws.motion.col(1).head(ne);
+  if (!contact.element_bases.empty()) {
+    ws.element_deflection += ws.element_base;
+    ws.element_rate += ws.element_base_rate;
+  }
   for (std::size_t i = 0; i < model.elements.size(); ++i) {
     const ForceElement& e = model.elements[i];
     const Eigen::Index k = Eigen::Index(i);
@@ -242,7 +272,6 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
     if constexpr (Tangent) ws.element_stiffness[k] = r.dforce_dd, ws.element_damping[k] = r.dforce_dv;
   }
 
-  sample_road(model, contact, speed, distance, ws);
   ws.speed = speed;
   // Vertical wheel displacement w and rate (tire_deflection/rate hold them
   // until each law turns them into its deflection).
@@ -448,11 +477,14 @@ void compute_jacobian(const Model& model, const RoadContact& contact, double spe
     }
   }
 
-  // The travelled distance moves every tyre along its road.
-  if (contact.road && !model.tires.empty()) {
+  // The travelled distance moves every tyre along its road (and on a rig,
+  // the clock moves the driven ground points: ∂d/∂s = base rate).
+  if (contact.road && (!model.tires.empty() || !contact.element_bases.empty())) {
     ws.generalized_force.noalias() = T.transpose() * ws.tire_fz_distance;
     if (model.tires_horizontal)
       ws.generalized_force.noalias() += model.tire_longitudinal_rows.transpose() * ws.tire_fx_distance;
+    if (!contact.element_bases.empty())
+      ws.generalized_force.noalias() -= E.transpose() * ws.element_stiffness.cwiseProduct(ws.element_base_rate);
     jac.block(n, ns - 1, n, 1).noalias() = model.mass_inverse * ws.generalized_force;
   }
 }

@@ -33,7 +33,7 @@ RoadProfile rig_histories(const CsvTable& table) {
     p.track_names.push_back(table.names[c]);
     p.tracks.push_back(table.columns[c]);
   }
-  if (p.tracks.empty()) throw InputError(table.source, 0, "", "no tyre columns besides the time");
+  if (p.tracks.empty()) throw InputError(table.source, 0, "", "no tyre or post columns besides the time");
   if (p.samples() < 2) throw InputError(table.source, 0, time, "a rig history needs at least two samples");
   return p;
 }
@@ -80,10 +80,10 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
     kv[item.substr(0, eq)] = item.substr(eq + 1);
   }
   static const std::map<std::string, std::vector<std::string>> known = {
-      {"sine", {"f", "amplitude", "duration", "phase", "tyres"}},
-      {"sweep", {"f0", "f1", "amplitude", "duration", "tyres"}},
-      {"step", {"height", "at", "duration", "tyres"}},
-      {"ramp", {"height", "time", "duration", "tyres"}}};
+      {"sine", {"f", "amplitude", "duration", "phase", "tyres", "posts"}},
+      {"sweep", {"f0", "f1", "amplitude", "duration", "tyres", "posts"}},
+      {"step", {"height", "at", "duration", "tyres", "posts"}},
+      {"ramp", {"height", "time", "duration", "tyres", "posts"}}};
   for (const auto& [key, value] : kv)
     if (std::find(known.at(kind).begin(), known.at(kind).end(), key) == known.at(kind).end())
       throw InputError("", 0, "--rig", fmt::format("'{}': unknown key '{}' for {} ({})", spec, key, kind,
@@ -97,6 +97,16 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
         throw InputError("", 0, "--rig", fmt::format("'{}': no tyre '{}' (tyres: {})", spec, name,
                                                      fmt::join(model.tire_names, ", ")));
       driven[std::size_t(it - model.tire_names.begin())] = true;
+    }
+  std::vector<std::string> posts;
+  if (kv.count("posts"))
+    for (const std::string& name : split(kv.at("posts"), ';')) {
+      if (std::find(model.ground_points.begin(), model.ground_points.end(), name) == model.ground_points.end())
+        throw InputError("", 0, "--rig", fmt::format("'{}': no ground point '{}' (ground points: {})", spec, name,
+                                                     model.ground_points.empty()
+                                                         ? std::string("none")
+                                                         : fmt::format("{}", fmt::join(model.ground_points, ", "))));
+      if (std::find(posts.begin(), posts.end(), name) == posts.end()) posts.push_back(name);
     }
   const double duration = number(kv, "duration", spec, kind == "sine" ? 10.0 : kind == "step" ? 5.0 : std::optional<double>{});
   if (!(duration > 0)) throw InputError("", 0, "--rig", fmt::format("'{}': duration must be positive", spec));
@@ -127,7 +137,18 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
     p.track_names.push_back(model.tire_names[i]);
     p.tracks.push_back(driven[i] ? z : std::vector<double>(count, 0.0));
   }
+  for (const std::string& post : posts) {
+    p.track_names.push_back(post);
+    p.tracks.push_back(z);
+  }
   return p;
+}
+
+bool rig_drives_ground_points(const Model& model, const RoadProfile& histories) {
+  for (const std::string& column : histories.track_names)
+    if (std::find(model.ground_points.begin(), model.ground_points.end(), column) != model.ground_points.end())
+      return true;
+  return false;
 }
 
 }  // namespace roughride

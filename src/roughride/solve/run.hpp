@@ -158,9 +158,12 @@ inline double next_road_knot(const Model& model, const RoadContact& contact, dou
   if (!contact.road) return std::numeric_limits<double>::infinity();
   const double dx = contact.road->dx, length = contact.road->length();
   double next = std::numeric_limits<double>::infinity();
-  if (contact.rig) speed = 1.0;  // x is the rig's clock; every actuator reads it unshifted
-  for (const Tire& tire : model.tires) {
-    const double s = x - (contact.rig ? 0.0 : tire.offset);
+  // On a rig x is the clock and every actuator (tyre plates and body posts
+  // alike) reads it unshifted: one knot sequence.
+  if (contact.rig) speed = 1.0;
+  const std::size_t readers = contact.rig ? 1 : model.tires.size();
+  for (std::size_t r = 0; r < readers; ++r) {
+    const double s = x - (contact.rig ? 0.0 : model.tires[r].offset);
     double knot;
     if (s < -1e-6 * dx) knot = 0.0;
     else if (s >= length - 1e-6 * dx) continue;
@@ -184,8 +187,9 @@ inline double next_road_knot(const Model& model, const RoadContact& contact, dou
 inline bool on_road_knot(const Model& model, const RoadContact& contact, double x) {
   if (!contact.road) return false;
   const double dx = contact.road->dx, last = std::round(contact.road->length() / dx);
-  for (const Tire& tire : model.tires) {
-    const double u = (x - (contact.rig ? 0.0 : tire.offset)) / dx, knot = std::round(u);
+  const std::size_t readers = contact.rig ? 1 : model.tires.size();
+  for (std::size_t r = 0; r < readers; ++r) {
+    const double u = (x - (contact.rig ? 0.0 : model.tires[r].offset)) / dx, knot = std::round(u);
     if (knot >= 0 && knot <= last && std::abs(u - knot) < 1e-6) return true;
   }
   return false;

@@ -18,6 +18,7 @@
 #include "run.hpp"
 #include "roughride/error.hpp"
 #include "roughride/solve/forces.hpp"
+#include "roughride/solve/rig.hpp"
 #include "roughride/model/statics.hpp"
 
 namespace roughride {
@@ -194,7 +195,7 @@ StaticState initial_static_state(const Model& model, const RoadContact& contact,
   check_contact_matches(contact, options);
   Workspace ws(model);
   sample_road(model, contact, options.speed, options.start_distance, ws);
-  return solve_static(model, ws.road_elevation);
+  return solve_static(model, ws.road_elevation, ws.element_base);
 }
 
 SimulationSummary simulate(const Model& model, const RoadProfile* road, const SimulationOptions& opt,
@@ -226,7 +227,8 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
     // within dopri5's tolerance, at a fraction of the cost).
     SimulationOptions resolved = opt;
     resolved.solver = opt.longitudinal == LongitudinalMode::constant && !opt.fixed_step && opt.forces.empty() &&
-                              detail::exact_stepping_applies(model, nullptr)
+                              detail::exact_stepping_applies(model, nullptr) &&
+                              !(opt.rig && road && rig_drives_ground_points(model, *road))
                           ? SolverKind::exact
                           : SolverKind::dopri5;
     return run_simulation(model, road, resolved, sink, sink_reads_workspace, prebuilt);
@@ -273,7 +275,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   const double bound = divergence_bound(contact);
   Workspace ws(model);
   sample_road(model, contact, opt.speed, start, ws);
-  summary.initial_static = solve_static(model, ws.road_elevation);
+  summary.initial_static = solve_static(model, ws.road_elevation, ws.element_base);
   const Excitation excitation(model, opt.forces);
   const StaticState& st = summary.initial_static;
 
@@ -387,6 +389,9 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
         throw InputError("", 0, "--solver",
                          "exact stepping needs a model that is linear while its tyres touch the road: " + why +
                              " (use dopri5)");
+      if (!contact.element_bases.empty())
+        throw InputError("", 0, "--solver",
+                         "exact stepping follows the tyres' inputs only, not a rig's driven ground points: use dopri5");
       detail::ExactStepper exact(model, opt.speed);
       const int N = exact.size();
       Eigen::VectorXd offset = Eigen::VectorXd::Zero(N);  // the flat-road static state of the linearisation
