@@ -11,6 +11,7 @@
 #include "roughride/assess/vibration.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/units.hpp"
 #include "verb_signal_common.hpp"
 
 namespace roughride::cli {
@@ -20,7 +21,7 @@ using nlohmann::json;
 
 struct VibrationCliOptions {
   std::string file, x, y, z, rx, ry, rz, exposure = "8h", method = "fft", z_weighting = "Wk", output,
-      a8_form = "highest-axis";
+      a8_form = "highest-axis", input_units = "si";
   std::optional<double> rate;
   double tau = 1.0;
   bool keep_mean = false, json = false;
@@ -52,9 +53,20 @@ void run_vibration(const VibrationCliOptions& o) {
   const auto col = [&](const std::string& name) -> std::span<const double> {
     return name.empty() ? std::span<const double>{} : std::span<const double>(table.column(name));
   };
-  in.x = col(o.x);
-  in.y = col(o.y);
-  in.z = col(o.z);
+  // --input-units g: the translational columns are in g (an accelerometer's
+  // usual unit), taken to m/s² by g₀ before anything else; rotations stay
+  // in rad/s². The report is in the standard's units (m/s², m/s^1.75).
+  const OutputUnits input_units = parse_output_units(o.input_units, "--input-units");
+  std::vector<double> x_si, y_si, z_si;
+  const auto translational = [&](const std::string& name, std::vector<double>& store) -> std::span<const double> {
+    const std::span<const double> c = col(name);
+    if (input_units == OutputUnits::si || c.empty()) return c;
+    store = acceleration_to_si(c, input_units);
+    return store;
+  };
+  in.x = translational(o.x, x_si);
+  in.y = translational(o.y, y_si);
+  in.z = translational(o.z, z_si);
   in.rx = col(o.rx);
   in.ry = col(o.ry);
   in.rz = col(o.rz);
@@ -63,6 +75,7 @@ void run_vibration(const VibrationCliOptions& o) {
   const auto& eu = r.eu;
   json j = whole_body_vibration_json(r, table.rows(), smp.fs, o.method, opt.tau_s);
   j["file"] = o.file;
+  j["input_units"] = o.input_units;
 
   if (!o.output.empty()) {
     // The weighted signals and their running r.m.s., for plotting.
@@ -72,7 +85,8 @@ void run_vibration(const VibrationCliOptions& o) {
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = smp.t0 + double(i) / smp.fs;
     for (const auto& a : r.axes) {
       const std::string& cname = a.axis == "x" ? o.x : a.axis == "y" ? o.y : a.axis == "z" ? o.z : a.axis == "rx" ? o.rx : a.axis == "ry" ? o.ry : o.rz;
-      auto w = apply_weighting(table.column(cname), smp.fs, a.weighting, opt.method, opt.remove_mean);
+      const std::span<const double> signal = a.axis == "x" ? in.x : a.axis == "y" ? in.y : a.axis == "z" ? in.z : col(cname);
+      auto w = apply_weighting(signal, smp.fs, a.weighting, opt.method, opt.remove_mean);
       store.push_back(running_rms_linear(w, smp.fs, opt.tau_s));
       store.push_back(std::move(w));
       names.push_back(a.axis + "_w");
@@ -154,6 +168,10 @@ void register_vibration_verb(CLI::App& app) {
     sub->add_option("--ry", o->ry, "column of the pitch acceleration, rad/s2 (comfort)");
     sub->add_option("--rz", o->rz, "column of the yaw acceleration, rad/s2 (comfort)");
     sub->add_option("--rate", o->rate, "sampling rate in Hz when the file has no 't' column");
+    sub->add_option("--input-units", o->input_units,
+                    "si (the columns in m/s2) or g (the x, y, z columns in g, converted by g0 = 9.80665 m/s2; "
+                    "rotations stay rad/s2); the report stays in the standard's m/s2 and m/s^1.75")
+        ->capture_default_str();
     sub->add_option("--exposure", o->exposure, "daily exposure time (8h, 30min, 90s)")->capture_default_str();
     sub->add_option("--tau", o->tau, "running r.m.s. integration time, s")->capture_default_str();
     sub->add_option("--method", o->method, "weighting filter: fft or iir")->capture_default_str();

@@ -13,6 +13,7 @@
 #include "roughride/assess/vibration_json.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/units.hpp"
 #include "roughride/signal/compare.hpp"
 #include "roughride/signal/compare_json.hpp"
 #include "roughride/signal/density.hpp"
@@ -91,8 +92,10 @@ void register_signals(py::module_& m) {
       "iso2631",
       [](const ArrayIn& z, double fs, std::optional<ArrayIn> x, std::optional<ArrayIn> y, std::optional<ArrayIn> rx,
          std::optional<ArrayIn> ry, std::optional<ArrayIn> rz, py::object exposure, double tau,
-         const std::string& method, const std::string& z_weighting, const std::string& a8_form, bool keep_mean) {
+         const std::string& method, const std::string& z_weighting, const std::string& a8_form, bool keep_mean,
+         const std::string& input_units) {
         check_rate(fs, "fs");
+        const OutputUnits units = parse_output_units(input_units, "input_units");
         VibrationOptions opt;
         opt.exposure_s = parse_duration_arg(exposure, "exposure");
         opt.tau_s = tau;
@@ -111,6 +114,13 @@ void register_signals(py::module_& m) {
         in.z = span_of(z, "z");
         in.x = optional_span(x, "x");
         in.y = optional_span(y, "y");
+        // input_units="g": x, y and z in g, taken to m/s² (rotations stay rad/s²).
+        std::vector<double> x_si, y_si, z_si;
+        if (units != OutputUnits::si) {
+          z_si = acceleration_to_si(in.z, units), in.z = z_si;
+          if (!in.x.empty()) x_si = acceleration_to_si(in.x, units), in.x = x_si;
+          if (!in.y.empty()) y_si = acceleration_to_si(in.y, units), in.y = y_si;
+        }
         in.rx = optional_span(rx, "rx");
         in.ry = optional_span(ry, "ry");
         in.rz = optional_span(rz, "rz");
@@ -122,14 +132,16 @@ void register_signals(py::module_& m) {
           py::gil_scoped_release unlocked;
           r = evaluate_whole_body(in, opt);
         }
-        const nlohmann::json j = whole_body_vibration_json(r, in.z.size(), fs, method, opt.tau_s);
+        nlohmann::json j = whole_body_vibration_json(r, in.z.size(), fs, method, opt.tau_s);
+        j["input_units"] = input_units;
         return to_python(j);
       },
       py::arg("z"), py::arg("fs"), py::arg("x") = py::none(), py::arg("y") = py::none(), py::arg("rx") = py::none(),
       py::arg("ry") = py::none(), py::arg("rz") = py::none(), py::arg("exposure") = "8h", py::arg("tau") = 1.0,
       py::arg("method") = "fft", py::arg("z_weighting") = "Wk", py::arg("a8_form") = "highest-axis",
-      py::arg("keep_mean") = false,
-      "`roughride vibration --json`: whole-body vibration per ISO 2631-1 of seat accelerations at fs Hz.");
+      py::arg("keep_mean") = false, py::arg("input_units") = "si",
+      "`roughride vibration --json`: whole-body vibration per ISO 2631-1 of seat accelerations at fs Hz "
+      "(input_units='g': x, y, z in g).");
 
   m.def(
       "psd",

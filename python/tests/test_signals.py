@@ -27,6 +27,20 @@ def test_iso2631_equals_vibration(cli, run_csv):
     same_json(r2, j2, rel=1e-12, skip=("file",))
 
 
+def test_iso2631_reads_g(cli, run_csv):
+    # The same record in g (÷ g0 = 9.80665) gives the same report, in m/s².
+    path, cols = run_csv
+    si = roughride.iso2631(cols["body.az"], fs=1000, x=cols["wheel.az"])
+    g = roughride.iso2631(cols["body.az"] / 9.80665, fs=1000, x=cols["wheel.az"] / 9.80665, input_units="g")
+    assert g["input_units"] == "g"
+    for axis in ("x", "z"):
+        for k in ("aw", "vdv", "peak"):
+            assert g["axes"][axis][k] == pytest.approx(si["axes"][axis][k], rel=1e-12), (axis, k)
+    assert g["a8"] == pytest.approx(si["a8"], rel=1e-12)
+    with pytest.raises(ValueError):
+        roughride.iso2631(cols["body.az"], fs=1000, input_units="furlongs")
+
+
 def test_weighting_equals_vibration_output(cli, run_csv, tmp_path):
     path, cols = run_csv
     out = tmp_path / "w.csv"

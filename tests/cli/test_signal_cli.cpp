@@ -39,6 +39,13 @@ std::string write_seat_file(double fs, double T, double z_amp = 1.0) {
   return path;
 }
 
+// Seventeen significant digits: the record in g loses nothing to the text.
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 }  // namespace
 
 TEST(SignalCli, VibrationJsonHasTheInterfaceKeysAndAnalyticValues) {
@@ -70,6 +77,37 @@ TEST(SignalCli, VibrationJsonHasTheInterfaceKeysAndAnalyticValues) {
   EXPECT_EQ(t.status, 0);
   EXPECT_NE(t.out.find("A(8)"), std::string::npos);
   std::remove(file.c_str());
+}
+
+// --input-units g: the same seat record written in g (÷ g₀ = 9.80665) gives
+// the same report, in m/s², as the record in m/s² (written to six digits:
+// the figures agree to 1e-5).
+TEST(SignalCli, VibrationReadsAccelerationsInG) {
+  const std::string si = write_seat_file(500, 60);
+  const std::string in_g = temp_path("seat_g.csv");
+  {
+    std::ofstream f(in_g);
+    f << "t,ax,ay,az\n";
+    for (std::size_t i = 0; i < 30000; ++i) {
+      const double t = double(i) / 500;
+      f << t << "," << fmt_g(0.5 * std::sin(2 * M_PI * 1 * t) / 9.80665) << ","
+        << fmt_g(0.3 * std::sin(2 * M_PI * 2 * t) / 9.80665) << "," << fmt_g(std::sin(2 * M_PI * 5 * t) / 9.80665) << "\n";
+    }
+  }
+  const CliRun a = run("vibration " + si + " --z az --x ax --y ay --json");
+  const CliRun b = run("vibration " + in_g + " --z az --x ax --y ay --input-units g --json");
+  ASSERT_EQ(a.status, 0);
+  ASSERT_EQ(b.status, 0) << b.out;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["input_units"], "g");
+  for (const char* ax : {"x", "y", "z"})
+    for (const char* k : {"aw", "vdv", "peak"})
+      EXPECT_NEAR(jb["axes"][ax][k].get<double>(), ja["axes"][ax][k].get<double>(),
+                  1e-5 * ja["axes"][ax][k].get<double>()) << ax << " " << k;
+  EXPECT_NEAR(jb["a8"].get<double>(), ja["a8"].get<double>(), 1e-5 * ja["a8"].get<double>());
+  EXPECT_EQ(run("vibration " + in_g + " --z az --input-units furlongs").status, 2);
+  std::remove(si.c_str());
+  std::remove(in_g.c_str());
 }
 
 TEST(SignalCli, SignalStatsPsdAndFilter) {

@@ -2,7 +2,9 @@
 // m/s²). Inside, everything stays SI; only outputs and reports convert.
 #pragma once
 
+#include <span>
 #include <string>
+#include <vector>
 
 #include "roughride/error.hpp"
 #include "roughride/model/model.hpp"
@@ -33,6 +35,15 @@ inline double output_scale(const Channel& channel, OutputUnits units) {
 }
 inline std::string output_unit(const Channel& channel, OutputUnits units) {
   return units == OutputUnits::g && converts_to_g(channel) ? "g" : channel.unit;
+}
+
+// Translational accelerations given in `units` (a measured file's or an
+// array's columns: accelerometers often record in g), in m/s².
+inline std::vector<double> acceleration_to_si(std::span<const double> values, OutputUnits units) {
+  std::vector<double> si(values.begin(), values.end());
+  if (units == OutputUnits::g)
+    for (double& v : si) v *= kStandardGravity;
+  return si;
 }
 
 }  // namespace roughride
