@@ -16,10 +16,9 @@
 #include "roughride/io/units.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/load.hpp"
-#include "roughride/model/kinematics.hpp"
-#include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
 #include "roughride/solve/rig_rates.hpp"
+#include "roughride/solve/rig_rates_json.hpp"
 #include "roughride/signal/statistics.hpp"
 #include "roughride/signal/timeseries.hpp"
 #include "roughride/solve/simulate.hpp"
@@ -139,19 +138,10 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   // The quasi-static load case (a ramp on the rig): the first and the last
   // sample's equilibria, for the rates at each wheel.
   const bool ramp = opt.rig && a.rig.rfind("ramp:", 0) == 0;
-  std::optional<RigEquilibrium> first;
-  RigEquilibrium last;
+  RigEnds ends;
   const auto started = std::chrono::steady_clock::now();
-  const SimulationSummary s =
-      !ramp ? simulate(model, road, opt, sink)
-            : simulate_detailed(model, road, opt,
-                                [&](double t, double x, std::span<const double> v, const Workspace& ws) {
-                                  if (sink) sink(t, x, v);
-                                  RigEquilibrium& e = first ? last : first.emplace();
-                                  e.z = ws.state.head(model.dof());
-                                  e.tire_load = ws.tire_load;
-                                  e.pad = ws.road_elevation;
-                                });
+  const SimulationSummary s = !ramp ? simulate(model, road, opt, sink)
+                                    : simulate_detailed(model, road, opt, record_rig_ends(model, ends, sink));
   const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (file) {
     file->stream().write(buffer.data(), std::streamsize(buffer.size()));
@@ -175,29 +165,19 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   }
   if (opt.rig) json["rig"] = road->source;
   std::string rates_text;
-  if (ramp && first) {
-    const RigRates rates = rig_rates(model, *first, last);
-    const SuspensionKinematics geometry = suspension_kinematics(model);
-    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    nlohmann::json corners = nlohmann::json::array();
+  if (ramp && ends.first) {
+    const nlohmann::json rates = rig_rates_json(model, rig_rates(model, *ends.first, ends.last));
+    json["ramp_rates"] = rates;
     rates_text = fmt::format("quasi-static rates (from the first to the last sample; suspension travel against '{}'):\n"
                              "{:<12} {:>9} {:>10} {:>9} {:>11} {:>11} {:>11}\n",
-                             rates.sprung_body, "tyre", "pad mm", "load N", "susp mm", "ride N/m", "wheel N/m",
-                             "geometry");
-    for (std::size_t t = 0; t < rates.corners.size(); ++t) {
-      const RigCornerRates& c = rates.corners[t];
-      const CornerKinematics& g = geometry.corners[t];
-      const double geometric = g.moves ? g.wheel_rate : std::nan("");
-      corners.push_back({{"tire", c.tire}, {"pad_travel_m", c.pad_travel}, {"load_change_n", c.load_change},
-                         {"wheel_travel_m", c.wheel_travel}, {"suspension_travel_m", c.suspension_travel},
-                         {"ride_rate_n_per_m", number(c.ride_rate)}, {"wheel_rate_n_per_m", number(c.wheel_rate)},
-                         {"geometric_wheel_rate_n_per_m", number(geometric)}});
-      const auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{:.5g}", v) : std::string("-"); };
-      rates_text += fmt::format("{:<12} {:>9.3f} {:>10.2f} {:>9.3f} {:>11} {:>11} {:>11}\n", c.tire, 1e3 * c.pad_travel,
-                                c.load_change, 1e3 * c.suspension_travel, cell(c.ride_rate), cell(c.wheel_rate),
-                                cell(geometric));
-    }
-    json["ramp_rates"] = {{"sprung_body", rates.sprung_body}, {"corners", corners}};
+                             rates["sprung_body"].get<std::string>(), "tyre", "pad mm", "load N", "susp mm", "ride N/m",
+                             "wheel N/m", "geometry");
+    const auto cell = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : fmt::format("{:.5g}", v.get<double>()); };
+    for (const nlohmann::json& c : rates["corners"])
+      rates_text += fmt::format("{:<12} {:>9.3f} {:>10.2f} {:>9.3f} {:>11} {:>11} {:>11}\n", c["tire"].get<std::string>(),
+                                1e3 * c["pad_travel_m"].get<double>(), c["load_change_n"].get<double>(),
+                                1e3 * c["suspension_travel_m"].get<double>(), cell(c["ride_rate_n_per_m"]),
+                                cell(c["wheel_rate_n_per_m"]), cell(c["geometric_wheel_rate_n_per_m"]));
   }
   if (!a.forces.empty()) json["forces"] = a.forces;
   const LongitudinalSummary& l = s.longitudinal;

@@ -191,8 +191,11 @@ def rig(model: Model, inputs: str, *, rig_rate: float = 1000.0, rate: float = 10
     ("sine:f=2,amplitude=0.005,duration=10", "sweep:…", "step:…", "ramp:…";
     docs/engine.md, rig runs) sampled at `rig_rate` Hz. No road, no speed.
     forces: force inputs as --force takes them (a seven-post rig's
-    force-controlled body actuators). Returns a :class:`SimulationResult`
-    (its position `x` is 0).
+    force-controlled body actuators; displacement-controlled posts are
+    columns, or posts=, naming the model's ground points). Returns a
+    :class:`SimulationResult` (its position `x` is 0); for a "ramp:" input
+    its summary has ``ramp_rates``, each wheel's ride and wheel rate (the
+    quasi-static load case), as ``simulate --rig ramp:… --json``.
     """
     result = SimulationResult(_core.rig(model, inputs, rig_rate=rig_rate, rate=rate, solver=solver, rtol=rtol,
                                         atol=atol, duration=duration, channels=channels,

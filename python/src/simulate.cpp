@@ -12,6 +12,8 @@
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
 #include "roughride/solve/rig.hpp"
+#include "roughride/solve/rig_rates.hpp"
+#include "roughride/solve/rig_rates_json.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "roughride/study/impact.hpp"
 #include "roughride/study/impact_json.hpp"
@@ -29,8 +31,10 @@ struct SimArgs {
 };
 
 // One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
+// `ends`: when given, the run's first and last samples' equilibria go there
+// too (a rig's quasi-static load case).
 py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a, const std::vector<int>& channels,
-                  double speed, double road_length) {
+                  double speed, double road_length, RigEnds* ends = nullptr) {
   SimulationOptions opt;
   opt.solver = parse_solver(a.solver);
   opt.longitudinal = parse_longitudinal(a.longitudinal);
@@ -75,7 +79,7 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   {
     py::gil_scoped_release unlocked;
     const auto started = std::chrono::steady_clock::now();
-    s = simulate(model, &road, opt, sink);
+    s = ends ? simulate_detailed(model, &road, opt, record_rig_ends(model, *ends, sink)) : simulate(model, &road, opt, sink);
     compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
   py::dict out;
@@ -169,8 +173,15 @@ void register_simulate(py::module_& m) {
         a.atol = atol;
         a.duration = duration;
         a.forces = forces;
-        py::dict run = run_once(model, histories, a, ids, 0.0, 0.0);
+        // The quasi-static load case: as simulate --rig ramp:… reports it.
+        const bool ramp = inputs.rfind("ramp:", 0) == 0;
+        RigEnds ends;
+        py::dict run = run_once(model, histories, a, ids, 0.0, 0.0, ramp ? &ends : nullptr);
         run["rig"] = histories.source;
+        if (ends.first) {  // in the summary, where simulate --json has it
+          py::dict summary = run["summary"];
+          summary["ramp_rates"] = to_python(rig_rates_json(model, rig_rates(model, *ends.first, ends.last)));
+        }
         return run;
       },
       py::arg("model"), py::arg("inputs"), py::arg("rig_rate") = 1000.0, py::arg("rate") = 1000.0,

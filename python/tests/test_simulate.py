@@ -140,6 +140,20 @@ def test_rig_is_the_cli_rig_and_the_quarter_cars_frequency_response(cli, tmp_pat
         roughride.rig(m, str(bad))
 
 
+def test_rig_ramp_reports_the_cli_rates():
+    """A ramp on the rig: the summary's ramp_rates are `simulate --rig ramp:…
+    --json`'s, and the ramped corner's wheel rate is model check's."""
+    m = roughride.load_model("mini-baja")
+    spec = "ramp:height=0.01,time=10,duration=15,tyres=tire_fl"
+    r = roughride.rig(m, spec, rig_rate=200, rate=50)
+    rates = r.summary["ramp_rates"]
+    assert rates["sprung_body"] == "body"
+    fl = rates["corners"][0]
+    assert fl["wheel_rate_n_per_m"] == pytest.approx(fl["geometric_wheel_rate_n_per_m"], rel=1e-3)
+    assert rates["corners"][1]["ride_rate_n_per_m"] is None
+    assert "ramp_rates" not in roughride.rig(m, "sine:f=2,amplitude=0.001,duration=1").summary
+
+
 def test_force_inputs_shake_the_body_on_the_rig_as_the_closed_form_says():
     """forces= on a rig whose posts stand still: a 60 Hz force on the body of
     the quarter car reaches the steady state (K − ω²M + iωC)⁻¹·F; a bad spec

@@ -70,19 +70,19 @@ Model mini_baja_on_seven_posts(double post_stiffness) {
 }
 
 // The run's first and last equilibria on the rig: state, tyre loads, pads.
-struct RigEnds {
+struct RigRun {
   RigEquilibrium first, last;
   Eigen::VectorXd first_forces, last_forces;  // element forces, N
   std::string solver;
 };
 
-RigEnds run_to_rest(const Model& m, const RoadProfile& inputs, double rate) {
+RigRun run_to_rest(const Model& m, const RoadProfile& inputs, double rate) {
   SimulationOptions o;
   o.rig = true;
   o.rate = rate;
   o.rtol = 1e-9;
   o.atol = 1e-12;
-  RigEnds e;
+  RigRun e;
   bool first = true;
   const SimulationSummary s =
       simulate_detailed(m, &inputs, o, [&](double, double, std::span<const double>, const Workspace& ws) {
@@ -158,7 +158,7 @@ TEST(RigPosts, APostHeldUpStartsTheRunInItsStaticEquilibrium) {
   Eigen::Matrix2d k;
   k << ks + kp, -ks, -ks, ks + kt;
   const Eigen::Vector2d expected = m.static_state.z + k.inverse() * Eigen::Vector2d(kp * lift, 0.0);
-  const RigEnds e = run_to_rest(m, inputs, 100);
+  const RigRun e = run_to_rest(m, inputs, 100);
   EXPECT_LT((e.first.z - expected).cwiseAbs().maxCoeff(), 1e-12) << e.first.z.transpose();
   EXPECT_LT((e.last.z - expected).cwiseAbs().maxCoeff(), 1e-9) << e.last.z.transpose();
   // The tyre carries the car's weight less what the post now holds up.
@@ -176,7 +176,7 @@ TEST(RigPosts, SevenPostRampGivesTheCornersRideAndWheelRates) {
   const Model m = mini_baja_on_seven_posts(1e8);
   const double ks = parameter(m, "ks_front"), kt = parameter(m, "kt_front"), h = 0.01;
   const RoadProfile ramp = load_rig_inputs("ramp:height=0.01,time=10,duration=15,tyres=tire_fl", m, 200);
-  const RigEnds held = run_to_rest(m, ramp, 50);
+  const RigRun held = run_to_rest(m, ramp, 50);
   EXPECT_EQ(held.solver, "exact");  // the posts are not driven: an ordinary rig run
   const double ride = ks * kt / (ks + kt);
   const Eigen::VectorXd dn = held.last.tire_load - held.first.tire_load;
@@ -198,7 +198,7 @@ TEST(RigPosts, SevenPostRampGivesTheCornersRideAndWheelRates) {
   EXPECT_TRUE(std::isnan(rates.corners[1].ride_rate));  // its pad did not move
 
   const Model free_body = load_model("mini-baja");
-  const RigEnds four_post = run_to_rest(free_body, ramp, 50);
+  const RigRun four_post = run_to_rest(free_body, ramp, 50);
   const RigRates free_rates = rig_rates(free_body, four_post.first, four_post.last);
   const double geometric = suspension_kinematics(free_body).corners[0].wheel_rate;
   EXPECT_NEAR(geometric, ks, 1e-9 * ks);
@@ -215,7 +215,7 @@ TEST(RigPosts, SevenPostRampGivesTheCornersRideAndWheelRates) {
 TEST(RigPosts, PostsDrivenInHeaveEndInTheStaticsOfThoseHeights) {
   const Model m = mini_baja_on_seven_posts(1e8);
   const RoadProfile lift = load_rig_inputs("ramp:height=0.01,time=4,duration=8,tyres=,posts=post_fl;post_fr;post_r", m, 200);
-  const RigEnds e = run_to_rest(m, lift, 50);
+  const RigRun e = run_to_rest(m, lift, 50);
   EXPECT_EQ(e.solver, "dopri5");
   Eigen::VectorXd base = Eigen::VectorXd::Zero(Eigen::Index(m.elements.size()));
   for (const Model::GroundEnd& end : m.ground_ends) base[end.element] += end.coefficient * 0.01;

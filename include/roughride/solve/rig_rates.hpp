@@ -17,10 +17,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "roughride/model/model.hpp"
+#include "roughride/solve/simulate.hpp"
 
 namespace roughride {
 
@@ -51,5 +53,14 @@ struct RigRates {
 // do not fit the model.
 RigRates rig_rates(const Model& model, const RigEquilibrium& before, const RigEquilibrium& after,
                    const std::string& sprung_body = "");
+
+// A rig run's first and last output samples as equilibria: the sink that
+// record_rig_ends returns keeps them (and passes every sample on to `next`
+// when given); run it with simulate_detailed. `ends` must outlive the run.
+struct RigEnds {
+  std::optional<RigEquilibrium> first;
+  RigEquilibrium last;
+};
+DetailedSampleSink record_rig_ends(const Model& model, RigEnds& ends, SampleSink next = {});
 
 }  // namespace roughride

@@ -7,6 +7,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/model/kinematics.hpp"
+#include "roughride/solve/forces.hpp"
 
 namespace roughride {
 
@@ -45,6 +46,16 @@ RigRates rig_rates(const Model& model, const RigEquilibrium& before, const RigEq
     out.corners.push_back(c);
   }
   return out;
+}
+
+DetailedSampleSink record_rig_ends(const Model& model, RigEnds& ends, SampleSink next) {
+  return [&model, &ends, next = std::move(next)](double t, double x, std::span<const double> v, const Workspace& ws) {
+    if (next) next(t, x, v);
+    RigEquilibrium& e = ends.first ? ends.last : ends.first.emplace();
+    e.z = ws.state.head(model.dof());
+    e.tire_load = ws.tire_load;
+    e.pad = ws.road_elevation;
+  };
 }
 
 }  // namespace roughride
