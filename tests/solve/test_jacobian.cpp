@@ -60,6 +60,15 @@ TEST(Jacobian, ABodyPostOnARigMatchesFiniteDifferences) {
   Eigen::VectorXd y = Eigen::VectorXd::Zero(m.state_size());
   y << -0.002, 0.001, 0.03, -0.02, 0.755;  // the clock mid-interval
   check_jacobian(m, contact, y, 0.0);
+  // The actuator as a Maxwell element: its internal state's rate moves with the clock too.
+  const std::string linear = "type: spring_damper, from: post";
+  text.replace(text.find(linear), linear.size(), "type: series_spring_damper, from: post");
+  const Model maxwell = test::model_from_yaml(text);
+  ASSERT_EQ(maxwell.internal_states, 1);
+  const RoadContact maxwell_contact = make_rig_contact(maxwell, histories);
+  Eigen::VectorXd ym = Eigen::VectorXd::Zero(maxwell.state_size());
+  ym << -0.002, 0.001, 0.03, -0.02, 0.004, 0.755;
+  check_jacobian(maxwell, maxwell_contact, ym, 0.0);
 }
 
 TEST(Jacobian, TatraWithStickSlipFrictionMatchesFiniteDifferences) {

@@ -458,6 +458,8 @@ void compute_jacobian(const Model& model, const RoadContact& contact, double spe
     jac.block(col, 0, 1, n) = r.drate_dd * E.row(k);
     jac.block(col, n, 1, n) = r.drate_dv * E.row(k);
     jac(col, col) = r.drate_ds;
+    // On a driven post the clock moves d too (its rate's jump at a knot is not in it).
+    if (!contact.element_bases.empty()) jac(col, ns - 1) = r.drate_dd * ws.element_base_rate[k];
   }
 
   // Slip-force states: their force on the bodies while in contact, their rates.
