@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "cli_util.hpp"
-#include "solve/post_car.hpp"
+#include "solve/rig_test_util.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "roughride/solve/forces.hpp"
-#include "solve/post_car.hpp"
+#include "solve/rig_test_util.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;

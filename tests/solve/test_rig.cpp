@@ -17,6 +17,7 @@
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "solve/rig_test_util.hpp"
 
 using namespace roughride;
 
@@ -134,17 +135,7 @@ TEST(Rig, FilesAndSpecsAreChecked) {
   SimulationOptions o;
   o.rig = true;
   EXPECT_NEAR(simulate(m, &p, o).duration, 0.03, 1e-12);
-  const auto message = [&](const std::string& spec) {
-    try {
-      SimulationOptions opt;
-      opt.rig = true;
-      const RoadProfile inputs = load_rig_inputs(spec, m);
-      simulate(m, &inputs, opt);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = [&](const std::string& spec) { return test::rig_run_error(m, spec); };
   EXPECT_NE(message(temp_file("other.csv", "t,wheel\n0,0\n0.01,0\n")).find("no column for tyre 'tire'"),
             std::string::npos);
   EXPECT_NE(message(temp_file("extra.csv", "t,tire,spare\n0,0,0\n0.01,0,0\n")).find("column 'spare' names no tyre"),

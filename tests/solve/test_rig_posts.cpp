@@ -23,7 +23,7 @@
 #include "roughride/solve/rig.hpp"
 #include "roughride/solve/rig_rates.hpp"
 #include "roughride/solve/simulate.hpp"
-#include "solve/post_car.hpp"
+#include "solve/rig_test_util.hpp"
 #include "test_util.hpp"
 
 using namespace roughride;
@@ -232,16 +232,7 @@ TEST(RigPosts, PostsDrivenInHeaveEndInTheStaticsOfThoseHeights) {
 TEST(RigPosts, BadPostsAreNamed) {
   const Model m = test::model_from_yaml(test::kQuarterCarWithPost);
   const auto message = [&](const std::string& spec, SolverKind solver = SolverKind::automatic) {
-    try {
-      SimulationOptions o;
-      o.rig = true;
-      o.solver = solver;
-      const RoadProfile inputs = load_rig_inputs(spec, m);
-      simulate(m, &inputs, o);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return test::rig_run_error(m, spec, solver);
   };
   EXPECT_NE(message("sine:f=2,amplitude=0.01,posts=pillar").find("no ground point 'pillar' (ground points: post)"),
             std::string::npos);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
@@ -56,6 +57,16 @@ void expect_same_report(const ImpactReport& a, const ImpactReport& b, double rel
     EXPECT_NEAR(x.max_range, y.max_range, rel * x.max_range) << a.fatigue[i].name;
   }
 }
+
+// One uncut run and one cut into 1 km pieces, both in 1 km segments.
+std::pair<ImpactReport, ImpactReport> uncut_and_cut(const Model& model, const RoadProfile& road,
+                                                    const SimulationOptions& sim) {
+  ImpactOptions cut, whole;
+  cut.segment_length = whole.segment_length = 1000;
+  cut.piece_length = 1000;
+  whole.piece_length = 0;
+  return {assess_impact(model, road, sim, whole), assess_impact(model, road, sim, cut)};
+}
 }  // namespace
 
 TEST(ImpactPieces, TruckInPiecesEqualsOneRun) {
@@ -91,11 +102,7 @@ TEST(ImpactPieces, LiftOffsThroughDopri5InPiecesEqualOneRun) {
   sim.speed = 30;
   sim.rtol = 1e-10;
   sim.atol = 1e-12;
-  ImpactOptions cut, whole;
-  cut.segment_length = whole.segment_length = 1000;
-  cut.piece_length = 1000;
-  whole.piece_length = 0;
-  const ImpactReport a = assess_impact(model, road, sim, whole), b = assess_impact(model, road, sim, cut);
+  const auto [a, b] = uncut_and_cut(model, road, sim);
   EXPECT_GT(a.total.lift_off_share, 1e-4);
   EXPECT_GE(b.pieces, 2u);
   expect_same_report(a, b, 1e-6);
@@ -141,11 +148,7 @@ channels:
   sim.speed = 20;
   sim.rtol = 1e-10;
   sim.atol = 1e-12;
-  ImpactOptions cut, whole;
-  cut.segment_length = whole.segment_length = 1000;
-  cut.piece_length = 1000;
-  whole.piece_length = 0;
-  const ImpactReport a = assess_impact(model, road, sim, whole), b = assess_impact(model, road, sim, cut);
+  const auto [a, b] = uncut_and_cut(model, road, sim);
   EXPECT_GE(b.pieces, 2u);
   expect_same_report(a, b, 1e-6);
 }

@@ -1,7 +1,30 @@
-// A model shared by the tests of a rig's body posts (solve/rig.hpp).
+// Shared by the rig tests (solve/rig.hpp): a model with a body post, and
+// what a rig run's InputError says.
 #pragma once
 
+#include <string>
+
+#include "roughride/error.hpp"
+#include "roughride/solve/rig.hpp"
+#include "roughride/solve/simulate.hpp"
+
 namespace roughride::test {
+
+// The message of the InputError that loading `spec` as rig inputs and
+// running `model` on them throws, or "no error".
+inline std::string rig_run_error(const Model& model, const std::string& spec,
+                                 SolverKind solver = SolverKind::automatic) {
+  try {
+    SimulationOptions o;
+    o.rig = true;
+    o.solver = solver;
+    const RoadProfile inputs = load_rig_inputs(spec, model);
+    simulate(model, &inputs, o);
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
 
 // The quarter car (models.md §1) with an actuator from the ground point
 // `post` (0.8 m up) to the body: stiffness kp, damping cp.
