@@ -20,6 +20,7 @@
 namespace roughride::cli {
 
 void register_road_two_track_verbs(CLI::App* road);  // road coherence | roll (verb_road_two_track.cpp)
+void register_road_infer_verb(CLI::App* road);       // road infer (verb_road_infer.cpp)
 
 namespace {
 
@@ -220,7 +221,7 @@ void run_filter(const FilterArgs& a) {
 }  // namespace
 
 void register_road_verbs(CLI::App& app) {
-  auto* road = app.add_subcommand("road", "Road profiles: generate synthetic roads, analyse (IRI, ISO 8608, statistics), filter, two-track coherence and roll");
+  auto* road = app.add_subcommand("road", "Road profiles: generate synthetic roads, analyse (IRI, ISO 8608, statistics), filter, two-track coherence and roll, infer the road from a vehicle's measured response");
   road->require_subcommand(1);
 
   // ---- generate ----
@@ -335,6 +336,7 @@ void register_road_verbs(CLI::App& app) {
   fi->callback([f] { run_filter(*f); });
 
   register_road_two_track_verbs(road);
+  register_road_infer_verb(road);
 }
 
 }  // namespace roughride::cli

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <span>
 #include <vector>
 
@@ -72,5 +73,36 @@ struct GoldenCarDiscrete {
   double pr[4];
 };
 GoldenCarDiscrete golden_car_discrete(double dx, const IriOptions& options = {});
+
+// The golden car over a stream of elevations, one sample at a time: the same
+// numbers as iri_segments() and iri() on the whole series, in memory bounded
+// by the initialisation length (the first init_length m are held back to
+// start both masses at their mean slope) and the moving-average base. For
+// profiles that are made as they are read (the road estimator's posterior
+// draws) and never stored.
+class IriStream {
+ public:
+  // segment_length ≤ 0: the whole-series IRI only.
+  IriStream(double dx, double segment_length, double x0 = 0.0, const IriOptions& options = {});
+  void push(double z);
+  // Ends the series: the segments (as iri_segments) and, by total(), the
+  // whole series' IRI. Throws InputError as iri() for too short a series.
+  std::vector<IriSegment> finish();
+  double total() const { return total_; }  // m/km, after finish()
+
+ private:
+  void start(std::size_t i11);
+  void advance();
+  double dx_, x0_;
+  IriOptions o_;
+  GoldenCarDiscrete m_;
+  std::size_t k_ = 1, per_ = 0, i11_ = 1, n_ = 0, next_slope_ = 0, first_ = 0;
+  std::deque<double> pending_;  // elevations from index first_ on
+  bool started_ = false;
+  double z_[4] = {0, 0, 0, 0};
+  double sum_ = 0, segment_sum_ = 0, total_ = 0;
+  std::size_t count_ = 0, segment_count_ = 0, segment_ = 0;
+  std::vector<IriSegment> segments_;
+};
 
 }  // namespace roughride

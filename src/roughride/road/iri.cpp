@@ -208,4 +208,78 @@ std::vector<IriSegment> hri_segments(const RoadProfile& road, double segment_len
                      segment_length, road.x0, options);
 }
 
+IriStream::IriStream(double dx, double segment_length, double x0, const IriOptions& options)
+    : dx_(dx), x0_(x0), o_(options) {
+  if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
+  if (!(o_.speed > 0)) throw InputError("", 0, "speed", "IRI speed must be positive");
+  m_ = golden_car_discrete(dx, o_);
+  k_ = base_samples(dx, o_);
+  per_ = segment_length > 0 ? std::max<std::size_t>(1, std::size_t(std::llround(segment_length / dx))) : 0;
+  i11_ = std::max<std::size_t>(1, std::size_t(std::llround(o_.init_length / dx)));
+}
+
+void IriStream::start(std::size_t i11) {
+  const double init = (pending_[i11] - pending_[0]) / (double(i11) * dx_);
+  z_[0] = init;
+  z_[1] = 0.0;
+  z_[2] = init;
+  z_[3] = 0.0;
+  started_ = true;
+}
+
+// The slopes whose far end has arrived, as run_golden_car steps them.
+void IriStream::advance() {
+  const double inv_base = 1.0 / (double(k_) * dx_);
+  while (next_slope_ + k_ < n_) {
+    const double u = (pending_[next_slope_ + k_ - first_] - pending_[next_slope_ - first_]) * inv_base;
+    double n[4];
+    for (int r = 0; r < 4; ++r)
+      n[r] = m_.st[r][0] * z_[0] + m_.st[r][1] * z_[1] + m_.st[r][2] * z_[2] + m_.st[r][3] * z_[3] + m_.pr[r] * u;
+    for (int r = 0; r < 4; ++r) z_[r] = n[r];
+    const double rs = std::abs(z_[0] - z_[2]);
+    if (per_ > 0 && next_slope_ / per_ != segment_ && segment_count_ > 0) {
+      segments_.push_back({x0_ + double(segment_ * per_) * dx_, x0_ + double((segment_ + 1) * per_) * dx_,
+                           1000.0 * segment_sum_ / double(segment_count_)});
+      segment_sum_ = 0;
+      segment_count_ = 0;
+    }
+    if (per_ > 0) segment_ = next_slope_ / per_;
+    segment_sum_ += rs;
+    ++segment_count_;
+    sum_ += rs;
+    ++count_;
+    ++next_slope_;
+    // Elevations no slope needs any more.
+    while (first_ < next_slope_) {
+      pending_.pop_front();
+      ++first_;
+    }
+  }
+}
+
+void IriStream::push(double z) {
+  pending_.push_back(z);
+  ++n_;
+  if (!started_) {
+    if (n_ < i11_ + 1) return;
+    start(i11_);
+  }
+  advance();
+}
+
+std::vector<IriSegment> IriStream::finish() {
+  check_inputs(n_, dx_, o_);
+  if (!started_) {
+    start(std::clamp<std::size_t>(i11_, 1, n_ - 1));
+    advance();
+  }
+  total_ = 1000.0 * sum_ / double(count_);
+  if (per_ > 0 && segment_count_ > 0)
+    segments_.push_back({x0_ + double(segment_ * per_) * dx_,
+                         x0_ + double(std::min((segment_ + 1) * per_, n_ - 1)) * dx_,
+                         1000.0 * segment_sum_ / double(segment_count_)});
+  if (per_ > 0 && !segments_.empty()) segments_.back().end_m = x0_ + double(std::min((segment_ + 1) * per_, n_ - 1)) * dx_;
+  return segments_;
+}
+
 }  // namespace roughride

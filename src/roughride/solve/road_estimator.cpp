@@ -1,0 +1,407 @@
+#include "roughride/solve/road_estimator.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "roughride/error.hpp"
+#include "roughride/random.hpp"
+#include "roughride/solve/spectral.hpp"
+
+namespace roughride {
+
+class RoadEstimator::Random : public detail::PortableRandom {
+ public:
+  using PortableRandom::PortableRandom;
+};
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+constexpr int kMaxDraws = 10000;
+
+void check_positive(double v, const char* field, const char* what) {
+  if (!(v > 0) || !std::isfinite(v)) throw InputError("", 0, field, fmt::format("{} must be positive ({})", what, v));
+}
+
+// Linear interpolation between logical indices floor(p) and floor(p) + 1.
+struct Interp {
+  int j = 0;
+  double lo = 1, hi = 0;  // weights on j and j + 1
+};
+Interp interp(double p) {
+  const double f = std::floor(p);
+  return {int(f), 1.0 - (p - f), p - f};
+}
+
+}  // namespace
+
+RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& options)
+    : model_(model), o_(options), random_(std::make_shared<Random>(options.seed)) {
+  check_positive(o_.speed, "speed", "the speed");
+  check_positive(o_.dx, "dx", "the grid interval");
+  check_positive(o_.prior_gd, "prior", "the prior's Gd(n0)");
+  check_positive(o_.leak_wavelength, "leak_wavelength", "the prior's long-wave corner");
+  if (!(o_.lag >= 0) || !std::isfinite(o_.lag)) throw InputError("", 0, "lag", "the lag must be zero or positive");
+  if (o_.draws < 0 || o_.draws > kMaxDraws)
+    throw InputError("", 0, "draws", fmt::format("{} posterior draws: use 0 to {}", o_.draws, kMaxDraws));
+  const std::size_t nc = o_.channels.size();
+  if (nc == 0) throw InputError("", 0, "channels", "no measured channel");
+  if (o_.noise_sd.size() != nc) throw InputError("", 0, "noise", "one noise σ per channel is needed");
+  if (o_.bias_sd.empty()) o_.bias_sd.assign(nc, 0.0);
+  if (o_.bias_drift.empty()) o_.bias_drift.assign(nc, 0.0);
+  if (o_.bias_sd.size() != nc || o_.bias_drift.size() != nc)
+    throw InputError("", 0, "bias", "one bias σ and drift per channel are needed");
+  for (std::size_t c = 0; c < nc; ++c) {
+    const int ch = o_.channels[c];
+    if (ch < 0 || std::size_t(ch) >= model.channels.size())
+      throw InputError("", 0, "channels", fmt::format("channel index {} is not in the model", ch));
+    check_positive(o_.noise_sd[c], "noise", "a sensor's noise σ");
+    if (!(o_.bias_sd[c] >= 0) || !(o_.bias_drift[c] >= 0) || !std::isfinite(o_.bias_sd[c]) ||
+        !std::isfinite(o_.bias_drift[c]))
+      throw InputError("", 0, "bias", "a bias σ and drift must be zero or positive");
+  }
+  if (model.tires.empty()) throw InputError(model.source, 0, "tires", "the model has no tyre: it does not feel a road");
+
+  lin_ = linearize(model, o_.speed);
+  nv_ = int(lin_.a.rows());
+  // The filter's lead-in and the lag are sized by the slowest decay; a mode
+  // that does not decay (a free body, an unstable linearisation) would make
+  // the state unbounded under the road's drive.
+  const Eigen::VectorXcd eig = lin_.a.eigenvalues();
+  double slowest = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < eig.size(); ++i) slowest = std::max(slowest, eig[i].real());
+  if (!(slowest < -1e-9))
+    throw NumericalError(fmt::format(
+        "the linearisation of '{}' at {:g} m/s has a mode that does not decay (eigenvalue real part {:.3g} 1/s): "
+        "the road estimator needs a vehicle that rests on its tyres and is stable about its static state",
+        model.name, o_.speed, slowest));
+  slowest_decay_ = -1.0 / slowest;
+
+  // Tracks and each tyre's share of them (a surface tyre by its place
+  // between the tracks at ±width/2, as the frequency domain reads it).
+  const int nt = int(model.tires.size());
+  const double width = o_.track_width > 0 ? o_.track_width : model_track_width(model);
+  std::vector<double> left(std::size_t(nt), 1.0);
+  bool two = false;
+  for (int i = 0; i < nt; ++i) {
+    const Tire& t = model.tires[std::size_t(i)];
+    if (t.track == "right") left[std::size_t(i)] = 0.0;
+    else if (t.track == "surface") left[std::size_t(i)] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
+    if (t.track == "left" || t.track == "right" || t.track == "surface") two = true;
+  }
+  track_names_ = two ? std::vector<std::string>{"left", "right"} : std::vector<std::string>{"z"};
+  shares_ = Eigen::MatrixXd::Zero(nt, tracks());
+  for (int i = 0; i < nt; ++i) {
+    shares_(i, 0) = two ? left[std::size_t(i)] : 1.0;
+    if (two) shares_(i, 1) = 1.0 - left[std::size_t(i)];
+  }
+
+  double deepest = 1.0;
+  position_.resize(std::size_t(nt));
+  for (int i = 0; i < nt; ++i) {
+    position_[std::size_t(i)] = 1.0 + std::max(0.0, model.tires[std::size_t(i)].offset) / o_.dx;
+    deepest = std::max(deepest, position_[std::size_t(i)]);
+  }
+  const double lag_points = std::ceil(o_.lag / o_.dx - 1e-9);
+  const double window = std::floor(deepest) + 3.0 + lag_points;
+  if (window > 20000)
+    throw InputError("", 0, "lag",
+                     fmt::format("a delay line of {:g} points (vehicle and lag {:g} m at {:g} m): use a shorter lag "
+                                 "or a coarser grid",
+                                 window, o_.lag, o_.dx));
+  window_ = int(window);
+
+  for (int t = 0; t < tracks(); ++t)
+    for (int i = 0; i < nt; ++i) {
+      if (shares_(i, t) == 0) continue;
+      const int j = interp(position_[std::size_t(i)]).j;
+      for (int l = j - 1; l <= j + 1; ++l)
+        if (std::find(columns_.begin(), columns_.end(), std::pair{t, l}) == columns_.end()) columns_.push_back({t, l});
+    }
+
+  for (std::size_t c = 0; c < nc; ++c) {
+    const ChannelRow& r = lin_.channels[std::size_t(o_.channels[c])];
+    MeasurementRow m;
+    m.on_state = r.state + r.state_rate * lin_.a;
+    m.on_road = r.road + r.state_rate * lin_.b_road;
+    m.on_rate = r.road_rate + r.state_rate * lin_.b_rate;
+    rows_.push_back(std::move(m));
+    bias_slot_.push_back(o_.bias_sd[c] > 0 ? nv_ + nb_++ : -1);
+  }
+  base_ = nv_ + nb_;
+  const int n = base_ + tracks() * window_;
+
+  // The prior: an Ornstein–Uhlenbeck elevation in distance, exact over dx.
+  const double n0 = 0.1;
+  const double q = 2.0 * M_PI * M_PI * n0 * n0 * o_.prior_gd;  // m²/m
+  const double beta = kTwoPi / o_.leak_wavelength;             // 1/m
+  const double stationary = q / (2.0 * beta);                   // m²
+  a_ = std::exp(-beta * o_.dx);
+  q_step_ = stationary * (1.0 - a_ * a_);
+
+  draws_ = o_.draws;
+  x_ = Eigen::VectorXd::Zero(n);
+  p_ = Eigen::MatrixXd::Zero(n, n);
+  d_ = Eigen::MatrixXd::Zero(n, draws_);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const int b = bias_slot_[c];
+    if (b < 0) continue;
+    p_(b, b) = o_.bias_sd[c] * o_.bias_sd[c];
+    for (int m = 0; m < draws_; ++m) d_(b, m) = o_.bias_sd[c] * random_->normal();
+  }
+  for (int t = 0; t < tracks(); ++t) {
+    for (int i = 0; i < window_; ++i)
+      for (int j = 0; j < window_; ++j) p_(slot(t, i), slot(t, j)) = stationary * std::pow(a_, std::abs(i - j));
+    for (int m = 0; m < draws_; ++m) {
+      double g = std::sqrt(stationary) * random_->normal();
+      d_(slot(t, 0), m) = g;
+      for (int j = 1; j < window_; ++j) d_(slot(t, j), m) = g = a_ * g + std::sqrt(q_step_) * random_->normal();
+    }
+  }
+  y_rows_.resize(nv_, n);
+  d_rows_.resize(nv_, draws_);
+  u_.resize(n);
+  mh_.resize(n);
+  k_.resize(n);
+  noise_row_.resize(draws_);
+  exit_mean_.resize(std::size_t(tracks()));
+  exit_var_.resize(std::size_t(tracks()));
+  exit_draws_.resize(std::size_t(tracks() * draws_));
+  whiteness_.resize(nc);
+
+  // Lead-in: the prior alone, until the vehicle's state has forgotten its
+  // start and carries the stationary covariance with the road under it.
+  lead_in(o_.dx / o_.speed);
+}
+
+void RoadEstimator::lead_in(double h) {
+  const double steps = std::ceil(8.0 * slowest_decay_ * o_.speed / o_.dx) + window_;
+  settle_steps_ = steps;
+  for (long long s = 0; s < (long long)std::min(steps, 2e5); ++s) predict(h);
+}
+
+const RoadEstimator::Cached& RoadEstimator::cached(double h) {
+  const long long key = std::llround(h * 1e12);  // ps
+  auto it = cache_.find(key);
+  if (it != cache_.end()) return it->second;
+  if (cache_.size() > 4096) cache_.clear();  // a speed that varies at every step: bounded memory
+  const int nt = int(model_.tires.size());
+  // Van Loan: exp([[A, B_road, B_rate], [0, 0, I], [0, 0, 0]]·h) carries
+  // [x; r; r'] with r linear in time, r' constant.
+  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(nv_ + 2 * nt, nv_ + 2 * nt);
+  block.topLeftCorner(nv_, nv_) = lin_.a;
+  block.block(0, nv_, nv_, nt) = lin_.b_road;
+  block.block(0, nv_ + nt, nv_, nt) = lin_.b_rate;
+  block.block(nv_, nv_ + nt, nt, nt).setIdentity();
+  const Eigen::MatrixXd e = (block * h).exp();
+  Cached c;
+  c.t.phi = e.topLeftCorner(nv_, nv_);
+  c.t.g_road = e.block(0, nv_, nv_, nt);
+  c.t.g_rate = e.block(0, nv_ + nt, nv_, nt);
+  if (!c.t.phi.allFinite()) throw NumericalError(fmt::format("the vehicle's transition over {:g} s is not finite", h));
+  // The vehicle reads r = interp(p) at the step's start and interp(p − 1)
+  // at its end (the line shifts by one), so r' = (r_end − r)/h.
+  c.gamma = Eigen::MatrixXd::Zero(nv_, Eigen::Index(columns_.size()));
+  auto column = [&](int t, int l) {
+    return Eigen::Index(std::find(columns_.begin(), columns_.end(), std::pair{t, l}) - columns_.begin());
+  };
+  for (int t = 0; t < tracks(); ++t)
+    for (int i = 0; i < nt; ++i) {
+      const double w = shares_(i, t);
+      if (w == 0) continue;
+      const Interp at = interp(position_[std::size_t(i)]);
+      const Eigen::VectorXd road = c.t.g_road.col(i), rate = c.t.g_rate.col(i) / h;
+      c.gamma.col(column(t, at.j)) += w * at.lo * (road - rate) + w * at.hi * rate;
+      c.gamma.col(column(t, at.j + 1)) += w * at.hi * (road - rate);
+      c.gamma.col(column(t, at.j - 1)) += w * at.lo * rate;
+    }
+  return cache_.emplace(key, std::move(c)).first->second;
+}
+
+const RoadEstimator::Transition& RoadEstimator::transition(double h) {
+  check_positive(h, "h", "the step");
+  return cached(h).t;
+}
+
+void RoadEstimator::predict(double h) {
+  const Cached& c = cached(h);
+  const Eigen::Index nv = nv_;
+  // Vehicle rows of F·P, F = [Φ, 0, Γ; 0, I, 0; 0, 0, shift].
+  y_rows_.noalias() = c.t.phi * p_.topRows(nv);
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    y_rows_.noalias() += c.gamma.col(Eigen::Index(k)) * p_.row(slot(columns_[k].first, columns_[k].second));
+  Eigen::MatrixXd pvv = y_rows_.leftCols(nv) * c.t.phi.transpose();
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    pvv.noalias() += y_rows_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
+  p_.topRows(nv) = y_rows_;
+  p_.leftCols(nv) = y_rows_.transpose();
+  p_.topLeftCorner(nv, nv) = 0.5 * (pvv + pvv.transpose());
+  // The mean and the draws' errors by the same transition.
+  Eigen::VectorXd xv = c.t.phi * x_.head(nv);
+  d_rows_.noalias() = c.t.phi * d_.topRows(nv);
+  for (std::size_t k = 0; k < columns_.size(); ++k) {
+    const int s = slot(columns_[k].first, columns_[k].second);
+    xv.noalias() += c.gamma.col(Eigen::Index(k)) * x_[s];
+    d_rows_.noalias() += c.gamma.col(Eigen::Index(k)) * d_.row(s);
+  }
+  x_.head(nv) = xv;
+  d_.topRows(nv) = d_rows_;
+  for (std::size_t ch = 0; ch < bias_slot_.size(); ++ch) {
+    const int b = bias_slot_[ch];
+    if (b < 0) continue;
+    const double sd = o_.bias_drift[ch] * std::sqrt(h);
+    p_(b, b) += sd * sd;
+    for (int m = 0; m < draws_; ++m) d_(b, m) += sd * random_->normal();
+  }
+  // The delay line shifts: the oldest slot becomes the new point ahead,
+  // drawn from the prior given the point before it.
+  const double sq = std::sqrt(q_step_);
+  for (int t = 0; t < tracks(); ++t) {
+    const int from = slot(t, 0), to = slot(t, window_ - 1);
+    p_.row(to) = a_ * p_.row(from);
+    p_.col(to) = a_ * p_.col(from);
+    p_(to, to) += q_step_;
+    x_[to] = a_ * x_[from];
+    for (int m = 0; m < draws_; ++m) d_(to, m) = a_ * d_(from, m) + sq * random_->normal();
+  }
+  head_ = (head_ + window_ - 1) % window_;
+}
+
+void RoadEstimator::update_channel(int c, double y, double speed) {
+  const MeasurementRow& r = rows_[std::size_t(c)];
+  const Eigen::Index nv = nv_;
+  // The channel's row: dense on the vehicle, a few delay-line points for the
+  // road under each tyre (r) and its centred rate r' = v·(z(p−1) − z(p+1))/(2dx).
+  struct Term {
+    int slot;
+    double coef;
+  };
+  Term terms[64];
+  int nterms = 0;
+  auto add = [&](int s, double coef) {
+    if (coef == 0) return;
+    for (int i = 0; i < nterms; ++i)
+      if (terms[i].slot == s) {
+        terms[i].coef += coef;
+        return;
+      }
+    if (nterms == 64) throw NumericalError("a channel reads more than 64 road points");
+    terms[nterms++] = {s, coef};
+  };
+  const int nt = int(model_.tires.size());
+  const double rate_scale = speed / (2.0 * o_.dx);
+  for (int t = 0; t < tracks(); ++t)
+    for (int i = 0; i < nt; ++i) {
+      const double w = shares_(i, t);
+      if (w == 0) continue;
+      const Interp at = interp(position_[std::size_t(i)]);
+      const double cr = w * r.on_road[i], cd = w * r.on_rate[i] * rate_scale;
+      add(slot(t, at.j), cr * at.lo);
+      add(slot(t, at.j + 1), cr * at.hi);
+      add(slot(t, at.j - 1), cd * at.lo);
+      add(slot(t, at.j), cd * at.hi);  // z(p−1) − z(p+1) over j−1, j, j+1, j+2
+      add(slot(t, at.j + 1), -cd * at.lo);
+      add(slot(t, at.j + 2), -cd * at.hi);
+    }
+  const int b = bias_slot_[std::size_t(c)];
+  if (b >= 0) add(b, 1.0);
+
+  u_.noalias() = p_.leftCols(nv) * r.on_state.transpose();
+  double hx = r.on_state.dot(x_.head(nv));
+  for (int i = 0; i < nterms; ++i) {
+    u_.noalias() += terms[i].coef * p_.col(terms[i].slot);
+    hx += terms[i].coef * x_[terms[i].slot];
+  }
+  double hph = r.on_state.dot(u_.head(nv));
+  for (int i = 0; i < nterms; ++i) hph += terms[i].coef * u_[terms[i].slot];
+  const double noise = o_.noise_sd[std::size_t(c)] * o_.noise_sd[std::size_t(c)];
+  const double s = hph + noise;
+  if (!(s > 0) || !std::isfinite(s))
+    throw NumericalError(fmt::format("the road estimator's innovation variance for channel '{}' is {} after {} steps",
+                                     model_.channels[std::size_t(o_.channels[std::size_t(c)])].name, s, steps_));
+  const double nu = y - hx;
+  k_ = u_ / s;
+  x_.noalias() += k_ * nu;
+  // Joseph form, (I − K·h)·P·(I − K·h)ᵀ + K·R·Kᵀ, in two rank-one passes:
+  // M = P − K·(h·P), then M − (M·hᵀ)·Kᵀ + R·K·Kᵀ; then symmetrised.
+  p_.noalias() -= k_ * u_.transpose();
+  mh_.noalias() = p_.leftCols(nv) * r.on_state.transpose();
+  for (int i = 0; i < nterms; ++i) mh_.noalias() += terms[i].coef * p_.col(terms[i].slot);
+  mh_.noalias() -= noise * k_;
+  p_.noalias() -= mh_ * k_.transpose();
+  const Eigen::Index n = p_.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
+  // The draws' errors: e ← e − K·(h·e + v).
+  if (draws_ > 0) {
+    noise_row_.noalias() = r.on_state * d_.topRows(nv);
+    for (int i = 0; i < nterms; ++i) noise_row_.noalias() += terms[i].coef * d_.row(terms[i].slot);
+    const double sd = o_.noise_sd[std::size_t(c)];
+    for (int m = 0; m < draws_; ++m) noise_row_[m] += sd * random_->normal();
+    d_.noalias() -= k_ * noise_row_;
+  }
+  // Whiteness of the normalised innovations, once the start's uncertainty
+  // (the vehicle's state at the first sample) has been resolved.
+  if (double(steps_) < settle_steps_) return;
+  Whiteness& w = whiteness_[std::size_t(c)];
+  const double z = nu / std::sqrt(s);
+  for (int l = 0; l < kWhitenessLags; ++l)
+    if (w.n > l) w.lagged[l] += z * w.recent[(w.n - 1 - l) % kWhitenessLags];
+  w.recent[w.n % kWhitenessLags] = z;
+  w.sum0 += z * z;
+  ++w.n;
+}
+
+void RoadEstimator::emit(int logical, std::int64_t index, const Sink& sink) {
+  for (int t = 0; t < tracks(); ++t) {
+    const int s = slot(t, logical);
+    exit_mean_[std::size_t(t)] = x_[s];
+    exit_var_[std::size_t(t)] = std::max(0.0, p_(s, s));
+    for (int m = 0; m < draws_; ++m) exit_draws_[std::size_t(t * draws_ + m)] = x_[s] + d_(s, m);
+  }
+  RoadEstimateExit e;
+  e.index = index;
+  e.mean = exit_mean_;
+  e.variance = exit_var_;
+  e.draws = exit_draws_;
+  sink(e);
+}
+
+void RoadEstimator::step(std::span<const double> y, double speed, double h, const Sink& sink) {
+  if (y.size() != o_.channels.size())
+    throw InputError("", 0, "channels", fmt::format("{} values for {} channels", y.size(), o_.channels.size()));
+  check_positive(speed, "speed", "the speed");
+  for (std::size_t c = 0; c < y.size(); ++c) {
+    if (!std::isfinite(y[c])) throw InputError("", 0, "record", "a measurement is not finite");
+    update_channel(int(c), y[c], speed);
+  }
+  emit(window_ - 1, steps_ + 2 - window_, sink);
+  if (h > 0) predict(h);
+  ++steps_;
+}
+
+void RoadEstimator::finish(const Sink& sink) {
+  for (int j = window_ - 2; j >= 0; --j) emit(j, steps_ - j, sink);
+}
+
+InnovationStatistics RoadEstimator::innovations(int channel) const {
+  const Whiteness& w = whiteness_.at(std::size_t(channel));
+  InnovationStatistics s;
+  s.count = w.n;
+  if (w.n == 0) return s;
+  s.normalised_variance = w.sum0 / double(w.n);
+  for (int l = 0; l < kWhitenessLags; ++l) {
+    const double rho = w.n > l + 1 ? (w.lagged[l] / double(w.n - l - 1)) / s.normalised_variance : 0.0;
+    s.autocorrelation.push_back(rho);
+    s.whiteness = std::max(s.whiteness, std::abs(rho));
+  }
+  return s;
+}
+
+}  // namespace roughride

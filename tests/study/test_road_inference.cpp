@@ -1,0 +1,305 @@
+// The road from the ride, closed loop: a built-in vehicle driven by the
+// time-domain engine over a road made by the FFT generator (sum of
+// sinusoids, not the estimator's Ornstein–Uhlenbeck prior), its record
+// sampled as a phone would (100 Hz, white noise, a constant bias), then
+// `infer_road` on it; the estimate's IRI per 100 m against the true road's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "roughride/error.hpp"
+#include "roughride/model/model.hpp"
+#include "roughride/road/iri.hpp"
+#include "roughride/road/load.hpp"
+#include "roughride/solve/road_estimator.hpp"
+#include "roughride/solve/simulate.hpp"
+#include "roughride/study/road_inference.hpp"
+
+namespace roughride {
+namespace {
+
+struct Drive {
+  RoadProfile road;
+  DriveRecord record;
+};
+
+// The vehicle over `length` m of a class-`cls` road at `kmh`, recorded at
+// `rate` Hz with noise σ (channel units) and a bias on each channel.
+Drive drive(const Model& model, const std::string& road_spec, double length, double kmh,
+            const std::vector<std::string>& channels, double rate, double noise, double bias, std::uint64_t seed,
+            int tracks = 1) {
+  Drive d;
+  RoadLoadOptions ro;
+  ro.length = length + 40.0;
+  ro.dx = 0.05;
+  ro.seed = seed;
+  ro.tracks = tracks;
+  if (tracks == 2) ro.coherence = "parametric:class=C";
+  d.road = load_road(road_spec, ro);
+  SimulationOptions so;
+  so.speed = kmh / 3.6;
+  so.rate = rate;
+  so.distance = length;
+  for (const auto& c : channels) so.channels.push_back(model.find_channel(c));
+  d.record.source = "closed-loop";
+  d.record.channel_names = channels;
+  d.record.channels.resize(channels.size());
+  std::mt19937_64 rng(seed + 7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  simulate(model, &d.road, so, [&](double t, double x, std::span<const double> v) {
+    d.record.t.push_back(t);
+    d.record.position.push_back(x);
+    d.record.speed.push_back(so.speed);
+    for (std::size_t c = 0; c < v.size(); ++c) d.record.channels[c].push_back(v[c] + bias + noise * n01(rng));
+  });
+  return d;
+}
+
+// The true road's IRI per segment over the record's span (the estimate's grid).
+std::vector<IriSegment> true_segments(const Drive& d, int track, double x0, double dx, std::size_t points,
+                                      double segment) {
+  std::vector<double> z(points);
+  for (std::size_t k = 0; k < points; ++k) z[k] = sample_track(d.road, track, x0 + double(k) * dx).elevation;
+  return iri_segments(z, dx, segment, x0);
+}
+
+struct Score {
+  double mean_abs_error = 0;  // of the segment IRIs, relative
+  double covered = 0;         // share of segments whose true IRI lies in the 95 % interval
+  double whole_error = 0;     // of the whole track's IRI, relative
+};
+
+Score score(const Drive& d, const RoadInferenceResult& r, int track) {
+  const auto truth = true_segments(d, track, r.profile.x0, r.profile.dx, r.profile.samples(), 100.0);
+  const auto& est = r.segments[std::size_t(track)];
+  EXPECT_EQ(truth.size(), est.size());
+  Score s;
+  double sum_true = 0, sum_est = 0;
+  for (std::size_t i = 0; i < std::min(truth.size(), est.size()); ++i) {
+    s.mean_abs_error += std::abs(est[i].iri - truth[i].iri) / truth[i].iri;
+    s.covered += (truth[i].iri >= est[i].lo && truth[i].iri <= est[i].hi) ? 1.0 : 0.0;
+    sum_true += truth[i].iri;
+    sum_est += est[i].iri;
+  }
+  s.mean_abs_error /= double(truth.size());
+  s.covered /= double(truth.size());
+  s.whole_error = std::abs(sum_est - sum_true) / sum_true;
+  return s;
+}
+
+TEST(RoadInference, QuarterCarBodyAccelerometerRecoversIriPer100m) {
+  const Model model = load_model("quarter-car");
+  const Drive d = drive(model, "iso8608:C", 1000, 72, {"body.az"}, 100, 0.03, 0.2, 11);
+  RoadInferenceOptions o;
+  o.noise = {{"body.az", 0.03}};
+  const RoadInferenceResult r = infer_road(model, d.record, o);
+  const Score s = score(d, r, 0);
+  std::cerr << "quarter car, 72 km/h, class C, body.az 100 Hz: segment error " << 100 * s.mean_abs_error
+            << " %, covered " << 100 * s.covered << " %, whole " << 100 * s.whole_error << " %\n";
+  // A body accelerometer at 0.03 m/s² sees the IRI band well at 72 km/h
+  // (the published Kalman estimates reach 1–10 % of a profiler). On the
+  // default grid (0.2 m, one record sample) the road's content shorter than
+  // the grid, which the vehicle feels but the grid cannot hold, reads as
+  // about 4 % more roughness (measured: 3.7 %): 6 % per 100 m leaves room
+  // for the sampling of 64 draws (≈ 2 %).
+  EXPECT_LT(s.mean_abs_error, 0.06);
+  EXPECT_LT(s.whole_error, 0.05);
+  EXPECT_GT(r.fit[0].r2, 0.9);
+  // On a 0.1 m grid that bias halves (measured 1.8 %, 70 % of the segments'
+  // true IRI inside the 95 % interval).
+  o.dx = 0.1;
+  const Score fine = score(d, infer_road(model, d.record, o), 0);
+  EXPECT_LT(fine.mean_abs_error, 0.03);
+  EXPECT_GE(fine.covered, 0.6);
+}
+
+TEST(RoadInference, TruckWithTrailerFromTheTractorFrame) {
+  // Two axles of a tractor and two of a trailer on one track, the road
+  // between them a delay line; a sensor on the tractor's axle-1 suspension
+  // travel, 200 Hz: the 10 % target of a telematics unit.
+  const Model model = load_model("truck-trailer-9dof", {{"c_tire", 0.0}});
+  const Drive d = drive(model, "iso8608:C", 800, 72, {"susp1.travel", "susp3.travel"}, 100, 0.0005, 0.0, 21);
+  RoadInferenceOptions o;
+  o.noise = {{"susp1.travel", 0.0005}, {"susp3.travel", 0.0005}};
+  o.draws = 32;
+  const RoadInferenceResult r = infer_road(model, d.record, o);
+  const Score s = score(d, r, 0);
+  std::cerr << "truck-trailer, 72 km/h, class C, susp1/susp3 travel: segment error " << 100 * s.mean_abs_error
+            << " %, whole " << 100 * s.whole_error << " %\n";
+  EXPECT_LT(s.mean_abs_error, 0.10);
+  EXPECT_LT(s.whole_error, 0.08);
+}
+
+TEST(RoadInference, SeatAloneOnTheTruck) {
+  // A suspended seat filters much of the IRI band. Measured: 10 % error of
+  // the whole record's IRI while the 95 % interval claims ±3.4 %: the
+  // interval holds the sensor noise and the prior, not the model's own
+  // error (the road shorter than the grid), which dominates here. The test
+  // pins the error; the interval's coverage on such records is open work.
+  const Model model = load_model("truck-trailer-9dof", {{"c_tire", 0.0}});
+  const Drive d = drive(model, "iso8608:C", 600, 72, {"seat.az"}, 100, 0.03, 0.0, 23);
+  RoadInferenceOptions o;
+  o.noise = {{"seat.az", 0.03}};
+  o.draws = 32;
+  const RoadInferenceResult r = infer_road(model, d.record, o);
+  const double half = 0.5 * (r.iri[0].hi - r.iri[0].lo) / r.iri[0].iri;
+  const Score sc = score(d, r, 0);
+  std::cerr << "seat only: IRI interval ±" << 100 * half << " %, segment error " << 100 * sc.mean_abs_error
+            << " %, whole " << 100 * sc.whole_error << " %\n";
+  EXPECT_LT(sc.whole_error, 0.15);
+  EXPECT_LT(half, 0.5);
+}
+
+TEST(RoadInference, BadRecordsNameLineAndField) {
+  const Model model = load_model("quarter-car");
+  DriveRecordOptions o;
+  o.channels = {"body.az"};
+  o.speed = 20.0;
+  auto table = [](const std::string& text) { return parse_csv_table(text, "rec.csv"); };
+  std::string good = "t,body.az\n";
+  for (int i = 0; i < 20; ++i) good += std::to_string(0.01 * i) + ",0.1\n";
+  EXPECT_NO_THROW(drive_record_from_table(table(good), model, o));
+  auto expect_error = [&](const std::string& text, const DriveRecordOptions& opt, int line, const std::string& field) {
+    try {
+      drive_record_from_table(table(text), model, opt);
+      ADD_FAILURE() << "accepted: " << field;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "rec.csv");
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  std::string back = good;
+  back.replace(back.find("0.050000,"), 9, "0.030000,");  // row 6 (line 7) goes back in time
+  expect_error(back, o, 7, "t");
+  std::string gap = "t,body.az\n";
+  for (int i = 0; i < 20; ++i) gap += std::to_string(0.01 * i + (i >= 5 ? 0.5 : 0.0)) + ",0.1\n";
+  expect_error(gap, o, 7, "t");  // row 5 (line 7) comes 0.51 s after row 4
+  DriveRecordOptions other = o;
+  other.channels = {"wheel.jerk"};
+  expect_error(good, other, 1, "wheel.jerk");
+  std::string with_v = "t,body.az,v\n";
+  for (int i = 0; i < 20; ++i) with_v += std::to_string(0.01 * i) + ",0.1," + (i == 9 ? "0" : "20") + "\n";
+  expect_error(with_v, o, 11, "v");
+  DriveRecordOptions none = o;
+  none.speed.reset();
+  expect_error(good, none, 1, "--speed");
+  EXPECT_THROW(parse_csv_table("t,body.az\n0,nan\n", "rec.csv"), InputError);
+}
+
+}  // namespace
+}  // namespace roughride
+
+namespace roughride {
+namespace {
+
+// The estimator's discrete model (transition, measurement rows, the road as
+// a delay line) driven by the true road on its grid reproduces the
+// time-domain engine's channels: the model the filter inverts is the one
+// the engine integrates.
+TEST(RoadEstimator, DiscreteModelReproducesTheEngineOnTheTrueRoad) {
+  // Without tyre damping: with it the dynamic tyre force follows the road's
+  // slope at the engine's 0.05 m knots, which a 0.2 m grid cannot carry.
+  const Model model = load_model("truck-trailer-9dof", {{"c_tire", 0.0}});
+  const Drive d = drive(model, "iso8608:C", 300, 72, {"seat.az", "tire1.force", "tire4.force"}, 100, 0.0, 0.0, 3);
+  RoadEstimatorOptions o;
+  o.speed = 20;
+  o.dx = 0.2;
+  o.channels = {model.find_channel("seat.az"), model.find_channel("tire1.force"), model.find_channel("tire4.force")};
+  o.noise_sd = {1, 1, 1};
+  o.lag = 0;
+  RoadEstimator est(model, o);
+  const int nt = int(model.tires.size());
+  auto road = [&](double s) { return sample_track(d.road, 0, std::max(0.0, s)).elevation; };
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(est.linear_model().a.rows()), r(nt), rn(nt), rate(nt);
+  const double h = o.dx / o.speed;
+  const auto& tr = est.transition(h);
+  double worst[3] = {0, 0, 0}, scale[3] = {0, 0, 0};
+  for (std::size_t k = 0; k + 1 < d.record.t.size(); ++k) {
+    const double s = double(k) * o.dx;
+    for (int i = 0; i < nt; ++i) {
+      const double at = s - model.tires[std::size_t(i)].offset;
+      r[i] = road(at);
+      rn[i] = road(at + o.dx);
+      rate[i] = o.speed * (road(at + o.dx) - road(at - o.dx)) / (2 * o.dx);
+    }
+    if (s > 60) {  // after the start's transient (the engine starts on the road, this at rest)
+      for (int c = 0; c < 3; ++c) {
+        const auto& row = est.measurement_row(c);
+        const double pred = row.on_state.dot(x) + row.on_road.dot(r) + row.on_rate.dot(rate);
+        worst[c] = std::max(worst[c], std::abs(pred - d.record.channels[std::size_t(c)][k]));
+        scale[c] = std::max(scale[c], std::abs(d.record.channels[std::size_t(c)][k]));
+      }
+    }
+    x = tr.phi * x + tr.g_road * r + tr.g_rate * ((rn - r) / h);
+  }
+  // Measured: 2.6 % of the peak (seat), 4.3 % (tyre forces): the road's
+  // content shorter than the 0.2 m grid, which the engine reads at 0.05 m.
+  for (int c = 0; c < 3; ++c) EXPECT_LT(worst[c], 0.06 * scale[c]) << c << " " << worst[c] << " " << scale[c];
+}
+
+}  // namespace
+}  // namespace roughride
+
+namespace roughride {
+namespace {
+
+// The filter on a record made by its own model (the Ornstein–Uhlenbeck road
+// on the grid, the discrete vehicle, white sensor noise): the innovations
+// have unit normalised variance and are white, and the smoothed σ covers
+// the true road as a Gaussian's σ does (68 % within 1 σ, 95 % within 2 σ).
+TEST(RoadEstimator, ConsistentOnItsOwnModel) {
+  const Model model = load_model("quarter-car");
+  RoadEstimatorOptions o;
+  o.speed = 20;
+  o.dx = 0.2;
+  o.channels = {model.find_channel("body.az")};
+  o.noise_sd = {0.03};
+  o.prior_gd = 256e-6;
+  o.lag = 30;
+  RoadEstimator est(model, o);
+  const double beta = 2 * M_PI / o.leak_wavelength, a = std::exp(-beta * o.dx);
+  const double stationary = 2 * M_PI * M_PI * 0.01 * o.prior_gd / (2 * beta);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const std::size_t n = 20000;
+  std::vector<double> z(n + 2);
+  z[0] = std::sqrt(stationary) * n01(rng);
+  for (std::size_t k = 1; k < z.size(); ++k) z[k] = a * z[k - 1] + std::sqrt(stationary * (1 - a * a)) * n01(rng);
+  const double h = o.dx / o.speed;
+  const auto tr = est.transition(h);
+  const auto& row = est.measurement_row(0);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(tr.phi.rows()), r(1), rate(1);
+  // Settle the vehicle on the first 2000 points without measuring.
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    r[0] = z[k];
+    rate[0] = o.speed * (z[k + 1] - (k > 0 ? z[k - 1] : z[k])) / (2 * o.dx);
+    y[k] = row.on_state.dot(x) + row.on_road.dot(r) + row.on_rate.dot(rate) + 0.03 * n01(rng);
+    x = tr.phi * x + tr.g_road * r + tr.g_rate * ((z[k + 1] - z[k]) / h);
+  }
+  std::size_t within1 = 0, within2 = 0, counted = 0;
+  const std::size_t skip = 2000;
+  const RoadEstimator::Sink sink = [&](const RoadEstimateExit& e) {
+    if (e.index < std::int64_t(skip) || e.index >= std::int64_t(n)) return;
+    const double err = std::abs(e.mean[0] - z[std::size_t(e.index)]), sd = std::sqrt(e.variance[0]);
+    within1 += err < sd;
+    within2 += err < 2 * sd;
+    ++counted;
+  };
+  for (std::size_t k = 0; k < n; ++k) est.step(std::span<const double>(&y[k], 1), o.speed, k + 1 < n ? h : 0.0, sink);
+  est.finish(sink);
+  const InnovationStatistics s = est.innovations(0);
+  std::cerr << "nis " << s.normalised_variance << " white " << s.whiteness << " 1σ " << double(within1) / counted
+            << " 2σ " << double(within2) / counted << "\n";
+  EXPECT_NEAR(s.normalised_variance, 1.0, 0.1);
+  EXPECT_LT(s.whiteness, 0.1);
+  EXPECT_NEAR(double(within1) / double(counted), 0.68, 0.1);
+  EXPECT_NEAR(double(within2) / double(counted), 0.95, 0.05);
+}
+
+}  // namespace
+}  // namespace roughride
