@@ -3,7 +3,7 @@
 #
 # A notebook in the percent format (Jupyter with jupytext, VS Code, Spyder
 # open it as cells; `python3 docs/python_example.py` runs it top to bottom).
-# It reproduces the figure of models.md §3 that `spectral` was built for: the
+# It reproduces the figure of the 9-DOF truck-with-trailer study that `spectral` was built for: the
 # standard deviation of the seat's vertical acceleration of the truck with a
 # drawbar trailer (`truck-trailer-9dof`) against speed on an ISO 8608 class-B
 # road (the two-slope `powerlaw:class=B`), empty and laden, from the

@@ -180,7 +180,7 @@ void register_impact_verb(CLI::App& app) {
               << a->damage_exponent << "] of the worst tyre; energy dissipated in dampers and tyres.\n";
     if (r.total.seat_axes.size() > 1) {
       // The per-axis seat figures of the whole run (off-road studies
-      // publish these: models.md §6).
+      // publish these: the forestry-skidder study).
       std::size_t ch_w = std::string("channel").size();
       for (const auto& s : r.total.seat_axes) ch_w = std::max(ch_w, s.channel.size());
       std::cout << fmt::format("\nSeat per axis over the run (ISO 2631-1):\n{:<6} {:<{}} {:>9} {:>9} {:>9} {:>9}\n",

@@ -232,7 +232,7 @@ void register_road_verbs(CLI::App& app) {
       "optionally two tracks with a chosen coherence and deterministic features.\n"
       "PSD specs: iso8608:C (class mean, n0 = 0.1 cycles/m, w = 2), iso8608:Gd=2.56e-4[,w=2], "
       "powerlaw:G0=..,n0=..,w1=..[,w2=..], powerlaw:class=C, powerlaw:C=..,w=.., "
-      "hac:mu1=..,mu2=..,mu3=..,mu4=..,mu5=.. (roads.md §4), or a CSV file of n,gd. "
+      "hac:mu1=..,mu2=..,mu3=..,mu4=..,mu5=.. (the off-road rational PSD), or a CSV file of n,gd. "
       "Without --psd the road is flat (features only).\n"
       "Features (--add, repeatable): bump:at=50,height=0.08,length=3.7[,shape=cosine|trapezoid|circular], "
       "pothole:at=..,depth=..,length=.., step:at=..,height=.., ramp:at=..,grade=..[,length=..], "

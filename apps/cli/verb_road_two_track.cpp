@@ -158,7 +158,7 @@ void register_road_two_track_verbs(CLI::App* road) {
       "Welch, Hann window, 50 % overlap, mean removed per segment; octave-band means in the table/JSON, every "
       "bin in -o. With --target, the model's coherence beside it: none | full | piecewise:n1=N | "
       "piecewise:f1=HZ,speed=V | parametric:class=A..E | paper-fit[:speed=5kmh,units=hz] | "
-      "rational:e0=..,e1=..,e2=..,d0=..,d1=..,d2=..[,speed=V] (roads.md §3, §4).");
+      "rational:e0=..,e1=..,e2=..,d0=..,d1=..,d2=..[,speed=V] (two-track coherence).");
   add_file_options(co, *c);
   co->add_option("--nperseg", c->nperseg,
                  "Samples per Welch segment (default: the power of two nearest 256 m, at most 1/8 of the record)");

@@ -36,7 +36,7 @@ struct SimulateArgs {
 };
 
 // --measured SPEED:FILE: a measured run at that speed, its channels' r.m.s.
-// beside the simulated ones (issue 13 §3: r.m.s. against speed).
+// beside the simulated ones (r.m.s. against speed).
 struct MeasuredRun {
   double speed = 0;  // m/s
   std::string file;

@@ -117,7 +117,7 @@ void register_spectral(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_option("--road-psd", a->road_psd,
                   "Road PSD: iso8608:C, iso8608:Gd=2.56e-4, powerlaw:G0=..,n0=..,w1=..[,w2=..], "
-                  "powerlaw:class=B (two-slope, roads.md §2), hac:mu1=..,..,mu5=.., or a CSV file of n,gd")
+                  "powerlaw:class=B (two-slope, the older ISO draft), hac:mu1=..,..,mu5=.., or a CSV file of n,gd")
       ->required();
   cmd->add_option("--speed", a->speed, "Speed or comma-separated speeds: km/h (90, 90kmh) or m/s (25m/s)")->required();
   cmd->add_option("--band", a->band, "Frequency band FMIN:FMAX in Hz for rms, aw and the bands")->capture_default_str();

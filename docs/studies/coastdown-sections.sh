@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The published coastdowns of the tractor-semitrailer (models.md §7) simulated:
+# The published coastdowns of the tractor-semitrailer (a published multibody study) simulated:
 # the two sections (East 714 m, West 518 m between the cone pairs; 724 m and
 # 528 m between the pairs' midpoints, where v_i and v_f are measured), each
 # way, from the published mean initial speeds, on generated two-track

@@ -1,5 +1,5 @@
 # The tractor-semitrailer's road load fitted to the published coastdowns
-# (models.md §7): CdA and the rolling-resistance coefficient (every axle
+# (a published multibody study): CdA and the rolling-resistance coefficient (every axle
 # group in proportion) from the mean E_kg of the two sections in both
 # directions. The measured profiles are not published: generated two-track
 # class-A roads stand in, with the left track 5 cm higher and the grade that

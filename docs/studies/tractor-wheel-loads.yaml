@@ -1,4 +1,4 @@
-# The weight-distribution fit of the tractor-semitrailer (models.md §7): the
+# The weight-distribution fit of the tractor-semitrailer (a published multibody study): the
 # axle-group loads and the lateral CG offset fitted to the published wheel
 # loads (kg, left / right; duals summed: "a2l" is a2lo + a2li), minimising
 # the sum of absolute wheel-load errors. Run:

@@ -24,7 +24,7 @@ _UMASK = os.umask(0o022)   # read once at import: files are written with the usu
 os.umask(_UMASK)
 
 # ISO 8608 road classes: the class bounds of Gd(n0) in m³ at n0 = 0.1 cycles/m,
-# waviness w = 2: the standard's table as the specification's roads.md §1 gives it
+# waviness w = 2: the table of ISO 8608
 # (the one the library classifies with; docs/roads.md). None: the class is open on that side.
 ISO8608_N0 = 0.1
 ISO8608_W = 2.0

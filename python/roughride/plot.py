@@ -89,7 +89,7 @@ def time_history(result, channels=None, road=None, *, against: str = "t", title:
 def profile_psd(road, *, track=None, segment=None, detrend: bool = True, title: Optional[str] = None):
     """The displacement PSD Gd(n) (m³) of a road profile against spatial
     frequency n (cycles/m), log-log, over the ISO 8608 class bands A…H (class
-    bounds of roads.md §1 with w = 2), with the class the library assigns
+    bounds of ISO 8608 with w = 2), with the class the library assigns
     (``roughride.analyze``: Gd(n0) fitted with w = 2 over its band) as a
     dashed line. `road`: a Road or profile file — the Welch PSD of each track
     (or `track`) by ``roughride.psd`` with the samples per metre as the rate,

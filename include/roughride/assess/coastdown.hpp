@@ -1,6 +1,6 @@
 // Coastdown timing tables: from the times at which a coasting vehicle passes
 // two cone pairs to its speeds there and the kinetic energy it lost per kg
-// of mass, E_kg = (v_i² − v_f²)/2 (models.md §7, docs/coastdown.md).
+// of mass, E_kg = (v_i² − v_f²)/2 (the tractor-semitrailer study, docs/coastdown.md).
 //
 // A run is timed at four cones: t1, t2 at the entry and exit of the first
 // cone pair, t3, t4 at the entry and exit of the last one; each pair is
@@ -14,7 +14,7 @@
 // Under a constant deceleration a the mean speed over a pair is exactly the
 // speed at the pair's mean time (t1 + t2)/2; the speed at its midpoint in
 // space is higher, sqrt(v̄² + (a·L_pair/(2·v̄))²), by about a²·L_pair²/(8·v̄³)
-// (1·10⁻⁵ m/s for the truck of models.md §7, a ≈ 0.1 m/s²); the energy lost
+// (1·10⁻⁵ m/s for the truck of the tractor-semitrailer study, a ≈ 0.1 m/s²); the energy lost
 // between the midpoints is E_kg + (a·L_pair)²/8·(1/v_i² − 1/v_f²), about
 // 1·10⁻⁴ J/kg less than E_kg there.
 //

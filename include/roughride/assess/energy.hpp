@@ -1,5 +1,5 @@
-// Energy dissipated in dampers, friction elements and tyre damping (issue 5
-// §3). Pure: force and deflection-rate signals in, power and energy out.
+// Energy dissipated in dampers, friction elements and tyre damping.
+// Pure: force and deflection-rate signals in, power and energy out.
 // Formulas: docs/impacts.md.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Fatigue and wear of element and tyre forces (issue 5 §3): rainflow cycle
+// Fatigue and wear of element and tyre forces: rainflow cycle
 // counting per ASTM E1049-85 §5.4.4 and Palmgren–Miner damage with a Basquin
 // S–N curve. Pure: a signal in, cycles and damage out; the same code counts a
 // simulated or a measured load history. Formulas and defaults: docs/impacts.md.

@@ -1,4 +1,4 @@
-// Road damage of dynamic wheel/axle loads (issue 5 §3): the fourth-power law
+// Road damage of dynamic wheel/axle loads: the fourth-power law
 // of the AASHO Road Test and the weighted stress factor of the dynamic loads
 // (Eisenmann; Cebon 1999, "Handbook of vehicle-road interaction").
 // Pure: a load signal in, numbers out. Formulas and meanings: docs/impacts.md.

@@ -1,5 +1,5 @@
 // One-third-octave bands (base 10) and the ISO 2631 (1978) boundary curves
-// (human-vibration.md §3), for judging acceleration spectra band by band.
+// (ISO 2631 (1978)), for judging acceleration spectra band by band.
 #pragma once
 
 #include <optional>
@@ -36,7 +36,7 @@ std::vector<double> third_octave_rms(std::span<const double> frequency, std::spa
                                      std::span<const ThirdOctaveBand> bands);
 
 // ISO 2631 (1978) vertical boundaries, r.m.s. acceleration per one-third-octave
-// band in m/s². Data-driven from human-vibration.md §3 (not verified against
+// band in m/s². Data-driven from ISO 2631 (1978) (not verified against
 // the printed standard).
 enum class Boundary1978 {
   fatigue_decreased_proficiency,  // the table

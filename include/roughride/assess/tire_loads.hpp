@@ -1,4 +1,4 @@
-// Safety figures of tyre–road contact forces (issue 5 §3): dynamic load
+// Safety figures of tyre–road contact forces: dynamic load
 // coefficient, lift-off share and events, minimum load. Pure: a force signal
 // in, numbers out, so simulated and measured wheel forces are judged alike.
 // Formulas and choices: docs/impacts.md.

@@ -1,4 +1,4 @@
-// Whole-body vibration per ISO 2631-1 (human-vibration.md §2) as pure
+// Whole-body vibration per ISO 2631-1 as pure
 // functions: accelerations in, numbers out, so simulated and measured data are
 // judged by the same code. Translational accelerations in m/s², rotational in
 // rad/s², rates in Hz, durations in s.

@@ -1,5 +1,5 @@
 // ISO 2631-1 / ISO 8041-1 frequency weightings for whole-body vibration
-// (human-vibration.md §1): the analog response functions W(jω) and their
+// (ISO 2631-1 Annex A, ISO 8041-1): the analog response functions W(jω) and their
 // digital realisations.
 //
 // Two digital realisations:
@@ -35,7 +35,7 @@ namespace roughride {
 
 enum class Weighting { Wk, Wd, Wf, Wc, We, Wj, Wb };
 
-// Corner frequencies (Hz), quality factors and gain of human-vibration.md §1.
+// Corner frequencies (Hz), quality factors and gain of ISO 2631-1 Annex A, ISO 8041-1.
 // A corner at infinity (std::numeric_limits<double>::infinity()) makes its
 // factor 1.
 struct WeightingDefinition {

@@ -1,4 +1,4 @@
-// The units channels are written in (issue 13 §1: results in g as well as
+// The units channels are written in (results in g as well as
 // m/s²). Inside, everything stays SI; only outputs and reports convert.
 #pragma once
 

@@ -48,7 +48,7 @@ enum class ElementType {
   series_spring_damper,  // spring k in series with damper c (internal massless state)
   curve,                 // F = preload + f(d) + g(v), piecewise-linear tables
   bump_stop,             // F = k·(|d| - gap) + c·v beyond the gap, on one side; it never pulls
-  friction,              // dry friction f opposing the deformation rate (models.md §4), see FrictionLaw
+  friction,              // dry friction f opposing the deformation rate (the Tatra 815 study), see FrictionLaw
   rotational,            // torsional spring/damper between two bodies' rotations about an axis
 };
 const char* element_type_name(ElementType type);
@@ -97,14 +97,14 @@ struct JointDesc {
 
 // Tyre kinds (include/roughride/tire/, docs/model-files.md "tires"):
 //   point       a radial spring and damper at a point under the wheel;
-//   footprint   the adaptive-footprint radial-spring tyre (models.md §6):
+//   footprint   the adaptive-footprint radial-spring tyre (the forestry-skidder study):
 //               radial springs over the arc cut off by the terrain;
 //   enveloping  a point tyre on the tandem-cam effective road (two
 //               elliptical cams), which filters short obstacles.
 enum class TireKind { point, footprint, enveloping };
 const char* tire_kind_name(TireKind kind);
 
-// A force in the road plane with first-order relaxation (models.md §6):
+// A force in the road plane with first-order relaxation (the forestry-skidder study):
 // τ·F' + F = C·slip, τ = σ/U, slip = −(contact velocity)/U. Written as a
 // spring C/σ in series with a damper C/U, so it stays defined at U = 0.
 struct SlipForceDesc {

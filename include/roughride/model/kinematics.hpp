@@ -1,4 +1,4 @@
-// Suspension kinematics of a compiled model (issue 13 §2): what a linkage of
+// Suspension kinematics of a compiled model: what a linkage of
 // bodies and joints (arms, uprights, pins) gives at each wheel, from its
 // geometry, about the design position (small displacements, as the engine).
 //

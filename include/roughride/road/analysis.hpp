@@ -1,4 +1,4 @@
-// Profile analysis (roads.md §5): statistics, displacement PSD (Welch),
+// Profile analysis: statistics, displacement PSD (Welch),
 // ISO 8608 classification, IRI per track and segment, MRI and HRI.
 // Implementation: src/roughride/road/analysis.cpp.
 #pragma once

@@ -1,4 +1,4 @@
-// Profile file formats (roads.md §6): CSV with header, plain text as
+// Profile file formats: CSV with header, plain text as
 // measuring devices write it, ERD (UMTRI/ProVAL), OpenCRG (read).
 // Readers stream: one pass to count lines (for an exact reservation), one to
 // parse, so a file of 2 × 20 M samples holds only its samples in memory.

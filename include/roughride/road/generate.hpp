@@ -1,4 +1,4 @@
-// Synthetic road profiles (roads.md §3, §4): random roads from a PSD by the
+// Synthetic road profiles: random roads from a PSD by the
 // sum of sinusoids (inverse FFT with random phases) or, for the off-road
 // rational PSD, by its shaping filter driven by white noise; two tracks with
 // an exactly realised coherence; deterministic features and simulation
@@ -14,7 +14,7 @@
 
 namespace roughride {
 
-// Coherence γ²(n) between the left and right tracks (roads.md §3, §4).
+// Coherence γ²(n) between the left and right tracks.
 struct CoherenceModel {
   enum class Kind { none, full, piecewise, parametric, rational } kind = Kind::none;
   double n1 = 0.0;         // piecewise: transition spatial frequency, cycles/m
@@ -24,7 +24,7 @@ struct CoherenceModel {
   double w = 2.0;          // parametric: waviness (from the PSD unless given)
   bool w_given = false;
   double track_width = 1.8;  // m (parametric)
-  // rational (roads.md §4, the forestry paper's second-order fit):
+  // rational (the off-road rational PSD, the forestry paper's second-order fit):
   // |H1(ω)|² = |e2 s² + e1 s + e0|² / |d2 s² + d1 s + d0|² at s = iω, ω in
   // rad/s at the design speed; in distance ω = U·Ω, Ω = 2πn.
   double e[3] = {4.47, 0.73, -0.06};  // e0, e1, e2

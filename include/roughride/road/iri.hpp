@@ -1,5 +1,5 @@
-// International Roughness Index per ASTM E1926 (roads.md §5): the golden
-// quarter car (models.md §2) driven at 80 km/h over the profile, smoothed by a
+// International Roughness Index per ASTM E1926: the golden
+// quarter car driven at 80 km/h over the profile, smoothed by a
 // 250 mm moving average where the sample interval is shorter, with the exact
 // discrete state transition over one sample interval.
 // Implementation: src/roughride/road/iri.cpp.
@@ -14,7 +14,7 @@
 
 namespace roughride {
 
-// Golden car, per unit sprung mass (models.md §2).
+// Golden car, per unit sprung mass (ASTM E1926).
 struct GoldenCar {
   double kt = 653.0;  // tyre stiffness / ms, 1/s²
   double ks = 63.3;   // suspension stiffness / ms, 1/s²

@@ -1,4 +1,4 @@
-// Road displacement PSD models (roads.md §1, §2, §4) and their parsing from
+// Road displacement PSD models (ISO 8608, the two-slope power law, the off-road rational PSD) and their parsing from
 // PSD specs (interfaces.md): `iso8608:C`, `iso8608:Gd=2.56e-4[,w=2]`,
 // `powerlaw:G0=..,n0=..,w1=..[,w2=..]`, `powerlaw:C=..,w=..`,
 // `powerlaw:class=C`, `hac:mu1=..,mu2=..,mu3=..,mu4=..,mu5=..`, a CSV file of
@@ -20,7 +20,7 @@ struct RoadPsd {
   double n0 = 0.1;     // cycles/m
   double w1 = 2.0;
   double w2 = 2.0;
-  // hac (roads.md §4): mu1..mu3 in rad/m, mu4, mu5 in m².
+  // hac (the off-road rational PSD): mu1..mu3 in rad/m, mu4, mu5 in m².
   double mu[5] = {0.19, 2.00, 0.76, 0.2, 0.003};
   // table: n (cycles/m, increasing) and Gd (m³), log-log interpolated, zero outside.
   std::vector<double> table_n, table_gd;
@@ -39,14 +39,14 @@ RoadPsd parse_psd_spec(const std::string& spec);
 bool is_psd_spec(const std::string& spec);
 
 // ISO 8608 class letter ('A'..'H') whose bounds contain Gd(n0) (m³, n0 = 0.1
-// cycles/m, w = 2; roads.md §1 table), and a class's geometric mean.
+// cycles/m, w = 2; ISO 8608 table), and a class's geometric mean.
 char iso8608_class(double gd_n0);
 double iso8608_class_mean(char cls);  // m³; throws InputError for a letter outside A..H
 
-// Two-slope power law class means G0 (roads.md §2), m³, n0 = 1/(2π) cycles/m.
+// Two-slope power law class means G0 (the older ISO draft), m³, n0 = 1/(2π) cycles/m.
 double powerlaw_class_mean(char cls);  // A..G
 
-// Off-road rational PSD in spatial terms (roads.md §4 with ω = U·Ω, which makes
+// Off-road rational PSD in spatial terms (the published off-road spectrum with ω = U·Ω, which makes
 // the speed drop out): two-sided S(Ω) in m²/(rad/m), ∫_{-∞}^{∞} S dΩ = mu4 + mu5.
 double hac_two_sided(const double mu[5], double omega_spatial);
 

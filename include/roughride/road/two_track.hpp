@@ -1,4 +1,4 @@
-// Two-track profiles (roads.md §3, §4): the Welch coherence estimate between
+// Two-track profiles: the Welch coherence estimate between
 // the left and right tracks, the roll excitation (the angle of the line
 // joining the two wheel paths), and a track at any lateral offset between
 // them. Implementation: src/roughride/road/two_track.cpp.

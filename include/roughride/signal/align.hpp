@@ -61,7 +61,7 @@ struct AlignedSignals {
 AlignedSignals align_signals(const AlignSource& measured, const AlignSource& simulated, Alignment how,
                              double dx = 0);
 
-// The lag of one record against another on the same sampling (issue 13 §3,
+// The lag of one record against another on the same sampling (for
 // aligning runs by time): the whole-sample lag k, |k| ≤ max_lag, that
 // maximises the normalised correlation of a[i] with b[i + k] over their
 // overlap (position_refine.hpp normalised_correlation), refined to a

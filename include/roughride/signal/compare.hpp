@@ -1,4 +1,4 @@
-// A simulated signal against a measured one (issue 5 §4): statistics side by
+// A simulated signal against a measured one: statistics side by
 // side, RMS difference, coefficient of determination, PSD levels per
 // one-third-octave band, and the dominant (natural) frequency of each.
 // ζ is the measured signal, η the simulated one.

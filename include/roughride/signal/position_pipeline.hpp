@@ -1,5 +1,5 @@
 // Measured accelerometer runs to position along a road section, the
-// pipeline of the tractor-semitrailer coastdown study (spec models.md §7):
+// pipeline of the tractor-semitrailer coastdown study:
 //
 //   1. t → x: a least-squares polynomial (degree `degree`) of distance in
 //      time through the timing marks (photodetector at the cones), the run

@@ -1,4 +1,4 @@
-// Descriptive statistics of a signal or profile (roads.md §5: mean, Ra, Rq,
+// Descriptive statistics of a signal or profile (the usual profile statistics: mean, Ra, Rq,
 // variance, RMS, skewness, kurtosis, min, max, range). RunningStatistics
 // accumulates them in one pass without storing the samples, so long roads
 // and long simulations stream.

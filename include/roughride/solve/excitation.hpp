@@ -1,5 +1,5 @@
 // Forces and moments applied to the vehicle over time, beside the road or the
-// rig (issue 13 §1): an engine's shake at its firing frequency, a shaker on
+// rig: an engine's shake at its firing frequency, a shaker on
 // a body, a force-controlled body actuator, a measured force history.
 //
 // An input acts at a point of the model (or a body's centre of gravity)

@@ -1,4 +1,4 @@
-// Rig inputs (issue 13 §1): the displacement histories of the actuators a
+// Rig inputs: the displacement histories of the actuators a
 // vehicle stands on, one per tyre (and per body post), as a RoadProfile whose abscissa is time
 // (x0: the first sample's time, dx: the sampling interval, both in s; each
 // track in m, named after its tyre). simulate() drives them with

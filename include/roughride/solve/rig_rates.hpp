@@ -1,4 +1,4 @@
-// The quasi-static load case on a rig (issue 13 §1): the actuators ramped
+// The quasi-static load case on a rig: the actuators ramped
 // slowly, and from the vehicle's equilibria before and after the ramp, each
 // tyre's
 //   ride rate   k_ride  = ΔN/Δu  (N/m): its load per unit of pad travel;

@@ -83,7 +83,7 @@ struct SimulationOptions {
   double fuel_density = 0.835;  // kg/L, cruise: diesel (EN 590: 0.820–0.845)
   DriveHistory drive;           // LongitudinalMode::drive: the drive at the wheels
   double speed = 0;       // m/s, constant forward speed, or the initial speed of a coastdown (> 0)
-  // A rig run (issue 13 §1): the road is no road but the tyres' actuator
+  // A rig run: the road is no road but the tyres' actuator
   // displacement histories (m), one track per tyre named after it, sampled
   // every road.dx seconds from road.x0; the vehicle stands (speed 0), and the
   // run lasts the histories' span (or `duration`). Point tyres, constant mode.

@@ -1,5 +1,5 @@
 // Frequency-domain ride analysis of a linearised model on a random road
-// (issue 4; models.md §3, roads.md §1–4, human-vibration.md §1, §3):
+// (the 9-DOF truck-with-trailer study, ISO 8608 and the road synthesis, ISO 2631-1, ISO 2631 (1978)):
 // transfer functions from every tyre's road input to every channel, the
 // road's input spectral matrix with wheelbase delays and track coherence,
 // output PSDs, their standard deviations, one-third-octave band r.m.s., ISO

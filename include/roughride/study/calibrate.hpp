@@ -1,6 +1,6 @@
 // Calibration of a model against measurements (`roughride calibrate`): the
 // model's parameters, each within bounds, fitted by NLopt to minimise a
-// weighted sum of the terms a ride study uses (models.md §7):
+// weighted sum of the terms a ride study uses (the tractor-semitrailer study):
 //
 //   acceleration_r2    1 − R² of a channel against position, R² = 1 −
 //                      Σ(ζ−η)²/Σ(ζ−ζ̄)² with ζ measured, η simulated, over

@@ -53,8 +53,8 @@ struct EffectiveRoad {
   std::vector<double> slope;     // β (rad)
   // Effective rolling-radius variation (m). Not modelled: all zeros. The
   // published relation could not be confirmed from the sources available,
-  // and the MF-Swift property file has no parameter for it (docs/tires.md §2
-  // lists what was searched). Kept so that callers need not change when it is.
+  // and the MF-Swift property file has no parameter for it (docs/tires.md,
+  // "Tandem-cam enveloping", lists what was searched). Kept so that callers need not change when it is.
   std::vector<double> rolling_radius_variation;
 };
 
@@ -62,7 +62,7 @@ struct EffectiveRoad {
 // Cost: n × 2 cams × (2·a_e/dx) samples, with the cam contour tabulated once.
 EffectiveRoad tandem_cam_effective_road(const TrackView& track, const TandemCamParameters& p);
 
-// Representative truck tyre (models.md §7, open-source rigid-ring example,
+// Representative truck tyre (the tractor-semitrailer study, open-source rigid-ring example,
 // *representative*): cam order 1.8, spacing 1.1 × the contact length
 // (2 × 0.13 m), the cam the size of the unloaded tyre (a_e = b_e = 0.51 m).
 TandemCamParameters tandem_cam_representative_truck();
@@ -74,7 +74,7 @@ TandemCamParameters tandem_cam_representative_truck();
 TandemCamParameters tandem_cam_representative_car();
 
 // The cams of the TNO 205/60 R15 MF-Swift 6.2 sample property file
-// (TNO_car205_60R15.tir, docs/tires.md §3): ELLIPS_ORDER = 1.5257 as
+// (TNO_car205_60R15.tir, docs/tires.md, "Rigid-ring parameter sets"): ELLIPS_ORDER = 1.5257 as
 // published; a_e = ELLIPS_LENGTH·r0 = 1.4634·0.3135 m, b_e = ELLIPS_HEIGHT·r0
 // = 0.9551·0.3135 m and l_s = ELLIPS_SHIFT·2a = 0.8328 × the 0.1318 m contact
 // length at its 4 kN (from Q_RA1, Q_RA2) are our reading of the scalings

@@ -1,4 +1,4 @@
-// The adaptive-footprint radial-spring tyre (models.md §6; docs/tires.md).
+// The adaptive-footprint radial-spring tyre (the forestry-skidder study; docs/tires.md).
 //
 // A wheel of undeformed radius R whose tread is a ring of radial springs of
 // stiffness K per radian of arc. Where the wheel circle cuts the terrain the
@@ -44,7 +44,7 @@ struct FootprintGeometry {
 // Wheel centre at distance s_c along the track, height z_c (same reference),
 // undeformed radius R.
 //
-// P1, P2 (models.md §6): the rear-most and front-most terrain samples inside
+// P1, P2 (the forestry-skidder study): the rear-most and front-most terrain samples inside
 // the circle (only samples with |s_i − s_c| < R can be), and the circle's
 // intersections with the segments from them to their outer neighbours. If no
 // sample is inside but segments dip into the circle (a small penetration

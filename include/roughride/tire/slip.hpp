@@ -1,5 +1,5 @@
 // Slip forces with first-order relaxation, written once for every tyre kind
-// (lateral force of models.md §6; the same law drives a longitudinal slip
+// (lateral force of the forestry-skidder study; the same law drives a longitudinal slip
 // force).
 //
 // The relaxation-length model τ·F' + F = C·slip with τ = σ/U and slip =

@@ -13,7 +13,7 @@ namespace {
 
 const std::array<double, 10> kR10 = {1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0};
 
-// human-vibration.md §3, 8 h fatigue-decreased proficiency, m/s² r.m.s.
+// ISO 2631 (1978), 8 h fatigue-decreased proficiency, m/s² r.m.s.
 const std::array<Boundary1978Point, 20> kFdp8h = {{
     {1, 0.63},    {1.25, 0.56}, {1.6, 0.50}, {2, 0.45},    {2.5, 0.40},  {3.15, 0.355}, {4, 0.315},
     {5, 0.315},   {6.3, 0.315}, {8, 0.315},  {10, 0.40},   {12.5, 0.50}, {16, 0.63},    {20, 0.80},
@@ -22,7 +22,7 @@ const std::array<Boundary1978Point, 20> kFdp8h = {{
 
 // Flat 4–8 Hz level of the fatigue-decreased proficiency boundary per
 // exposure time the 1978 standard tabulates (1 min … 24 h). 1 h and 8 h are
-// human-vibration.md §3; the others are the standard's table as it is
+// ISO 2631 (1978); the others are the standard's table as it is
 // commonly reproduced (e.g. in Griffin's Handbook of Human Vibration), not
 // verified against the printed standard. Between them the standard reads the
 // level off its exposure-time figure: log–log linear interpolation here.
@@ -116,7 +116,7 @@ std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h, B
   const double flat = flat_level_at(exposure_h);
   for (const auto& p : kFdp8h) {
     if (std::abs(band_hz / p.nominal_hz - 1.0) > 0.03) continue;
-    // Other durations keep the shape of the 8 h curve (human-vibration.md §3).
+    // Other durations keep the shape of the 8 h curve (ISO 2631 (1978)).
     double v = p.fdp_8h * flat / 0.315;
     if (kind == Boundary1978::reduced_comfort) v /= 3.15;
     if (kind == Boundary1978::exposure_limit) v *= 2.0;

@@ -19,7 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 const double kQ12 = 1.0 / std::sqrt(2.0);  // Q1 = Q2 = 1/√2
 
-// human-vibration.md §1 table, verbatim.
+// ISO 2631-1 Annex A, ISO 8041-1 table, verbatim.
 const std::array<WeightingDefinition, 7> kDefinitions = {{
     {Weighting::Wk, "Wk", "z seat, feet", 0.4, 100, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1},
     {Weighting::Wd, "Wd", "x, y seat", 0.4, 100, 2, 2, 0.63, kInf, 0, kInf, 0, 1},

@@ -301,7 +301,7 @@ ElementDesc Parser::parse_element(const YAML::Node& key, const YAML::Node& n) {
       break;
     }
     case ElementType::friction: {
-      // Dry friction opposes the deformation rate (models.md §4). The old
+      // Dry friction opposes the deformation rate (the Tatra 815 study). The old
       // deflection band made a conservative saturating spring: refuse it
       // with the way forward rather than reading it as something else.
       if (n["band"])

@@ -1,4 +1,4 @@
-// Two-track coherence models (roads.md §3, §4): parsing, γ²(n), and the
+// Two-track coherence models: parsing, γ²(n), and the
 // spectral factorisation of the paper's rational fit into stable filters
 // for the shaping-filter synthesis.
 #include <fmt/format.h>
@@ -171,7 +171,7 @@ CoherenceModel parse_coherence(const std::string& spec, double track_width) {
     m.kind = CoherenceModel::Kind::parametric;
     const std::string cls = kv.text("class", kv.text(""));
     if (!cls.empty()) {
-      // (Ωp, p) per class (roads.md §3).
+      // (Ωp, p) per class (road synthesis).
       static const double table[5][2] = {{8.5, 3.5}, {5.3, 2.2}, {3.0, 1.3}, {1.6, 0.8}, {0.8, 0.5}};
       const char c = cls.size() == 1 ? char(std::toupper(static_cast<unsigned char>(cls[0]))) : '?';
       if (c < 'A' || c > 'E')

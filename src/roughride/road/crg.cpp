@@ -1,4 +1,4 @@
-// ASAM OpenCRG reader (roads.md §6): header sections, text or binary grid,
+// ASAM OpenCRG reader: header sections, text or binary grid,
 // longitudinal profiles at given lateral offsets.
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-// Deterministic road features (roads.md §3) and the simulation lead-in/out.
+// Deterministic road features (road synthesis) and the simulation lead-in/out.
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// CSV / plain-text and ERD profile readers and writers (roads.md §6).
+// CSV / plain-text and ERD profile readers and writers.
 #include "roughride/io/text.hpp"
 #include "roughride/road/formats.hpp"
 

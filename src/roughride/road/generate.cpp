@@ -75,7 +75,7 @@ RoadProfile generate_fft(const RoadPsd& psd, const GenerateOptions& o) {
   if (two && kind != CoherenceModel::Kind::full) {
     // Right track = H1·(left's noise) + H2·(independent noise), |H1|² = γ²,
     // |H2|² = 1 − γ², both real (zero phase): the auto-spectra are equal and
-    // the cross-spectrum is γ·Gd, so the coherence is γ² (roads.md §3).
+    // the cross-spectrum is γ·Gd, so the coherence is γ² (road synthesis).
     CoherenceModel coh = o.coherence;
     if (coh.kind == CoherenceModel::Kind::parametric && !coh.w_given) coh.w = psd.waviness();
     right.assign(bins + 1, cpx(0.0, 0.0));

@@ -92,7 +92,7 @@ double powerlaw_class_mean(char cls) {
 }
 
 char iso8608_class(double gd_n0) {
-  // Upper bounds 32, 128, ... 131072 × 1e-6 m³ (roads.md §1); lower bound inclusive.
+  // Upper bounds 32, 128, ... 131072 × 1e-6 m³ (ISO 8608); lower bound inclusive.
   double upper = 32e-6;
   for (char c = 'A'; c < 'H'; ++c, upper *= 4.0)
     if (gd_n0 < upper) return c;

@@ -1,5 +1,5 @@
-// Exact stepping of a model that is linear while its tyres touch the road
-// (issue 12): between two road knots every tyre's input is linear in time,
+// Exact stepping of a model that is linear while its tyres touch the road:
+// between two road knots every tyre's input is linear in time,
 // so the state after a step of h seconds is, exactly,
 //   x(h) = Φ(h)·x(0) + G_road(h)·r + G_rate(h)·r'
 // with r the road elevations under the tyres at the step's start and r'

@@ -1,5 +1,5 @@
-// spectral_sweep: independent spectral analyses spread over the cores
-// (issue 12 §2), one case per work item.
+// spectral_sweep: independent spectral analyses spread over the cores,
+// one case per work item.
 #include "roughride/parallel.hpp"
 #include "roughride/solve/spectral.hpp"
 

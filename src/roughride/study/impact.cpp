@@ -47,7 +47,7 @@ int find_seat_channel(const Model& m, const std::string& requested, const char* 
 }
 
 // The seat axes in report order, each with its ISO 2631-1 weighting
-// (human-vibration.md §2: Wd for x and y, Wk for z, We for rotations).
+// (ISO 2631-1: Wd for x and y, Wk for z, We for rotations).
 constexpr std::size_t kSeatAxes = 5;
 constexpr std::size_t kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4;
 constexpr const char* kSeatAxisName[kSeatAxes] = {"x", "y", "z", "roll", "pitch"};

@@ -153,7 +153,7 @@ EffectiveRoad tandem_cam_effective_road(const TrackView& track, const TandemCamP
 }
 
 TandemCamParameters tandem_cam_representative_truck() {
-  // models.md §7 (representative): unloaded radius 0.51 m, contact
+  // the tractor-semitrailer study (representative): unloaded radius 0.51 m, contact
   // half-length 0.13 m, cams of order 1.8 spaced 1.1 × the contact length.
   const double r0 = 0.51, contact_length = 2 * 0.13;
   return {r0, r0, 1.8, 1.1 * contact_length};
