@@ -27,17 +27,11 @@ void run_infer(const InferArgs& a) {
   const Model model = load_model(a.model, parse_set_options(a.sets));
   DriveRecordOptions ro;
   ro.channels = split_list(a.channels);
-  if (a.input_units != "si" && a.input_units != "g")
-    throw InputError("", 0, "--input-units", fmt::format("'{}': si (m/s²) or g", a.input_units));
-  ro.input_g = a.input_units == "g";
+  ro.input_g = parse_output_units(a.input_units, "--input-units") == OutputUnits::g;
   if (!a.speed.empty()) ro.speed = parse_speed(a.speed);
   const DriveRecord record = read_drive_record(a.record, model, ro);
   RoadInferenceOptions o;
-  for (const auto& [name, sigma] : parse_set_options(a.noise)) {
-    const int c = model.find_channel(name);
-    const bool g = ro.input_g && c >= 0 && converts_to_g(model.channels[std::size_t(c)]);
-    o.noise.push_back({name, g ? sigma * kStandardGravity : sigma});  // σ in the record's units
-  }
+  o.noise = parse_set_options(a.noise);
   o.prior = a.prior;
   o.segment = a.segment;
   o.dx = a.dx;

@@ -283,14 +283,14 @@ TEST(RoadEstimator, ConsistentOnItsOwnModel) {
   }
   std::size_t within1 = 0, within2 = 0, counted = 0;
   const std::size_t skip = 2000;
-  const RoadEstimator::Sink sink = [&](const RoadEstimateExit& e) {
+  const auto sink = [&](const RoadEstimateExit& e) {
     if (e.index < std::int64_t(skip) || e.index >= std::int64_t(n)) return;
     const double err = std::abs(e.mean[0] - z[std::size_t(e.index)]), sd = std::sqrt(e.variance[0]);
     within1 += err < sd;
     within2 += err < 2 * sd;
     ++counted;
   };
-  for (std::size_t k = 0; k < n; ++k) est.step(std::span<const double>(&y[k], 1), o.speed, k + 1 < n ? h : 0.0, sink);
+  for (std::size_t k = 0; k < n; ++k) sink(est.step(std::span<const double>(&y[k], 1), o.speed, k + 1 < n ? h : 0.0));
   est.finish(sink);
   const InnovationStatistics s = est.innovations(0);
   std::cerr << "nis " << s.normalised_variance << " white " << s.whiteness << " 1σ " << double(within1) / counted

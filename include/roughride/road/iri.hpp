@@ -6,7 +6,6 @@
 #pragma once
 
 #include <cstddef>
-#include <deque>
 #include <span>
 #include <vector>
 
@@ -96,8 +95,11 @@ class IriStream {
   double dx_, x0_;
   IriOptions o_;
   GoldenCarDiscrete m_;
-  std::size_t k_ = 1, per_ = 0, i11_ = 1, n_ = 0, next_slope_ = 0, first_ = 0;
-  std::deque<double> pending_;  // elevations from index first_ on
+  double at(std::size_t i) const { return pending_[i % pending_.size()]; }
+  std::size_t k_ = 1, per_ = 0, i11_ = 1, n_ = 0, next_slope_ = 0;
+  // The elevations still needed (the first i11 + 1 before the start, then
+  // the moving-average base), element i at i mod size: a ring, sized once.
+  std::vector<double> pending_;
   bool started_ = false;
   double z_[4] = {0, 0, 0, 0};
   double sum_ = 0, segment_sum_ = 0, total_ = 0;

@@ -45,7 +45,7 @@
 // of the road from its posterior. IRI intervals are taken over the draws.
 //
 // Streaming: the estimator holds the state and its covariance only; every
-// step's output leaves through a callback, so a record of any length runs in
+// step hands back the elevation leaving the line, so a record of any length runs in
 // bounded memory, and the result does not depend on how the record is cut
 // into calls. Units: SI throughout (m, s, m/s, the channels' own units).
 #pragma once
@@ -106,6 +106,7 @@ class RoadEstimator {
   // linearisation with a mode that does not decay (the estimator needs a
   // vehicle that rests on its tyres).
   RoadEstimator(const Model& model, const RoadEstimatorOptions& options);
+  ~RoadEstimator();
 
   const std::vector<std::string>& track_names() const { return track_names_; }
   int tracks() const { return int(track_names_.size()); }
@@ -117,15 +118,17 @@ class RoadEstimator {
   // Index (grid) of the first elevation that leaves: 2 − window().
   std::int64_t first_exit_index() const { return 2 - window_; }
 
-  using Sink = std::function<void(const RoadEstimateExit&)>;
   // One grid point: `y` the channels measured where the front-most tyre is
   // (options' order, channel units), `speed` the speed there (m/s, for the
   // road rate the channels see), `h` the seconds to the next grid point.
-  // Update with y, emit the elevation leaving the line, predict to the next
-  // (h = 0 at the last grid point: nothing to predict).
-  void step(std::span<const double> y, double speed, double h, const Sink& sink);
-  // After the last grid point's step (h = 0): emit the elevations still in the line
-  // (those ahead of the front tyre included), oldest first.
+  // Update with y, predict to the next (h = 0 at the last grid point:
+  // nothing to predict); returns the elevation that left the line, valid
+  // until the next call.
+  const RoadEstimateExit& step(std::span<const double> y, double speed, double h);
+  // After the last grid point's step (h = 0): the elevations still in the
+  // line (those ahead of the front tyre included), oldest first, one per
+  // call to `sink`.
+  using Sink = std::function<void(const RoadEstimateExit&)>;
   void finish(const Sink& sink);
 
   InnovationStatistics innovations(int channel) const;
@@ -135,7 +138,9 @@ class RoadEstimator {
 
   // The discrete transition of the vehicle over h seconds with the road
   // linear in time over it: x(h) = Φ·x(0) + G_road·r(0) + G_rate·r', per
-  // tyre. Exposed for tests and for re-simulating on an estimated road.
+  // tyre. Exposed for tests and for re-simulating on an estimated road;
+  // the reference is valid until the next call that steps or asks for
+  // another h (the cache is bounded).
   struct Transition {
     Eigen::MatrixXd phi, g_road, g_rate;
   };
@@ -158,7 +163,8 @@ class RoadEstimator {
   int slot(int track, int logical) const { return base_ + track * window_ + (head_ + logical) % window_; }
   void update_channel(int c, double y, double speed);
   void predict(double h);
-  void emit(int logical, std::int64_t index, const Sink& sink);
+  // Fills exit_ with the elevation at `logical` in the line, grid `index`.
+  const RoadEstimateExit& exit_at(int logical, std::int64_t index);
   void lead_in(double h);
 
   const Model& model_;
@@ -177,10 +183,11 @@ class RoadEstimator {
   Eigen::MatrixXd p_;               // its covariance
   Eigen::MatrixXd d_;               // states × draws: the draws' errors
   // Scratch, sized once.
-  Eigen::MatrixXd y_rows_, d_rows_;
-  Eigen::VectorXd u_, mh_, k_, hv_;
+  Eigen::MatrixXd y_rows_, d_rows_, pvv_;
+  Eigen::VectorXd u_, mh_, k_, xv_;
   Eigen::RowVectorXd noise_row_;
   std::vector<double> exit_mean_, exit_var_, exit_draws_;
+  RoadEstimateExit exit_;
   std::int64_t steps_ = 0;
   // Innovation statistics per channel.
   struct Whiteness {
@@ -191,7 +198,7 @@ class RoadEstimator {
   };
   std::vector<Whiteness> whiteness_;
   class Random;
-  std::shared_ptr<Random> random_;
+  std::unique_ptr<Random> random_;
 };
 
 }  // namespace roughride

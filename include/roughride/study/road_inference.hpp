@@ -31,6 +31,7 @@ struct DriveRecord {
   std::vector<int> lines;                     // 1-based file line of each row (0: not from a file)
   std::vector<std::string> channel_names;     // the model's channel names
   std::vector<std::vector<double>> channels;  // per channel, per row, SI units
+  std::vector<double> scale;                  // per channel: what took the record's unit to SI (g₀ for g, else 1)
   std::vector<double> position;               // m along the road at each row (strictly increasing)
   std::vector<double> speed;                  // m/s at each row (> 0)
 };
@@ -53,8 +54,9 @@ DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, c
 DriveRecord read_drive_record(const std::string& path, const Model& model, const DriveRecordOptions& options);
 
 struct RoadInferenceOptions {
-  // Per channel, the sensor's noise σ in the channel's SI unit; a channel
-  // not named is estimated from the record's spectrum (and said so).
+  // Per channel, the sensor's noise σ in the record's unit (g for an
+  // acceleration recorded in g); a channel not named is estimated from the
+  // record's spectrum (and said so).
   std::vector<std::pair<std::string, double>> noise;
   std::string prior;            // PSD spec "iso8608:C" / "iso8608:Gd=…" (w = 2); empty: from the record's level
   double segment = 100.0;       // m, IRI segments (0: whole track only)
@@ -99,7 +101,6 @@ struct RoadInferenceResult {
   std::vector<ChannelFit> fit;
   std::vector<std::string> warnings;
   int draws = 0;
-  int states = 0;
 };
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);

@@ -216,10 +216,11 @@ IriStream::IriStream(double dx, double segment_length, double x0, const IriOptio
   k_ = base_samples(dx, o_);
   per_ = segment_length > 0 ? std::max<std::size_t>(1, std::size_t(std::llround(segment_length / dx))) : 0;
   i11_ = std::max<std::size_t>(1, std::size_t(std::llround(o_.init_length / dx)));
+  pending_.assign(std::max(i11_, k_) + 1, 0.0);
 }
 
 void IriStream::start(std::size_t i11) {
-  const double init = (pending_[i11] - pending_[0]) / (double(i11) * dx_);
+  const double init = (at(i11) - at(0)) / (double(i11) * dx_);
   z_[0] = init;
   z_[1] = 0.0;
   z_[2] = init;
@@ -231,7 +232,7 @@ void IriStream::start(std::size_t i11) {
 void IriStream::advance() {
   const double inv_base = 1.0 / (double(k_) * dx_);
   while (next_slope_ + k_ < n_) {
-    const double u = (pending_[next_slope_ + k_ - first_] - pending_[next_slope_ - first_]) * inv_base;
+    const double u = (at(next_slope_ + k_) - at(next_slope_)) * inv_base;
     double n[4];
     for (int r = 0; r < 4; ++r)
       n[r] = m_.st[r][0] * z_[0] + m_.st[r][1] * z_[1] + m_.st[r][2] * z_[2] + m_.st[r][3] * z_[3] + m_.pr[r] * u;
@@ -249,16 +250,11 @@ void IriStream::advance() {
     sum_ += rs;
     ++count_;
     ++next_slope_;
-    // Elevations no slope needs any more.
-    while (first_ < next_slope_) {
-      pending_.pop_front();
-      ++first_;
-    }
   }
 }
 
 void IriStream::push(double z) {
-  pending_.push_back(z);
+  pending_[n_ % pending_.size()] = z;
   ++n_;
   if (!started_) {
     if (n_ < i11_ + 1) return;
@@ -278,7 +274,6 @@ std::vector<IriSegment> IriStream::finish() {
     segments_.push_back({x0_ + double(segment_ * per_) * dx_,
                          x0_ + double(std::min((segment_ + 1) * per_, n_ - 1)) * dx_,
                          1000.0 * segment_sum_ / double(segment_count_)});
-  if (per_ > 0 && !segments_.empty()) segments_.back().end_m = x0_ + double(std::min((segment_ + 1) * per_, n_ - 1)) * dx_;
   return segments_;
 }
 

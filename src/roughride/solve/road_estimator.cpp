@@ -42,7 +42,7 @@ Interp interp(double p) {
 }  // namespace
 
 RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& options)
-    : model_(model), o_(options), random_(std::make_shared<Random>(options.seed)) {
+    : model_(model), o_(options), random_(std::make_unique<Random>(options.seed)) {
   check_positive(o_.speed, "speed", "the speed");
   check_positive(o_.dx, "dx", "the grid interval");
   check_positive(o_.prior_gd, "prior", "the prior's Gd(n0)");
@@ -166,6 +166,8 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   }
   y_rows_.resize(nv_, n);
   d_rows_.resize(nv_, draws_);
+  pvv_.resize(nv_, nv_);
+  xv_.resize(nv_);
   u_.resize(n);
   mh_.resize(n);
   k_.resize(n);
@@ -179,6 +181,8 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   // start and carries the stationary covariance with the road under it.
   lead_in(o_.dx / o_.speed);
 }
+
+RoadEstimator::~RoadEstimator() = default;
 
 void RoadEstimator::lead_in(double h) {
   const double steps = std::ceil(8.0 * slowest_decay_ * o_.speed / o_.dx) + window_;
@@ -236,21 +240,22 @@ void RoadEstimator::predict(double h) {
   y_rows_.noalias() = c.t.phi * p_.topRows(nv);
   for (std::size_t k = 0; k < columns_.size(); ++k)
     y_rows_.noalias() += c.gamma.col(Eigen::Index(k)) * p_.row(slot(columns_[k].first, columns_[k].second));
-  Eigen::MatrixXd pvv = y_rows_.leftCols(nv) * c.t.phi.transpose();
+  pvv_.noalias() = y_rows_.leftCols(nv) * c.t.phi.transpose();
   for (std::size_t k = 0; k < columns_.size(); ++k)
-    pvv.noalias() += y_rows_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
+    pvv_.noalias() += y_rows_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
   p_.topRows(nv) = y_rows_;
   p_.leftCols(nv) = y_rows_.transpose();
-  p_.topLeftCorner(nv, nv) = 0.5 * (pvv + pvv.transpose());
+  for (Eigen::Index j = 0; j < nv; ++j)
+    for (Eigen::Index i = 0; i < nv; ++i) p_(i, j) = 0.5 * (pvv_(i, j) + pvv_(j, i));
   // The mean and the draws' errors by the same transition.
-  Eigen::VectorXd xv = c.t.phi * x_.head(nv);
+  xv_.noalias() = c.t.phi * x_.head(nv);
   d_rows_.noalias() = c.t.phi * d_.topRows(nv);
   for (std::size_t k = 0; k < columns_.size(); ++k) {
     const int s = slot(columns_[k].first, columns_[k].second);
-    xv.noalias() += c.gamma.col(Eigen::Index(k)) * x_[s];
+    xv_.noalias() += c.gamma.col(Eigen::Index(k)) * x_[s];
     d_rows_.noalias() += c.gamma.col(Eigen::Index(k)) * d_.row(s);
   }
-  x_.head(nv) = xv;
+  x_.head(nv) = xv_;
   d_.topRows(nv) = d_rows_;
   for (std::size_t ch = 0; ch < bias_slot_.size(); ++ch) {
     const int b = bias_slot_[ch];
@@ -358,22 +363,21 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
   ++w.n;
 }
 
-void RoadEstimator::emit(int logical, std::int64_t index, const Sink& sink) {
+const RoadEstimateExit& RoadEstimator::exit_at(int logical, std::int64_t index) {
   for (int t = 0; t < tracks(); ++t) {
     const int s = slot(t, logical);
     exit_mean_[std::size_t(t)] = x_[s];
     exit_var_[std::size_t(t)] = std::max(0.0, p_(s, s));
     for (int m = 0; m < draws_; ++m) exit_draws_[std::size_t(t * draws_ + m)] = x_[s] + d_(s, m);
   }
-  RoadEstimateExit e;
-  e.index = index;
-  e.mean = exit_mean_;
-  e.variance = exit_var_;
-  e.draws = exit_draws_;
-  sink(e);
+  exit_.index = index;
+  exit_.mean = exit_mean_;
+  exit_.variance = exit_var_;
+  exit_.draws = exit_draws_;
+  return exit_;
 }
 
-void RoadEstimator::step(std::span<const double> y, double speed, double h, const Sink& sink) {
+const RoadEstimateExit& RoadEstimator::step(std::span<const double> y, double speed, double h) {
   if (y.size() != o_.channels.size())
     throw InputError("", 0, "channels", fmt::format("{} values for {} channels", y.size(), o_.channels.size()));
   check_positive(speed, "speed", "the speed");
@@ -381,13 +385,16 @@ void RoadEstimator::step(std::span<const double> y, double speed, double h, cons
     if (!std::isfinite(y[c])) throw InputError("", 0, "record", "a measurement is not finite");
     update_channel(int(c), y[c], speed);
   }
-  emit(window_ - 1, steps_ + 2 - window_, sink);
+  // The oldest elevation is final now; the prediction overwrites its slot,
+  // so it is copied out first.
+  const RoadEstimateExit& out = exit_at(window_ - 1, steps_ + 2 - window_);
   if (h > 0) predict(h);
   ++steps_;
+  return out;
 }
 
 void RoadEstimator::finish(const Sink& sink) {
-  for (int j = window_ - 2; j >= 0; --j) emit(j, steps_ - j, sink);
+  for (int j = window_ - 2; j >= 0; --j) sink(exit_at(j, steps_ - j));
 }
 
 InnovationStatistics RoadEstimator::innovations(int channel) const {

@@ -9,7 +9,6 @@
 #include <numeric>
 
 #include "roughride/error.hpp"
-#include "roughride/io/units.hpp"
 #include "roughride/limits.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/road/psd.hpp"
@@ -184,6 +183,9 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   if (!(dx > 0) || !std::isfinite(dx)) throw InputError(record.source, 0, "--dx", "the grid interval must be positive");
   if (!(options.segment >= 0)) throw InputError("", 0, "--segment", "the segment length must be zero or positive");
   if (!(options.highpass >= 0)) throw InputError("", 0, "--highpass", "the high-pass wavelength must be zero or positive");
+  if (options.highpass > 0 && options.highpass < 4.0 * dx)
+    throw InputError("", 0, "--highpass",
+                     fmt::format("a cut-off of {:g} m is too short for the grid of {:g} m", options.highpass, dx));
   const Grid grid = make_grid(record, dx);
 
   eo.speed = speed;
@@ -208,7 +210,8 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       throw InputError("", 0, "--noise", fmt::format("'{}' is not one of the channels inferred from", name));
     if (!(sigma > 0) || !std::isfinite(sigma))
       throw InputError("", 0, "--noise", fmt::format("the noise σ of '{}' must be positive", name));
-    known_noise[std::size_t(it - record.channel_names.begin())] = sigma;
+    const std::size_t c = std::size_t(it - record.channel_names.begin());
+    known_noise[c] = sigma * (c < record.scale.size() ? record.scale[c] : 1.0);
   }
 
   RoadInferenceResult res;
@@ -272,14 +275,17 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   const int tracks = est.tracks();
   const int m = est.draws();
   res.draws = m;
-  res.states = est.states();
   const std::int64_t first = est.first_exit_index();
   // Elevations by grid index from `first` (behind the start: the rear axles'
   // road) to points (one ahead of the last): the re-simulation reads them.
   std::vector<std::vector<double>> mean(static_cast<std::size_t>(tracks)), var(static_cast<std::size_t>(tracks));
+  for (int t = 0; t < tracks; ++t) {
+    mean[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
+    var[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
+  }
   std::vector<IriStream> streams;
   for (int t = 0; t < tracks * m; ++t) streams.emplace_back(dx, options.segment, grid.x0);
-  const RoadEstimator::Sink sink = [&](const RoadEstimateExit& e) {
+  const auto sink = [&](const RoadEstimateExit& e) {
     for (int t = 0; t < tracks; ++t) {
       mean[std::size_t(t)].push_back(e.mean[std::size_t(t)]);
       var[std::size_t(t)].push_back(e.variance[std::size_t(t)]);
@@ -291,7 +297,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   for (std::size_t k = 0; k < grid.points; ++k) {
     for (std::size_t c = 0; c < nc; ++c) y[c] = grid.y[c][k];
     const double h = k + 1 < grid.points ? grid.time[k + 1] - grid.time[k] : 0.0;
-    est.step(y, grid.speed[k], h, sink);
+    sink(est.step(y, grid.speed[k], h));
   }
   est.finish(sink);
 
@@ -326,12 +332,8 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       segs.push_back(interval_of(v, seg_profile[i].iri, seg_profile[i].start_m, seg_profile[i].end_m));
     }
     res.segments.push_back(std::move(segs));
-    if (options.highpass > 0) {
-      if (options.highpass < 4.0 * dx)
-        throw InputError("", 0, "--highpass", fmt::format("a cut-off of {:g} m is too short for the grid of {:g} m",
-                                                           options.highpass, dx));
+    if (options.highpass > 0)
       z = sos_filtfilt(butterworth(2, FilterBand::highpass, 1.0 / options.highpass, 0, 1.0 / dx), z);
-    }
     res.profile.tracks.push_back(std::move(z));
     res.sd.push_back(std::move(sd));
   }
@@ -363,7 +365,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       }
       return r;
     };
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(est.linear_model().a.rows());
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(est.linear_model().a.rows()), x_next(x.size());
     Eigen::VectorXd r(nt), rate(nt), r_next(nt);
     const std::size_t skip = std::min(grid.points / 2, std::size_t(std::ceil(8.0 * est.slowest_decay() * speed / dx)));
     std::vector<double> sum_e(nc, 0), sum_e2(nc, 0), sum_y(nc, 0), sum_y2(nc, 0);
@@ -388,8 +390,11 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       if (k + 1 == grid.points) break;
       const double h = grid.time[k + 1] - grid.time[k];
       const auto& tr = est.transition(h);
-      for (int i = 0; i < nt; ++i) r_next[i] = road_at(k, i, -1.0);
-      x = tr.phi * x + tr.g_road * r + tr.g_rate * ((r_next - r) / h);
+      for (int i = 0; i < nt; ++i) r_next[i] = (road_at(k, i, -1.0) - r[i]) / h;  // the rate over the step
+      x_next.noalias() = tr.phi * x;
+      x_next.noalias() += tr.g_road * r;
+      x_next.noalias() += tr.g_rate * r_next;
+      x.swap(x_next);
     }
     for (std::size_t c = 0; c < nc; ++c) {
       const double n = double(count);
@@ -400,6 +405,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       const InnovationStatistics s = est.innovations(int(c));
       f.whiteness = s.whiteness;
       f.innovation_variance = s.normalised_variance;
+      const bool judged = s.count > 0;  // a record shorter than the start's settling has no statistics
       // Thresholds above what a right model shows on a record whose road has
       // content shorter than the grid (variance ≈ 2, autocorrelation ≈ 0.45
       // in the closed-loop checks): these flag a model that does not fit.
@@ -408,12 +414,12 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
             "channel {}: the model re-simulated on the estimated road explains R² = {:.2f} of the record: the model "
             "does not describe this vehicle (calibrate it) and the road estimate is not to be trusted",
             f.name, f.r2));
-      if (f.innovation_variance > 3.0 || f.innovation_variance < 1.0 / 3.0)
+      if (judged && (f.innovation_variance > 3.0 || f.innovation_variance < 1.0 / 3.0))
         res.warnings.push_back(fmt::format(
             "channel {}: the filter's innovations have {:.2f} times the variance it predicts: the model or the "
             "noise σ ({:.3g}) does not fit the record",
             f.name, f.innovation_variance, f.noise_sd));
-      if (f.whiteness > 0.6)
+      if (judged && f.whiteness > 0.6)
         res.warnings.push_back(fmt::format(
             "channel {}: the innovations are not white (autocorrelation up to {:.2f} at lags 1-10): the model "
             "leaves structure in the record unexplained",

@@ -53,8 +53,9 @@ DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, c
                                    fmt::join(names, ", ")));
     }
     std::vector<double> v = table.columns[std::size_t(c)];
-    if (o.input_g && converts_to_g(model.channels[std::size_t(mc)]))
-      for (double& x : v) x *= kStandardGravity;
+    const double scale = o.input_g && converts_to_g(model.channels[std::size_t(mc)]) ? kStandardGravity : 1.0;
+    for (double& x : v) x *= scale;
+    r.scale.push_back(scale);
     r.channel_names.push_back(name);
     r.channels.push_back(std::move(v));
   }
