@@ -7,24 +7,40 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "python_module.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/units.hpp"
+#include "roughride/study/road_calibration.hpp"
 #include "roughride/study/road_inference.hpp"
 
 namespace roughride::cli {
 namespace {
 
 struct InferArgs {
-  std::string record, model, channels, input_units = "si", speed, prior, output;
+  std::string record, model, channels, input_units = "si", speed, prior, output, calibrate, reference, html;
   std::vector<std::string> sets, noise;
   double segment = 100, dx = 0, highpass = 91, lag = 0;
   int draws = 64;
   std::uint64_t seed = 1;
-  bool json = false;
+  bool json = false, consistency = false;
+  int max_evaluations = 80;
 };
 
 void run_infer(const InferArgs& a) {
-  const Model model = load_model(a.model, parse_set_options(a.sets));
+  const ParameterOverrides sets = parse_set_options(a.sets);
+  Model model = load_model(a.model, sets);
+  if (a.calibrate.empty() && (!a.reference.empty() || a.consistency))
+    throw InputError("", 0, a.consistency ? "--consistency" : "--reference",
+                     "names how to calibrate: give the parameters with --calibrate P=LO:HI");
+  if (!a.calibrate.empty() && a.reference.empty() == !a.consistency)
+    throw InputError("", 0, "--calibrate", "calibrate either against a known profile (--reference PROFILE) or by "
+                                           "front–rear consistency (--consistency): one of the two");
+  std::optional<RoadProfile> reference;
+  if (!a.reference.empty()) {
+    RoadCliOptions ro;
+    ro.road = a.reference;
+    reference = load_road_for(model, ro);
+  }
   DriveRecordOptions ro;
   ro.channels = split_list(a.channels);
   ro.input_g = parse_output_units(a.input_units, "--input-units") == OutputUnits::g;
@@ -39,7 +55,36 @@ void run_infer(const InferArgs& a) {
   o.lag = a.lag;
   o.draws = a.draws;
   o.seed = a.seed;
+  o.series = !a.html.empty();
+  std::optional<RoadCalibrationResult> calibration;
+  if (!a.calibrate.empty()) {
+    RoadCalibrationOptions co;
+    co.model = a.model;
+    co.fixed = sets;
+    co.parameters = parse_calibration_ranges(a.calibrate, model);
+    co.mode = a.consistency ? RoadCalibrationMode::consistency : RoadCalibrationMode::reference;
+    if (reference) co.reference = *reference;
+    co.max_evaluations = a.max_evaluations;
+    calibration = calibrate_for_road(record, o, co);
+    model = load_model(a.model, calibration->overrides(sets));
+    std::cerr << fmt::format("roughride: calibrated ({} evaluations): {}: {:.4g} → {:.4g}\n", calibration->evaluations,
+                             calibration->objective, calibration->objective_before, calibration->objective_after);
+    for (std::size_t i = 0; i < calibration->parameters.size(); ++i)
+      std::cerr << fmt::format("roughride:   {} = {:.6g} (was {:.6g}; range {:g} to {:g})\n",
+                               calibration->parameters[i].name, calibration->fitted[i],
+                               calibration->parameters[i].initial, calibration->parameters[i].lower,
+                               calibration->parameters[i].upper);
+  }
   const RoadInferenceResult r = infer_road(model, record, o);
+  nlohmann::json summary = road_inference_json(r);
+  if (calibration) summary.update(road_calibration_json(*calibration));
+  if (!a.html.empty()) {
+    nlohmann::json report = road_inference_report_json(r, model, reference ? &*reference : nullptr);
+    if (calibration) report.update(road_calibration_json(*calibration));
+    nlohmann::json inputs = {{"record", a.record}, {"model", a.model}, {"channels", a.channels}};
+    if (!a.reference.empty()) inputs["reference"] = a.reference;
+    write_html_report("road_infer", report, inputs, a.html);
+  }
   if (!a.output.empty()) write_road_inference_csv(r, a.output);
   for (const auto& w : r.warnings) std::cerr << "roughride: warning: " << w << "\n";
   for (const auto& f : r.fit)
@@ -47,7 +92,7 @@ void run_infer(const InferArgs& a) {
       std::cerr << fmt::format("roughride: the noise of {} was estimated from the record's spectrum: {:.3g} (give "
                                "--noise {}=SIGMA to fix it)\n", f.name, f.noise_sd, f.name);
   if (a.json) {
-    print_json(road_inference_json(r));
+    print_json(summary);
     return;
   }
   std::cout << fmt::format("{} on {}: {:.0f} m at {:.1f} km/h (median), grid {:.3g} m, prior Gd(n0) = {:.3g} m³{}\n",
@@ -98,6 +143,19 @@ void register_road_infer_verb(CLI::App* road) {
   cmd->add_option("--draws", a->draws, "Posterior draws for the IRI intervals")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the draws")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Write the profile: x, each track and <track>_sd (1 σ), m");
+  cmd->add_option("--calibrate", a->calibrate,
+                  "Fit model parameters before inferring: P=LO:HI[,P=LO:HI...], from the model's values; with "
+                  "--reference or --consistency");
+  cmd->add_option("--reference", a->reference,
+                  "A known profile under part of the drive (its x in the record's position frame): the parameters "
+                  "fitted by the model re-simulated there against the record (Σ 1 − R²); the report also draws it "
+                  "beside the estimate");
+  cmd->add_flag("--consistency", a->consistency,
+                "No reference: the parameters that make the axles agree on one road (the record's likelihood under "
+                "the estimator: the rear axles' readings predicted from the road the front ones revealed)");
+  cmd->add_option("--max-evaluations", a->max_evaluations, "Calibration: the most objective evaluations")
+      ->capture_default_str();
+  cmd->add_option("--html", a->html, "Write an HTML report: the profile and its band, IRI per segment, the fit");
   cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
   cmd->callback([a] { run_infer(*a); });
 }

@@ -1,4 +1,4 @@
-"""roughride.report: self-contained HTML reports of impact, sweep and compare.
+"""roughride.report: self-contained HTML reports of impact, sweep, compare and road infer.
 
 One file per report: the summary and per-segment (or per-case, per-channel)
 tables, the figures of :mod:`roughride.plot` inline as SVG (text drawn as
@@ -14,9 +14,10 @@ From Python::
     html = roughride.report.impact_html(rep, inputs={"model": "truck-trailer-9dof"})
     roughride.report.write(html, "impact.html")
 
-From the CLI: ``roughride impact … --html report.html`` (also ``sweep`` and
-``compare``), which runs ``python -m roughride.report KIND --result R.json
---inputs I.json -o OUT.html``.
+From the CLI: ``roughride impact … --html report.html`` (also ``sweep``,
+``compare`` and ``road infer``, whose kind is ``road_infer``), which runs
+``python -m roughride.report KIND --result R.json --inputs I.json -o
+OUT.html``.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ import roughride
 
 from ._plot_base import atomic_write_text
 
-__all__ = ["impact_html", "sweep_html", "compare_html", "network_html", "write", "main"]
+__all__ = ["impact_html", "sweep_html", "compare_html", "road_infer_html", "network_html", "write", "main"]
 
 # EU Directive 2002/44/EC daily exposure values (the library's
 # VibrationReport::kActionA8 …, quoted in the sentences only).
@@ -80,16 +81,24 @@ def _num(v: Any, digits: int = 4) -> str:
     return f"{f:.{digits}g}"
 
 
+class _Shown(str):
+    """A number already written to the precision it has: a table prints it as is."""
+
+
 def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], left: int = 1) -> str:
     """A table (scrolling sideways when wider than the page); the first
-    `left` columns are text (left-aligned)."""
+    `left` columns are text (left-aligned); numbers to 4 significant digits,
+    unless written already (_Shown)."""
     out = ['<div class="scroll"><table><tr>']
     out += [f'<th class="l">{_e(h)}</th>' if i < left else f"<th>{_e(h)}</th>" for i, h in enumerate(headers)]
     out.append("</tr>")
     for row in rows:
         out.append("<tr>")
         for i, v in enumerate(row):
-            out.append(f'<td class="l">{_e(v)}</td>' if i < left else f"<td>{_num(v)}</td>")
+            if i < left:
+                out.append(f'<td class="l">{_e(v)}</td>')
+            else:
+                out.append(f"<td>{_e(v) if isinstance(v, _Shown) else _num(v)}</td>")
         out.append("</tr>")
     out.append("</table></div>")
     return "".join(out)
@@ -437,6 +446,423 @@ def compare_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
     return _page("roughride compare", body)
 
 
+# ---- road infer ----------------------------------------------------------------
+
+# The thresholds the estimator warns at (docs/inverse.md), quoted in the sentences.
+_R2_BAD = 0.5
+_INNOVATION_VARIANCE = (1 / 3, 3.0)
+_WHITENESS_WARN = 0.6
+_IRI_HALF_WIDTH = 0.10
+
+
+def _finite_or_none(v: Any) -> Optional[float]:
+    if v is None or isinstance(v, bool):
+        return None
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return None
+    return f if math.isfinite(f) else None
+
+
+def _fixed(v: Any, digits: int = 2) -> str:
+    """A number to `digits` decimals (IRI in m/km, R²), "–" when missing."""
+    f = _finite_or_none(v)
+    return _Shown("–" if f is None else f"{f:.{digits}f}")
+
+
+def _interval(lo: Any, hi: Any) -> str:
+    a, b = _finite_or_none(lo), _finite_or_none(hi)
+    return _Shown("–" if a is None or b is None else f"{a:.2f}–{b:.2f}")
+
+
+def _half_width(iri: Any, lo: Any, hi: Any) -> Optional[float]:
+    """The interval's half-width over the estimate (0.043 for ±4.3 %)."""
+    v, a, b = _finite_or_none(iri), _finite_or_none(lo), _finite_or_none(hi)
+    if v is None or a is None or b is None or v <= 0:
+        return None
+    return 0.5 * (b - a) / v
+
+
+def _iso8608_class(gd: float) -> Optional[str]:
+    from ._plot_base import ISO8608_CLASSES
+
+    for name, lower, upper in ISO8608_CLASSES:
+        if (lower is None or gd >= lower) and (upper is None or gd < upper):
+            return name
+    return None
+
+
+def _mri(result: Mapping) -> Optional[tuple]:
+    """(MRI, lo, hi) of a two-track result: a block {"iri", "iri_lo", "iri_hi"}
+    or, as earlier results wrote it, mri with mri_lo and mri_hi beside it."""
+    m = result.get("mri")
+    if isinstance(m, Mapping):
+        return m.get("iri"), m.get("iri_lo"), m.get("iri_hi")
+    if m is not None:
+        return m, result.get("mri_lo"), result.get("mri_hi")
+    return None
+
+
+def _channel_units(result: Mapping) -> dict:
+    """Each fitted channel's unit as printed: the series' unit, else the model's
+    (a built-in model or a file that can still be read; none otherwise)."""
+    from ._plot_base import unit_text
+
+    chans = (result.get("series") or {}).get("channels") or {}
+    units = {c: ch.get("unit") for c, ch in chans.items() if isinstance(ch, Mapping) and ch.get("unit")}
+    if any(c not in units for c in result.get("fit") or {}) and isinstance(result.get("model"), str):
+        try:
+            of_model = dict(roughride.load_model(result["model"]).channel_units)
+        except (ValueError, OSError, RuntimeError, AttributeError):
+            of_model = {}
+        for c in result.get("fit") or {}:
+            if c not in units and of_model.get(c):
+                units[c] = of_model[c]
+    return {c: unit_text(u) for c, u in units.items()}
+
+
+def _fit_verdict(name: str, f: Mapping, unit: Optional[str]) -> str:
+    r2, var, white = (_finite_or_none(f.get(k)) for k in ("r2", "innovation_variance", "whiteness"))
+    parts = [f"<b>Fit of {_e(name)}</b>: re-simulated on the estimated road, the model explains R² = "
+             f"{_fixed(r2)} of the record's variance (both about their means; 1 is a perfect match, below "
+             f"{_R2_BAD:g} the model does not explain the record)."]
+    if var is not None or white is not None:
+        parts.append(f"The normalised innovations' variance is {_fixed(var)} (1 when the model and the noise fit "
+                     f"the record; {_INNOVATION_VARIANCE[0]:.2f}–{_INNOVATION_VARIANCE[1]:g} accepted) and their "
+                     f"largest autocorrelation at lags 1–10 is {_fixed(white)} (near 0 when they are white; over "
+                     f"{_WHITENESS_WARN:g} they are not).")
+    noise = _finite_or_none(f.get("noise_sd"))
+    if noise is not None:
+        how = ("estimated from the record's spectrum (give --noise to fix it)" if f.get("noise_estimated")
+               else "as given")
+        parts.append(f"Sensor noise σ = {_num(noise, 3)} {_e(unit) if unit else 'in the channel&#x27;s unit'}, {how}.")
+    if r2 is None:
+        css = "warn"
+        parts.append("The result gives no R²: the fit is not judged.")
+    elif r2 < _R2_BAD:
+        css = "bad"
+        parts.append("<b>The model does not explain the record</b>: calibrate it before trusting the road.")
+    else:
+        css = "ok"
+        if var is not None and var > _INNOVATION_VARIANCE[1]:
+            css = "warn"
+            parts.append("The innovations are larger than the filter predicts: the model or the noise σ does not "
+                         "fit the record, and the interval is too narrow.")
+        elif var is not None and var < _INNOVATION_VARIANCE[0]:
+            css = "warn"
+            parts.append("The innovations are smaller than the filter predicts: the noise σ is likely too large, and "
+                         "the interval too wide.")
+        if white is not None and white > _WHITENESS_WARN:
+            css = "warn"
+            parts.append("The innovations are not white: the model leaves structure in the record unexplained.")
+        if css == "warn":
+            parts.append("(A road with content shorter than the grid alone gives a variance of about 2 and an "
+                         "autocorrelation of about 0.45, inside these bounds.)")
+    return _verdict(css, " ".join(parts))
+
+
+def _iri_verdict(label: str, tr: Mapping, draws: Any) -> str:
+    iri, lo, hi = tr.get("iri"), tr.get("iri_lo"), tr.get("iri_hi")
+    rel = _half_width(iri, lo, hi)
+    css = "ok"
+    text = (f"<b>{_e(label)}</b>: IRI = {_fixed(iri)} m/km, 95 % interval {_interval(lo, hi)} m/km"
+            + (f" (±{100 * rel:.1f} %)" if rel is not None else "")
+            + (f", the mean and spread of the IRIs of {_num(draws)} draws of the road from its posterior"
+               if draws is not None else "") + ".")
+    if rel is not None and rel > _IRI_HALF_WIDTH:
+        css = "warn"
+        text += (f" The interval is wider than ±{100 * _IRI_HALF_WIDTH:.0f} %: <b>the record does not determine the "
+                 "IRI well</b> (its channels see little of the 1.3–30 m wavelengths the IRI weighs).")
+    if tr.get("iri_of_profile") is not None:
+        text += (f" The smoothed profile's own IRI is {_fixed(tr['iri_of_profile'])} m/km, lower where the "
+                 "channels cannot see a band.")
+    truth = _finite_or_none(tr.get("iri_true"))
+    v = _finite_or_none(iri)
+    if truth is not None and v is not None and truth > 0:
+        a, b = _finite_or_none(lo), _finite_or_none(hi)
+        inside = a is not None and b is not None and a <= truth <= b
+        text += (f" The true IRI is {truth:.2f} m/km: the estimate is {100 * (v - truth) / truth:+.1f} % off it, "
+                 + ("inside the interval." if inside else
+                    "outside the interval, which covers the sensor noise and the prior, not the model's own error."))
+        if not inside:
+            css = "warn"
+    segs = tr.get("segments") or []
+    if segs:
+        wide = [s for s in segs if (_half_width(s.get("iri"), s.get("iri_lo"), s.get("iri_hi")) or 0) > _IRI_HALF_WIDTH]
+        text += (f" {len(wide)} of {len(segs)} segments {'has' if len(wide) == 1 else 'have'} an interval wider "
+                 f"than ±{100 * _IRI_HALF_WIDTH:.0f} %"
+                 + (": there the record does not determine the segment's IRI well." if wide else "."))
+        if wide:
+            css = "warn"
+        pairs = [(_finite_or_none(s.get("iri")), _finite_or_none(s.get("iri_true")), s) for s in segs]
+        pairs = [(e, t, s) for e, t, s in pairs if e is not None and t is not None and t > 0]
+        if pairs:
+            err = float(np.mean([abs(e - t) / t for e, t, _ in pairs]))
+            covered = sum(1 for _, t, s in pairs
+                          if _finite_or_none(s.get("iri_lo")) is not None and _finite_or_none(s.get("iri_hi"))
+                          is not None and s["iri_lo"] <= t <= s["iri_hi"])
+            text += (f" Per segment the estimate is off the true IRI by {100 * err:.1f} % on average (mean absolute), "
+                     f"and {covered} of {len(pairs)} true values lie inside their intervals.")
+    return _verdict(css, text)
+
+
+def _coverage_verdict(series: Mapping) -> list[str]:
+    """The share of the true profile inside the estimate's ±2σ band, per track with a truth."""
+    out = []
+    for name, tr in (series.get("tracks") or {}).items():
+        if tr.get("true_m") is None or tr.get("sd_m") is None or tr.get("z_m") is None:
+            continue
+        z, sd, zt = (np.asarray(tr[k], dtype=float) for k in ("z_m", "sd_m", "true_m"))
+        if not (z.shape == sd.shape == zt.shape) or not z.size:
+            continue
+        ok = np.isfinite(z) & np.isfinite(sd) & np.isfinite(zt)
+        if not ok.any():
+            continue
+        share = float(np.mean(np.abs(zt[ok] - z[ok]) <= 2 * sd[ok]))
+        css = "ok" if share >= 0.8 else "warn"
+        text = (f"<b>Track {_e(name)}</b>: {100 * share:.0f} % of the true profile's points lie within ±2σ of the "
+                "estimate (about 95 % where the model describes the vehicle)")
+        text += "." if css == "ok" else (": fewer, so the band, which covers the sensor noise and the prior, misses "
+                                         "an error of the model.")
+        out.append(_verdict(css, text))
+    return out
+
+
+def _close_up_length(result: Mapping) -> float:
+    """The length of a close-up: a segment's, else 100 m."""
+    for tr in (result.get("tracks") or {}).values():
+        segs = tr.get("segments") or []
+        if segs:
+            try:
+                return max(20.0, float(segs[0]["end_m"]) - float(segs[0]["start_m"]))
+            except (KeyError, TypeError, ValueError):
+                break
+    return 100.0
+
+
+def _close_up(values, width: Optional[float]) -> Optional[tuple]:
+    """A window of `width` about the middle of `values` (positions or times),
+    None when the record is not at least three times as long."""
+    if values is None or width is None or not len(values):
+        return None
+    lo, hi = float(values[0]), float(values[-1])
+    if not math.isfinite(lo) or not math.isfinite(hi) or hi - lo < 3 * width:
+        return None
+    mid = 0.5 * (lo + hi)
+    return mid - 0.5 * width, mid + 0.5 * width
+
+
+def road_infer_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
+    """The HTML report of ``road infer``: `result` is the ``road infer
+    --json`` object (the road estimated from a vehicle's measured response:
+    IRI per track and segment with intervals, the fit per channel, and the
+    series drawn: the profile with its σ, the measured and re-simulated
+    channels and their PSDs); `inputs` what made it (record, model, channels,
+    options, command). Keys missing from an older result leave out what needs
+    them, with a note."""
+    from . import plot
+
+    inputs = dict(inputs or {})
+    model = result.get("model", "?")
+    tracks: Mapping = result.get("tracks") or {}
+    fit: Mapping = result.get("fit") or {}
+    series = result.get("series")
+    warnings = [str(w) for w in (result.get("warnings") or [])]
+    several = len(tracks) > 1
+
+    # What the run was.
+    where = f" from <code>{_e(inputs['record'])}</code>" if inputs.get("record") else ""
+    intro = [f"The road under {_e(model)}"
+             + (f" at {_num(result['speed_kmh'], 4)} km/h" if result.get("speed_kmh") is not None else "")
+             + where
+             + (f", over {_num(result['length_m'], 6)} m" if result.get("length_m") is not None else "")
+             + (f", estimated from the channel{'s' if len(fit) > 1 else ''} {_e(', '.join(fit))}" if fit else "")
+             + "."]
+    grid = []
+    if result.get("dx_m") is not None:
+        grid.append(f"grid {_num(result['dx_m'], 3)} m")
+    if result.get("lag_m") is not None:
+        grid.append(f"fixed-lag smoothing over {_num(result['lag_m'], 3)} m")
+    if result.get("highpass_m") is not None:
+        grid.append(f"profile high-passed at {_num(result['highpass_m'], 3)} m")
+    if grid:
+        intro.append(f"The estimate: a Kalman filter on the model's linearisation, {', '.join(grid)}.")
+    prior = result.get("prior") or {}
+    gd = _finite_or_none(prior.get("gd", prior.get("gd_n0")))
+    if gd is not None:
+        cls = _iso8608_class(gd)
+        intro.append(f"The road's prior level Gd(n0) = {gd * 1e6:.3g}·10⁻⁶ m³ at n0 = 0.1 cycles/m"
+                     + (f" (ISO 8608 class {cls})" if cls else "")
+                     + (", fitted to the record's spectrum." if prior.get("estimated") else ", as given."))
+    if result.get("draws") is not None:
+        intro.append(f"Intervals from {_num(result['draws'])} draws of the road from its posterior.")
+    body = [f"<p>{' '.join(intro)}</p>"]
+    notes = []
+    if not tracks:
+        notes.append("The result has no tracks: no IRI to report.")
+    if not fit:
+        notes.append("The result has no fit: how well the model explains the record is not reported.")
+    if series is None:
+        notes.append("The result has no series (an older roughride wrote it): the estimated profile, the channels "
+                     "and their spectra are not drawn.")
+    for n in notes:
+        body.append(f'<p class="warn">Note: {_e(n)}</p>')
+
+    # Verdicts: the fit first (a road is only as good as the model that read it), then the IRI.
+    body.append("<h2>Verdicts</h2>")
+    units = _channel_units(result)
+    for name, f in fit.items():
+        body.append(_fit_verdict(name, f, units.get(name)))
+    for name, tr in tracks.items():
+        body.append(_iri_verdict(f"Track {name}", tr, result.get("draws")))
+    mri = _mri(result)
+    if mri is not None:
+        rel = _half_width(*mri)
+        body.append(_verdict(
+            "warn" if rel is not None and rel > _IRI_HALF_WIDTH else "ok",
+            f"<b>MRI</b> (the mean of the two tracks' IRI) = {_fixed(mri[0])} m/km, 95 % interval "
+            f"{_interval(mri[1], mri[2])} m/km" + (f" (±{100 * rel:.1f} %)" if rel is not None else "") + "."
+            + (" The interval is wider than ±10 %: the record does not determine the MRI well."
+               if rel is not None and rel > _IRI_HALF_WIDTH else "")))
+    if series is not None:
+        body += _coverage_verdict(series)
+    if warnings:
+        one = len(warnings) == 1
+        body.append(_verdict("warn", f"The estimator gave {len(warnings)} warning{'' if one else 's'} (listed below): "
+                                     f"read {'it' if one else 'them'} before trusting the road."))
+    else:
+        body.append(_verdict("ok", "The estimator gave no warning."))
+    if warnings:
+        body.append("<h2>Warnings</h2><ul>" + "".join(f'<li class="warn">{_e(w)}</li>' for w in warnings) + "</ul>")
+
+    # The IRI.
+    if tracks:
+        body.append("<h2>IRI</h2>")
+        truth = any(tr.get("iri_true") is not None for tr in tracks.values())
+        heads = ["track", "IRI m/km", "95 % interval m/km", "± %", "IRI of the smoothed profile m/km"]
+        heads += ["true IRI m/km"] if truth else []
+        rows = []
+        for name, tr in tracks.items():
+            rel = _half_width(tr.get("iri"), tr.get("iri_lo"), tr.get("iri_hi"))
+            row = [name, _fixed(tr.get("iri")), _interval(tr.get("iri_lo"), tr.get("iri_hi")),
+                   _fixed(None if rel is None else 100 * rel, 1), _fixed(tr.get("iri_of_profile"))]
+            rows.append(row + ([_fixed(tr.get("iri_true"))] if truth else []))
+        if mri is not None:
+            rel = _half_width(*mri)
+            rows.append(["MRI (mean of the tracks)", _fixed(mri[0]), _interval(mri[1], mri[2]),
+                         _fixed(None if rel is None else 100 * rel, 1), None] + ([None] if truth else []))
+        body.append(_table(heads, rows))
+        names = [n for n in tracks if tracks[n].get("segments")]
+        if names:
+            body.append("<h3>Per segment</h3>")
+            seg_truth = any(s.get("iri_true") is not None for n in names for s in tracks[n]["segments"])
+            body.append(_figure_or_note(lambda: plot.iri_segments(result, tracks=names),
+                                        "IRI per segment with its 95 % interval (bars)"
+                                        + (" and the true IRI (black)" if seg_truth or truth else "")
+                                        + "; dashed: the whole record, its interval shaded."))
+            heads = ["segment m"]
+            for n in names:
+                prefix = f"{n}: " if several else ""
+                heads += [f"{prefix}IRI m/km", f"{prefix}95 % m/km"] + ([f"{prefix}true m/km"] if seg_truth else [])
+            rows = []
+            for i, s in enumerate(tracks[names[0]]["segments"]):
+                a, b = _finite_or_none(s.get("start_m")), _finite_or_none(s.get("end_m"))
+                row = ["–" if a is None or b is None else f"{a:.0f}–{b:.0f}"]
+                for n in names:
+                    sn = tracks[n]["segments"][i] if i < len(tracks[n]["segments"]) else {}
+                    row += [_fixed(sn.get("iri")), _interval(sn.get("iri_lo"), sn.get("iri_hi"))]
+                    row += [_fixed(sn.get("iri_true"))] if seg_truth else []
+                rows.append(row)
+            body.append(_table(heads, rows))
+        else:
+            body.append('<p class="warn">Note: the result has no segments: the IRI per segment is not shown.</p>')
+
+    # The road.
+    if series is not None:
+        body.append("<h2>The estimated road</h2>")
+        has_truth = any(t.get("true_m") is not None for t in (series.get("tracks") or {}).values())
+        hp = result.get("highpass_m")
+        what = ("The estimated elevation" + (f" (high-passed at {_num(hp, 3)} m, as profilers report it)" if hp else "")
+                + " with its ±2σ band" + (", over the true profile (black)" if has_truth else
+                                          "; no true profile was given"))
+        body.append(_figure_or_note(lambda: plot.road_estimate(result), what + "."))
+        span = _close_up(series.get("x_m"), _close_up_length(result))
+        if span is not None:
+            body.append(_figure_or_note(lambda: plot.road_estimate(result, span=span),
+                                        f"Close-up of {span[0]:.0f}–{span[1]:.0f} m: {what[0].lower()}{what[1:]}."))
+
+    # The fit.
+    if fit or series is not None:
+        body.append("<h2>The fit</h2>")
+    if fit:
+        rows = []
+        for name, f in fit.items():
+            unit = units.get(name)
+            rows.append([name, _fixed(f.get("r2")), _fixed(f.get("innovation_variance")), _fixed(f.get("whiteness")),
+                         f.get("noise_sd"), unit or "–",
+                         "estimated" if f.get("noise_estimated") else "given"])
+        body.append(_table(("channel", "R²", "innovation variance (1 expected)",
+                            "largest innovation autocorrelation, lags 1–10", "noise σ", "unit", "noise"), rows))
+    if series is not None:
+        chans = series.get("channels") or {}
+        if not chans:
+            body.append('<p class="warn">Note: the series have no channels: the measured and re-simulated '
+                        "responses are not drawn.</p>")
+        else:
+            body.append(_figure_or_note(lambda: plot.response_fit(result),
+                                        "Each measured channel and the model re-simulated on the estimated road, "
+                                        "both about their means as R² compares them."))
+            t = next(iter(chans.values())).get("t_s")
+            speed = _finite_or_none(result.get("speed_kmh"))
+            span_t = _close_up(t, _close_up_length(result) / (speed / 3.6) if speed else None)
+            if span_t is not None:
+                body.append(_figure_or_note(lambda: plot.response_fit(result, span=span_t),
+                                            f"Close-up of {span_t[0]:.1f}–{span_t[1]:.1f} s: the measured and the "
+                                            "re-simulated channels."))
+            if any("psd" in c for c in chans.values()):
+                body.append(_figure_or_note(lambda: plot.response_fit_psd(result),
+                                            "Welch PSDs of each measured channel and of the re-simulated one."))
+            else:
+                body.append('<p class="warn">Note: the series have no PSDs of the channels: the spectra are not '
+                            "drawn.</p>")
+
+    # Calibration.
+    cal = result.get("calibration") or {}
+    calibrated = result.get("calibrated") or {}
+    if cal or calibrated:
+        body.append("<h2>Calibration</h2>")
+        before, after = _finite_or_none(cal.get("objective_before")), _finite_or_none(cal.get("objective_after"))
+        if before is not None and after is not None:
+            lowered = after < before
+            body.append(_verdict(
+                "ok" if lowered else "warn",
+                f"Calibration {'lowered' if lowered else 'did not lower'} the objective from {before:.4g} to "
+                f"{after:.4g}" + (f" ({100 * (after - before) / before:+.1f} %)" if before else "") + "."
+                + ("" if lowered else " The model's parameters were not improved by the record.")))
+        params = cal.get("parameters") or {}
+        if params:
+            rows, at_bound = [], []
+            for name, p in params.items():
+                b, a, lo, hi = (_finite_or_none(p.get(k)) for k in ("before", "after", "lo", "hi"))
+                rows.append([name, b, a, None if a is None or not b else 100 * (a - b) / b, lo, hi])
+                if a is not None and lo is not None and hi is not None and hi > lo:
+                    tol = 1e-6 * (hi - lo)
+                    if a <= lo + tol or a >= hi - tol:
+                        at_bound.append(name)
+            body.append(_table(("parameter", "before", "after", "change %", "lower bound", "upper bound"), rows))
+            if at_bound:
+                body.append(_verdict(
+                    "warn", f"{_e(', '.join(at_bound))} ended at a bound: the record would move "
+                            f"{'it' if len(at_bound) == 1 else 'them'} further, so the bounds or the model may be "
+                            "wrong."))
+        elif calibrated:
+            body.append(_table(("parameter", "calibrated value"), list(calibrated.items())))
+
+    body.append(_inputs_section(inputs))
+    return _page(f"roughride road infer: {model}", body)
+
+
 # ---- network (roughride.network; built in _network_report.py) -------------------
 
 def network_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
@@ -448,7 +874,8 @@ def network_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
 
 # ---- command line --------------------------------------------------------------
 
-_BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html, "network": network_html}
+_BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html, "road_infer": road_infer_html,
+             "network": network_html}
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

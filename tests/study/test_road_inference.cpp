@@ -5,6 +5,7 @@
 // `infer_road` on it; the estimate's IRI per 100 m against the true road's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -17,46 +18,13 @@
 #include "roughride/solve/road_estimator.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "roughride/study/road_inference.hpp"
+#include "road_inference_util.hpp"
 
 namespace roughride {
 namespace {
 
-struct Drive {
-  RoadProfile road;
-  DriveRecord record;
-};
-
-// The vehicle over `length` m of a class-`cls` road at `kmh`, recorded at
-// `rate` Hz with noise σ (channel units) and a bias on each channel.
-Drive drive(const Model& model, const std::string& road_spec, double length, double kmh,
-            const std::vector<std::string>& channels, double rate, double noise, double bias, std::uint64_t seed,
-            int tracks = 1) {
-  Drive d;
-  RoadLoadOptions ro;
-  ro.length = length + 40.0;
-  ro.dx = 0.05;
-  ro.seed = seed;
-  ro.tracks = tracks;
-  if (tracks == 2) ro.coherence = "parametric:class=C";
-  d.road = load_road(road_spec, ro);
-  SimulationOptions so;
-  so.speed = kmh / 3.6;
-  so.rate = rate;
-  so.distance = length;
-  for (const auto& c : channels) so.channels.push_back(model.find_channel(c));
-  d.record.source = "closed-loop";
-  d.record.channel_names = channels;
-  d.record.channels.resize(channels.size());
-  std::mt19937_64 rng(seed + 7);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  simulate(model, &d.road, so, [&](double t, double x, std::span<const double> v) {
-    d.record.t.push_back(t);
-    d.record.position.push_back(x);
-    d.record.speed.push_back(so.speed);
-    for (std::size_t c = 0; c < v.size(); ++c) d.record.channels[c].push_back(v[c] + bias + noise * n01(rng));
-  });
-  return d;
-}
+using testing_util::Drive;
+using testing_util::drive;
 
 // The true road's IRI per segment over the record's span (the estimate's grid).
 std::vector<IriSegment> true_segments(const Drive& d, int track, double x0, double dx, std::size_t points,
@@ -100,18 +68,20 @@ TEST(RoadInference, QuarterCarBodyAccelerometerRecoversIriPer100m) {
   std::cerr << "quarter car, 72 km/h, class C, body.az 100 Hz: segment error " << 100 * s.mean_abs_error
             << " %, covered " << 100 * s.covered << " %, whole " << 100 * s.whole_error << " %\n";
   // A body accelerometer at 0.03 m/s² sees the IRI band well at 72 km/h
-  // (the published Kalman estimates reach 1–10 % of a profiler). On the
-  // default grid (0.2 m, one record sample) the road's content shorter than
-  // the grid, which the vehicle feels but the grid cannot hold, reads as
-  // about 4 % more roughness (measured: 3.7 %): 6 % per 100 m leaves room
-  // for the sampling of 64 draws (≈ 2 %).
+  // (the published Kalman estimates reach 1–10 % of a profiler). Measured:
+  // 2.4 % per 100 m on the default grid (0.2 m, one record sample), 70 % of
+  // the segments' true IRI inside their 95 % interval: the engine's road has
+  // content finer than the grid, which the vehicle feels and the grid cannot
+  // hold (the likelihood counts it as extra noise, 0.09 m/s² here). 6 % per
+  // 100 m leaves room for that and for the sampling of 64 draws (≈ 2 %).
   EXPECT_LT(s.mean_abs_error, 0.06);
   EXPECT_LT(s.whole_error, 0.05);
   EXPECT_GT(r.fit[0].r2, 0.9);
-  // On a 0.1 m grid that bias halves (measured 1.8 %, 70 % of the segments'
-  // true IRI inside the 95 % interval).
+  // On a 0.1 m grid the grid's part of the error shrinks.
   o.dx = 0.1;
   const Score fine = score(d, infer_road(model, d.record, o), 0);
+  std::cerr << "  on a 0.1 m grid: segment error " << 100 * fine.mean_abs_error << " %, covered " << 100 * fine.covered
+            << " %\n";
   EXPECT_LT(fine.mean_abs_error, 0.03);
   EXPECT_GE(fine.covered, 0.6);
 }
@@ -134,11 +104,12 @@ TEST(RoadInference, TruckWithTrailerFromTheTractorFrame) {
 }
 
 TEST(RoadInference, SeatAloneOnTheTruck) {
-  // A suspended seat filters much of the IRI band. Measured: 10 % error of
-  // the whole record's IRI while the 95 % interval claims ±3.4 %: the
-  // interval holds the sensor noise and the prior, not the model's own
-  // error (the road shorter than the grid), which dominates here. The test
-  // pins the error; the interval's coverage on such records is open work.
+  // A suspended seat filters much of the IRI band: what the seat does not
+  // see comes from the prior, whose level is itself an estimate. The
+  // interval must say so (and the output warn) rather than print a
+  // confident IRI. Measured: 1 % error of the whole record's IRI with a
+  // 95 % interval of ±17 % (before the level's uncertainty was counted the
+  // interval claimed ±3.4 % around an IRI 10 % off).
   const Model model = load_model("truck-trailer-9dof", {{"c_tire", 0.0}});
   const Drive d = drive(model, "iso8608:C", 600, 72, {"seat.az"}, 100, 0.03, 0.0, 23);
   RoadInferenceOptions o;
@@ -151,6 +122,29 @@ TEST(RoadInference, SeatAloneOnTheTruck) {
             << " %, whole " << 100 * sc.whole_error << " %\n";
   EXPECT_LT(sc.whole_error, 0.15);
   EXPECT_LT(half, 0.5);
+  double truth = 0;
+  {
+    std::vector<double> z(r.profile.samples());
+    for (std::size_t k = 0; k < z.size(); ++k) z[k] = sample_track(d.road, 0, r.profile.x0 + double(k) * r.profile.dx).elevation;
+    truth = iri(z, r.profile.dx);
+  }
+  EXPECT_GE(truth, r.iri[0].lo);
+  EXPECT_LE(truth, r.iri[0].hi);
+  EXPECT_GT(half, 0.1);  // the seat does not pin the IRI: the interval is wide…
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("determines its IRI only to") != std::string::npos; }));
+  // …where the tractor's suspension travel pins it (the test above).
+  for (const char* spec : {"iso8608:Gd=256e-6,w=1.6", "iso8608:Gd=256e-6,w=2.5"}) {
+    const Drive d2 = drive(model, spec, 600, 72, {"seat.az"}, 100, 0.03, 0.0, 23);
+    const RoadInferenceResult r2 = infer_road(model, d2.record, o);
+    const Score s2 = score(d2, r2, 0);
+    std::cerr << "EXP " << spec << " half " << 50 * (r2.iri[0].hi - r2.iri[0].lo) / r2.iri[0].iri << " seg " << 100 * s2.mean_abs_error << " whole " << 100 * s2.whole_error << " cov " << s2.covered << " gd " << r2.prior_gd << " sdlog " << r2.prior_sd_log << " nis " << r2.fit[0].innovation_variance << " white " << r2.fit[0].whiteness << " eff " << r2.fit[0].effective_noise_sd << "\n";
+    const Drive d3 = drive(load_model("quarter-car"), spec, 1000, 72, {"body.az"}, 100, 0.03, 0.2, 11);
+    RoadInferenceOptions o3; o3.noise = {{"body.az", 0.03}};
+    const RoadInferenceResult r3 = infer_road(load_model("quarter-car"), d3.record, o3);
+    const Score s3 = score(d3, r3, 0);
+    std::cerr << "EXP QC " << spec << " half " << 50 * (r3.iri[0].hi - r3.iri[0].lo) / r3.iri[0].iri << " seg " << 100 * s3.mean_abs_error << " whole " << 100 * s3.whole_error << " cov " << s3.covered << " nis " << r3.fit[0].innovation_variance << " white " << r3.fit[0].whiteness<< "\n";
+  }
 }
 
 TEST(RoadInference, BadRecordsNameLineAndField) {

@@ -96,6 +96,10 @@ struct InnovationStatistics {
   double normalised_variance = 0;      // mean of ν²/S: 1 for a consistent filter
   std::vector<double> autocorrelation; // at lags 1 .. max_lag, of ν/√S
   double whiteness = 0;                // max |autocorrelation|
+  // Σ −½·(ln 2πS + ν²/S) over the same innovations: the record's Gaussian
+  // log-likelihood under the estimator's model (the prediction-error
+  // decomposition), for choosing the prior's level.
+  double log_likelihood = 0;
 };
 
 class RoadEstimator {
@@ -192,7 +196,7 @@ class RoadEstimator {
   // Innovation statistics per channel.
   struct Whiteness {
     std::int64_t n = 0;
-    double sum0 = 0;
+    double sum0 = 0, sum_log_s = 0;
     double lagged[kWhitenessLags] = {};
     double recent[kWhitenessLags] = {};
   };

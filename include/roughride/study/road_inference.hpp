@@ -52,6 +52,13 @@ struct DriveRecordOptions {
 // that input_g converts.
 DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, const DriveRecordOptions& options);
 DriveRecord read_drive_record(const std::string& path, const Model& model, const DriveRecordOptions& options);
+// The same from columns already in memory (a record handed over as arrays):
+// `names[i]` names `columns[i]` as a CSV header would. Columns of unequal
+// length and values that are not finite are refused naming the column, as
+// the CSV reader refuses such a file; the rest is drive_record_from_table's.
+DriveRecord drive_record_from_columns(const std::string& source, std::vector<std::string> names,
+                                      std::vector<std::vector<double>> columns, const Model& model,
+                                      const DriveRecordOptions& options);
 
 struct RoadInferenceOptions {
   // Per channel, the sensor's noise σ in the record's unit (g for an
@@ -67,6 +74,7 @@ struct RoadInferenceOptions {
   std::uint64_t seed = 1;
   double bias_drift = 0.002;    // a sensor bias's random walk, in units of its noise σ per √s
   double track_width = 0;       // m, surface tyres (0: the model's)
+  bool series = false;          // keep the fit's series for a report (RoadInferenceResult::series)
 };
 
 struct IriInterval {
@@ -81,8 +89,19 @@ struct ChannelFit {
   double r2 = 0;                   // record against the model re-simulated on the estimated road
   double whiteness = 0;            // max |autocorrelation| of the normalised innovations, lags 1–10
   double innovation_variance = 0;  // mean normalised innovation²: 1 when model and noise fit
-  double noise_sd = 0;             // channel unit
+  double noise_sd = 0;             // channel unit: the sensor's (given, or estimated from the record)
+  // Channel unit: what the filter counted as noise, the sensor's and the
+  // model's own error together (maximum likelihood; ≥ noise_sd when given).
+  double effective_noise_sd = 0;
   bool noise_estimated = false;
+};
+
+// The fit as signals, for a report (with RoadInferenceOptions::series).
+struct RoadInferenceSeries {
+  std::vector<double> t;                                    // s: 30 s of the record past the start's transient
+  std::vector<std::vector<double>> measured, resimulated;   // per channel on t, channel unit
+  std::vector<double> psd_f;                                // Hz
+  std::vector<std::vector<double>> psd_measured, psd_resimulated;  // per channel, unit²/Hz
 };
 
 struct RoadInferenceResult {
@@ -92,6 +111,8 @@ struct RoadInferenceResult {
   double lag = 0;          // m
   double prior_gd = 0;     // m³
   bool prior_estimated = false;
+  double prior_sd_log = 0; // the estimated level's standard error, of ln Gd (0: given; +∞: not determined)
+  double prior_gd_spectral = 0;  // m³, the level fitted to the record's spectrum (the likelihood's start)
   RoadProfile profile;     // the estimate, high-passed at `highpass` (x0: the record's start)
   double highpass = 0;     // m
   std::vector<std::vector<double>> sd;  // per track: 1 σ per sample, m
@@ -101,6 +122,7 @@ struct RoadInferenceResult {
   std::vector<ChannelFit> fit;
   std::vector<std::string> warnings;
   int draws = 0;
+  RoadInferenceSeries series;  // empty unless asked for
 };
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);
@@ -108,6 +130,12 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
 // The result as interfaces' JSON: model, speed_kmh, length_m, tracks (iri,
 // iri_lo, iri_hi, segments), mri, fit, and the choices made.
 nlohmann::json road_inference_json(const RoadInferenceResult& result);
+// The JSON with the series a report draws (`series`: the profile and its σ
+// decimated to at most max_points, the truth where `truth` is given, and
+// its IRI per segment beside the estimate's as `iri_true`; the channels'
+// window and PSDs) and the channels' units from the model.
+nlohmann::json road_inference_report_json(const RoadInferenceResult& result, const Model& model,
+                                          const RoadProfile* truth = nullptr, std::size_t max_points = 5000);
 // The profile as CSV: x, then per track its elevation and `<track>_sd`, m.
 void write_road_inference_csv(const RoadInferenceResult& result, const std::string& path);
 

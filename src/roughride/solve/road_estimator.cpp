@@ -360,6 +360,7 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
     if (w.n > l) w.lagged[l] += z * w.recent[(w.n - 1 - l) % kWhitenessLags];
   w.recent[w.n % kWhitenessLags] = z;
   w.sum0 += z * z;
+  w.sum_log_s += std::log(2.0 * M_PI * s);
   ++w.n;
 }
 
@@ -403,6 +404,7 @@ InnovationStatistics RoadEstimator::innovations(int channel) const {
   s.count = w.n;
   if (w.n == 0) return s;
   s.normalised_variance = w.sum0 / double(w.n);
+  s.log_likelihood = -0.5 * (w.sum_log_s + w.sum0);
   for (int l = 0; l < kWhitenessLags; ++l) {
     const double rho = w.n > l + 1 ? (w.lagged[l] / double(w.n - l - 1)) / s.normalised_variance : 0.0;
     s.autocorrelation.push_back(rho);

@@ -1,12 +1,18 @@
 #include "roughride/study/road_inference.hpp"
 
+#include "road_inference_detail.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <memory>
 #include <numeric>
+
+#include <nlopt.h>
 
 #include "roughride/error.hpp"
 #include "roughride/limits.hpp"
@@ -17,49 +23,12 @@
 #include "roughride/solve/road_estimator.hpp"
 
 namespace roughride {
+using detail::Grid;
+using detail::InferenceSetup;
+using detail::make_grid;
+using detail::median;
+
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-// The record on the estimate's grid: each channel, the speed and the step
-// durations at x0 + k·dx, linear between the record's rows.
-struct Grid {
-  double x0 = 0, dx = 0;
-  std::size_t points = 0;
-  std::vector<std::vector<double>> y;  // per channel
-  std::vector<double> speed, time;     // m/s, s
-};
-
-Grid make_grid(const DriveRecord& r, double dx) {
-  Grid g;
-  g.x0 = r.position.front();
-  g.dx = dx;
-  const double length = r.position.back() - g.x0;
-  const double n = std::floor(length / dx + 1e-9) + 1.0;
-  check_sample_count(n, fmt::format("a record of {:g} m on a grid of {:g} m", length, dx), r.source, 0, "dx");
-  g.points = std::size_t(n);
-  if (g.points < 8)
-    throw InputError(r.source, 0, "record", fmt::format("the record covers {:g} m: too short for a road", length));
-  g.y.assign(r.channels.size(), std::vector<double>(g.points));
-  g.speed.resize(g.points);
-  g.time.resize(g.points);
-  std::size_t i = 0;
-  for (std::size_t k = 0; k < g.points; ++k) {
-    const double s = std::min(g.x0 + double(k) * dx, r.position.back());
-    while (i + 2 < r.position.size() && r.position[i + 1] <= s) ++i;
-    const double f = std::clamp((s - r.position[i]) / (r.position[i + 1] - r.position[i]), 0.0, 1.0);
-    g.time[k] = r.t[i] + f * (r.t[i + 1] - r.t[i]);
-    g.speed[k] = r.speed[i] + f * (r.speed[i + 1] - r.speed[i]);
-    for (std::size_t c = 0; c < r.channels.size(); ++c)
-      g.y[c][k] = r.channels[c][i] + f * (r.channels[c][i + 1] - r.channels[c][i]);
-  }
-  return g;
-}
 
 // The record's level: its PSD in bands from the body mode to near Nyquist
 // fitted as Gd(n0)·U(f) + N (the model's response to the prior's road of
@@ -158,13 +127,179 @@ IriInterval interval_of(std::span<const double> draws, double of_profile, double
   return r;
 }
 
+// The report's series: a window of the record beside the model
+// re-simulated on the estimated road (shifted by their mean difference, the
+// sensor's offset), and both signals' Welch PSDs over the whole record past
+// the start's transient.
+void series_of(const Grid& grid, std::size_t skip, const std::vector<std::vector<double>>& resimulated,
+               const std::vector<double>& sum_e, double count, RoadInferenceSeries& out) {
+  const std::size_t nc = grid.y.size(), n = resimulated.empty() ? 0 : resimulated[0].size();
+  const double fs = 1.0 / std::max(1e-9, (grid.time.back() - grid.time.front()) / double(grid.points - 1));
+  const std::size_t window = std::min(n, std::size_t(std::ceil(30.0 * fs)));  // 30 s
+  out.t.assign(grid.time.begin() + std::ptrdiff_t(skip), grid.time.begin() + std::ptrdiff_t(skip + window));
+  out.measured.assign(nc, {});
+  out.resimulated.assign(nc, {});
+  out.psd_measured.assign(nc, {});
+  out.psd_resimulated.assign(nc, {});
+  std::size_t seg = 16;
+  while (seg * 2 <= n && double(seg) < 20.0 * fs) seg *= 2;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double shift = sum_e[c] / count;
+    const std::span<const double> y(grid.y[c].data() + skip, n);
+    out.measured[c].assign(y.begin(), y.begin() + std::ptrdiff_t(window));
+    for (std::size_t k = 0; k < window; ++k) out.resimulated[c].push_back(resimulated[c][k] + shift);
+    const Spectrum pm = welch_psd(y, fs, seg), ps = welch_psd(resimulated[c], fs, seg);
+    out.psd_f = pm.frequency;
+    out.psd_measured[c] = pm.value;
+    out.psd_resimulated[c] = ps.value;
+  }
+}
+
 }  // namespace
 
-RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
+namespace detail {
+
+// The prior's level and each channel's noise by maximum likelihood, and
+// with a model family the vehicle's parameters with them: the filter's
+// prediction-error log-likelihood of the record's first stretch, maximised
+// by NLopt from the spectral estimates; its curvature in ln Gd gives the
+// level's standard error (the Fisher information of ln Gd).
+// The spectral fit alone is biased where a channel sees the road through a
+// narrow band (a suspended seat) or through several axles whose delays
+// interfere; the likelihood weighs every frequency as the filter does. A
+// channel's noise may only grow from a σ the user gave: what grows is the
+// model's own error (the road's content finer than the grid, a vehicle not
+// quite its model), which the filter must count as noise to stay honest.
+LikelihoodFit fit_by_likelihood(const Model& model, RoadEstimatorOptions probe, const Grid& grid, bool fit_gd,
+                                const std::vector<bool>& noise_given, const ModelFamily* family,
+                                std::size_t max_points, bool hold_given) {
+  probe.draws = 0;
+  probe.lag = 0;
+  const std::size_t nc = grid.y.size();
+  const double gd0 = probe.prior_gd;
+  const std::vector<double> sd0 = probe.noise_sd;
+  const std::size_t n = std::min(grid.points, max_points);
+  const std::size_t np = family ? family->lower.size() : 0;
+  std::vector<double> y(nc), theta(np), built_for;
+  Model built;
+  bool judged = true;
+  const std::size_t off = np + (fit_gd ? 1 : 0);
+  int evaluations = 0;
+  auto apply = [&](const double* u) {
+    for (std::size_t i = 0; i < np; ++i)
+      theta[i] = family->lower[i] + std::clamp(u[i], 0.0, 1.0) * (family->upper[i] - family->lower[i]);
+    probe.prior_gd = fit_gd ? std::exp(u[np]) : gd0;
+    for (std::size_t c = 0; c < nc; ++c) probe.noise_sd[c] = sd0[c] * std::exp(0.5 * u[off + c]);
+  };
+  auto loglik = [&](const double* u) {
+    apply(u);
+    ++evaluations;
+    if (np > 0 && theta != built_for) {  // subplex moves a few coordinates at a time: rebuild only when θ moves
+      built = family->build(theta);
+      built_for = theta;
+    }
+    RoadEstimator est(np > 0 ? built : model, probe);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t c = 0; c < nc; ++c) y[c] = grid.y[c][k];
+      est.step(y, grid.speed[k], k + 1 < n ? grid.time[k + 1] - grid.time[k] : 0.0);
+    }
+    double ll = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const InnovationStatistics st = est.innovations(int(c));
+      if (st.count < 200) judged = false;
+      ll += st.log_likelihood;
+    }
+    return ll;
+  };
+  auto guarded = [&](const double* u) {
+    try {
+      return loglik(u);
+    } catch (const NumericalError&) {  // a parameter set whose vehicle does not rest on its tyres
+      return -std::numeric_limits<double>::max();
+    }
+  };
+  using Loglik = decltype(guarded);
+  const unsigned dims = unsigned(off + nc);
+  std::vector<double> u(dims, 0.0), lo(dims, 0.0), hi(dims, 1.0), step(dims, 0.5);
+  for (std::size_t i = 0; i < np; ++i) {
+    u[i] = (family->initial[i] - family->lower[i]) / (family->upper[i] - family->lower[i]);
+    step[i] = 0.1;
+  }
+  if (fit_gd) {
+    u[np] = std::log(gd0);
+    lo[np] = u[np] - std::log(30.0);
+    hi[np] = u[np] + std::log(30.0);
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    // ln of the noise variance's factor: a given σ may grow tenfold, an
+    // estimated one move tenfold either way.
+    lo[off + c] = noise_given[c] ? 0.0 : -std::log(100.0);
+    hi[off + c] = noise_given[c] && hold_given ? 0.0 : std::log(100.0);
+  }
+  LikelihoodFit out;
+  double best = 0;
+  {
+    std::unique_ptr<std::remove_pointer_t<nlopt_opt>, decltype(&nlopt_destroy)> opt(
+        nlopt_create(NLOPT_LN_SBPLX, dims), &nlopt_destroy);
+    nlopt_set_lower_bounds(opt.get(), lo.data());
+    nlopt_set_upper_bounds(opt.get(), hi.data());
+    nlopt_set_max_objective(
+        opt.get(), [](unsigned, const double* x, double*, void* data) { return (*static_cast<Loglik*>(data))(x); },
+        &guarded);
+    nlopt_set_xtol_abs1(opt.get(), 0.01);  // 1 % in a variance: 0.5 % in an IRI that scales as √Gd
+    if (np > 0) {
+      std::vector<double> xtol(dims, 0.01);
+      for (std::size_t i = 0; i < np; ++i) xtol[i] = 1e-3;
+      nlopt_set_xtol_abs(opt.get(), xtol.data());
+    }
+    nlopt_set_maxeval(opt.get(), 30 * int(dims));
+    nlopt_set_initial_step(opt.get(), step.data());
+    out.log_likelihood_before = guarded(u.data());
+    const nlopt_result r = nlopt_optimize(opt.get(), u.data(), &best);
+    if (r < 0) {
+      out.gd = gd0;
+      out.sd_log = std::numeric_limits<double>::infinity();
+      out.noise_sd = sd0;
+      out.theta = family ? family->initial : std::vector<double>{};
+      out.log_likelihood = out.log_likelihood_before;
+      out.evaluations = evaluations;
+      return out;
+    }
+  }
+  out.log_likelihood = best;
+  out.sd_log = 0;
+  if (fit_gd) {
+    out.sd_log = std::numeric_limits<double>::infinity();
+    const double d = 0.15;
+    std::vector<double> w = u;
+    w[np] = u[np] + d;
+    const double up = guarded(w.data());
+    w[np] = u[np] - d;
+    const double down = guarded(w.data());
+    const double curvature = (up + down - 2.0 * best) / (d * d);
+    if (judged && curvature < 0) out.sd_log = 1.0 / std::sqrt(-curvature);
+  }
+  out.evaluations = evaluations;
+  if (!judged) {
+    out.gd = gd0;
+    out.sd_log = fit_gd ? std::numeric_limits<double>::infinity() : 0.0;
+    out.noise_sd = sd0;
+    out.theta = family ? family->initial : std::vector<double>{};
+    return out;
+  }
+  apply(u.data());
+  out.gd = probe.prior_gd;
+  out.noise_sd = probe.noise_sd;
+  out.theta = theta;
+  return out;
+}
+
+
+InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
   const std::size_t nc = record.channels.size();
   if (nc == 0) throw InputError(record.source, 0, "channels", "no channel to infer the road from");
   if (record.t.size() < 8) throw InputError(record.source, 0, "record", "fewer than 8 rows: too short a record");
-  RoadEstimatorOptions eo;
+  std::vector<int> channels;
   for (const auto& name : record.channel_names) {
     const int ch = model.find_channel(name);
     if (ch < 0) {
@@ -174,7 +309,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
                        fmt::format("the model '{}' has no channel '{}' (channels: {})", model.name, name,
                                    fmt::join(names, ", ")));
     }
-    eo.channels.push_back(ch);
+    channels.push_back(ch);
   }
   std::vector<double> steps;
   for (std::size_t i = 1; i < record.position.size(); ++i) steps.push_back(record.position[i] - record.position[i - 1]);
@@ -186,8 +321,13 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   if (options.highpass > 0 && options.highpass < 4.0 * dx)
     throw InputError("", 0, "--highpass",
                      fmt::format("a cut-off of {:g} m is too short for the grid of {:g} m", options.highpass, dx));
-  const Grid grid = make_grid(record, dx);
+  InferenceSetup setup;
+  setup.grid = make_grid(record, dx);
+  const Grid& grid = setup.grid;
+  RoadEstimatorOptions& eo = setup.estimator;
+  RoadInferenceResult& res = setup.result;
 
+  eo.channels = channels;
   eo.speed = speed;
   eo.dx = dx;
   eo.draws = options.draws;
@@ -214,7 +354,6 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
     known_noise[c] = sigma * (c < record.scale.size() ? record.scale[c] : 1.0);
   }
 
-  RoadInferenceResult res;
   res.model = model.name;
   res.speed = speed;
   res.length = double(grid.points - 1) * dx;
@@ -270,7 +409,41 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
     eo.bias_sd[c] = std::abs(mean) + 3.0 * std::sqrt(var / double(grid.points)) + eo.noise_sd[c];
     eo.bias_drift[c] = options.bias_drift * eo.noise_sd[c];
   }
+  {
+    std::vector<bool> given(nc);
+    for (std::size_t c = 0; c < nc; ++c) given[c] = known_noise[c].has_value();
+    // Two kilometres (at least 2000 points) pin the level to a few per cent;
+    // beyond, the cost grows and a road's level varies along it anyway.
+    setup.spectral_gd = res.prior_gd;
+    setup.spectral_noise_sd = eo.noise_sd;
+    const LikelihoodFit ml = fit_by_likelihood(model, eo, grid, res.prior_estimated, given, nullptr,
+                                               std::max<std::size_t>(2000, std::size_t(2000.0 / grid.dx)));
+    setup.noise_given = given;
+    res.prior_gd = ml.gd;
+    // The level's uncertainty: the likelihood's own (its curvature) and the
+    // disagreement between the two estimates of it (the spectrum's and the
+    // likelihood's), which measures how far the prior's shape (waviness 2,
+    // the grid's piecewise-linear road) is from the road's: the level of the
+    // wavelengths the channels do not see is extrapolated through that shape.
+    res.prior_sd_log = res.prior_estimated ? std::hypot(ml.sd_log, std::log(ml.gd / setup.spectral_gd)) : 0.0;
+    res.prior_gd_spectral = setup.spectral_gd;
+    eo.prior_gd = res.prior_gd;
+    for (std::size_t c = 0; c < nc; ++c) {
+      eo.noise_sd[c] = ml.noise_sd[c];
+      res.fit[c].effective_noise_sd = ml.noise_sd[c];
+      if (!given[c]) res.fit[c].noise_sd = ml.noise_sd[c];
+    }
+  }
 
+  return setup;
+}
+
+RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options) {
+  const Grid& grid = setup.grid;
+  const RoadEstimatorOptions& eo = setup.estimator;
+  RoadInferenceResult res = std::move(setup.result);
+  const std::size_t nc = grid.y.size();
+  const double dx = grid.dx, speed = res.speed;
   RoadEstimator est(model, eo);
   const int tracks = est.tracks();
   const int m = est.draws();
@@ -283,15 +456,24 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
     mean[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
     var[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
   }
-  std::vector<IriStream> streams;
-  for (int t = 0; t < tracks * m; ++t) streams.emplace_back(dx, options.segment, grid.x0);
+  // Per draw, the IRI of the draw and of its error alone (draw − mean): the
+  // error's share of the draws' roughness is the part the record leaves to
+  // the prior, whose level is itself an estimate.
+  std::vector<IriStream> streams, errors;
+  for (int t = 0; t < tracks * m; ++t) {
+    streams.emplace_back(dx, options.segment, grid.x0);
+    errors.emplace_back(dx, options.segment, grid.x0);
+  }
   const auto sink = [&](const RoadEstimateExit& e) {
     for (int t = 0; t < tracks; ++t) {
       mean[std::size_t(t)].push_back(e.mean[std::size_t(t)]);
       var[std::size_t(t)].push_back(e.variance[std::size_t(t)]);
     }
     if (e.index < 0 || e.index >= std::int64_t(grid.points)) return;
-    for (int i = 0; i < tracks * m; ++i) streams[std::size_t(i)].push(e.draws[std::size_t(i)]);
+    for (int i = 0; i < tracks * m; ++i) {
+      streams[std::size_t(i)].push(e.draws[std::size_t(i)]);
+      errors[std::size_t(i)].push(e.draws[std::size_t(i)] - e.mean[std::size_t(i / m)]);
+    }
   };
   std::vector<double> y(nc);
   for (std::size_t k = 0; k < grid.points; ++k) {
@@ -302,13 +484,28 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   est.finish(sink);
 
   // The profile on [x0, x0 + (points − 1)·dx]; IRI per track from the draws.
-  res.profile.source = record.source + " (estimated)";
+  res.profile.source = grid.source + " (estimated)";
   res.profile.x0 = grid.x0;
   res.profile.dx = dx;
   res.profile.track_names = est.track_names();
   const std::size_t off = std::size_t(-first);
-  std::vector<double> track_iri_draws;
+  // The level's own uncertainty: where the record leaves a share φ of the
+  // draws' roughness (IRI² adds as the slope's variance does) to the prior,
+  // IRI ∝ Gd^(φ/2) there, and σ(ln Gd) widens the interval by φ/2·σ(ln Gd)
+  // (added in quadrature to the draws' spread). A level the record does not
+  // determine counts as known to a factor of 4 (two ISO 8608 classes).
+  const double level_sd = std::isfinite(res.prior_sd_log) ? res.prior_sd_log : std::log(4.0);
+  const auto widened = [](IriInterval i, double error2, double draw2, double sd_log) {
+    if (!(draw2 > 0) || sd_log == 0) return i;
+    const double share = std::min(1.0, error2 / draw2);
+    const double sd_draws = (i.hi - i.iri) / 1.96;
+    const double sd = std::hypot(sd_draws, 0.5 * share * sd_log * i.iri);
+    i.lo = std::max(0.0, i.iri - 1.96 * sd);
+    i.hi = i.iri + 1.96 * sd;
+    return i;
+  };
   std::vector<std::vector<double>> draws_total(static_cast<std::size_t>(tracks));
+  std::vector<double> whole_draw2s(std::size_t(tracks), 0.0), whole_error2s(std::size_t(tracks), 0.0);
   for (int t = 0; t < tracks; ++t) {
     std::vector<double> z(mean[std::size_t(t)].begin() + std::ptrdiff_t(off),
                           mean[std::size_t(t)].begin() + std::ptrdiff_t(off + grid.points));
@@ -317,19 +514,32 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
     const double of_profile = iri(z, dx);
     const auto seg_profile = options.segment > 0 ? iri_segments(z, dx, options.segment, grid.x0)
                                                  : std::vector<IriSegment>{};
-    std::vector<std::vector<IriSegment>> seg_draws;
+    std::vector<std::vector<IriSegment>> seg_draws, seg_errors;
+    double& whole_draw2 = whole_draw2s[std::size_t(t)];
+    double& whole_error2 = whole_error2s[std::size_t(t)];
     for (int d = 0; d < m; ++d) {
       IriStream& s = streams[std::size_t(t * m + d)];
+      IriStream& e = errors[std::size_t(t * m + d)];
       seg_draws.push_back(s.finish());
+      seg_errors.push_back(e.finish());
       draws_total[std::size_t(t)].push_back(s.total());
+      whole_draw2 += s.total() * s.total();
+      whole_error2 += e.total() * e.total();
     }
-    res.iri.push_back(interval_of(draws_total[std::size_t(t)], of_profile, grid.x0, grid.x0 + res.length));
+    res.iri.push_back(widened(interval_of(draws_total[std::size_t(t)], of_profile, grid.x0, grid.x0 + res.length),
+                              whole_error2, whole_draw2, level_sd));
     std::vector<IriInterval> segs;
     for (std::size_t i = 0; i < seg_profile.size(); ++i) {
       std::vector<double> v;
-      for (const auto& sd_ : seg_draws)
-        if (i < sd_.size()) v.push_back(sd_[i].iri);
-      segs.push_back(interval_of(v, seg_profile[i].iri, seg_profile[i].start_m, seg_profile[i].end_m));
+      double draw2 = 0, error2 = 0;
+      for (std::size_t d = 0; d < seg_draws.size(); ++d)
+        if (i < seg_draws[d].size() && i < seg_errors[d].size()) {
+          v.push_back(seg_draws[d][i].iri);
+          draw2 += seg_draws[d][i].iri * seg_draws[d][i].iri;
+          error2 += seg_errors[d][i].iri * seg_errors[d][i].iri;
+        }
+      segs.push_back(widened(interval_of(v, seg_profile[i].iri, seg_profile[i].start_m, seg_profile[i].end_m), error2,
+                             draw2, level_sd));
     }
     res.segments.push_back(std::move(segs));
     if (options.highpass > 0)
@@ -340,7 +550,9 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
   if (tracks == 2) {
     std::vector<double> v;
     for (int d = 0; d < m; ++d) v.push_back(0.5 * (draws_total[0][std::size_t(d)] + draws_total[1][std::size_t(d)]));
-    res.mri = interval_of(v, 0.5 * (res.iri[0].of_profile + res.iri[1].of_profile), grid.x0, grid.x0 + res.length);
+    res.mri = widened(interval_of(v, 0.5 * (res.iri[0].of_profile + res.iri[1].of_profile), grid.x0,
+                                  grid.x0 + res.length),
+                      whole_error2s[0] + whole_error2s[1], whole_draw2s[0] + whole_draw2s[1], level_sd);
   }
 
   // The fit: the model re-simulated on the estimated road (unfiltered, the
@@ -370,6 +582,8 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
     const std::size_t skip = std::min(grid.points / 2, std::size_t(std::ceil(8.0 * est.slowest_decay() * speed / dx)));
     std::vector<double> sum_e(nc, 0), sum_e2(nc, 0), sum_y(nc, 0), sum_y2(nc, 0);
     std::size_t count = 0;
+    std::vector<std::vector<double>> resimulated(options.series ? nc : 0);
+    for (auto& v : resimulated) v.reserve(grid.points);
     for (std::size_t k = 0; k < grid.points; ++k) {
       for (int i = 0; i < nt; ++i) {
         r[i] = road_at(k, i, 0.0);
@@ -380,6 +594,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
         for (std::size_t c = 0; c < nc; ++c) {
           const auto& row = est.measurement_row(int(c));
           const double pred = row.on_state.dot(x) + row.on_road.dot(r) + row.on_rate.dot(rate);
+          if (options.series) resimulated[c].push_back(pred);
           const double e = grid.y[c][k] - pred;
           sum_e[c] += e;
           sum_e2[c] += e * e;
@@ -396,6 +611,7 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       x_next.noalias() += tr.g_rate * r_next;
       x.swap(x_next);
     }
+    if (options.series && count > 16) series_of(grid, skip, resimulated, sum_e, double(count), res.series);
     for (std::size_t c = 0; c < nc; ++c) {
       const double n = double(count);
       const double var_e = sum_e2[c] / n - (sum_e[c] / n) * (sum_e[c] / n);
@@ -426,6 +642,10 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
             f.name, f.whiteness));
     }
   }
+  if (res.prior_estimated && !std::isfinite(res.prior_sd_log))
+    res.warnings.push_back(
+        "the record is too short (or too quiet) to fix the road's roughness level: the prior's level is the "
+        "spectral estimate, counted as known to a factor of 4 in the IRI intervals; give --prior where it is known");
   for (int t = 0; t < tracks; ++t) {
     const IriInterval& i = res.iri[std::size_t(t)];
     const double half = 0.5 * (i.hi - i.lo) / std::max(i.iri, 1e-12);
@@ -436,6 +656,12 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
           res.profile.track_names[std::size_t(t)], 100.0 * half, i.lo, i.hi));
   }
   return res;
+}
+
+}  // namespace detail
+
+RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
+  return detail::run_inference(model, detail::prepare_inference(model, record, options), options);
 }
 
 }  // namespace roughride

@@ -7,6 +7,8 @@
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/io/units.hpp"
+#include "roughride/road/iri.hpp"
+#include "roughride/signal/filter.hpp"
 #include "roughride/study/road_inference.hpp"
 
 namespace roughride {
@@ -97,6 +99,32 @@ DriveRecord read_drive_record(const std::string& path, const Model& model, const
   return drive_record_from_table(read_csv_table(path), model, options);
 }
 
+DriveRecord drive_record_from_columns(const std::string& source, std::vector<std::string> names,
+                                      std::vector<std::vector<double>> columns, const Model& model,
+                                      const DriveRecordOptions& options) {
+  if (names.size() != columns.size())
+    throw InputError(source, 0, "record", fmt::format("{} names for {} columns", names.size(), columns.size()));
+  if (columns.empty()) throw InputError(source, 0, "record", "the record has no columns");
+  // A table's invariants, which the CSV reader establishes for a file: one
+  // length for all columns, finite values; then the record's own checks.
+  const std::size_t n = columns.front().size();
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].size() != n)
+      throw InputError(source, 0, names[c],
+                       fmt::format("{} samples, but '{}' has {}: every column of a record has one per row",
+                                   columns[c].size(), names.front(), n));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(columns[c][i]))
+        throw InputError(source, 0, names[c], fmt::format("the value at index {} is not a finite number", i));
+  }
+  CsvTable table;
+  table.source = source;
+  table.names = std::move(names);
+  table.columns = std::move(columns);
+  table.lines.assign(n, 0);
+  return drive_record_from_table(table, model, options);
+}
+
 namespace {
 
 nlohmann::json interval_json(const IriInterval& i) {
@@ -125,6 +153,7 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
                    {"whiteness", f.whiteness},
                    {"innovation_variance", f.innovation_variance},
                    {"noise_sd", f.noise_sd},
+                   {"effective_noise_sd", f.effective_noise_sd},
                    {"noise_estimated", f.noise_estimated}};
   nlohmann::json out = {{"model", r.model},
                         {"speed_kmh", r.speed * 3.6},
@@ -132,8 +161,10 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
                         {"dx_m", r.profile.dx},
                         {"highpass_m", r.highpass},
                         {"lag_m", r.lag},
-                        {"prior", {{"gd_n0", r.prior_gd}, {"estimated", r.prior_estimated}}},
-                        {"interval", "95 % (mean ± 1.96 σ of the posterior draws)"},
+                        {"prior", {{"gd_n0", r.prior_gd}, {"estimated", r.prior_estimated}, {"gd_n0_spectral", r.prior_gd_spectral},
+                                   {"sd_ln_gd", std::isfinite(r.prior_sd_log) ? nlohmann::json(r.prior_sd_log)
+                                                                              : nlohmann::json(nullptr)}}},
+                        {"interval", "95 % (mean ± 1.96 σ of the posterior draws, the prior level's uncertainty added)"},
                         {"draws", r.draws},
                         {"tracks", tracks},
                         {"fit", fit},
@@ -143,6 +174,76 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
     out["mri_lo"] = r.mri->lo;
     out["mri_hi"] = r.mri->hi;
   }
+  return out;
+}
+
+nlohmann::json road_inference_report_json(const RoadInferenceResult& r, const Model& model, const RoadProfile* truth,
+                                          std::size_t max_points) {
+  nlohmann::json out = road_inference_json(r);
+  const std::size_t n = r.profile.samples();
+  const std::size_t every = std::max<std::size_t>(1, (n + max_points - 1) / std::max<std::size_t>(1, max_points));
+  nlohmann::json x = nlohmann::json::array(), tracks = nlohmann::json::object();
+  for (std::size_t k = 0; k < n; k += every) x.push_back(r.profile.x0 + double(k) * r.profile.dx);
+  for (std::size_t t = 0; t < r.profile.tracks.size(); ++t) {
+    const std::string& name = r.profile.track_names[t];
+    nlohmann::json z = nlohmann::json::array(), sd = nlohmann::json::array();
+    for (std::size_t k = 0; k < n; k += every) {
+      z.push_back(r.profile.tracks[t][k]);
+      sd.push_back(r.sd[t][k]);
+    }
+    nlohmann::json tj = {{"z_m", z}, {"sd_m", sd}};
+    if (truth != nullptr) {
+      // The truth on the estimate's grid where it covers it, high-passed as
+      // the estimate is; its IRI per segment beside the estimate's.
+      const int tt = truth->tracks.size() > t ? int(t) : 0;
+      std::vector<double> zt;
+      std::size_t first = n;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double at = r.profile.x0 + double(k) * r.profile.dx;
+        if (at < truth->x0 || at > truth->x0 + truth->length()) continue;
+        if (first == n) first = k;
+        if (k != first + zt.size()) break;
+        zt.push_back(sample_track(*truth, tt, at - truth->x0).elevation);  // s from the profile's start
+      }
+      if (zt.size() > 16) {
+        std::vector<double> zf = zt;
+        if (r.highpass > 0 && double(zt.size()) * r.profile.dx > 2.0 * r.highpass)
+          zf = sos_filtfilt(butterworth(2, FilterBand::highpass, 1.0 / r.highpass, 0, 1.0 / r.profile.dx), zt);
+        nlohmann::json tz = nlohmann::json::array();
+        for (std::size_t k = 0; k < n; k += every)
+          tz.push_back(k >= first && k < first + zf.size() ? nlohmann::json(zf[k - first]) : nlohmann::json(nullptr));
+        tj["true_m"] = tz;
+        const double x_first = r.profile.x0 + double(first) * r.profile.dx;
+        out["tracks"][name]["iri_true"] = iri(zt, r.profile.dx);
+        auto& segs = out["tracks"][name]["segments"];
+        for (auto& seg : segs) {
+          const double a = seg["start_m"].get<double>(), b = seg["end_m"].get<double>();
+          if (a < x_first - 1e-9 || b > x_first + double(zt.size() - 1) * r.profile.dx + 1e-9) continue;
+          const auto i0 = std::size_t(std::llround((a - x_first) / r.profile.dx));
+          const auto i1 = std::min(zt.size() - 1, std::size_t(std::llround((b - x_first) / r.profile.dx)));
+          if (i1 > i0 + 16)
+            seg["iri_true"] = iri(std::span<const double>(zt.data() + i0, i1 - i0 + 1), r.profile.dx);
+        }
+      }
+    }
+    tracks[name] = tj;
+  }
+  nlohmann::json channels = nlohmann::json::object();
+  const RoadInferenceSeries& s = r.series;
+  for (std::size_t c = 0; c < r.fit.size() && c < s.measured.size(); ++c) {
+    const int ch = model.find_channel(r.fit[c].name);
+    const std::string unit = ch >= 0 ? model.channels[std::size_t(ch)].unit : "";
+    channels[r.fit[c].name] = {{"unit", unit},
+                               {"t_s", s.t},
+                               {"measured", s.measured[c]},
+                               {"resimulated", s.resimulated[c]},
+                               {"psd",
+                                {{"f_hz", s.psd_f},
+                                 {"measured", s.psd_measured[c]},
+                                 {"resimulated", s.psd_resimulated[c]},
+                                 {"unit", unit.empty() ? std::string("unit²/Hz") : "(" + unit + ")²/Hz"}}}};
+  }
+  out["series"] = {{"x_m", x}, {"tracks", tracks}, {"channels", channels}};
   return out;
 }
 

@@ -1,0 +1,104 @@
+// Inside the road inference: the record on the estimate's grid and the
+// estimator's options chosen from it, shared by infer_road and the
+// calibration that runs the estimator for many parameter sets.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "roughride/error.hpp"
+#include "roughride/limits.hpp"
+
+#include "roughride/solve/road_estimator.hpp"
+#include "roughride/study/road_inference.hpp"
+
+namespace roughride::detail {
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The record on the estimate's grid: each channel, the speed and the step
+// durations at x0 + k·dx, linear between the record's rows.
+struct Grid {
+  std::string source;  // the record's, for messages
+  double x0 = 0, dx = 0;
+  std::size_t points = 0;
+  std::vector<std::vector<double>> y;  // per channel
+  std::vector<double> speed, time;     // m/s, s
+};
+
+inline Grid make_grid(const DriveRecord& r, double dx) {
+  Grid g;
+  g.source = r.source;
+  g.x0 = r.position.front();
+  g.dx = dx;
+  const double length = r.position.back() - g.x0;
+  const double n = std::floor(length / dx + 1e-9) + 1.0;
+  check_sample_count(n, fmt::format("a record of {:g} m on a grid of {:g} m", length, dx), r.source, 0, "dx");
+  g.points = std::size_t(n);
+  if (g.points < 8)
+    throw InputError(r.source, 0, "record", fmt::format("the record covers {:g} m: too short for a road", length));
+  g.y.assign(r.channels.size(), std::vector<double>(g.points));
+  g.speed.resize(g.points);
+  g.time.resize(g.points);
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < g.points; ++k) {
+    const double s = std::min(g.x0 + double(k) * dx, r.position.back());
+    while (i + 2 < r.position.size() && r.position[i + 1] <= s) ++i;
+    const double f = std::clamp((s - r.position[i]) / (r.position[i + 1] - r.position[i]), 0.0, 1.0);
+    g.time[k] = r.t[i] + f * (r.t[i + 1] - r.t[i]);
+    g.speed[k] = r.speed[i] + f * (r.speed[i + 1] - r.speed[i]);
+    for (std::size_t c = 0; c < r.channels.size(); ++c)
+      g.y[c][k] = r.channels[c][i] + f * (r.channels[c][i + 1] - r.channels[c][i]);
+  }
+  return g;
+}
+
+
+// The grid, the estimator's options (noise, bias, level, lag fitted to the
+// record) and the result's header filled in; no estimate yet.
+struct InferenceSetup {
+  Grid grid;
+  RoadEstimatorOptions estimator;
+  RoadInferenceResult result;
+  std::vector<bool> noise_given;  // per channel: σ given by the user (it may only grow)
+  double spectral_gd = 0;         // m³, the level from the record's spectrum (before the likelihood's)
+  std::vector<double> spectral_noise_sd;  // per channel, likewise
+};
+
+// Vehicles that differ in a few parameters: build(θ) loads one, θ within
+// [lower, upper], starting at initial.
+struct ModelFamily {
+  std::function<Model(const std::vector<double>&)> build;
+  std::vector<double> lower, upper, initial;
+};
+
+struct LikelihoodFit {
+  double gd = 0;
+  double sd_log = 0;              // of ln Gd; +∞ where the record does not determine it; 0: not fitted
+  std::vector<double> noise_sd;   // per channel, what the filter uses
+  std::vector<double> theta;      // the family's parameters (empty without one)
+  double log_likelihood = 0, log_likelihood_before = 0;  // at the fit, and at the start
+  int evaluations = 0;
+};
+// Maximum likelihood of the record's first max_points grid points under
+// the estimator's model: the prior's level (fit_gd), each channel's noise
+// (from probe.noise_sd; one the user gave may only grow, or with
+// hold_given is held) and, with a family, the vehicle's parameters.
+LikelihoodFit fit_by_likelihood(const Model& model, RoadEstimatorOptions probe, const Grid& grid, bool fit_gd,
+                                const std::vector<bool>& noise_given, const ModelFamily* family,
+                                std::size_t max_points, bool hold_given = false);
+InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);
+// The estimate, the IRI intervals and the fit, for a prepared record.
+RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options);
+
+}  // namespace roughride::detail
