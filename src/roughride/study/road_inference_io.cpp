@@ -10,6 +10,7 @@
 #include "roughride/road/iri.hpp"
 #include "roughride/signal/filter.hpp"
 #include "roughride/study/road_inference.hpp"
+#include "roughride/study/road_merge.hpp"
 
 namespace roughride {
 
@@ -248,21 +249,10 @@ nlohmann::json road_inference_report_json(const RoadInferenceResult& r, const Mo
 }
 
 void write_road_inference_csv(const RoadInferenceResult& r, const std::string& path) {
-  std::vector<std::string> names{"x"};
-  std::vector<double> x(r.profile.samples());
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = r.profile.x0 + double(k) * r.profile.dx;
-  std::vector<std::span<const double>> cols{x};
-  for (std::size_t t = 0; t < r.profile.tracks.size(); ++t) {
-    names.push_back(r.profile.track_names[t]);
-    names.push_back(r.profile.track_names[t] + "_sd");
-    cols.push_back(r.profile.tracks[t]);
-    cols.push_back(r.sd[t]);
-  }
-  AtomicOutputFile out(path);
-  out.stream() << fmt::format("# road estimated from {} by {} (high-passed at {:g} m; _sd: 1 sigma, m)\n", r.profile.source,
-                              r.model, r.highpass);
-  write_csv(out.stream(), names, cols);
-  out.commit();
+  write_road_estimate_csv(road_estimate_of(r),
+                          fmt::format("road estimated from {} by {} (high-passed at {:g} m; _sd: 1 sigma, m)",
+                                      r.profile.source, r.model, r.highpass),
+                          path);
 }
 
 }  // namespace roughride
