@@ -134,17 +134,6 @@ TEST(RoadInference, SeatAloneOnTheTruck) {
   EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
                           [](const std::string& w) { return w.find("determines its IRI only to") != std::string::npos; }));
   // …where the tractor's suspension travel pins it (the test above).
-  for (const char* spec : {"iso8608:Gd=256e-6,w=1.6", "iso8608:Gd=256e-6,w=2.5"}) {
-    const Drive d2 = drive(model, spec, 600, 72, {"seat.az"}, 100, 0.03, 0.0, 23);
-    const RoadInferenceResult r2 = infer_road(model, d2.record, o);
-    const Score s2 = score(d2, r2, 0);
-    std::cerr << "EXP " << spec << " half " << 50 * (r2.iri[0].hi - r2.iri[0].lo) / r2.iri[0].iri << " seg " << 100 * s2.mean_abs_error << " whole " << 100 * s2.whole_error << " cov " << s2.covered << " gd " << r2.prior_gd << " sdlog " << r2.prior_sd_log << " nis " << r2.fit[0].innovation_variance << " white " << r2.fit[0].whiteness << " eff " << r2.fit[0].effective_noise_sd << "\n";
-    const Drive d3 = drive(load_model("quarter-car"), spec, 1000, 72, {"body.az"}, 100, 0.03, 0.2, 11);
-    RoadInferenceOptions o3; o3.noise = {{"body.az", 0.03}};
-    const RoadInferenceResult r3 = infer_road(load_model("quarter-car"), d3.record, o3);
-    const Score s3 = score(d3, r3, 0);
-    std::cerr << "EXP QC " << spec << " half " << 50 * (r3.iri[0].hi - r3.iri[0].lo) / r3.iri[0].iri << " seg " << 100 * s3.mean_abs_error << " whole " << 100 * s3.whole_error << " cov " << s3.covered << " nis " << r3.fit[0].innovation_variance << " white " << r3.fit[0].whiteness<< "\n";
-  }
 }
 
 TEST(RoadInference, BadRecordsNameLineAndField) {

@@ -333,16 +333,15 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
   const double nu = y - hx;
   k_ = u_ / s;
   x_.noalias() += k_ * nu;
-  // Joseph form, (I − K·h)·P·(I − K·h)ᵀ + K·R·Kᵀ, in two rank-one passes:
-  // M = P − K·(h·P), then M − (M·hᵀ)·Kᵀ + R·K·Kᵀ; then symmetrised.
-  p_.noalias() -= k_ * u_.transpose();
-  mh_.noalias() = p_.leftCols(nv) * r.on_state.transpose();
-  for (int i = 0; i < nterms; ++i) mh_.noalias() += terms[i].coef * p_.col(terms[i].slot);
-  mh_.noalias() -= noise * k_;
-  p_.noalias() -= mh_ * k_.transpose();
+  // Joseph form, (I − K·h)·P·(I − K·h)ᵀ + K·R·Kᵀ, expanded for the
+  // computed gain: P − K·uᵀ − u·Kᵀ + S·K·Kᵀ (u = P·hᵀ, S = h·P·hᵀ + R),
+  // first-order insensitive to the gain's rounding as the Joseph form is.
+  // Written P − K·vᵀ − v·Kᵀ with v = u − S·K/2, element (i, j) and (j, i)
+  // are the same two products summed: symmetric by construction, in one
+  // pass over the matrix.
+  mh_.noalias() = u_ - (0.5 * s) * k_;
   const Eigen::Index n = p_.rows();
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = j + 1; i < n; ++i) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
+  for (Eigen::Index j = 0; j < n; ++j) p_.col(j) -= k_ * mh_[j] + mh_ * k_[j];
   // The draws' errors: e ← e − K·(h·e + v).
   if (draws_ > 0) {
     noise_row_.noalias() = r.on_state * d_.topRows(nv);
