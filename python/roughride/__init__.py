@@ -65,6 +65,7 @@ __all__ = [
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
     "cross_spectra", "densities", "resample_onto", "record_lag",
     "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",
+    "infer_road", "RoadInference",
 ]
 
 InputError.__module__ = "roughride"
@@ -247,3 +248,107 @@ def impact(model: Model, road: RoadLike, speed: Union[float, str], *, length: fl
                         solver=solver, longitudinal=longitudinal, bsfc=bsfc, damage_exponent=damage_exponent,
                         sn_exponent=sn_exponent, seat_z=seat_z, seat_x=seat_x, seat_y=seat_y,
                         seat_roll=seat_roll, seat_pitch=seat_pitch)
+
+
+class RoadInference(Mapping):
+    """The road estimated from a ride (:func:`infer_road`, docs/inverse.md).
+
+    ``r["z"]`` (a one-track model) or ``r["left"]``, ``r["right"]`` is the
+    estimated elevation in m at the positions ``r.x`` (m along the road, from
+    the record's first ``x``, or from 0 without one), high-passed at
+    ``summary["highpass_m"]``;
+    ``r.sd[track]`` its 1 σ, m. ``r.iri[track]`` is the whole record's IRI in
+    m/km: ``{"iri", "iri_lo", "iri_hi", "iri_of_profile"}``, the mean of the
+    posterior draws and its 95 % interval, and the IRI of the estimated
+    profile itself; ``r.segments[track]`` the same per segment, as arrays with
+    ``start_m`` and ``end_m``; ``r.mri`` the two tracks' mean (None for one).
+    ``r.fit`` per channel: ``r2``, ``whiteness``, ``innovation_variance``,
+    ``noise_sd`` (SI), ``noise_estimated``, ... ``r.summary`` is the object
+    ``roughride road infer --json`` prints, ``r.warnings`` the model-fit
+    warnings, ``r.profile`` the estimate as a :class:`Road`. Iterating gives
+    the track names.
+    """
+
+    __slots__ = ("profile", "x", "track_names", "sd", "iri", "segments", "mri", "summary", "warnings")
+
+    def __init__(self, run: dict):
+        self.profile: Road = run["profile"]
+        self.x: np.ndarray = self.profile.x
+        self.track_names: list[str] = list(run["track_names"])
+        self.sd: dict[str, np.ndarray] = dict(run["sd"])
+        self.iri: dict[str, dict[str, float]] = dict(run["iri"])
+        self.segments: dict[str, dict[str, np.ndarray]] = dict(run["segments"])
+        self.mri: Union[None, dict[str, float]] = run["mri"]
+        self.summary: dict[str, Any] = run["summary"]
+        self.warnings: list[str] = list(run["warnings"])
+
+    def __getitem__(self, track: str) -> np.ndarray:
+        if track not in self.track_names:
+            raise KeyError(f"no track {track!r} in this estimate (tracks: {', '.join(self.track_names)})")
+        return self.profile[track]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.track_names)
+
+    def __len__(self) -> int:
+        return len(self.track_names)
+
+    @property
+    def fit(self) -> dict[str, dict[str, Any]]:
+        """Per channel, the summary's fit: r2, whiteness, innovation_variance, noise_sd (SI), noise_estimated, ..."""
+        return self.summary["fit"]
+
+    @property
+    def speed_kmh(self) -> float:
+        """The record's median speed."""
+        return float(self.summary["speed_kmh"])
+
+    def __repr__(self) -> str:
+        iri = ", ".join(f"{t} IRI {self.iri[t]['iri']:.2f} m/km" for t in self.track_names)
+        return (f"<roughride.RoadInference {self.summary['model']}: {self.summary['length_m']:.0f} m at "
+                f"{self.speed_kmh:.1f} km/h, {iri}>")
+
+
+RecordLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def infer_road(model: Union[Model, str, "os.PathLike[str]"], record: RecordLike,
+               channels: Union[str, Sequence[str]], speed: Union[None, float] = None, *,
+               input_units: str = "si", noise: Union[None, Mapping[str, float]] = None,
+               prior: Union[None, str] = None, segment: float = 100.0, dx: float = 0.0,
+               highpass: float = 91.0, lag: float = 0.0, draws: int = 64, seed: int = 1) -> RoadInference:
+    """The road from the ride (``roughride road infer``, docs/inverse.md): the
+    road under each track of `model` estimated from a record of its response.
+
+    model: a :class:`Model`, a built-in model name or a model file.
+    record: a CSV path, or a mapping of 1-D arrays (a dict, a DataFrame) with
+    ``"t"`` (s, strictly increasing), one entry per name in `channels`, and
+    optionally ``"x"`` (m) or ``"v"`` (m/s) per row. channels: the measured
+    channels, named as the model's (a list, or "a,b"). speed: the constant
+    speed in **m/s** (not km/h as the CLI's --speed) when the record has
+    neither x nor v. input_units: "si" (accelerations in m/s²) or "g", as
+    the CLI's --input-units. noise: {channel: σ} in the record's units;
+    channels not named have theirs estimated from the record
+    (``r.fit[channel]["noise_estimated"]``). prior: "iso8608:C" or
+    "iso8608:Gd=…" (waviness 2); None: the level fitted to the record.
+    segment (m, 0: whole record only), dx (m, 0: one record sample per grid
+    step), highpass (m, 0: none), lag (m, 0: from the vehicle), draws and
+    seed as the CLI's options of the same names.
+
+    Returns a :class:`RoadInference`; its fit warnings are also issued as
+    RuntimeWarning. A bad record or argument raises :class:`InputError`
+    naming the field (``t``, a channel, ``speed``, ...).
+    """
+    if isinstance(model, os.PathLike):
+        model = os.fspath(model)
+    if isinstance(record, os.PathLike):
+        record = os.fspath(record)
+    elif not isinstance(record, (str, dict)) and hasattr(record, "keys"):
+        # A mapping or a DataFrame: its columns by name.
+        record = {str(k): record[k] for k in record.keys()}
+    result = RoadInference(_core.infer_road(model, record, channels, speed, input_units=input_units,
+                                            noise=noise, prior=prior or "", segment=segment, dx=dx,
+                                            highpass=highpass, lag=lag, draws=draws, seed=seed))
+    for w in result.warnings:
+        warnings.warn(w, RuntimeWarning, stacklevel=2)
+    return result

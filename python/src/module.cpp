@@ -12,5 +12,6 @@ PYBIND11_MODULE(_core, m) {
   rp::register_spectral(m);
   rp::register_signals(m);
   rp::register_sweep(m);
+  rp::register_infer(m);
   m.attr("__version__") = roughride::kVersion;
 }
