@@ -65,7 +65,7 @@ __all__ = [
     "weighting", "weighting_response", "iso2631", "psd", "stats", "compare",
     "cross_spectra", "densities", "resample_onto", "record_lag",
     "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",
-    "infer_road", "RoadInference",
+    "infer_road", "RoadInference", "merge_roads", "RoadMerge",
 ]
 
 InputError.__module__ = "roughride"
@@ -316,7 +316,11 @@ def infer_road(model: Union[Model, str, "os.PathLike[str]"], record: RecordLike,
                channels: Union[str, Sequence[str]], speed: Union[None, float] = None, *,
                input_units: str = "si", noise: Union[None, Mapping[str, float]] = None,
                prior: Union[None, str] = None, segment: float = 100.0, dx: float = 0.0,
-               highpass: float = 91.0, lag: float = 0.0, draws: int = 64, seed: int = 1) -> RoadInference:
+               highpass: float = 91.0, lag: float = 0.0, draws: int = 64, seed: int = 1,
+               set: Union[None, Mapping[str, float]] = None,
+               calibrate: Union[None, str, Mapping[str, tuple]] = None,
+               reference: Union[None, str, "os.PathLike[str]", Road] = None, consistency: bool = False,
+               max_evaluations: int = 80) -> RoadInference:
     """The road from the ride (``roughride road infer``, docs/inverse.md): the
     road under each track of `model` estimated from a record of its response.
 
@@ -333,7 +337,18 @@ def infer_road(model: Union[Model, str, "os.PathLike[str]"], record: RecordLike,
     "iso8608:Gd=…" (waviness 2); None: the level fitted to the record.
     segment (m, 0: whole record only), dx (m, 0: one record sample per grid
     step), highpass (m, 0: none), lag (m, 0: from the vehicle), draws and
-    seed as the CLI's options of the same names.
+    seed as the CLI's options of the same names. set: {parameter: value}
+    overrides of a model given by name or file.
+
+    Calibration first (the CLI's --calibrate): calibrate names the parameters
+    to fit, "ks=8000:40000,cs=500:3000" or {"ks": (8000, 40000)}, from the
+    model's values; with reference (a profile file or a :class:`Road` under
+    part of the drive, its x in the record's frame: the model re-simulated
+    there fitted to the record) or consistency=True (no reference: the
+    record's likelihood, the rear axles predicted from the road the front
+    ones revealed). The model must then be a name or a file. The fitted
+    values and the objective before and after are in
+    ``r.summary["calibrated"]`` and ``r.summary["calibration"]``.
 
     Returns a :class:`RoadInference`; its fit warnings are also issued as
     RuntimeWarning. A bad record or argument raises :class:`InputError`
@@ -348,7 +363,67 @@ def infer_road(model: Union[Model, str, "os.PathLike[str]"], record: RecordLike,
         record = {str(k): record[k] for k in record.keys()}
     result = RoadInference(_core.infer_road(model, record, channels, speed, input_units=input_units,
                                             noise=noise, prior=prior or "", segment=segment, dx=dx,
-                                            highpass=highpass, lag=lag, draws=draws, seed=seed))
+                                            highpass=highpass, lag=lag, draws=draws, seed=seed, set=set,
+                                            calibrate=calibrate,
+                                            reference=os.fspath(reference) if isinstance(reference, os.PathLike)
+                                            else reference,
+                                            consistency=consistency, max_evaluations=max_evaluations))
+    for w in result.warnings:
+        warnings.warn(w, RuntimeWarning, stacklevel=2)
+    return result
+
+
+class RoadMerge(Mapping):
+    """Estimates of one road combined (:func:`merge_roads`): ``r["z"]`` (or
+    ``"left"``, ``"right"``) the merged elevation in m at ``r.x``, ``r.sd``
+    its 1 σ per track, ``r.iri[track]`` the merged profile's IRI in m/km,
+    ``r.summary`` the object ``roughride road merge --json`` prints (each
+    input's shift and, per segment, the merged IRI beside each input's),
+    ``r.profile`` the merged :class:`Road`."""
+
+    __slots__ = ("profile", "x", "sd", "summary")
+
+    def __init__(self, run: dict):
+        self.profile: Road = run["profile"]
+        self.x: np.ndarray = self.profile.x
+        self.sd: dict[str, np.ndarray] = dict(run["sd"])
+        self.summary: dict[str, Any] = run["summary"]
+
+    def __getitem__(self, track: str) -> np.ndarray:
+        return self.profile[track]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.profile.track_names)
+
+    def __len__(self) -> int:
+        return len(self.profile.track_names)
+
+    @property
+    def iri(self) -> dict[str, float]:
+        return {t: v["iri"] for t, v in self.summary["tracks"].items()}
+
+    @property
+    def warnings(self) -> list[str]:
+        return list(self.summary["warnings"])
+
+
+def merge_roads(estimates: Sequence[Union[RoadInference, str, "os.PathLike[str]"]], *, align: str = "position",
+                max_shift: float = 50.0, segment: float = 100.0) -> RoadMerge:
+    """Several estimates of one road (``roughride road merge``): each a
+    :class:`RoadInference` or the CSV ``road infer -o`` wrote, aligned by
+    position (align="position": their x as they are) or by the cross-
+    correlation of their profiles (align="correlation", shifts up to
+    max_shift m), combined point by point weighted by 1/σ² (their errors
+    taken as independent); IRI per segment of `segment` m."""
+    items = []
+    for e in estimates:
+        if isinstance(e, RoadInference):
+            items.append((e.summary.get("model", "estimate"), float(e.profile.x0), float(e.profile.dx),
+                          list(e.track_names), np.vstack([e[t] for t in e.track_names]),
+                          np.vstack([e.sd[t] for t in e.track_names])))
+        else:
+            items.append(os.fspath(e))
+    result = RoadMerge(_core.merge_roads(items, align=align, max_shift=max_shift, segment=segment))
     for w in result.warnings:
         warnings.warn(w, RuntimeWarning, stacklevel=2)
     return result

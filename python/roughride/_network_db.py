@@ -21,14 +21,15 @@ RESULT_KEYS = [("section", "TEXT NOT NULL"), ("vehicle", "TEXT NOT NULL"), ("lan
                ("speed_kmh", "REAL"), ("status", "TEXT NOT NULL"), ("error", "TEXT"), ("warning", "TEXT"),
                ("length_m", "REAL"), ("duration_s", "REAL"), ("tracks", "INTEGER"), ("comfort", "TEXT"),
                ("worst_tire", "TEXT"), ("min_tire_load_n", "REAL"), ("task_key", "TEXT NOT NULL"),
-               ("elapsed_s", "REAL"), ("worker", "TEXT")]
+               ("elapsed_s", "REAL"), ("worker", "TEXT"), ("road", "TEXT"), ("iri_lo", "REAL"), ("iri_hi", "REAL"),
+               ("fit_r2", "REAL")]
 RESULT_COLUMNS = [k for k, _ in RESULT_KEYS] + list(MEASURES)
 
 # table: (columns, its key, what it is); in a GeoPackage every table has an
 # INTEGER PRIMARY KEY fid first (the spec's rule) and the key is UNIQUE.
 _TABLES = {
     "meta": ("key TEXT, value TEXT", "key", "the study's path, segment, exposure, weights"),
-    "sections": ("id TEXT, lane TEXT, profile TEXT, length_m REAL, geometry TEXT", "id",
+    "sections": ("id TEXT, lane TEXT, profile TEXT, length_m REAL, geometry TEXT, record TEXT", "id",
                  "the study's sections (geometry as WKT)"),
     "fleet": ("name TEXT, model TEXT, speed_kmh REAL, share REAL, longitudinal TEXT", "name", "the study's fleet"),
     "traffic": ("section TEXT, vehicle TEXT, per_day REAL", "section, vehicle", "vehicles per day (or shares)"),
@@ -57,6 +58,7 @@ def connect(path: str) -> sqlite3.Connection:
     con.row_factory = sqlite3.Row
     if not path.lower().endswith(".gpkg"):
         con.executescript(";\n".join(_create(t, False) for t in _TABLES) + ";")
+        _add_new_columns(con)
         return con
     tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
     if tables and not gpkg.is_geopackage(con):
@@ -72,11 +74,24 @@ def connect(path: str) -> sqlite3.Connection:
                                                -1 if t == FEATURES else None))
         con.execute("INSERT OR IGNORE INTO gpkg_geometry_columns VALUES (?,?,'GEOMETRY',-1,0,0)", (FEATURES, GEOM))
         con.commit()
+        _add_new_columns(con)
     except BaseException:
         con.rollback()
         con.close()
         raise
     return con
+
+
+def _add_new_columns(con: sqlite3.Connection) -> None:
+    """A results file from an earlier version gains the columns added since
+    (NULL in its old rows), so that a rerun resumes it instead of failing."""
+    with con:
+        for table, (cols, _, _) in _TABLES.items():
+            have = {r[1] for r in con.execute(f"PRAGMA table_info({table})")}
+            for col in cols.split(", "):
+                name, kind = col.split(" ", 1)
+                if name not in have:
+                    con.execute(f"ALTER TABLE {table} ADD COLUMN {name} {kind.replace(' NOT NULL', '')}")
 
 
 def open_existing(path: str) -> sqlite3.Connection:
@@ -98,8 +113,8 @@ def write_inputs(con: sqlite3.Connection, study: Study) -> None:
     with con:
         for t in ("sections", "fleet", "traffic"):
             con.execute(f"DELETE FROM {t}")
-        con.executemany("INSERT INTO sections (id, lane, profile, length_m, geometry) VALUES (?,?,?,?,?)",
-                        [(s.id, s.lane, s.profile, s.length_m, s.geometry) for s in study.sections])
+        con.executemany("INSERT INTO sections (id, lane, profile, length_m, geometry, record) VALUES (?,?,?,?,?,?)",
+                        [(s.id, s.lane, s.profile, s.length_m, s.geometry, s.record) for s in study.sections])
         con.executemany("INSERT INTO fleet (name, model, speed_kmh, share, longitudinal) VALUES (?,?,?,?,?)",
                         [(v.name, v.model, v.speed_kmh, v.share, v.longitudinal) for v in study.fleet])
         con.executemany("INSERT INTO traffic (section, vehicle, per_day) VALUES (?,?,?)",

@@ -72,12 +72,29 @@ class Vehicle:
 @dataclass(frozen=True)
 class Section:
     id: str
-    profile: str          # absolute path
+    profile: str          # absolute path ("" for a section whose road is inferred from a record)
     lane: str
     length_m: float
     geometry: Optional[str]
     traffic: dict = field(default_factory=dict)   # vehicle name -> vehicles per day (or the share)
     line: int = 0
+    record: str = ""      # absolute path of a ride record the section's road is inferred from
+
+
+@dataclass(frozen=True)
+class Records:
+    """The study's `records:` block: the probe vehicle that made the sections'
+    ride records and how to read them (``road infer``'s options)."""
+    model: str            # a built-in name or an absolute model-file path
+    channels: tuple
+    noise: tuple = ()     # (channel, σ in the record's units) pairs
+    input_units: str = "si"
+    speed_kmh: Optional[float] = None
+    prior: Optional[str] = None
+
+    def options(self) -> dict:
+        return {"model": self.model, "channels": list(self.channels), "noise": dict(self.noise),
+                "input_units": self.input_units, "speed_kmh": self.speed_kmh, "prior": self.prior}
 
 
 @dataclass
@@ -93,21 +110,29 @@ class Study:
     sections_table: Optional[str] = None   # the table of a GeoPackage/SQLite sections file
     srs_id: int = -1                # of the geometry: the input GeoPackage's, else the study's srs (-1)
     srs_row: Optional[tuple] = None     # the input's gpkg_spatial_ref_sys row of that srs_id
+    records: Optional[Records] = None   # how the sections' ride records are read (sections with `record`)
 
     def tasks(self) -> list[dict]:
         """One task per section × vehicle: plain data (picklable), with its key."""
         out = []
         for s in self.sections:
             try:
-                st = os.stat(s.profile)
+                st = os.stat(s.record or s.profile)
                 stamp = f"{st.st_size}:{st.st_mtime_ns}"
             except OSError:
                 stamp = "missing"
+            inference = None
+            if s.record:
+                inference = self.records.options()
+                stamp += _model_stamp(self.records.model)
             for v in self.fleet:
                 spec = {"section": s.id, "lane": s.lane, "vehicle": v.name, "model": v.model,
                         "speed_kmh": v.speed_kmh, "profile": s.profile, "segment": self.segment,
-                        "exposure": self.exposure, "longitudinal": v.longitudinal}
+                        "exposure": self.exposure, "longitudinal": v.longitudinal, "record": s.record,
+                        "inference": repr(sorted(inference.items())) if inference else ""}
                 ident = repr(sorted(spec.items())) + stamp + _model_stamp(v.model)
+                if inference:
+                    spec["inference"] = inference
                 spec["key"] = "rr-impact-" + hashlib.sha1(ident.encode()).hexdigest()[:20]
                 out.append(spec)
         return out
@@ -192,7 +217,7 @@ def load_study(path: str) -> Study:
             f"[{p}]" if isinstance(p, int) else str(p) for p in where).replace(".[", "[")
         raise StudyError(path, lines.get(key, 0), name, detail)
 
-    known = {"sections", "sections_table", "fleet", "segment", "exposure", "cost", "srs"}
+    known = {"sections", "sections_table", "fleet", "segment", "exposure", "cost", "srs", "records"}
     for k in data:
         if k not in known:
             fail((k,), f"unknown key (known: {', '.join(sorted(known))})")
@@ -262,17 +287,69 @@ def load_study(path: str) -> Study:
         if isinstance(srs, bool) or srs not in (-1, 0, 4326):
             fail(("srs",), f"{srs!r}: 4326 (WGS 84 longitude/latitude), -1 (undefined Cartesian, the default) or 0 "
                  "(undefined geographic); a GeoPackage's sections bring their own")
+    records = _read_records(data["records"], base, fail) if "records" in data else None
     study = Study(path=path, sections_path=os.path.abspath(os.path.join(base, data["sections"])),
                   sections=[], fleet=fleet, segment=segment, exposure=exposure, weights=weights,
-                  sections_table=table.strip() if table else None, srs_id=-1 if srs is None else srs)
+                  sections_table=table.strip() if table else None, srs_id=-1 if srs is None else srs,
+                  records=records)
     study.sections, study.traffic_unit = _read_sections(study, base, lines)
     if srs is not None and study.srs_row is not None and study.srs_id != srs:
         fail(("srs",), f"srs {srs} but the sections' GeoPackage geometry has srs_id {study.srs_id}")
     return study
 
 
+def _read_records(node, base: str, fail) -> Records:
+    """The `records:` block: model, channels, and optionally noise, input_units, speed (km/h), prior."""
+    at = ("records",)
+    if not isinstance(node, dict):
+        fail(at, "a mapping {model, channels, noise, input_units, speed, prior}", "records")
+    known = ("model", "channels", "noise", "input_units", "speed", "prior")
+    for k in node:
+        if k not in known:
+            fail(at + (k,), f"unknown key (known: {', '.join(known)})")
+    for k in ("model", "channels"):
+        if k not in node:
+            fail(at, f"missing {k}", f"records.{k}")
+    model = str(node["model"]).strip()
+    candidate = os.path.join(base, model)
+    if os.path.isfile(candidate):
+        model = os.path.abspath(candidate)
+    try:
+        probe = roughride.load_model(model)
+    except (roughride.InputError, OSError) as e:
+        fail(at + ("model",), str(e))
+    channels = node["channels"]
+    if isinstance(channels, str):
+        channels = [c.strip() for c in channels.split(",") if c.strip()]
+    if not isinstance(channels, list) or not channels:
+        fail(at + ("channels",), "a list of the probe model's channels")
+    known_channels = set(probe.channels)
+    for c in channels:
+        if str(c) not in known_channels:
+            fail(at + ("channels",), f"{c!r}: the model {probe.name!r} has no such channel")
+    noise = node.get("noise", {}) or {}
+    if not isinstance(noise, dict):
+        fail(at + ("noise",), "a mapping {channel: sigma} in the records' units")
+    for c, sigma in noise.items():
+        if str(c) not in [str(x) for x in channels]:
+            fail(at + ("noise", c), "not one of the records' channels")
+        _number(sigma, lambda d: fail(at + ("noise", c), d))
+    units = str(node.get("input_units", "si")).strip()
+    if units not in ("si", "g"):
+        fail(at + ("input_units",), f"{units!r}: si (m/s²) or g")
+    speed = None
+    if "speed" in node:
+        speed = _number(node["speed"], lambda d: fail(at + ("speed",), d + " (km/h)"))
+    prior = node.get("prior")
+    if prior is not None and (not isinstance(prior, str) or not prior.startswith("iso8608:")):
+        fail(at + ("prior",), f"{prior!r}: an ISO 8608 class of waviness 2 (iso8608:C or iso8608:Gd=2.56e-4)")
+    return Records(model=model, channels=tuple(str(c) for c in channels),
+                   noise=tuple(sorted((str(c), float(v)) for c, v in noise.items())), input_units=units,
+                   speed_kmh=speed, prior=prior)
+
+
 SQLITE_SUFFIXES = (".gpkg", ".sqlite", ".sqlite3", ".db")
-_KNOWN_COLUMNS = ("id", "profile", "lane", "length_m", "geometry")
+_KNOWN_COLUMNS = ("id", "profile", "record", "lane", "length_m", "geometry")
 
 
 def _read_sections(study: Study, base: str, lines: dict):
@@ -308,7 +385,7 @@ def _read_sections(study: Study, base: str, lines: dict):
             def fail(field_, detail, line=line):
                 raise StudyError(csv_path, line, field_, detail)
             yield line, {h: c.strip() for h, c in zip(header, row)}, fail
-    sections = build_sections(records(), base, study.fleet, aadt)
+    sections = build_sections(records(), base, study.fleet, aadt, study.records is not None)
     if not sections:
         raise StudyError(csv_path, head_line, "", "no sections (only a header line)")
     return sections, ("vehicles/day" if aadt else "share")
@@ -318,15 +395,17 @@ def check_columns(columns: list, fleet: list, fail, listing: str, others_ignored
     """Checks a sections table's column names; returns its aadt_ columns.
     others_ignored: columns not of the study are ignored (a database table),
     except an aadt_ column of no fleet vehicle (a misspelt one would lose its traffic)."""
-    for need in ("id", "profile", "length_m"):
+    for need in ("id", "length_m"):
         if need not in columns:
             fail(need, f"missing column ({listing})")
+    if "profile" not in columns and "record" not in columns:
+        fail("profile", f"missing column: each section's profile, or its ride record (record) ({listing})")
     names = {v.name for v in fleet}
     aadt = [h for h in columns if h.startswith("aadt_")]
     for h in columns:
         if h not in _KNOWN_COLUMNS and h not in {f"aadt_{n}" for n in names} and \
                 (not others_ignored or h.startswith("aadt_")):
-            fail(h, "unknown column (known: id, profile, lane, length_m, "
+            fail(h, "unknown column (known: id, profile, record, lane, length_m, "
                  f"geometry, aadt_<vehicle> for the fleet's {', '.join(sorted(names))})")
     if aadt and len(aadt) != len(names):
         missing = sorted(f"aadt_{n}" for n in names if f"aadt_{n}" not in aadt)
@@ -335,7 +414,7 @@ def check_columns(columns: list, fleet: list, fail, listing: str, others_ignored
     return aadt
 
 
-def build_sections(records, base: str, fleet: list, aadt: list) -> list:
+def build_sections(records, base: str, fleet: list, aadt: list, have_records: bool = False) -> list:
     """Sections from (line, {column: text}, fail(field, detail)) records, checked
     the same way whatever file they come from."""
     names = {v.name for v in fleet}
@@ -347,11 +426,24 @@ def build_sections(records, base: str, fleet: list, aadt: list) -> list:
         if sid in seen:
             fail("id", f"{sid!r} appears twice")
         seen.add(sid)
-        if not cell["profile"]:
-            fail("profile", "empty")
-        profile = os.path.abspath(os.path.join(base, cell["profile"]))
-        if not os.path.isfile(profile):
-            fail("profile", f"no such file: {profile}")
+        given_profile, given_record = cell.get("profile", ""), cell.get("record", "")
+        if bool(given_profile) == bool(given_record):
+            fail("record" if given_record else "profile",
+                 "give the section's profile or its ride record (record), one of the two")
+        profile = record = ""
+        if given_profile:
+            profile = os.path.abspath(os.path.join(base, given_profile))
+            if not os.path.isfile(profile):
+                fail("profile", f"no such file: {profile}")
+        else:
+            if not have_records:
+                fail("record", "a section with a ride record needs the study's records: block (the probe vehicle "
+                     "that made it, its channels)")
+            record = os.path.abspath(os.path.join(base, given_record))
+            if not os.path.isfile(record):
+                fail("record", f"no such file: {record}")
+            if cell.get("lane"):
+                fail("lane", "a lane picks a track of a profile file; a record's road is inferred whole")
 
         lane = cell.get("lane", "")
         if lane and profile.lower().endswith(".crg"):
@@ -376,7 +468,7 @@ def build_sections(records, base: str, fleet: list, aadt: list) -> list:
                     fail(f"aadt_{n}", "must not be negative")
         else:
             traffic = {v.name: v.share for v in fleet}
-        sections.append(Section(sid, profile, lane, length, geometry, traffic, line))
+        sections.append(Section(sid, profile, lane, length, geometry, traffic, line, record))
     return sections
 
 
@@ -448,7 +540,7 @@ def _table_sections(con, names: list, study: Study, base: str, lines: dict):
         cursor = con.execute(f"SELECT rowid, * FROM {quoted} ORDER BY rowid")
     except sqlite3.OperationalError:        # a view or a WITHOUT ROWID table: in its own order
         cursor = con.execute(f"SELECT NULL, * FROM {quoted}")
-    want = {"id", "profile", "lane", "length_m", *aadt}
+    want = {"id", "profile", "record", "lane", "length_m", *aadt}
 
     def records():
         for n, values in enumerate(cursor, start=1):
@@ -469,7 +561,7 @@ def _table_sections(con, names: list, study: Study, base: str, lines: dict):
             except GeometryError as e:
                 fail(geom_col or "geometry", str(e))
             yield rowid, cell, fail
-    sections = build_sections(records(), base, study.fleet, aadt)
+    sections = build_sections(records(), base, study.fleet, aadt, study.records is not None)
     if not sections:
         at_table("", "no sections (the table is empty)")
     return sections, ("vehicles/day" if aadt else "share")

@@ -57,6 +57,28 @@ def section_road(profile: str, lane: str):
     return roughride.Road(road[lane], road.dx, road.x0)
 
 
+@functools.lru_cache(maxsize=8)
+def _inferred(record: str, stamp: str, options: tuple) -> roughride.RoadInference:
+    """A section's road inferred from its ride record (``road infer``), once
+    per worker for all the fleet's vehicles on it; `stamp` (the file's size
+    and time) makes a changed record a new key."""
+    o = dict(options)
+    speed = o.get("speed_kmh")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # its warnings go into the row, once
+        return roughride.infer_road(_model(o["model"]), record, list(o["channels"]),
+                                    None if speed is None else speed / 3.6, input_units=o["input_units"],
+                                    noise=dict(o["noise"]) or None, prior=o.get("prior"), segment=o["segment"])
+
+
+def inferred_road(spec: dict) -> roughride.RoadInference:
+    st = os.stat(spec["record"])
+    o = dict(spec["inference"], segment=spec["segment"])
+    key = tuple(sorted((k, tuple(sorted(v.items())) if isinstance(v, dict) else tuple(v) if isinstance(v, list)
+                        else v) for k, v in o.items()))
+    return _inferred(spec["record"], f"{st.st_size}:{st.st_mtime_ns}", key)
+
+
 def impact_task(spec: dict) -> dict[str, Any]:
     """One section × vehicle: the results row. Bad input or an untrustworthy
     run gives a row with status 'failed' and the error (the study goes on)."""
@@ -68,11 +90,25 @@ def impact_task(spec: dict) -> dict[str, Any]:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             per_section = spec["exposure"] == "section"
-            report = roughride.impact(_model(spec["model"]), section_road(spec["profile"], spec["lane"]),
+            inferred = inferred_road(spec) if spec.get("record") else None
+            road = inferred.profile if inferred is not None else section_road(spec["profile"], spec["lane"])
+            report = roughride.impact(_model(spec["model"]), road,
                                       spec["speed_kmh"],
                                       segment=spec["segment"], exposure="8h" if per_section else spec["exposure"],
                                       longitudinal=spec["longitudinal"])
         row.update(totals_row(report))
+        row["road"] = "profile"
+        if inferred is not None:
+            # The IRI of the posterior draws and its interval, not of the
+            # smoothed estimate the vehicles drove (which is a little smoother).
+            tracks = inferred.track_names
+            row["road"] = "inferred"
+            row["iri"] = sum(inferred.iri[t]["iri"] for t in tracks) / len(tracks)
+            row["iri_lo"] = sum(inferred.iri[t]["iri_lo"] for t in tracks) / len(tracks)
+            row["iri_hi"] = sum(inferred.iri[t]["iri_hi"] for t in tracks) / len(tracks)
+            row["fit_r2"] = min(f["r2"] for f in inferred.fit.values())
+            for w in inferred.warnings:
+                caught.append(warnings.WarningMessage(w, RuntimeWarning, "", 0))
         if per_section and row["a8"] is not None:
             # A(8) grows as √T: the contribution of one pass, T = the time on the section.
             row["a8"] *= math.sqrt(row["duration_s"] / 28800.0)

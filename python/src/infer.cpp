@@ -2,13 +2,19 @@
 // is a CSV path or a dict of arrays; either way it goes through the library's
 // record checks (read_drive_record, drive_record_from_columns), so a bad one
 // is refused with the same field the CLI names.
+#include <fmt/format.h>
+
 #include <memory>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "common.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/units.hpp"
+#include "roughride/road/load.hpp"
+#include "roughride/study/road_calibration.hpp"
 #include "roughride/study/road_inference.hpp"
+#include "roughride/study/road_merge.hpp"
 
 namespace roughride::python {
 
@@ -94,22 +100,128 @@ py::dict segments_dict(const std::vector<IriInterval>& segs) {
   return d;
 }
 
+ParameterOverrides overrides_of(py::handle set) {
+  ParameterOverrides out;
+  if (set.is_none()) return out;
+  if (!py::isinstance<py::dict>(set)) throw InputError("", 0, "set", "expected a dict {parameter: value}");
+  for (auto kv : py::reinterpret_borrow<py::dict>(set)) {
+    const std::string name = py::str(kv.first);
+    try {
+      out.emplace_back(name, kv.second.cast<double>());
+    } catch (const py::cast_error&) {
+      throw InputError("", 0, "set", "the value of '" + name + "' is not a number");
+    }
+  }
+  return out;
+}
+
+// "P=LO:HI,…" as the CLI's --calibrate, or {P: (LO, HI)}: the text the
+// library parses either way.
+std::string ranges_of(py::handle calibrate) {
+  if (py::isinstance<py::str>(calibrate)) return calibrate.cast<std::string>();
+  if (!py::isinstance<py::dict>(calibrate))
+    throw InputError("", 0, "calibrate", "expected \"P=LO:HI,...\" or a dict {parameter: (lo, hi)}");
+  std::string text;
+  for (auto kv : py::reinterpret_borrow<py::dict>(calibrate)) {
+    const std::string name = py::str(kv.first);
+    std::pair<double, double> range;
+    try {
+      range = kv.second.cast<std::pair<double, double>>();
+    } catch (const py::cast_error&) {
+      throw InputError("", 0, "calibrate", "the range of '" + name + "' is not (lo, hi)");
+    }
+    text += fmt::format("{}{}={:.17g}:{:.17g}", text.empty() ? "" : ",", name, range.first, range.second);
+  }
+  return text;
+}
+
+RoadEstimate estimate_of(py::handle item, std::size_t index) {
+  if (py::isinstance<py::str>(item) || py::hasattr(item, "__fspath__")) {
+    const std::string path = py::module_::import("os").attr("fspath")(item).cast<std::string>();
+    py::gil_scoped_release unlocked;
+    return read_road_estimate(path);
+  }
+  // (source, x0, dx, track names, z: tracks × samples, sd: tracks × samples)
+  RoadEstimate e;
+  try {
+    const auto t = item.cast<py::tuple>();
+    if (t.size() != 6) throw py::cast_error();
+    e.source = t[0].cast<std::string>();
+    e.x0 = t[1].cast<double>();
+    e.dx = t[2].cast<double>();
+    e.tracks = t[3].cast<std::vector<std::string>>();
+    const auto z = t[4].cast<ArrayIn>(), sd = t[5].cast<ArrayIn>();
+    if (z.ndim() != 2 || sd.ndim() != 2 || z.shape(0) != py::ssize_t(e.tracks.size()) ||
+        sd.shape(0) != z.shape(0) || sd.shape(1) != z.shape(1))
+      throw py::cast_error();
+    for (py::ssize_t r = 0; r < z.shape(0); ++r) {
+      e.z.emplace_back(z.data(r, 0), z.data(r, 0) + z.shape(1));
+      e.sd.emplace_back(sd.data(r, 0), sd.data(r, 0) + sd.shape(1));
+    }
+  } catch (const py::cast_error&) {
+    throw InputError("", 0, "estimates",
+                     fmt::format("item {}: expected a RoadInference or the path of a road infer CSV", index));
+  }
+  return e;
+}
+
 }  // namespace
 
 void register_infer(py::module_& m) {
   m.def(
+      "merge_roads",
+      [](py::object estimates, const std::string& align, double max_shift, double segment) {
+        std::vector<RoadEstimate> in;
+        std::size_t i = 0;
+        for (py::handle item : estimates) in.push_back(estimate_of(item, i++));
+        RoadMergeOptions o;
+        o.align = parse_merge_alignment(align, "align");
+        o.max_shift = max_shift;
+        o.segment = segment;
+        RoadMergeResult r;
+        {
+          py::gil_scoped_release unlocked;
+          r = merge_road_estimates(in, o);
+        }
+        py::dict out;
+        out["summary"] = to_python(road_merge_json(r));
+        py::dict sd;
+        for (std::size_t t = 0; t < r.merged.tracks.size(); ++t)
+          sd[py::str(r.merged.tracks[t])] = owned_array(std::move(r.merged.sd[t]));
+        out["sd"] = sd;
+        RoadProfile p;
+        p.source = "merged";
+        p.x0 = r.merged.x0;
+        p.dx = r.merged.dx;
+        p.track_names = r.merged.tracks;
+        p.tracks = std::move(r.merged.z);
+        out["profile"] = std::make_shared<RoadProfile>(std::move(p));
+        return out;
+      },
+      py::arg("estimates"), py::arg("align") = "position", py::arg("max_shift") = 50.0, py::arg("segment") = 100.0,
+      "`roughride road merge`: estimates of one road combined by inverse variance; a dict: summary (the --json "
+      "object), sd, profile (a Road).");
+  m.def(
       "infer_road",
       [](py::object model_arg, py::object record_arg, py::object channels, py::object speed,
          const std::string& input_units, py::object noise, const std::string& prior, double segment, double dx,
-         double highpass, double lag, int draws, std::uint64_t seed) {
+         double highpass, double lag, int draws, std::uint64_t seed, py::object set, py::object calibrate,
+         py::object reference, bool consistency, int max_evaluations) {
         const py::object fspath = py::module_::import("os").attr("fspath");
         std::shared_ptr<const Model> model;
+        std::string model_name;
+        const ParameterOverrides sets = overrides_of(set);
         if (py::isinstance<Model>(model_arg)) {
+          if (!sets.empty()) throw InputError("", 0, "set", "set= applies to a model given by name or file");
+          if (!calibrate.is_none())
+            throw InputError("", 0, "calibrate",
+                             "calibration reloads the model with each trial value: give the model's name or file "
+                             "(and set= for its other values), not a Model");
           model = model_arg.cast<std::shared_ptr<Model>>();
         } else if (py::isinstance<py::str>(model_arg) || py::hasattr(model_arg, "__fspath__")) {
-          const std::string name = fspath(model_arg).cast<std::string>();
+          model_name = fspath(model_arg).cast<std::string>();
           py::gil_scoped_release unlocked;
-          model = std::make_shared<Model>(load_model(name));
+          model = std::make_shared<Model>(load_model(model_name, sets));
         } else {
           throw InputError("", 0, "model", "expected a Model, a built-in model name or a model file");
         }
@@ -146,6 +258,34 @@ void register_infer(py::module_& m) {
         o.lag = lag;
         o.draws = draws;
         o.seed = seed;
+        if (calibrate.is_none() && (!reference.is_none() || consistency))
+          throw InputError("", 0, consistency ? "consistency" : "reference",
+                           "names how to calibrate: give the parameters with calibrate=");
+        std::optional<RoadCalibrationResult> calibration;
+        if (!calibrate.is_none()) {
+          if (reference.is_none() == !consistency)
+            throw InputError("", 0, "calibrate",
+                             "calibrate either against a known profile (reference=) or by front–rear consistency "
+                             "(consistency=True): one of the two");
+          RoadCalibrationOptions co;
+          co.model = model_name;
+          co.fixed = sets;
+          co.parameters = parse_calibration_ranges(ranges_of(calibrate), *model);
+          co.mode = consistency ? RoadCalibrationMode::consistency : RoadCalibrationMode::reference;
+          co.max_evaluations = max_evaluations;
+          if (!reference.is_none()) {
+            if (py::isinstance<RoadProfile>(reference)) {
+              co.reference = reference.cast<RoadProfile&>();
+            } else {
+              const std::string path = fspath(reference).cast<std::string>();
+              py::gil_scoped_release unlocked;
+              co.reference = load_road(path, RoadLoadOptions{});
+            }
+          }
+          py::gil_scoped_release unlocked;
+          calibration = calibrate_for_road(record, o, co);
+          model = std::make_shared<Model>(load_model(model_name, calibration->overrides(sets)));
+        }
         RoadInferenceResult r;
         {
           py::gil_scoped_release unlocked;
@@ -153,7 +293,9 @@ void register_infer(py::module_& m) {
         }
 
         py::dict out;
-        out["summary"] = to_python(road_inference_json(r));
+        nlohmann::json summary = road_inference_json(r);
+        if (calibration) summary.update(road_calibration_json(*calibration));
+        out["summary"] = to_python(summary);
         out["warnings"] = r.warnings;
         out["track_names"] = r.profile.track_names;
         py::dict sd, iri, segments;
@@ -173,7 +315,8 @@ void register_infer(py::module_& m) {
       py::arg("model"), py::arg("record"), py::arg("channels"), py::arg("speed") = py::none(),
       py::arg("input_units") = "si", py::arg("noise") = py::none(), py::arg("prior") = "",
       py::arg("segment") = 100.0, py::arg("dx") = 0.0, py::arg("highpass") = 91.0, py::arg("lag") = 0.0,
-      py::arg("draws") = 64, py::arg("seed") = 1,
+      py::arg("draws") = 64, py::arg("seed") = 1, py::arg("set") = py::none(), py::arg("calibrate") = py::none(),
+      py::arg("reference") = py::none(), py::arg("consistency") = false, py::arg("max_evaluations") = 80,
       "`roughride road infer`: the road under each track estimated from a record of the vehicle's response "
       "(speed in m/s); a dict: summary (the --json object), warnings, track_names, sd, iri, segments, mri, "
       "profile (a Road).");

@@ -185,3 +185,42 @@ def test_bad_arguments_raise_naming_the_keyword(drive):
     with pytest.raises(roughride.InputError) as info:
         roughride.infer_road(model, 42, ["body.az"], speed=20.0)
     assert info.value.field == "record"
+
+
+def test_calibration_against_a_reference_recovers_the_stiffness(tmp_path):
+    # The car driven has ks = 20 kN/m, the model 16 kN/m; the first 400 m are
+    # over a known profile (the C++ test of the same: within 3 %).
+    truth = roughride.load_model("quarter-car", set={"ks": 20000.0})
+    road = roughride.generate("iso8608:C", length=540.0, dx=0.05, seed=13)
+    run = roughride.simulate(truth, road, speed=SPEED * 3.6, distance=500.0, rate=100.0, channels=["body.az"])
+    az = run["body.az"] + NOISE * np.random.default_rng(5).standard_normal(len(run.t))
+    record = {"t": run.t.copy(), "x": run.x.copy(), "body.az": az}
+    known = roughride.Road(road["z"][: int(400 / 0.05) + 1], 0.05)
+    r = roughride.infer_road("quarter-car", record, ["body.az"], noise={"body.az": NOISE}, draws=8,
+                             calibrate={"ks": (8000.0, 40000.0)}, reference=known)
+    assert r.summary["calibrated"]["ks"] == pytest.approx(20000.0, rel=0.03)
+    c = r.summary["calibration"]
+    assert c["objective_after"] < c["objective_before"]
+    assert c["parameters"]["ks"]["before"] == 16000.0
+    with pytest.raises(roughride.InputError, match="calibrate"):
+        roughride.infer_road(roughride.load_model("quarter-car"), record, ["body.az"], calibrate="ks=1e4:3e4",
+                             reference=known)
+    with pytest.raises(roughride.InputError, match="one of the two"):
+        roughride.infer_road("quarter-car", record, ["body.az"], calibrate="ks=1e4:3e4")
+
+
+def test_merge_two_passes_and_find_a_shift(drive, inferred):
+    model, road, record = drive
+    # A second pass over the same road at another speed, its positions 5.1 m off.
+    run = roughride.simulate(model, road, speed=54.0, distance=LENGTH, rate=100.0, channels=["body.az"])
+    az = run["body.az"] + NOISE * np.random.default_rng(8).standard_normal(len(run.t))
+    second = roughride.infer_road(model, {"t": run.t.copy(), "x": run.x + 5.1, "body.az": az}, ["body.az"],
+                                  noise={"body.az": NOISE}, draws=8)
+    m = roughride.merge_roads([inferred, second], align="correlation")
+    assert m.summary["inputs"][1]["shift_m"] == pytest.approx(-5.1, abs=0.1)
+    assert list(m) == ["z"] and m.x.shape == m["z"].shape == m.sd["z"].shape
+    # The two cars agree on the IRI per 100 m (the published target: 5 %).
+    assert m.summary["tracks"]["z"]["mean_spread"] < 0.05
+    # Inverse-variance weights: the merged σ no larger than the first pass's where both cover.
+    inside = (m.x > inferred.x[0] + 10) & (m.x < inferred.x[-1] - 10)
+    assert np.all(m.sd["z"][inside] <= np.interp(m.x[inside], inferred.x, inferred.sd["z"]) * (1 + 1e-9))

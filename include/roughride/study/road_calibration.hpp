@@ -6,14 +6,15 @@
 //                model re-simulated there (the time-domain engine) is fitted
 //                to the record by the calibrate machinery (NLopt, the
 //                objective Σ over channels of 1 − R²);
-//   consistency  no reference: every axle reads its own copy of the road
-//                (RoadEstimatorOptions::axles_apart) and the parameters are
-//                chosen that make the axles' estimates of one track agree
-//                after the wheelbase delay (Zhao, Nagayama & Xue's
-//                self-calibration idea), the objective being the mean over
-//                neighbouring axles of Σ(z_a − z_b)² / ½Σ(z_a² + z_b²) on
-//                the band 1.3–30 m the IRI reads (0: they agree; 2: no
-//                better than two unrelated roads).
+//   consistency  no reference: every axle of a track reads one road delayed
+//                by its wheelbase (the estimator's delay line), so the filter
+//                predicts the rear axles' readings from the road the front
+//                ones revealed; the parameters (with the prior's level and
+//                any estimated noise) that maximise the record's likelihood
+//                make the axles agree best (the prediction-error form of
+//                the front–rear consistency of Zhao, Nagayama & Xue's
+//                follow-up). The objective reported is the negative
+//                log-likelihood per sample.
 //
 // Units: SI (the record as DriveRecord holds it; positions in m).
 #pragma once

@@ -34,6 +34,7 @@ struct DriveRecord {
   std::vector<double> scale;                  // per channel: what took the record's unit to SI (g₀ for g, else 1)
   std::vector<double> position;               // m along the road at each row (strictly increasing)
   std::vector<double> speed;                  // m/s at each row (> 0)
+  std::vector<std::string> notes;             // what was read and what was not (handed on as warnings)
 };
 
 struct DriveRecordOptions {

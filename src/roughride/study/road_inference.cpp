@@ -336,8 +336,14 @@ InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, 
   eo.leak_wavelength = options.highpass > 0 ? options.highpass : 91.0;
   eo.noise_sd.assign(nc, 1.0);  // placeholders until the level is fitted
   std::optional<double> known_gd;
+  res.warnings = record.notes;
   if (!options.prior.empty()) {
-    const RoadPsd psd = parse_psd_spec(options.prior);
+    RoadPsd psd;
+    try {
+      psd = parse_psd_spec(options.prior);
+    } catch (const InputError& e) {
+      throw InputError("", 0, "--prior", fmt::format("'{}': {}", options.prior, e.detail()));
+    }
     if (psd.kind != PsdKind::iso8608 || psd.w1 != 2.0 || psd.w2 != 2.0)
       throw InputError("", 0, "--prior", fmt::format("'{}': the prior is an ISO 8608 class of waviness 2 "
                                                       "(iso8608:C or iso8608:Gd=2.56e-4)", options.prior));

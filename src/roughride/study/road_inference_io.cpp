@@ -63,6 +63,11 @@ DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, c
     r.channels.push_back(std::move(v));
   }
   const int xc = table.find("x"), vc = table.find("v");
+  if (xc >= 0 && vc >= 0)
+    r.notes.push_back("the record has both x and v: the speed is taken from x (its positions), v is not read");
+  if (o.speed && (xc >= 0 || vc >= 0))
+    r.notes.push_back(fmt::format("the record has a{} column: the speed given ({:g} m/s) is not used",
+                                  xc >= 0 ? "n x" : " v", *o.speed));
   if (xc >= 0) {
     r.position = table.columns[std::size_t(xc)];
     r.speed.resize(n);
