@@ -34,9 +34,14 @@
 // correlation with the vehicle, so an elevation leaving the line carries the
 // fixed-lag smoothed estimate (the Rauch–Tung–Striebel estimate given the
 // record up to `lag` metres beyond it; equal to it once the lag exceeds the
-// filter's memory) and its variance. The covariance's time update uses the
-// delay line's structure (a ring buffer: a shift is an index, not a copy),
-// so a step costs O(n·n_v) plus O(n²) per channel for n states.
+// filter's memory) and its variance. The line's points the tyres read are
+// full states; those behind them (the lag) are read by nothing, so of their
+// covariance only what an update and an exit need is kept: each one's
+// covariance with the full states and its variance, not the lag's
+// covariances among themselves. The line is a ring buffer (a shift is an
+// index, not a copy), so a step costs O(n_a·n_v) plus O(n_a² + L·n_a) per
+// channel for n_a full states and L lag points (the lag's block would
+// have made it O((n_a + L)²)).
 //
 // Posterior draws. The filter's error e = X − X̂ evolves by the same gains
 // and does not depend on the data (Durbin & Koopman's simulation smoother,
@@ -115,7 +120,8 @@ class RoadEstimator {
   const std::vector<std::string>& track_names() const { return track_names_; }
   int tracks() const { return int(track_names_.size()); }
   int window() const { return window_; }       // grid points per track in the delay line
-  int states() const { return int(p_.rows()); }
+  int active() const { return active_; }       // of which the tyres read the first (the rest is the lag)
+  int states() const { return int(p_.rows()); }  // active states: vehicle, biases, tracks × active()
   int draws() const { return draws_; }
   // The slowest decay time of the linearised vehicle, s.
   double slowest_decay() const { return slowest_decay_; }
@@ -136,8 +142,10 @@ class RoadEstimator {
   void finish(const Sink& sink);
 
   InnovationStatistics innovations(int channel) const;
-  // The covariance in its storage order (vehicle, biases, ring slots):
-  // for checks of symmetry and definiteness.
+  // The covariance of the active states (vehicle, biases, the ring of road
+  // points the tyres read) in its storage order: for checks of symmetry and
+  // definiteness. The lag's points carry only their variance and their
+  // covariance with these.
   const Eigen::MatrixXd& covariance() const { return p_; }
 
   // The discrete transition of the vehicle over h seconds with the road
@@ -164,7 +172,12 @@ class RoadEstimator {
     Eigen::MatrixXd gamma;  // n_v × columns_: the vehicle's input from the delay line
   };
   const Cached& cached(double h);
-  int slot(int track, int logical) const { return base_ + track * window_ + (head_ + logical) % window_; }
+  // The active states' index of a road point the tyres read (logical <
+  // active_), and the lag's row of one behind them.
+  int slot(int track, int logical) const { return base_ + track * active_ + (head_ + logical) % active_; }
+  int lag_row(int track, int logical) const {
+    return track * lag_ + (lag_heads_[std::size_t(track)] + (logical - active_)) % lag_;
+  }
   void update_channel(int c, double y, double speed);
   void predict(double h);
   // Fills exit_ with the elevation at `logical` in the line, grid `index`.
@@ -180,19 +193,29 @@ class RoadEstimator {
   std::vector<MeasurementRow> rows_;
   std::vector<std::pair<int, int>> columns_;  // (track, logical) the vehicle's transition reads
   int nv_ = 0, nb_ = 0, base_ = 0, window_ = 0, head_ = 0, draws_ = 0;
+  int active_ = 0, lag_ = 0;        // points per track the tyres read, and behind them
+  std::vector<int> lag_heads_;      // per track, the lag ring's head
   std::vector<int> bias_slot_;      // per channel, −1 without a bias state
   double a_ = 0, q_step_ = 0, slowest_decay_ = 0, settle_steps_ = 0;
   std::map<long long, Cached> cache_;
-  Eigen::VectorXd x_;               // state mean
-  Eigen::MatrixXd p_;               // its covariance
+  // The active states: vehicle, biases, the road the tyres read.
+  Eigen::VectorXd x_;               // mean
+  Eigen::MatrixXd p_;               // covariance
   Eigen::MatrixXd d_;               // states × draws: the draws' errors
+  // The lag (track-major rings of lag_ rows): the road behind the tyres,
+  // still corrected through its covariance with the active states.
+  Eigen::VectorXd xl_, vl_;         // mean, variance
+  Eigen::MatrixXd cl_;              // lag points × active states: their covariance
+  Eigen::MatrixXd dl_;              // lag points × draws
   // Scratch, sized once.
   Eigen::MatrixXd y_rows_, d_rows_, pvv_;
-  Eigen::VectorXd u_, mh_, k_, xv_;
+  Eigen::VectorXd u_, mh_, k_, xv_, ul_, vlag_, kl_;
+  Eigen::MatrixXd cl_rows_;
   Eigen::RowVectorXd noise_row_;
   std::vector<double> exit_mean_, exit_var_, exit_draws_;
   RoadEstimateExit exit_;
   std::int64_t steps_ = 0;
+  bool leading_in_ = false;
   // Innovation statistics per channel.
   struct Whiteness {
     std::int64_t n = 0;

@@ -116,6 +116,9 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
                                  "or a coarser grid",
                                  window, o_.lag, o_.dx));
   window_ = int(window);
+  active_ = int(std::floor(deepest) + 3.0);  // logical 0 … floor(deepest) + 2: what the tyres read
+  lag_ = window_ - active_;
+  lag_heads_.assign(std::size_t(tracks()), 0);
 
   for (int t = 0; t < tracks(); ++t)
     for (int i = 0; i < nt; ++i) {
@@ -135,7 +138,7 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
     bias_slot_.push_back(o_.bias_sd[c] > 0 ? nv_ + nb_++ : -1);
   }
   base_ = nv_ + nb_;
-  const int n = base_ + tracks() * window_;
+  const int n = base_ + tracks() * active_, nl = tracks() * lag_;
 
   // The prior: an Ornstein–Uhlenbeck elevation in distance, exact over dx.
   const double n0 = 0.1;
@@ -149,6 +152,10 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   x_ = Eigen::VectorXd::Zero(n);
   p_ = Eigen::MatrixXd::Zero(n, n);
   d_ = Eigen::MatrixXd::Zero(n, draws_);
+  xl_ = Eigen::VectorXd::Zero(nl);
+  vl_ = Eigen::VectorXd::Zero(nl);
+  cl_ = Eigen::MatrixXd::Zero(nl, n);
+  dl_ = Eigen::MatrixXd::Zero(nl, draws_);
   for (std::size_t c = 0; c < nc; ++c) {
     const int b = bias_slot_[c];
     if (b < 0) continue;
@@ -156,12 +163,19 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
     for (int m = 0; m < draws_; ++m) d_(b, m) = o_.bias_sd[c] * random_->normal();
   }
   for (int t = 0; t < tracks(); ++t) {
-    for (int i = 0; i < window_; ++i)
-      for (int j = 0; j < window_; ++j) p_(slot(t, i), slot(t, j)) = stationary * std::pow(a_, std::abs(i - j));
+    for (int i = 0; i < active_; ++i) {
+      for (int j = 0; j < active_; ++j) p_(slot(t, i), slot(t, j)) = stationary * std::pow(a_, std::abs(i - j));
+      for (int j = active_; j < window_; ++j) cl_(lag_row(t, j), slot(t, i)) = stationary * std::pow(a_, j - i);
+    }
+    for (int j = active_; j < window_; ++j) vl_[lag_row(t, j)] = stationary;
     for (int m = 0; m < draws_; ++m) {
       double g = std::sqrt(stationary) * random_->normal();
       d_(slot(t, 0), m) = g;
-      for (int j = 1; j < window_; ++j) d_(slot(t, j), m) = g = a_ * g + std::sqrt(q_step_) * random_->normal();
+      for (int j = 1; j < window_; ++j) {
+        g = a_ * g + std::sqrt(q_step_) * random_->normal();
+        if (j < active_) d_(slot(t, j), m) = g;
+        else dl_(lag_row(t, j), m) = g;
+      }
     }
   }
   y_rows_.resize(nv_, n);
@@ -171,6 +185,10 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   u_.resize(n);
   mh_.resize(n);
   k_.resize(n);
+  ul_.resize(nl);
+  vlag_.resize(nl);
+  kl_.resize(nl);
+  cl_rows_.resize(nl, nv_);
   noise_row_.resize(draws_);
   exit_mean_.resize(std::size_t(tracks()));
   exit_var_.resize(std::size_t(tracks()));
@@ -187,7 +205,11 @@ RoadEstimator::~RoadEstimator() = default;
 void RoadEstimator::lead_in(double h) {
   const double steps = std::ceil(8.0 * slowest_decay_ * o_.speed / o_.dx) + window_;
   settle_steps_ = steps;
+  // The biases do not wander during the lead-in: their σ at the first
+  // sample is the one given.
+  leading_in_ = true;
   for (long long s = 0; s < (long long)std::min(steps, 2e5); ++s) predict(h);
+  leading_in_ = false;
 }
 
 const RoadEstimator::Cached& RoadEstimator::cached(double h) {
@@ -247,6 +269,14 @@ void RoadEstimator::predict(double h) {
   p_.leftCols(nv) = y_rows_.transpose();
   for (Eigen::Index j = 0; j < nv; ++j)
     for (Eigen::Index i = 0; i < nv; ++i) p_(i, j) = 0.5 * (pvv_(i, j) + pvv_(j, i));
+  // The lag's cross-covariance with the vehicle by the same transition (the
+  // lag's points are road: they do not move).
+  if (lag_ > 0) {
+    cl_rows_.noalias() = cl_.leftCols(nv) * c.t.phi.transpose();
+    for (std::size_t k = 0; k < columns_.size(); ++k)
+      cl_rows_.noalias() += cl_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
+    cl_.leftCols(nv) = cl_rows_;
+  }
   // The mean and the draws' errors by the same transition.
   xv_.noalias() = c.t.phi * x_.head(nv);
   d_rows_.noalias() = c.t.phi * d_.topRows(nv);
@@ -257,25 +287,41 @@ void RoadEstimator::predict(double h) {
   }
   x_.head(nv) = xv_;
   d_.topRows(nv) = d_rows_;
-  for (std::size_t ch = 0; ch < bias_slot_.size(); ++ch) {
+  for (std::size_t ch = 0; ch < bias_slot_.size() && !leading_in_; ++ch) {
     const int b = bias_slot_[ch];
     if (b < 0) continue;
     const double sd = o_.bias_drift[ch] * std::sqrt(h);
     p_(b, b) += sd * sd;
     for (int m = 0; m < draws_; ++m) d_(b, m) += sd * random_->normal();
   }
-  // The delay line shifts: the oldest slot becomes the new point ahead,
-  // drawn from the prior given the point before it.
+  // The delay line shifts by one. The oldest active point (the road just
+  // behind the rearmost tyre's reach) moves into the lag, taking the row the
+  // lag's oldest left (it was handed out before this prediction): its
+  // mean, variance, draws and its covariance with the active states; the
+  // lag's covariances among themselves are never read (nothing measures a
+  // lag point, and a smoothed exit needs only its variance), so they are
+  // not kept. Its active slot becomes the new point ahead, drawn from the
+  // prior given the point before it.
   const double sq = std::sqrt(q_step_);
   for (int t = 0; t < tracks(); ++t) {
-    const int from = slot(t, 0), to = slot(t, window_ - 1);
-    p_.row(to) = a_ * p_.row(from);
-    p_.col(to) = a_ * p_.col(from);
+    const int oldest = slot(t, active_ - 1), front = slot(t, 0);
+    if (lag_ > 0) {
+      lag_heads_[std::size_t(t)] = (lag_heads_[std::size_t(t)] + lag_ - 1) % lag_;
+      const int row = lag_row(t, active_);
+      xl_[row] = x_[oldest];
+      vl_[row] = p_(oldest, oldest);
+      cl_.row(row) = p_.row(oldest);
+      dl_.row(row) = d_.row(oldest);
+    }
+    const int to = oldest;
+    p_.row(to) = a_ * p_.row(front);
+    p_.col(to) = a_ * p_.col(front);
     p_(to, to) += q_step_;
-    x_[to] = a_ * x_[from];
-    for (int m = 0; m < draws_; ++m) d_(to, m) = a_ * d_(from, m) + sq * random_->normal();
+    if (lag_ > 0) cl_.col(to) = a_ * cl_.col(front);
+    x_[to] = a_ * x_[front];
+    for (int m = 0; m < draws_; ++m) d_(to, m) = a_ * d_(front, m) + sq * random_->normal();
   }
-  head_ = (head_ + window_ - 1) % window_;
+  head_ = (head_ + active_ - 1) % active_;
 }
 
 void RoadEstimator::update_channel(int c, double y, double speed) {
@@ -333,6 +379,13 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
   const double nu = y - hx;
   k_ = u_ / s;
   x_.noalias() += k_ * nu;
+  // The lag: its cross-covariance with what the channel reads.
+  if (lag_ > 0) {
+    ul_.noalias() = cl_.leftCols(nv) * r.on_state.transpose();
+    for (int i = 0; i < nterms; ++i) ul_.noalias() += terms[i].coef * cl_.col(terms[i].slot);
+    kl_ = ul_ / s;
+    xl_.noalias() += kl_ * nu;
+  }
   // Joseph form, (I − K·h)·P·(I − K·h)ᵀ + K·R·Kᵀ, expanded for the
   // computed gain: P − K·uᵀ − u·Kᵀ + S·K·Kᵀ (u = P·hᵀ, S = h·P·hᵀ + R),
   // first-order insensitive to the gain's rounding as the Joseph form is.
@@ -342,6 +395,13 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
   mh_.noalias() = u_ - (0.5 * s) * k_;
   const Eigen::Index n = p_.rows();
   for (Eigen::Index j = 0; j < n; ++j) p_.col(j) -= k_ * mh_[j] + mh_ * k_[j];
+  // The same on the lag's rows of P (its block with the active states and
+  // its diagonal).
+  if (lag_ > 0) {
+    vlag_.noalias() = ul_ - (0.5 * s) * kl_;
+    for (Eigen::Index j = 0; j < n; ++j) cl_.col(j) -= kl_ * mh_[j] + vlag_ * k_[j];
+    vl_.array() -= 2.0 * kl_.array() * vlag_.array();
+  }
   // The draws' errors: e ← e − K·(h·e + v).
   if (draws_ > 0) {
     noise_row_.noalias() = r.on_state * d_.topRows(nv);
@@ -349,6 +409,7 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
     const double sd = o_.noise_sd[std::size_t(c)];
     for (int m = 0; m < draws_; ++m) noise_row_[m] += sd * random_->normal();
     d_.noalias() -= k_ * noise_row_;
+    if (lag_ > 0) dl_.noalias() -= kl_ * noise_row_;
   }
   // Whiteness of the normalised innovations, once the start's uncertainty
   // (the vehicle's state at the first sample) has been resolved.
@@ -365,10 +426,17 @@ void RoadEstimator::update_channel(int c, double y, double speed) {
 
 const RoadEstimateExit& RoadEstimator::exit_at(int logical, std::int64_t index) {
   for (int t = 0; t < tracks(); ++t) {
-    const int s = slot(t, logical);
-    exit_mean_[std::size_t(t)] = x_[s];
-    exit_var_[std::size_t(t)] = std::max(0.0, p_(s, s));
-    for (int m = 0; m < draws_; ++m) exit_draws_[std::size_t(t * draws_ + m)] = x_[s] + d_(s, m);
+    if (logical < active_) {
+      const int s = slot(t, logical);
+      exit_mean_[std::size_t(t)] = x_[s];
+      exit_var_[std::size_t(t)] = std::max(0.0, p_(s, s));
+      for (int m = 0; m < draws_; ++m) exit_draws_[std::size_t(t * draws_ + m)] = x_[s] + d_(s, m);
+    } else {
+      const int row = lag_row(t, logical);
+      exit_mean_[std::size_t(t)] = xl_[row];
+      exit_var_[std::size_t(t)] = std::max(0.0, vl_[row]);
+      for (int m = 0; m < draws_; ++m) exit_draws_[std::size_t(t * draws_ + m)] = xl_[row] + dl_(row, m);
+    }
   }
   exit_.index = index;
   exit_.mean = exit_mean_;
