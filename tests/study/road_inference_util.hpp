@@ -20,16 +20,18 @@ struct Drive {
 };
 
 // The vehicle over `length` m of a class-`cls` road at `kmh`, recorded at
-// `rate` Hz with noise σ (channel units) and a bias on each channel.
+// `rate` Hz with noise σ (channel units) and a bias on each channel; `band`
+// (cycles/m, "NMIN:NMAX") limits the generated road's wavenumbers.
 inline Drive drive(const Model& model, const std::string& road_spec, double length, double kmh,
             const std::vector<std::string>& channels, double rate, double noise, double bias, std::uint64_t seed,
-            int tracks = 1) {
+            int tracks = 1, const std::string& band = "") {
   Drive d;
   RoadLoadOptions ro;
   ro.length = length + 40.0;
   ro.dx = 0.05;
   ro.seed = seed;
   ro.tracks = tracks;
+  ro.band = band;
   if (tracks == 2) ro.coherence = "parametric:class=C";
   d.road = load_road(road_spec, ro);
   SimulationOptions so;

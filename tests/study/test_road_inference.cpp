@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <random>
+#include <sstream>
 
 #include "roughride/error.hpp"
 #include "roughride/model/model.hpp"
@@ -134,6 +136,46 @@ TEST(RoadInference, SeatAloneOnTheTruck) {
   EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
                           [](const std::string& w) { return w.find("determines its IRI only to") != std::string::npos; }));
   // …where the tractor's suspension travel pins it (the test above).
+}
+
+TEST(RoadInference, TwoTracksFromTheFourWheelsOfASmallCar) {
+  // The Mini Baja (two axles, 1.525 m apart, left and right tracks) with
+  // an accelerometer on each hub, the model file's two left ones and two
+  // added on the right; a class B road of two correlated tracks at 36 km/h
+  // (on class C the light car's wheels leave the road, which no linear
+  // model explains). The wheels read the road directly (k_tyre/m_wheel ≈
+  // 6000 s⁻²), so the default grid is a whole fraction of the wheelbase
+  // near the record's step (0.1017 m here): the rear axle on grid points.
+  std::ifstream in(std::string(ROUGHRIDE_SOURCE_DIR) + "/models/mini-baja.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.insert(yaml.find("channels:\n") + 10,
+              "  fr_wheel.az: {quantity: acceleration, point: hub_fr, axis: z}\n"
+              "  rr_wheel.az: {quantity: acceleration, point: hub_rr, axis: z}\n");
+  const std::string path = ::testing::TempDir() + "/mini-baja-four-hubs.yaml";
+  std::ofstream(path) << yaml;
+  const Model model = load_model(path);
+  const std::vector<std::string> ch{"front_wheel.az", "rear_wheel.az", "fr_wheel.az", "rr_wheel.az"};
+  const Drive d = drive(model, "iso8608:B", 600, 36, ch, 100, 0.05, 0.1, 51, 2);
+  RoadInferenceOptions o;
+  for (const auto& c : ch) o.noise.emplace_back(c, 0.05);
+  o.draws = 16;
+  const RoadInferenceResult r = infer_road(model, d.record, o);
+  ASSERT_EQ(r.profile.track_names, (std::vector<std::string>{"left", "right"}));
+  EXPECT_NEAR(r.profile.dx, 1.525 / 15.0, 1e-9);
+  ASSERT_TRUE(r.mri.has_value());
+  for (int t = 0; t < 2; ++t) {
+    const Score s = score(d, r, t);
+    std::cerr << "mini baja, 36 km/h, class B, four hubs: track " << r.profile.track_names[std::size_t(t)]
+              << " segment error " << 100 * s.mean_abs_error << " %, whole " << 100 * s.whole_error << " %\n";
+    // Measured: 1.5–1.7 % per 100 m, the whole record within 1.4 %; the hubs
+    // accelerations see the IRI band well, so the bounds are those of the
+    // quarter car above.
+    EXPECT_LT(s.mean_abs_error, 0.06);
+    EXPECT_LT(s.whole_error, 0.05);
+  }
+  for (const ChannelFit& f : r.fit) EXPECT_GT(f.r2, 0.95) << f.name;
 }
 
 TEST(RoadInference, BadRecordsNameLineAndField) {

@@ -68,7 +68,8 @@ struct RoadInferenceOptions {
   std::vector<std::pair<std::string, double>> noise;
   std::string prior;            // PSD spec "iso8608:C" / "iso8608:Gd=…" (w = 2); empty: from the record's level
   double segment = 100.0;       // m, IRI segments (0: whole track only)
-  double dx = 0;                // m, the estimate's grid; 0: the distance per record sample at the median speed
+  double dx = 0;                // m, the estimate's grid; 0: near the distance per record sample at the median
+                                // speed, a whole fraction of the axles' distances where one is within ±15 %
   double highpass = 91.0;       // m, the reported profile's high-pass cut-off wavelength (0: none)
   double lag = 0;               // m of road behind the rearmost tyre the smoother keeps; 0: from the vehicle
   int draws = 64;               // posterior draws for the IRI intervals

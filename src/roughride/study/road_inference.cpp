@@ -155,6 +155,52 @@ void series_of(const Grid& grid, std::size_t skip, const std::vector<std::vector
   }
 }
 
+// The default grid: the record's own step dx0 (every grid point a sample),
+// unless a channel reads the road directly under an axle behind the front
+// one (a wheel acceleration, a tyre force: k_tyre/m_wheel ≈ 6000 s⁻² on a
+// car). Off the grid such an axle reads a linear interpolation between
+// points, which misses the road's curvature there, and the channel turns
+// that into errors well above a phone's noise (a class B road under a small
+// car's rear wheels: 4 times the predicted innovation variance off the
+// grid, 2 on it). Then the step within ±15 % of dx0 that is a whole
+// fraction of those axles' distances behind the front, where one puts them
+// within a tenth of a step of a grid point. Elsewhere the record's own step
+// is better: interpolating the record onto another grid costs more (on the
+// truck with trailer, its suspension travel, 3 % of IRI against 9 %).
+double axle_aligned_step(const Model& model, const std::vector<int>& channels, double speed, double dx0) {
+  const LinearModel lin = linearize(model, speed);
+  std::vector<double> offsets;
+  for (std::size_t i = 0; i < model.tires.size(); ++i) {
+    const double off = model.tires[i].offset;
+    bool direct = false;
+    for (int ch : channels) {
+      const ChannelRow& r = lin.channels[std::size_t(ch)];
+      const double on_road = r.road[Eigen::Index(i)] + (r.state_rate * lin.b_road.col(Eigen::Index(i)))(0);
+      const double on_rate = r.road_rate[Eigen::Index(i)] + (r.state_rate * lin.b_rate.col(Eigen::Index(i)))(0);
+      direct = direct || on_road != 0.0 || on_rate != 0.0;
+    }
+    if (direct && off > 1e-6 &&
+        std::none_of(offsets.begin(), offsets.end(), [&](double o) { return std::abs(o - off) < 1e-6; }))
+      offsets.push_back(off);
+  }
+  if (offsets.empty() || !(dx0 > 0)) return dx0;
+  auto misfit = [&](double dx) {
+    double worst = 0;
+    for (double o : offsets) worst = std::max(worst, std::abs(o / dx - std::round(o / dx)));
+    return worst;
+  };
+  double best = dx0, best_misfit = misfit(dx0);
+  for (double o : offsets)
+    for (double n = std::ceil(o / (1.15 * dx0)); n <= std::floor(o / (0.85 * dx0)); n += 1.0) {
+      const double dx = o / n, m = misfit(dx);
+      if (m < best_misfit - 1e-9 || (std::abs(m - best_misfit) <= 1e-9 && std::abs(dx - dx0) < std::abs(best - dx0))) {
+        best = dx;
+        best_misfit = m;
+      }
+    }
+  return best_misfit <= 0.1 ? best : dx0;
+}
+
 }  // namespace
 
 namespace detail {
@@ -314,7 +360,7 @@ InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, 
   std::vector<double> steps;
   for (std::size_t i = 1; i < record.position.size(); ++i) steps.push_back(record.position[i] - record.position[i - 1]);
   const double speed = median(record.speed);
-  const double dx = options.dx > 0 ? options.dx : median(steps);
+  const double dx = options.dx > 0 ? options.dx : axle_aligned_step(model, channels, speed, median(steps));
   if (!(dx > 0) || !std::isfinite(dx)) throw InputError(record.source, 0, "--dx", "the grid interval must be positive");
   if (!(options.segment >= 0)) throw InputError("", 0, "--segment", "the segment length must be zero or positive");
   if (!(options.highpass >= 0)) throw InputError("", 0, "--highpass", "the high-pass wavelength must be zero or positive");
