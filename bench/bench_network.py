@@ -1,4 +1,4 @@
-"""Network benchmark (issue 14): KM of generated sections (100 m to 2 km,
+"""Network benchmark: KM of generated sections (100 m to 2 km,
 ISO 8608 classes B/C/D, 5 cm) × 3 vehicles through `roughride.network` on a
 LocalCluster, against the CLI run section by section in a shell loop (timed
 on the first --loop-sections sections and extrapolated per km).

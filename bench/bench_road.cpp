@@ -1,4 +1,4 @@
-// Road-profile benchmarks (issue 3 §5): IRI throughput (target >= 50 M
+// Road-profile benchmarks: IRI throughput (target >= 50 M
 // samples/s per core) and generation of a 100 km two-track profile at 5 cm
 // (target < 2 s). Peak memory of the 1000 km case: bench/road_memory.sh.
 #include <benchmark/benchmark.h>

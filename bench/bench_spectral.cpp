@@ -1,4 +1,4 @@
-// Frequency-domain analysis cost (issue 4 §3): σ of all channels of the
+// Frequency-domain analysis cost: σ of all channels of the
 // 9-DOF truck over 2 000 frequencies (target < 20 ms).
 #include <benchmark/benchmark.h>
 

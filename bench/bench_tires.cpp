@@ -1,8 +1,8 @@
 // Cost per simulated second of each tyre kind: one wheel (a 1 t body on one
-// tyre) over 200 m of the forestry terrain of roads.md §4 at 5 km/h (144 s),
-// dopri5 with 100 Hz output. Reported: wall time per run, simulated seconds
-// per wall-clock second, and steps. The same wheel in every case; only the
-// tyre kind changes (lateral slip adds one state).
+// tyre) over 200 m of the published forestry terrain (its rational PSD) at
+// 5 km/h (144 s), dopri5 with 100 Hz output. Reported: wall time per run,
+// simulated seconds per wall-clock second, and steps. The same wheel in every
+// case; only the tyre kind changes (lateral slip adds one state).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -62,8 +62,8 @@ BENCHMARK_CAPTURE(BM_TireKind, footprint_chord, "kind: footprint, contact: chord
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TireKind, footprint_radial_springs, "kind: footprint, radius: 0.8, stiffness: 124000")
     ->Unit(benchmark::kMillisecond);
-// The rigid ring (models.md §7 truck set) on point contact and on the
-// tandem-cam road: three more DOFs and a 61 Hz ring mode per tyre.
+// The rigid ring (the tractor-semitrailer study's truck set) on point contact
+// and on the tandem-cam road: three more DOFs and a 61 Hz ring mode per tyre.
 BENCHMARK_CAPTURE(BM_TireKind, rigid_ring,
                   "kind: rigid_ring, stiffness: 1.0e6, ring: {mass: 45, inertia: 10.8, sidewall_vertical: 5.7e6, "
                   "sidewall_longitudinal: 0.93e6, sidewall_rotational: 2.4e5, effective_radius: 0.49}")

@@ -1,4 +1,4 @@
-// ISO 2631-1 evaluation throughput (issue 5 §6): a 1 h, 3-axis record at
+// ISO 2631-1 evaluation throughput: a 1 h, 3-axis record at
 // 1 kHz (3 × 3.6 M samples) through evaluate_whole_body — weighting (Wd, Wd,
 // Wk and Wf for MSDV), a_w, VDV, running r.m.s. (linear and exponential),
 // crest factors, a_v, A(8), EU checks. Time per iteration is the seconds

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A 10 M-sample road profile read, IRI'd and classified: `roughride road
-analyze` against the vectorised Python way (issue 12 §3).
+analyze` against the vectorised Python way.
 
 The reference reads the CSV with pandas.read_csv (numpy.loadtxt where pandas
 is not installed, as on Debian without python3-pandas: the script says which

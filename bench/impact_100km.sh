@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job at scale (issue 5 §6): `impact` of the 9-DOF truck over 100 km
+# The main job at scale: `impact` of the 9-DOF truck over 100 km
 # of generated class C road at 80 km/h, 1 kHz output, 1 km segments.
 # Reports wall time, the simulated-to-wall ratio and the peak memory.
 # Usage: bench/impact_100km.sh BUILD_DIR [LENGTH_M]

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Peak memory of loading and analysing a 1000 km two-track profile at 5 cm
-# (2 × 20 M samples = 320 MB of doubles), issue 3 §5.
+# (2 × 20 M samples = 320 MB of doubles).
 # Usage: bench/road_memory.sh BUILD_DIR [LENGTH_M]
 set -euo pipefail
 build=${1:-build}

@@ -1,7 +1,7 @@
 name: mini-baja-linkage
 description: >
-  The Mini Baja (mini-baja, models.md §5) with its corners built as linkages
-  of bodies and joints (issue 13 §2): short-long double wishbones in front
+  The Mini Baja (mini-baja) with its corners built as linkages of bodies
+  and joints: short-long double wishbones in front
   (lower and upper arm pinned to the frame, an upright on their ball joints,
   a coil-over on the lower arm) and trailing arms at the rear (an arm pinned
   to the frame ahead of the wheel, a coil-over on the arm). The measured

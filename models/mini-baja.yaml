@@ -1,15 +1,16 @@
 name: mini-baja
 description: >
-  Mini Baja off-road car, full vehicle, 7 DOF (models.md §5): a sprung mass
+  Mini Baja off-road car, full vehicle, 7 DOF (the published Mini Baja
+  study): a sprung mass
   (vertical, pitch, roll) on four independent corners (wheel vertical each),
   linear wheel-rate springs and dampers, point-contact tyres without damping
   on the left and right tracks. Measured: total mass 254 kg with driver,
   sprung 180 kg, 43 % of the weight on the front axle, wheelbase 1.525 m split
   0.872 m (front axle to CG) and 0.653 m (CG to rear axle), CG height 0.518 m,
-  tyres 69 kN/m front and 117 kN/m rear. models.md writes the split the other
-  way round (0.653 m behind the front axle), but then only 43 % of the weight
-  could sit on the REAR axle; the split is taken as the one the 43 % front
-  share implies. The 0.872/0.653 split and the 0.518 m height locate the
+  tyres 69 kN/m front and 117 kN/m rear. The published facts give the split
+  the other way round (0.653 m behind the front axle), but then only 43 % of
+  the weight could sit on the REAR axle; the split is taken as the one the
+  43 % front share implies. The 0.872/0.653 split and the 0.518 m height locate the
   whole-vehicle CG; the sprung CG is placed so the whole vehicle balances
   there. REPRESENTATIVE (estimates, not data): track 1.3 m, unsprung 18.5 kg
   per corner, wheel centre height 0.29 m, springs for 2.0 Hz front and 2.3 Hz

@@ -1,6 +1,6 @@
 name: quarter-car-stiff-mount
 description: >
-  The quarter car (models.md §1) with its damper attached to the body through
+  The quarter car (quarter-car) with its damper attached to the body through
   a stiff rubber top mount: a 1 kg strut top on a mount of 1e8 N/m, a
   1.6 kHz mode far above the ride modes. A stiff system: an explicit solver
   must resolve the mount's mode (steps of a few tenths of a millisecond) while

@@ -1,6 +1,6 @@
 name: quarter-car
 description: >
-  Two-mass quarter car (models.md §1): body on a suspension spring and damper,
+  Two-mass quarter car: body on a suspension spring and damper,
   wheel on a tyre spring (and optional damper). Representative passenger-car
   values.
 parameters:

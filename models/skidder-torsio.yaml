@@ -1,8 +1,8 @@
 name: skidder-torsio
 description: >
   Articulated forestry skidder with a torsio-elastic rear suspension, 14 DOF
-  (models.md §6): a sprung mass m_sprung (chassis, cab, front axle and
-  equipment: x, y, z, roll, pitch) on two front adaptive-footprint tyres; a
+  (the published forestry-skidder study): a sprung mass m_sprung (chassis,
+  cab, front axle and equipment: x, y, z, roll, pitch) on two front adaptive-footprint tyres; a
   rear axle m_ur (y, z, roll, and x and pitch tied to the chassis by a joint
   at its centre) on two rear footprint tyres; and two torsio-elastic
   suspension units, each a link of mass m_link (y, z, roll) whose rubber
@@ -13,7 +13,7 @@ description: >
   Published: the masses and inertias of the sprung mass, rear axle and
   links, L0, h_l, the suspension stiffness and damping, the geometry and the
   tyre data of the skidder model. REPRESENTATIVE (not published): L1 (the
-  links' lateral offset, 0.5 m as the spec suggests), the links' roll
+  links' lateral offset, 0.5 m; the paper does not state it), the links' roll
   inertia, the rear axle's pitch inertia, the bushing (k_end, c_end) between
   each arm's end and the axle (the paper's 14 DOF keep the links' motion
   independent of the axle's), and the longitudinal slip force holding the

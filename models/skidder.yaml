@@ -1,6 +1,7 @@
 name: skidder
 description: >
-  Articulated forestry skidder without suspension, 5 DOF (models.md §6):
+  Articulated forestry skidder without suspension, 5 DOF (the published
+  forestry-skidder study):
   chassis, cab, axles and equipment as one rigid body m_s (x, y, z, roll,
   pitch) on four adaptive-footprint radial-spring tyres (kind footprint)
   with lateral force relaxation, driven straight at constant speed over
@@ -10,8 +11,8 @@ description: >
   stiffness K follows from each tyre's static load at the design mass m_tyre
   (the lever rule over WB1/WB2) and the published 0.20 m static deflection,
   so --set m_s=... changes the load, not the tyres. REPRESENTATIVE (not
-  published): the roll and pitch inertias (the suspended model's, as the
-  spec says), and a longitudinal slip force (slip stiffness c_slip,
+  published): the roll and pitch inertias (the suspended model's; the
+  paper states none), and a longitudinal slip force (slip stiffness c_slip,
   relaxation length sigma_x) that holds the wheels to the travel speed: the
   paper drives at constant speed but does not say what holds the fore-aft
   motion; without it the chassis would roll freely down every slope.

@@ -1,6 +1,7 @@
 name: tatra-815
 description: >
-  Tatra 815 three-axle (6x6) heavy truck, spatial, "15 DOF" (models.md §4):
+  Tatra 815 three-axle (6x6) heavy truck, spatial, "15 DOF" (the published
+  Tatra 815 study):
   a sprung mass (vertical, pitch, roll) on a front axle split into two
   independent halves (vertical each) and a rear tandem of two bogies, right
   and left (vertical and pitch each, a front and a rear wheel on each). That
@@ -42,7 +43,7 @@ parameters:
   f_friction: 2000       # N, dry friction force f of each suspension (Coulomb level)
   k_presliding: 4000000  # N/m, stiffness of a stuck suspension's friction (presliding 0.5 mm at f)
   k_tire: 900000         # N/m, each tyre
-  # Tyre damping: representative (models.md §4). The published run used 0,
+  # Tyre damping: representative. The published run used 0,
   # which leaves the bogies' pitch mode (the suspension acts at the bogie
   # centre) damped only by tyre lift-off.
   c_tire: 2000           # N·s/m, each tyre

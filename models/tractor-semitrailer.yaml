@@ -1,13 +1,14 @@
 name: tractor-semitrailer
 description: >
-  Class 8 tractor-semitrailer, 43 t, 22 wheels (models.md §7): steer axle,
+  Class 8 tractor-semitrailer, 43 t, 22 wheels (the published
+  tractor-semitrailer study): steer axle,
   tandem drive axles and a tri-axle box semitrailer, each axle a body in
   bounce and roll on its suspension; the tractor frame (bounce, roll,
   pitch) carrying the cab on four mounts, the engine on its mounts, the
   driver seat (the measured 5 716.7 N/m, 78 % of the 79 kg driver on the
   cushion) and the passenger seat; the semitrailer (bounce, roll, pitch)
   on the fifth wheel, a joint without stiffness, and its axles. Every tyre
-  is a rigid ring (the representative truck set of models.md §7: belt
+  is a rigid ring (the study's representative truck set: belt
   45 kg, sidewalls 5.7 MN/m vertical, 0.93 MN/m longitudinal,
   2.4e5 N·m/rad, 6 % damping, residual 1.0 MN/m, slip stiffness 190 kN,
   r_e 0.49 m) on the tandem-cam effective road (cams 0.51 m, order 1.8,
@@ -18,8 +19,8 @@ description: >
   occupants. The axles are templates (an axle with single tyres, one with
   duals) placed by instances, so each is written once. REPRESENTATIVE (not published): the road load (CdA 6.5 m²,
   ρ 1.2 kg/m³, rolling resistance 0.0078/0.0082/0.0072 steer/drive/trailer,
-  300 N driveline drag in neutral, 2 000 kg of rotating parts; models.md §7
-  gives these as typical), every other mass, inertia,
+  300 N driveline drag in neutral, 2 000 kg of rotating parts: typical
+  values for such a truck), every other mass, inertia,
   position, suspension and mount value; the kingpin load (11 500 kg) that
   splits the trailer between the fifth wheel and its axles. The frame's and
   the trailer's masses and CG positions are derived in the parameters so
@@ -54,7 +55,7 @@ parameters:
   m_u_steer: 700
   m_u_drive: 1100
   m_u_trailer: 800
-  m_belt: 45              # kg, a tyre's belt (ring), models.md §7
+  m_belt: 45              # kg, a tyre's belt (ring), the study's truck set
   I_belt: 10.8            # kg·m², thin ring at 0.49 m
   # Cab, engine, occupants (published occupants; the rest representative).
   m_cab_structure: 1000
@@ -105,7 +106,7 @@ parameters:
   c_cab_rear: 5000
   k_engine: 1500000
   c_engine: 3000
-  # Road load (models.md §7, representative): drag, rolling resistance per
+  # Road load (representative): drag, rolling resistance per
   # tyre kind, driveline drag in neutral, rotating parts (rims, hubs, drums,
   # the belts' spin, the driveline turning in neutral) as an equivalent mass.
   CdA: 6.5                # m²
@@ -116,7 +117,7 @@ parameters:
   crr_trailer: crr * 0.0072 / 0.0077 # 0.0072
   driveline_drag: 300     # N
   rotating_mass: 2000     # kg, Σ J/r²
-  # Tyres: the rigid-ring truck set (models.md §7, representative).
+  # Tyres: the study's rigid-ring truck set (representative).
   k_residual: 1.0e6       # N/m, residual (contact) stiffness
   c_residual: 500         # N·s/m
   k_sidewall_z: 5.7e6     # N/m

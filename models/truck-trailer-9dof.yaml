@@ -1,6 +1,7 @@
 name: truck-trailer-9dof
 description: >
-  Truck with full trailer, 9 DOF in the pitch plane (models.md §3): a
+  Truck with full trailer, 9 DOF in the pitch plane (the published
+  truck-with-full-trailer ride study): a
   two-axle tractor with a driver seat, a drawbar pinned to the tractor and a
   two-axle trailer pinned to the drawbar. Rigid bodies, linear suspensions,
   point-contact tyres, one road track. Cargo is a point mass at the CG of

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tests/data/coastdown/published_means.csv: cone times that reproduce the
-published per-run E_kg of models.md §7 (only E_kg and the mean speeds are
-published, not the raw times). Written by
+published per-run E_kg of the tractor-semitrailer study (only E_kg and the
+mean speeds are published, not the raw times). Written by
     scripts/coastdown-published-table.py > tests/data/coastdown/published_means.csv
 
 Per run: v_i is the section and direction's published mean initial speed,

@@ -1,5 +1,5 @@
 // An independent ASTM E1926 IRI for the tests, written from the standard's
-// description (roads.md §5, models.md §2) and sharing no code with
+// description (profile smoothing, the golden car) and sharing no code with
 // src/roughride/road/iri.cpp: the 250 mm moving average is formed explicitly
 // and differentiated, the state transition exp(A·dt) is a Taylor series with
 // scaling and squaring (the library uses Eigen's Padé approximant on an

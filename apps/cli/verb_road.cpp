@@ -1,5 +1,5 @@
 // `roughride road generate | analyze | filter`: synthetic profiles, profile
-// indices (IRI, ISO 8608, statistics) and profile filtering (interfaces.md).
+// indices (IRI, ISO 8608, statistics) and profile filtering (docs/roads.md).
 #include <fmt/format.h>
 
 #include <filesystem>

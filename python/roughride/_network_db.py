@@ -26,7 +26,8 @@ RESULT_KEYS = [("section", "TEXT NOT NULL"), ("vehicle", "TEXT NOT NULL"), ("lan
 RESULT_COLUMNS = [k for k, _ in RESULT_KEYS] + list(MEASURES)
 
 # table: (columns, its key, what it is); in a GeoPackage every table has an
-# INTEGER PRIMARY KEY fid first (the spec's rule) and the key is UNIQUE.
+# INTEGER PRIMARY KEY fid first (the GeoPackage specification's rule) and
+# the key is UNIQUE.
 _TABLES = {
     "meta": ("key TEXT, value TEXT", "key", "the study's path, segment, exposure, weights"),
     "sections": ("id TEXT, lane TEXT, profile TEXT, length_m REAL, geometry TEXT, record TEXT", "id",

@@ -1,4 +1,4 @@
-"""simulate: the issue's contract call, equal to the CLI, zero-copy arrays."""
+"""simulate: a reference quarter-car run, equal to the CLI, zero-copy arrays."""
 
 import ctypes
 import json

@@ -1,7 +1,7 @@
 // Coastdown timing tables (assess/coastdown.hpp): E_kg of the published runs
-// of models.md §7 from cone times constructed to reproduce them, the closed
-// forms of a constant-deceleration run, the grade from going/returning, and
-// every refusal with its line and column.
+// of the tractor-semitrailer study from cone times constructed to reproduce
+// them, the closed forms of a constant-deceleration run, the grade from
+// going/returning, and every refusal with its line and column.
 //
 // Only E_kg per run and the mean speeds are published, not the cone times.
 // tests/data/coastdown/published_means.csv (scripts/coastdown-published-table.py)
@@ -59,7 +59,7 @@ struct Published {
   std::array<double, 5> e_kg;
   double mean;
 };
-// models.md §7.
+// The tractor-semitrailer study's coastdown runs.
 const std::array<Published, 4> kTable = {{
     {"East", CoastDirection::Going, 75.5, 61.7, {75.4, 73.7, 72.5, 72.1, 69.4}, 72.6},
     {"East", CoastDirection::Returning, 77.7, 58.7, {100.9, 98.3, 100.8, 101.1, 98.1}, 99.8},

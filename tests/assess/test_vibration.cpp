@@ -195,8 +195,8 @@ TEST(Vibration, BadInputIsReported) {
   EXPECT_THROW(evaluate_whole_body(in, o), InputError);
 }
 
-// Issue 8 §5: A(8) in the vibration-total-value form, beside the directive's
-// highest-axis form; §7: no verdict from sums that overflow.
+// A(8) in the vibration-total-value form, beside the directive's
+// highest-axis form; no verdict from sums that overflow.
 TEST(Vibration, A8FormsFromClosedFormAxisLevels) {
   // Sines whose weighted r.m.s. is chosen: a_wx = 0.3, a_wy = 0.4, a_wz = 0.5
   // m/s² (amplitude √2·a/|W(f)|, whole periods, FFT weighting is exact).

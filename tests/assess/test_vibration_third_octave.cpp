@@ -1,5 +1,5 @@
 // One-third-octave bands and the ISO 2631 (1978) boundary table
-// (human-vibration.md §3).
+// (docs/human-vibration.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // ISO 2631-1 frequency weightings: analog response against the ISO 8041-1
-// Annex B table of human-vibration.md §1, and the digital realisations
+// Annex B table of weighting factors, and the digital realisations
 // against the analog response with steady sines at fs = 250, 1000, 2000 Hz.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ using namespace roughride;
 
 namespace {
 
-// human-vibration.md §1, Annex B.
+// ISO 8041-1 Annex B.
 const double kAnnexFreq[8] = {0.5012, 1, 1.995, 3.981, 7.943, 15.85, 31.62, 63.10};
 struct AnnexColumn {
   Weighting w;

@@ -1,5 +1,5 @@
 // The model verbs through the real binary: exit status 2 and file:line for a
-// bad model file, and the JSON keys of interfaces.md.
+// bad model file, and the documented JSON keys.
 #include <gtest/gtest.h>
 
 #include "cli_util.hpp"
@@ -149,7 +149,7 @@ TEST(ModelCli, SetChangesModes) {
   const nlohmann::json soft = parse_json(run_cli("modes quarter-car --json --set ks=4000", false));
   ASSERT_FALSE(base["modes"].empty());
   ASSERT_FALSE(soft["modes"].empty());
-  // Undamped quarter car (models.md §1): ω² are the roots of
+  // Undamped quarter car: ω² are the roots of
   // ms·mu·ω⁴ − (ks(ms + mu) + kt·ms)·ω² + ks·kt = 0.
   const auto modes_hz = [](double ks) {
     const double ms = 250, mu = 35, kt = 160000;

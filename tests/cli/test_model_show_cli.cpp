@@ -1,4 +1,4 @@
-// `model show` writes the model file as it is (issue 8 §5), `--set` of an
+// `model show` writes the model file as it is, `--set` of an
 // unused parameter is refused, and every model-file mistake is exit 2 with
 // the file named.
 #include <gtest/gtest.h>

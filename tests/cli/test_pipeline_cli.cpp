@@ -1,4 +1,4 @@
-// Issue 8 §5: the output of one verb is a valid input of the next, without
+// The output of one verb is a valid input of the next, without
 // tricks. Each test runs a producing verb and feeds its file to a consumer.
 #include <gtest/gtest.h>
 #include <unistd.h>

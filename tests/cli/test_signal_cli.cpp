@@ -179,8 +179,8 @@ TEST(SignalCli, BadInputExitsWithStatusTwo) {
   std::remove(file.c_str());
 }
 
-// ---- issue 8 §5, §7: A(8) in the vibration-total-value form, no verdict
-// from overflow, signal fatigue.
+// ---- A(8) in the vibration-total-value form, no verdict from overflow,
+// signal fatigue.
 
 TEST(SignalCli, VibrationTotalValueFormOfA8) {
   const std::string file = write_seat_file(500, 200, 0.4);

@@ -108,7 +108,7 @@ TEST(ModelShowCli, JsonCarriesResolvedExpressions) {
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["model"], "golden-car");
-  // kt = k1·ms = 653 · 250 (models.md §2).
+  // kt = k1·ms = 653 · 250 (ASTM E1926's golden car).
   EXPECT_NEAR(j["file"]["parameters"]["kt"].get<double>(), 163250.0, 1e-6);
   EXPECT_NEAR(j["file"]["elements"]["susp"]["stiffness"].get<double>(), 15825.0, 1e-6);
 }
@@ -121,7 +121,7 @@ TEST(VibrationCli, NonFiniteSampleIsAnInputErrorNotAVerdict) {
   EXPECT_NE(r.out.find(path.string() + ":3: field 'az'"), std::string::npos) << r.out;
 }
 
-// ---- issue 8 §5 and §7: speed lists, two-track roads, limits, impact table.
+// ---- Speed lists, two-track roads, limits, impact table.
 
 TEST(SimulateCli, SpeedListRunsOnceEachIntoOneJsonArrayAndOneTable) {
   const auto r = run_cli("simulate quarter-car --road iso8608:C --length 100 --speed 36,72 --rate 200 --json", false);
@@ -265,7 +265,7 @@ TEST(CliOutput, TextReportsEndWithANewline) {
 }
 
 TEST(SimulateCli, CoastdownJsonHasTheLongitudinalBlockOfTheInterface) {
-  // interfaces.md: "longitudinal": {mode, v_initial_kmh, v_final_kmh,
+  // The documented keys: "longitudinal": {mode, v_initial_kmh, v_final_kmh,
   // distance_m, e_kg, energy_j_per_kg: {aero, rolling, driveline, grade,
   // dampers, tires, friction, drive, …}} whose causes sum to e_kg.
   const auto r = run_cli("simulate tractor-semitrailer --road flat --length 200 --speed 77 --longitudinal coastdown "

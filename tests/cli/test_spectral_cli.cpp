@@ -1,4 +1,4 @@
-// The spectral and frf verbs: JSON keys of interfaces.md, sweeps, CSV files,
+// The spectral and frf verbs: the documented JSON keys, sweeps, CSV files,
 // warnings and exit statuses.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -202,8 +202,8 @@ TEST(SpectralCli, FrfCsvAndJson) {
   EXPECT_EQ(j["channel"], "body.az");
   ASSERT_EQ(j["magnitude"].size(), 200u);
   ASSERT_EQ(j["frequency_hz"].size(), 200u);
-  // Body acceleration per road displacement, from the equations of motion
-  // (models.md §1): s²·kt(cs·s + ks)/Δ(s), Δ = (ms·s² + cs·s + ks)(mu·s² + cs·s
+  // Body acceleration per road displacement, from the quarter car's equations
+  // of motion: s²·kt(cs·s + ks)/Δ(s), Δ = (ms·s² + cs·s + ks)(mu·s² + cs·s
   // + ks + kt) − (cs·s + ks)². Magnitude and phase at every point, and the
   // peak at the grid maximum of the hand FRF (the wheel-hop mode, ~11 Hz).
   const auto hand = [](double f) {

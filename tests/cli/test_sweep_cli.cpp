@@ -62,7 +62,7 @@ TEST(SweepCli, CasesEqualThePlainImpactRuns) {
 
 TEST(SweepCli, SeatAxesOfASpatialModelAndSpeedsWithoutSpeed) {
   // The rigid body of the per-axis closed-form test, with the skidder's
-  // seat channel names (models.md §6).
+  // seat channel names (seat.ax/ay/az, seat.aroll/apitch).
   const auto model = temp_dir() / "rigid.yaml";
   std::ofstream(model) << roughride::test::kRigidBodyOnFourTyres;
   const auto r = run_cli("sweep '" + model.string() + "' --road iso8608:C --length 60 --speeds 30,40 --vary k=*2 --exposure 4h --json", false);

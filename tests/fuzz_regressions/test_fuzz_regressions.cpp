@@ -116,7 +116,7 @@ TEST(FuzzRegressionsFixed, ModelNonScalarKeyThrowsYamlBadConversion) {
 }
 
 TEST(FuzzRegressionsFixed, SpectralPointsAllocateWithoutLimit) {
-  // Was a bug (issue 8 section 7, not a fuzz finding): solve/spectral.cpp
+  // Was a bug (not a fuzz finding): solve/spectral.cpp
   // log_frequency_grid() allocates `points` doubles unchecked, so
   // `roughride spectral … --points 2e9` ends in a bare std::bad_alloc (exit 1)
   // after trying 16 GB. It should call roughride::check_sample_count()

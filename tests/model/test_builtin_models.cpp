@@ -1,6 +1,6 @@
-// The built-in models (models.md §1–5) against the facts of the spec and
-// against hand statics: every one compiles, its static tyre loads carry its
-// weight, and its channel names are exactly the ones the spec lists.
+// The built-in models against their published facts and against hand
+// statics: every one compiles, its static tyre loads carry its weight, and
+// its channel names are exactly the documented ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,7 +37,7 @@ std::vector<std::string> channel_names(const Model& m) {
 
 }  // namespace
 
-TEST(BuiltinModels, TheFiveOfIssue2AreEmbedded) {
+TEST(BuiltinModels, TheFiveOriginalModelsAreEmbedded) {
   for (const char* name : {"quarter-car", "golden-car", "truck-trailer-9dof", "tatra-815", "mini-baja"})
     EXPECT_NE(find_builtin_model(name), nullptr) << name;
 }
@@ -127,9 +127,9 @@ TEST(BuiltinModels, MiniBajaMassAndFrontShare) {
 }
 
 TEST(BuiltinModels, MiniBajaRideFrequenciesAndDampingFromTheCompiledMatrices) {
-  // models.md §5 promises 2.0 Hz front / 2.3 Hz rear ride frequencies and a
-  // damping ratio of 0.3. The file defines them per corner (its description
-  // and parameter comments): the static sprung load m_c on the wheel-rate
+  // The Mini Baja's representative set: 2.0 Hz front / 2.3 Hz rear ride
+  // frequencies and a damping ratio of 0.3. The file defines them per corner
+  // (its description and parameter comments): the static sprung load m_c on the wheel-rate
   // spring k_s in series with the tyre k_t, f = √(k_s·k_t/(k_s + k_t)/m_c)/2π,
   // and ζ = c_s/(2√(k_s·m_c)). Here every quantity is read from the compiled
   // model instead of the file's formulas: the wheel mass from the mass

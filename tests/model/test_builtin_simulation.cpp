@@ -68,7 +68,7 @@ TEST(BuiltinSimulation, EveryBuiltinRunsAndClosesItsEnergyBalance) {
 }
 
 TEST(BuiltinSimulation, TatraStaysOnTheRoadOnClassCWithTyreDamping) {
-  // models.md §4: without tyre damping the bogie pitch mode is undamped and
+  // Without tyre damping the bogie pitch mode is undamped and
   // its tyres leave a class C road at 60 km/h 12–15 % of the time.
   const Model m = load_model("tatra-815");
   const RoadProfile road = two_tracks("iso8608:C", 400, 7);

@@ -1,4 +1,4 @@
-// Every model-file error of issue 2 §2: each must be an InputError that names
+// Every model-file error: each must be an InputError that names
 // the file, the line and the field of the mistake. The YAML texts are written
 // so that the expected line can be read off the literal (line 1 is the line
 // after the opening R"( ).
@@ -676,7 +676,7 @@ TEST(ModelErrors, LoadModelOfAMissingFile) {
   EXPECT_NE(e.detail().find("quarter-car"), std::string::npos) << e.what();  // lists the built-ins
 }
 
-// Issue 8 §5: errors yaml-cpp would report as "bad conversion", silently
+// Errors yaml-cpp would report as "bad conversion", silently
 // taken duplicates and hexadecimal numbers, text that cannot become JSON,
 // and --set of a parameter that reaches no field.
 

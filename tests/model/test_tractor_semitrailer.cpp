@@ -1,4 +1,4 @@
-// The built-in tractor-semitrailer (models.md §7): its static loads against
+// The built-in tractor-semitrailer: its static loads against
 // the published weighings, its names, its ring modes against their closed
 // form, and its ride in the time domain against the frequency domain (two
 // independent methods: the nonlinear run with rigid rings on the tandem-cam

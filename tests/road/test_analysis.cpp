@@ -104,8 +104,8 @@ TEST(RoadAnalysis, MeasuredProfileRegularAndResampledAgree) {
   testing::internal::CaptureStderr();
   const ProfileAnalysis irr = analyze_profile(load_road(dir + "geodetic_irregular.txt", o));
   testing::internal::GetCapturedStderr();
-  // tests/data/profiles/geodetic_0.25m.txt is the regular file of
-  // ../shared/data/profiles (byte for byte). Its IRI from two independent
+  // tests/data/profiles/geodetic_0.25m.txt is the published sample's
+  // regular file (byte for byte). Its IRI from two independent
   // implementations (the publication's repository and ours in
   // iri_reference.hpp) is 3.3355 m/km.
   EXPECT_NEAR(reg.tracks[0].iri, 3.3355, 0.005 * 3.3355);

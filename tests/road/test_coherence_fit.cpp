@@ -1,4 +1,4 @@
-// The forestry terrain's two tracks (roads.md §3, §4): the paper's rational
+// The forestry terrain's two tracks (docs/roads.md): the paper's rational
 // coherence fit factorised into stable filters, the shaping-filter and FFT
 // syntheses against the target variance, PSD and coherence, the roll
 // excitation against its closed-form variance, lateral interpolation.

@@ -352,7 +352,7 @@ TEST(RoadFormats, MalformedCrg) {
   EXPECT_NE(e.message.find("mismatched"), std::string::npos) << e.message;
 }
 
-// ---- Readers that never turn a damaged file into numbers (issue 8 §6, §7) ----
+// ---- Readers that never turn a damaged file into numbers ----
 
 namespace {
 std::string be_float(float f) {

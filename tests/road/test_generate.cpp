@@ -265,7 +265,7 @@ TEST(RoadGenerate, MalformedSpecs) {
   EXPECT_DOUBLE_EQ(iso8608_class_mean('H'), 262144e-6);
 }
 
-// ---- Bounded work from small arguments (issue 8 §7) ----
+// ---- Bounded work from small arguments ----
 
 namespace {
 // The InputError of load_road("flat", o) with these features; fails the

@@ -18,7 +18,7 @@ namespace {
 const double kV = 80.0 / 3.6;
 
 // |(zs − zu)/y| of the golden car at angular frequency w (rad/s), solved
-// directly from its two equations of motion (models.md §2), independent of
+// directly from its two equations of motion (ASTM E1926), independent of
 // the state-space matrices iri() uses.
 double golden_gain(double w) {
   const double kt = 653, ks = 63.3, cs = 6, mu = 0.15;

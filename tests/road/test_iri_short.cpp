@@ -1,5 +1,5 @@
 // IRI warnings for profiles and segments shorter than the initialisation
-// length (issue 8 section 6).
+// length.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -7,7 +7,7 @@
 
 #include "roughride/road/iri.hpp"
 
-// Issue 8 §6: a profile or segment shorter than the initialisation length
+// A profile or segment shorter than the initialisation length
 // (11 m) is warned about.
 TEST(Iri, ShortProfileAndSegmentsWarn) {
   roughride::RoadProfile r;

@@ -26,7 +26,7 @@ inline std::string rig_run_error(const Model& model, const std::string& spec,
   return std::string("no error");
 }
 
-// The quarter car (models.md §1) with an actuator from the ground point
+// The quarter car (quarter-car) with an actuator from the ground point
 // `post` (0.8 m up) to the body: stiffness kp, damping cp.
 inline constexpr const char* kQuarterCarWithPost = R"(
 name: quarter-car-post

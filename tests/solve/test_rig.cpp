@@ -1,4 +1,4 @@
-// Rig runs (issue 13 §1, solve/rig.hpp): a vehicle standing on actuators
+// Rig runs (solve/rig.hpp): a vehicle standing on actuators
 // that follow prescribed displacement histories. A quarter car on a sine
 // is its frequency response (closed form); a four-post heave step ends in
 // the static state lifted by the step; a slow ramp under one wheel ends in
@@ -56,7 +56,7 @@ std::string temp_file(const std::string& name, const std::string& text) {
 
 // The quarter car's base moved as amp·sin(ωt): the body's steady-state
 // acceleration amplitude is ω²·|Zs| with Zs from the 2-DOF equations
-// (models.md §1 parameters), at 4 Hz and near the wheel hop at 10 Hz, by
+// (the quarter car's parameters), at 4 Hz and near the wheel hop at 10 Hz, by
 // exact stepping and by dopri5.
 TEST(Rig, QuarterCarOnASineIsItsFrequencyResponse) {
   const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000, amp = 0.005;

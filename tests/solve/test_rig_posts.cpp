@@ -1,4 +1,4 @@
-// Body posts on a rig (issue 13 §1: a seven-post rig's displacement-
+// Body posts on a rig (a seven-post rig's displacement-
 // controlled actuators) and the quasi-static load case's rates
 // (solve/rig_rates.hpp). A post is a point on `ground` that the rig moves;
 // the elements attached to it are the actuator. Checked against closed

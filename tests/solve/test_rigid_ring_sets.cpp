@@ -1,12 +1,13 @@
 // The rigid-ring parameter sets of docs/tires.md "Rigid-ring parameter
 // sets", in the engine: a quarter car on the passenger-car ring derived from
 // the TNO 205/60 R15 MF-Swift 6.2 sample property file, and the truck ring
-// of models.md §7. Checked against closed forms computed here, not by the
-// engine: the static deflection (sidewall and residual stiffness in series,
-// the ring's own weight on the residual spring only), the tyre's total
-// vertical stiffness against its published value, and the five modes
-// (three vertical from a 3×3 eigenproblem, fore-aft and spin from a 2×2 one
-// with the standing tyre's slip spring C/σ at r_e below the ring centre).
+// of the tractor-semitrailer study. Checked against closed forms computed
+// here, not by the engine: the static deflection (sidewall and residual
+// stiffness in series, the ring's own weight on the residual spring only),
+// the tyre's total vertical stiffness against its published value, and the
+// five modes (three vertical from a 3×3 eigenproblem, fore-aft and spin
+// from a 2×2 one with the standing tyre's slip spring C/σ at r_e below the
+// ring centre).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -57,15 +58,15 @@ RingSet car_set() {
   // σ: the standing tyre's slip spring C/σ in series with the sidewalls
   // (translation and, at r_e, rotation) gives LONGITUDINAL_STIFFNESS.
   const double contact = 1 / (1 / 381913.4 - 1 / kCarSidewall - r_e * r_e / kCarRotational);
-  const TandemCamParameters cams = tandem_cam_tno_car205();  // ELLIPS_* (docs/tires.md §3)
+  const TandemCamParameters cams = tandem_cam_tno_car205();  // ELLIPS_* (docs/tires.md, section 3)
   return {"car 205/60 R15", kCarBelt, kCarBeltIyy, kCarSidewall, kCarSidewall, kCarRotational, 0.04881, r_e,
           kCarResidual, 0.002 * kCarResidual, c_kappa, c_kappa / contact,
           cams.half_length, cams.height, cams.exponent, cams.spacing, r0, kCarKz};
 }
 
-// Truck (models.md §7, representative; docs/model-files.md).
+// Truck (the tractor-semitrailer study, representative; docs/model-files.md).
 RingSet truck_set() {
-  return {"truck (models.md §7)", 45, 10.8, 5.7e6, 0.93e6, 2.4e5, 0.06, 0.49, 1.0e6, 0, 190000, 0.3,
+  return {"truck (tractor-semitrailer)", 45, 10.8, 5.7e6, 0.93e6, 2.4e5, 0.06, 0.49, 1.0e6, 0, 190000, 0.3,
           0.51, 0.51, 1.8, 0.286, 0.51, 0.86e6};
 }
 

@@ -1,4 +1,4 @@
-// Frequency-domain ride analysis (issue 4 §2) against independent results:
+// Frequency-domain ride analysis against independent results:
 // closed-form white-noise integrals for the quarter car, the time-domain
 // steady state on a sine road, a simulation over a generated random road, a
 // hand calculation of the wheelbase filter and of the track coherence, and the
@@ -108,9 +108,9 @@ channels:
 // σ of the quarter car on a w = 2 road: the road velocity is white noise of
 // one-sided PSD Gv = (2π·n0)²·Gd(n0)·v, so σ² = Gv/(4π)·∫|H_v(jω)|² dω over
 // all ω, with H_v the transfer function from road velocity, written here from
-// the equations of motion (models.md §1) as polynomials.
+// the quarter car's equations of motion as polynomials.
 TEST(Spectral, QuarterCarMatchesClosedFormWhiteVelocityIntegrals) {
-  constexpr double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // models.md §1
+  constexpr double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // quarter-car.yaml
   const Model m = load_model("quarter-car");
   const double v = 20.0, gd0 = 256e-6, n0 = 0.1;
   const double gv = std::pow(2 * M_PI * n0, 2) * gd0 * v;
@@ -145,7 +145,7 @@ TEST(Spectral, QuarterCarMatchesClosedFormWhiteVelocityIntegrals) {
 
 // σ of the quarter car's dynamic tyre force, with tyre damping, against a
 // numerical integral of |H_F|²·G over the band. H_F = (kt + jω·ct)(Zu − Y)/Y
-// comes from the two equations of motion (models.md §1) solved here with
+// comes from the quarter car's two equations of motion solved here with
 // complex arithmetic, G(f) = Gd(f/v)/v with Gd = 256e-6·(n/0.1)^-2 written
 // out; midpoint rule in log f with 200 000 points. Measured agreement with
 // the library's default 2000-point grid: 2e-8; tolerance 1e-6.
@@ -329,7 +329,7 @@ TEST(Spectral, TrackCoherenceMatchesHandCalculation) {
   const int bounce = m.find_channel("cg.az"), roll = m.find_channel("body.roll");
   for (double f : {0.7, 1.9, 2.9, 6.0}) {
     const double n = f / v;
-    const double gamma = std::sqrt(n <= n1 ? 1 - 0.9 * n / n1 : 0.1);  // roads.md §3
+    const double gamma = std::sqrt(n <= n1 ? 1 - 0.9 * n / n1 : 0.1);  // piecewise coherence
     const double g = 256e-6 * std::pow(n / 0.1, -2.0) / v;
     const Eigen::MatrixXcd h = frequency_response(lin, 2 * M_PI * f);
     SpectralOptions o;
@@ -402,8 +402,7 @@ TEST(Spectral, ThirdOctaveBandsTileTheBand) {
   }
 }
 
-// In a narrow band at 7.943 Hz, aw/σ is |Wk| there: 1.037 (ISO 8041-1 Annex B,
-// human-vibration.md §1).
+// In a narrow band at 7.943 Hz, aw/σ is |Wk| there: 1.037 (ISO 8041-1 Annex B).
 TEST(Spectral, WeightedRmsUsesIsoWeighting) {
   const Model m = load_model("quarter-car");
   SpectralOptions o;
@@ -419,7 +418,7 @@ TEST(Spectral, WeightedRmsUsesIsoWeighting) {
   EXPECT_FALSE(find(r, "susp.travel").weighting.has_value());
 }
 
-// models.md §3: the truck's channels; σ of each, and of each tyre's dynamic
+// The 9-DOF truck's channels; σ of each, and of each tyre's dynamic
 // force, against an integral written here: H·S·Hᴴ with the LU frequency
 // response and the one-track input matrix S_ij = G·e^(−jω(τi − τj)),
 // τi = offset_i/v, midpoint rule in log f over 0.1–80 Hz with 20 000 points

@@ -83,7 +83,7 @@ TEST(TireKinds, FootprintStaticStateIsTheClosedForm) {
 }
 
 TEST(TireKinds, SkidderTyresCarryTheLeverRuleLoadsAtThePublishedDeflection) {
-  // models.md §6: K from each tyre's static load with δ_st = 0.20 m; the
+  // The forestry-skidder study: K from each tyre's static load with δ_st = 0.20 m; the
   // rigid skidder's loads follow from WB1 = 1.23 m and WB2 = 1.90 m.
   const Model m = load_model("skidder");
   const double w = 9662 * kG;
@@ -288,7 +288,7 @@ TEST(TireKinds, TyreKeysAreCheckedWithFileLineAndField) {
 }
 
 TEST(TireKinds, RigidRingModesAreWhereItsParametersPutThem) {
-  // The truck ring of models.md §7 (45 kg; sidewalls 5.7 MN/m vertical,
+  // The tractor-semitrailer study's truck ring (45 kg; sidewalls 5.7 MN/m vertical,
   // 0.93 MN/m longitudinal, 2.4e5 N·m/rad; residual 1.0 MN/m; slip
   // stiffness 190 kN, σ = 0.3 m; r_e = 0.49 m) on an axle too heavy to move
   // at its frequencies, without gravity. The ring's vertical mode is

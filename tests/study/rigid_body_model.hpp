@@ -1,6 +1,6 @@
 // A rigid body (bounce z, roll, pitch) on four damped point tyres at
 // (±a, ±T) on the left and right tracks, with the forestry skidder's seat
-// channel names (models.md §6): seat.ax/ay/az at a point h above the CG,
+// channel names: seat.ax/ay/az at a point h above the CG,
 // seat.aroll/apitch the body's angular accelerations. The CG sits in the
 // middle of the tyres, so bounce, roll and pitch decouple (the closed form
 // of tests/study/test_impact_seat_axes.cpp); parameters m, Ir, Ip, k, c,

@@ -2,7 +2,7 @@
 // measurements made by the simulator with known values, plus noise, within
 // what the measurement identifies; the frequency term against the quarter
 // car's closed-form body frequency; the wheel-load objective against the
-// published lateral CG offset of the tractor-semitrailer (models.md §7).
+// published lateral CG offset of the tractor-semitrailer.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -192,8 +192,8 @@ channels:
 }
 
 TEST(Calibrate, WheelLoadsGiveThePublishedLateralOffset) {
-  // models.md §7: left / right wheel loads (kg) with 1 400 kg more on the
-  // right, published as a 32 mm lateral CG offset.
+  // The tractor-semitrailer study: left / right wheel loads (kg) with
+  // 1 400 kg more on the right, published as a 32 mm lateral CG offset.
   CalibrationStudy s;
   s.file = "test";
   s.model = "tractor-semitrailer";

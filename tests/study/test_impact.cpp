@@ -64,9 +64,9 @@ TEST(Impact, StreamingSeatWeightingAgreesWithTheExactOne) {
   EXPECT_NEAR(b.total.vdv, a.total.vdv, 0.02 * a.total.vdv);
 }
 
-// Quarter car (models.md §1) at v over a long sine road of amplitude A and
+// Quarter car (quarter-car) at v over a long sine road of amplitude A and
 // wavelength λ = 5 m, so f = v/λ = 3.981 Hz, an ISO 8041-1 Annex B frequency
-// (|Wk| = 0.9648, human-vibration.md §1). The steady-state response follows
+// (|Wk| = 0.9648). The steady-state response follows
 // from the two equations of motion solved here with complex arithmetic:
 //   (−ms·ω² + jω·cs + ks)·Zs − (jω·cs + ks)·Zu = 0
 //   −(jω·cs + ks)·Zs + (−mu·ω² + jω·cs + ks + kt)·Zu = kt·A
@@ -85,7 +85,7 @@ TEST(Impact, StreamingSeatWeightingAgreesWithTheExactOne) {
 // at 4 Hz it measured 1.5e-4 as well: 2e-3. The first segment is 1.8 % off
 // in DLC (the transient), which is why it is left out.
 TEST(Impact, QuarterCarOnSineRoadMatchesClosedForms) {
-  const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // models.md §1
+  const double ms = 250, mu = 35, ks = 16000, cs = 1000, kt = 160000;  // quarter-car.yaml
   const double wk = 0.9648, f = 3.981, wavelength = 5.0, amp = 0.005;
   const double v = f * wavelength, w = 2 * M_PI * f;
   const Model m = load_model("quarter-car");

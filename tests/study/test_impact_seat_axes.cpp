@@ -9,9 +9,9 @@
 // A seat point h above the CG moves h·Θ fore-aft and h·Φ sideways (small
 // angles; the signs do not matter for amplitudes). At f = 3.981 Hz, an
 // ISO 8041-1 Annex B frequency, |Wk| = 0.9648, |Wd| = 0.5143,
-// |We| = 0.2543 (human-vibration.md §1); a sine of amplitude X has r.m.s.
+// |We| = 0.2543; a sine of amplitude X has r.m.s.
 // X/√2. Then a_v = √((1.4·a_wx)² + (1.4·a_wy)² + a_wz²) and
-// A(8) = a_v·√(4 h / 8 h) for a 4 h exposure (models.md §6).
+// A(8) = a_v·√(4 h / 8 h) for a 4 h exposure (the forestry-skidder study's forms).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -70,7 +70,7 @@ TEST(Sweep, NominalAndScaledCasesAreThePlainImpactRuns) {
   expect_same_figures(results[1].figures, direct_figures({}, 30 / 3.6, "iso8608:C", 3));
   ASSERT_EQ(results[2].parameters.size(), 1u);
   EXPECT_EQ(results[2].parameters[0].first, "ks");
-  EXPECT_EQ(results[2].parameters[0].second, 24000.0);  // 1.5 × 16 000 N/m (models.md §1)
+  EXPECT_EQ(results[2].parameters[0].second, 24000.0);  // 1.5 × 16 000 N/m (quarter-car.yaml)
   expect_same_figures(results[2].figures, direct_figures({{"ks", 24000}}, 50 / 3.6, "iso8608:C", 3));
   expect_same_figures(results[3].figures, direct_figures({}, 50 / 3.6, "iso8608:C", 4));
 
@@ -152,7 +152,7 @@ TEST(Sweep, ChangeLevelsParse) {
 }
 
 TEST(Sweep, CaseListOfTheSkidderStudy) {
-  // models.md §6: each suspension stiffness and damping ±50 %, L0 ±25 %, loaded.
+  // The forestry-skidder study: each suspension stiffness and damping ±50 %, L0 ±25 %, loaded.
   SweepPlan plan = plan_at(5);
   plan.vary.push_back(parse_vary("k_z,k_y,k_t,c_z,c_y,c_t=-50%,+50%"));
   plan.vary.push_back(parse_vary("L0=-25%,+25%"));

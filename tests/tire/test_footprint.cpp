@@ -26,7 +26,7 @@ TrackView view(const std::vector<double>& z, double dx, double reference = 0) {
   return {z.data(), z.size(), dx, reference};
 }
 
-// Skidder tyre (models.md §6): R = 0.80 m, δ_st = 0.20 m; a representative
+// Skidder tyre (the forestry-skidder study): R = 0.80 m, δ_st = 0.20 m; a representative
 // 23.7 kN static load (9 662 kg on four tyres).
 constexpr double kR = 0.80, kDelta = 0.20, kLoad = 9662 * 9.81 / 4;
 

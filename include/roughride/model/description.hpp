@@ -121,8 +121,9 @@ struct CamDesc {
 };
 
 // How a footprint tyre's radial springs meet the terrain: each along its own
-// ray (the patch integral, default), or the chord idealisation of models.md
-// §6 (the arc cut off by the chord between the circle's two crossings).
+// ray (the patch integral, default), or the chord idealisation of the
+// forestry-skidder study (the arc cut off by the chord between the circle's
+// two crossings).
 enum class FootprintContact { radial_springs, chord };
 
 // Resistances to the vehicle's forward motion (model file `road_load`), SI:

@@ -1,5 +1,5 @@
-// One entry point for every kind of ROAD the CLI and the simulator accept
-// (interfaces.md): a profile file or a generator spec.
+// One entry point for every kind of ROAD the CLI and the simulator accept:
+// a profile file or a generator spec.
 // Implementation: src/roughride/road/load.cpp.
 #pragma once
 

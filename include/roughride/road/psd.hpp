@@ -1,5 +1,5 @@
 // Road displacement PSD models (ISO 8608, the two-slope power law, the off-road rational PSD) and their parsing from
-// PSD specs (interfaces.md): `iso8608:C`, `iso8608:Gd=2.56e-4[,w=2]`,
+// PSD specs (docs/roads.md): `iso8608:C`, `iso8608:Gd=2.56e-4[,w=2]`,
 // `powerlaw:G0=..,n0=..,w1=..[,w2=..]`, `powerlaw:C=..,w=..`,
 // `powerlaw:class=C`, `hac:mu1=..,mu2=..,mu3=..,mu4=..,mu5=..`, a CSV file of
 // `n,gd` (or `table:FILE`). Implementation: src/roughride/road/psd.cpp.

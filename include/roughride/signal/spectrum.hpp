@@ -28,7 +28,7 @@ Spectrum periodogram(std::span<const double> x, double fs, std::size_t pad_to = 
 // Single-sided amplitude spectrum |X(f)|: a sine of amplitude A shows A.
 Spectrum amplitude_spectrum(std::span<const double> x, double fs);
 
-// ---- Additions (road-profile issue) -------------------------------------
+// ---- Additions for road profiles ----------------------------------------
 
 // What Welch removes from each segment before windowing. Profiles with a real
 // grade use `linear`: a straight line is not roughness, and leaks into every

@@ -1,4 +1,4 @@
-// A run's summary as JSON (interfaces.md: `simulate --json`): one writer for
+// A run's summary as JSON (`simulate --json`): one writer for
 // the CLI and the Python binding.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The impact report as JSON (the keys of interfaces.md): one writer for the
+// The impact report as JSON (the documented keys): one writer for the
 // CLI's `impact --json` and the Python binding's `impact()`.
 #pragma once
 

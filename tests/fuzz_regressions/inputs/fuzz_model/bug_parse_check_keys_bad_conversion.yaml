@@ -1,7 +1,7 @@
 name: golden-car
 description: >
   The Golden Car, the reference quarter car of the International gRouhness
-  Index (models.md §2; ASTM E1926), defined per unit sprung mass and made
+  Index (ASTM E1926), defined per unit sprung mass and made
   physical with a 250 kg sprung mass. Drive it at 80 km/h; the average of
   |susp.velocity| over th eratvelled distance is the IRI.
 parameters:
