@@ -101,7 +101,8 @@ void run_infer(const InferArgs& a) {
   for (std::size_t t = 0; t < r.iri.size(); ++t)
     std::cout << fmt::format("  {:<6} IRI {:.2f} m/km (95 %: {:.2f} to {:.2f})\n", r.profile.track_names[t],
                              r.iri[t].iri, r.iri[t].lo, r.iri[t].hi);
-  if (r.mri) std::cout << fmt::format("  MRI    {:.2f} m/km (95 %: {:.2f} to {:.2f})\n", r.mri->iri, r.mri->lo, r.mri->hi);
+  if (r.mri)
+    std::cout << fmt::format("  MRI    {:.2f} m/km (95 %: {:.2f} to {:.2f})\n", r.mri->iri, r.mri->lo, r.mri->hi);
   for (const auto& f : r.fit)
     std::cout << fmt::format("  fit {}: R² {:.3f}, innovations' variance {:.2f} (1 expected), whiteness {:.2f}\n",
                              f.name, f.r2, f.innovation_variance, f.whiteness);
@@ -126,14 +127,17 @@ void register_road_infer_verb(CLI::App* road) {
   cmd->add_option("--input-units", a->input_units, "Accelerations in the record: si (m/s²) or g")->capture_default_str();
   cmd->add_option("--noise", a->noise,
                   "A sensor's noise σ in the record's units: CHANNEL=SIGMA (repeatable, or comma-separated); "
-                  "channels not named are estimated from the record's spectrum")
+                  "channels not named are estimated from the record (its spectrum, then the filter's "
+                  "likelihood); a σ given may grow by what the model cannot explain (effective_noise_sd)")
       ->delimiter(',');
   cmd->add_option("--prior", a->prior,
                   "The road prior: iso8608:CLASS or iso8608:Gd=VALUE (waviness 2); default: the level fitted to the "
-                  "record's spectrum");
+                  "record (its spectrum, then the filter's likelihood), its uncertainty carried into the intervals");
   cmd->add_option("--segment", a->segment, "IRI per segment of this length, m (0: whole record only)")
       ->capture_default_str();
-  cmd->add_option("--dx", a->dx, "The estimate's grid, m (default: the distance per record sample at the median speed)");
+  cmd->add_option("--dx", a->dx,
+                  "The estimate's grid, m (default: the distance per record sample at the median speed; with a "
+                  "channel that reads the road under a rear axle directly, the nearest step that puts it on the grid)");
   cmd->add_option("--highpass", a->highpass,
                   "High-pass cut-off wavelength of the reported profile, m (as road agencies' profilers report it; "
                   "0: none); also the prior's long-wave corner")

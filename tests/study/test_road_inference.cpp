@@ -127,14 +127,16 @@ TEST(RoadInference, SeatAloneOnTheTruck) {
   double truth = 0;
   {
     std::vector<double> z(r.profile.samples());
-    for (std::size_t k = 0; k < z.size(); ++k) z[k] = sample_track(d.road, 0, r.profile.x0 + double(k) * r.profile.dx).elevation;
+    for (std::size_t k = 0; k < z.size(); ++k)
+      z[k] = sample_track(d.road, 0, r.profile.x0 + double(k) * r.profile.dx).elevation;
     truth = iri(z, r.profile.dx);
   }
   EXPECT_GE(truth, r.iri[0].lo);
   EXPECT_LE(truth, r.iri[0].hi);
   EXPECT_GT(half, 0.1);  // the seat does not pin the IRI: the interval is wide…
-  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
-                          [](const std::string& w) { return w.find("determines its IRI only to") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+    return w.find("determines its IRI only to") != std::string::npos;
+  }));
   // …where the tractor's suspension travel pins it (the test above).
 }
 

@@ -92,7 +92,8 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   for (int i = 0; i < nt; ++i) {
     const Tire& t = model.tires[std::size_t(i)];
     if (t.track == "right") left[std::size_t(i)] = 0.0;
-    else if (t.track == "surface") left[std::size_t(i)] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
+    else if (t.track == "surface")
+      left[std::size_t(i)] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
     if (t.track == "left" || t.track == "right" || t.track == "surface") two = true;
   }
   track_names_ = two ? std::vector<std::string>{"left", "right"} : std::vector<std::string>{"z"};
@@ -274,7 +275,8 @@ void RoadEstimator::predict(double h) {
   if (lag_ > 0) {
     cl_rows_.noalias() = cl_.leftCols(nv) * c.t.phi.transpose();
     for (std::size_t k = 0; k < columns_.size(); ++k)
-      cl_rows_.noalias() += cl_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
+      cl_rows_.noalias() +=
+          cl_.col(slot(columns_[k].first, columns_[k].second)) * c.gamma.col(Eigen::Index(k)).transpose();
     cl_.leftCols(nv) = cl_rows_;
   }
   // The mean and the draws' errors by the same transition.

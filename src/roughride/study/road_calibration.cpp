@@ -158,7 +158,8 @@ RoadCalibrationResult by_consistency(const DriveRecord& record, const RoadInfere
 
 ParameterOverrides RoadCalibrationResult::overrides(const ParameterOverrides& fixed) const {
   ParameterOverrides o = fixed;
-  for (std::size_t i = 0; i < parameters.size() && i < fitted.size(); ++i) o.emplace_back(parameters[i].name, fitted[i]);
+  for (std::size_t i = 0; i < parameters.size() && i < fitted.size(); ++i)
+    o.emplace_back(parameters[i].name, fitted[i]);
   return o;
 }
 

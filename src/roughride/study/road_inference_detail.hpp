@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,21 @@ inline Grid make_grid(const DriveRecord& r, double dx) {
   return g;
 }
 
+
+// The record's level: its PSD in bands from the body mode to near Nyquist
+// fitted as Gd(n0)·U(f) + N (the model's response to the prior's road of
+// unit Gd(n0), plus the sensor's white noise), by least squares on the
+// bands' relative errors with both terms ≥ 0. Returns, per channel, the
+// fitted Gd(n0) (m³) and noise variance.
+struct LevelFit {
+  double gd = 0, noise_var = 0;
+};
+LevelFit fit_level(const Model& model, const RoadEstimator& est, const RoadEstimatorOptions& o, int c,
+                   const std::vector<double>& y, double fs, std::optional<double> known_gd,
+                   std::optional<double> known_noise);
+
+// The default grid step (m) for a record of step dx0 (road_inference_level.cpp).
+double axle_aligned_step(const Model& model, const std::vector<int>& channels, double speed, double dx0);
 
 // The grid, the estimator's options (noise, bias, level, lag fitted to the
 // record) and the result's header filled in; no estimate yet.

@@ -161,20 +161,23 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
                    {"noise_sd", f.noise_sd},
                    {"effective_noise_sd", f.effective_noise_sd},
                    {"noise_estimated", f.noise_estimated}};
-  nlohmann::json out = {{"model", r.model},
-                        {"speed_kmh", r.speed * 3.6},
-                        {"length_m", r.length},
-                        {"dx_m", r.profile.dx},
-                        {"highpass_m", r.highpass},
-                        {"lag_m", r.lag},
-                        {"prior", {{"gd_n0", r.prior_gd}, {"estimated", r.prior_estimated}, {"gd_n0_spectral", r.prior_gd_spectral},
-                                   {"sd_ln_gd", std::isfinite(r.prior_sd_log) ? nlohmann::json(r.prior_sd_log)
-                                                                              : nlohmann::json(nullptr)}}},
-                        {"interval", "95 % (mean ± 1.96 σ of the posterior draws, the prior level's uncertainty added)"},
-                        {"draws", r.draws},
-                        {"tracks", tracks},
-                        {"fit", fit},
-                        {"warnings", r.warnings}};
+  nlohmann::json out = {
+      {"model", r.model},
+      {"speed_kmh", r.speed * 3.6},
+      {"length_m", r.length},
+      {"dx_m", r.profile.dx},
+      {"highpass_m", r.highpass},
+      {"lag_m", r.lag},
+      {"prior",
+       {{"gd_n0", r.prior_gd},
+        {"estimated", r.prior_estimated},
+        {"gd_n0_spectral", r.prior_gd_spectral},
+        {"sd_ln_gd", std::isfinite(r.prior_sd_log) ? nlohmann::json(r.prior_sd_log) : nlohmann::json(nullptr)}}},
+      {"interval", "95 % (mean ± 1.96 σ of the posterior draws, the prior level's uncertainty added)"},
+      {"draws", r.draws},
+      {"tracks", tracks},
+      {"fit", fit},
+      {"warnings", r.warnings}};
   if (r.mri) {
     out["mri"] = r.mri->iri;
     out["mri_lo"] = r.mri->lo;

@@ -31,7 +31,8 @@ RoadEstimate road_estimate_from_table(const CsvTable& t) {
   RoadEstimate e;
   e.source = t.source;
   const std::vector<double>& x = t.column("x");
-  if (x.size() < 16) throw InputError(t.source, t.header_line, "x", fmt::format("{} rows: too short an estimate", x.size()));
+  if (x.size() < 16)
+    throw InputError(t.source, t.header_line, "x", fmt::format("{} rows: too short an estimate", x.size()));
   e.x0 = x.front();
   e.dx = (x.back() - x.front()) / double(x.size() - 1);
   if (!(e.dx > 0)) throw InputError(t.source, t.lines.empty() ? 0 : t.lines.back(), "x", "x must increase");
@@ -44,8 +45,9 @@ RoadEstimate road_estimate_from_table(const CsvTable& t) {
     if (name == "x" || (name.size() > 3 && name.compare(name.size() - 3, 3, "_sd") == 0)) continue;
     const int sd = t.find(name + "_sd");
     if (sd < 0)
-      throw InputError(t.source, t.header_line, name,
-                       fmt::format("the track '{}' has no '{}_sd' column (road infer writes one per track)", name, name));
+      throw InputError(
+          t.source, t.header_line, name,
+          fmt::format("the track '{}' has no '{}_sd' column (road infer writes one per track)", name, name));
     const std::vector<double>& s = t.columns[std::size_t(sd)];
     for (std::size_t i = 0; i < s.size(); ++i)
       if (!(s[i] > 0) || !std::isfinite(s[i]))
@@ -118,7 +120,8 @@ RoadMergeResult merge_road_estimates(const std::vector<RoadEstimate>& in, const 
     for (std::size_t i = 1; i < in.size(); ++i) {
       const RoadEstimate& e = in[i];
       std::vector<double> b;
-      for (double x = e.x0; x <= e.x0 + e.dx * double(e.samples() - 1) + 1e-9; x += dx) b.push_back(at(e.z[0], e.x0, e.dx, x));
+      const double end = e.x0 + e.dx * double(e.samples() - 1) + 1e-9;
+      for (double x = e.x0; x <= end; x += dx) b.push_back(at(e.z[0], e.x0, e.dx, x));
       const long max_lag = long(std::ceil(o.max_shift / dx));
       const RecordLag lag = record_lag(first.z[0], b, max_lag);
       // b[i + k] ≈ a[i]: b's x of a feature exceeds a's by x_b0 − x_a0 + k·dx.
