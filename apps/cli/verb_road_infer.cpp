@@ -29,9 +29,8 @@ struct InferArgs {
 void run_infer(const InferArgs& a) {
   const ParameterOverrides sets = parse_set_options(a.sets);
   Model model = load_model(a.model, sets);
-  if (a.calibrate.empty() && (!a.reference.empty() || a.consistency))
-    throw InputError("", 0, a.consistency ? "--consistency" : "--reference",
-                     "names how to calibrate: give the parameters with --calibrate P=LO:HI");
+  if (a.calibrate.empty() && a.consistency)
+    throw InputError("", 0, "--consistency", "names how to calibrate: give the parameters with --calibrate P=LO:HI");
   if (!a.calibrate.empty() && a.reference.empty() == !a.consistency)
     throw InputError("", 0, "--calibrate", "calibrate either against a known profile (--reference PROFILE) or by "
                                            "front–rear consistency (--consistency): one of the two");
@@ -76,7 +75,7 @@ void run_infer(const InferArgs& a) {
                                calibration->parameters[i].upper);
   }
   const RoadInferenceResult r = infer_road(model, record, o);
-  nlohmann::json summary = road_inference_json(r);
+  nlohmann::json summary = road_inference_json(r, reference ? &*reference : nullptr);
   if (calibration) summary.update(road_calibration_json(*calibration));
   if (!a.html.empty()) {
     nlohmann::json report = road_inference_report_json(r, model, reference ? &*reference : nullptr);
@@ -98,9 +97,14 @@ void run_infer(const InferArgs& a) {
   std::cout << fmt::format("{} on {}: {:.0f} m at {:.1f} km/h (median), grid {:.3g} m, prior Gd(n0) = {:.3g} m³{}\n",
                            r.model, a.record, r.length, r.speed * 3.6, r.profile.dx, r.prior_gd,
                            r.prior_estimated ? " (from the record)" : "");
-  for (std::size_t t = 0; t < r.iri.size(); ++t)
-    std::cout << fmt::format("  {:<6} IRI {:.2f} m/km (95 %: {:.2f} to {:.2f})\n", r.profile.track_names[t],
-                             r.iri[t].iri, r.iri[t].lo, r.iri[t].hi);
+  for (std::size_t t = 0; t < r.iri.size(); ++t) {
+    const auto& track = summary["tracks"][r.profile.track_names[t]];
+    std::cout << fmt::format("  {:<6} IRI {:.2f} m/km (95 %: {:.2f} to {:.2f}){}\n", r.profile.track_names[t],
+                             r.iri[t].iri, r.iri[t].lo, r.iri[t].hi,
+                             track.contains("iri_true")
+                                 ? fmt::format("; the reference's {:.2f} m/km", track["iri_true"].get<double>())
+                                 : std::string());
+  }
   if (r.mri)
     std::cout << fmt::format("  MRI    {:.2f} m/km (95 %: {:.2f} to {:.2f})\n", r.mri->iri, r.mri->lo, r.mri->hi);
   for (const auto& f : r.fit)
@@ -151,9 +155,9 @@ void register_road_infer_verb(CLI::App* road) {
                   "Fit model parameters before inferring: P=LO:HI[,P=LO:HI...], from the model's values; with "
                   "--reference or --consistency");
   cmd->add_option("--reference", a->reference,
-                  "A known profile under part of the drive (its x in the record's position frame): the parameters "
-                  "fitted by the model re-simulated there against the record (Σ 1 − R²); the report also draws it "
-                  "beside the estimate");
+                  "A known profile under part of the drive (its x in the record's position frame): with --calibrate "
+                  "the parameters are fitted by the model re-simulated there against the record (Σ 1 − R²); its IRI "
+                  "is printed beside the estimate's (iri_true) and the report draws it");
   cmd->add_flag("--consistency", a->consistency,
                 "No reference: the parameters that make the axles agree on one road (the record's likelihood under "
                 "the estimator: the rear axles' readings predicted from the road the front ones revealed)");

@@ -348,7 +348,10 @@ def infer_road(model: Union[Model, str, "os.PathLike[str]"], record: RecordLike,
     record's likelihood, the rear axles predicted from the road the front
     ones revealed). The model must then be a name or a file. The fitted
     values and the objective before and after are in
-    ``r.summary["calibrated"]`` and ``r.summary["calibration"]``.
+    ``r.summary["calibrated"]`` and ``r.summary["calibration"]``. A
+    reference without calibrate is only compared: its IRI is
+    ``r.summary["tracks"][track]["iri_true"]`` (where it covers the whole
+    record) and per segment it covers.
 
     Returns a :class:`RoadInference`; its fit warnings are also issued as
     RuntimeWarning. A bad record or argument raises :class:`InputError`

@@ -817,7 +817,7 @@ def response_fit(result: Mapping, channels=None, *, remove_mean: bool = True, sp
         ax.plot(t, m, lw=0.6, color="C0", label="measured", gid=f"measured:{c}")
         ax.plot(t, r, lw=0.6, color="C1", alpha=0.85, gid=f"resimulated:{c}",
                 label="re-simulated on the estimated road" + (f", R² = {float(r2):.2f}" if r2 is not None else ""))
-        name = f"{c} about its mean" if remove_mean else c
+        name = c  # the caption says both are about their means
         ax.set_ylabel(_label(name, ch.get("unit")), fontsize=FONT)
         _headroom(ax, [m, r])
         _legend(ax, loc="upper right", ncols=2)

@@ -676,7 +676,7 @@ def road_infer_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
     intro = [f"The road under {_e(model)}"
              + (f" at {_num(result['speed_kmh'], 4)} km/h" if result.get("speed_kmh") is not None else "")
              + where
-             + (f", over {_num(result['length_m'], 6)} m" if result.get("length_m") is not None else "")
+             + (f", over {_fixed(result['length_m'], 0)} m" if result.get("length_m") is not None else "")
              + (f", estimated from the channel{'s' if len(fit) > 1 else ''} {_e(', '.join(fit))}" if fit else "")
              + "."]
     grid = []

@@ -258,9 +258,18 @@ void register_infer(py::module_& m) {
         o.lag = lag;
         o.draws = draws;
         o.seed = seed;
-        if (calibrate.is_none() && (!reference.is_none() || consistency))
-          throw InputError("", 0, consistency ? "consistency" : "reference",
-                           "names how to calibrate: give the parameters with calibrate=");
+        if (calibrate.is_none() && consistency)
+          throw InputError("", 0, "consistency", "names how to calibrate: give the parameters with calibrate=");
+        std::optional<RoadProfile> known;
+        if (!reference.is_none()) {
+          if (py::isinstance<RoadProfile>(reference)) {
+            known = reference.cast<RoadProfile&>();
+          } else {
+            const std::string path = fspath(reference).cast<std::string>();
+            py::gil_scoped_release unlocked;
+            known = load_road(path, RoadLoadOptions{});
+          }
+        }
         std::optional<RoadCalibrationResult> calibration;
         if (!calibrate.is_none()) {
           if (reference.is_none() == !consistency)
@@ -273,15 +282,7 @@ void register_infer(py::module_& m) {
           co.parameters = parse_calibration_ranges(ranges_of(calibrate), *model);
           co.mode = consistency ? RoadCalibrationMode::consistency : RoadCalibrationMode::reference;
           co.max_evaluations = max_evaluations;
-          if (!reference.is_none()) {
-            if (py::isinstance<RoadProfile>(reference)) {
-              co.reference = reference.cast<RoadProfile&>();
-            } else {
-              const std::string path = fspath(reference).cast<std::string>();
-              py::gil_scoped_release unlocked;
-              co.reference = load_road(path, RoadLoadOptions{});
-            }
-          }
+          if (known) co.reference = *known;
           py::gil_scoped_release unlocked;
           calibration = calibrate_for_road(record, o, co);
           model = std::make_shared<Model>(load_model(model_name, calibration->overrides(sets)));
@@ -293,7 +294,7 @@ void register_infer(py::module_& m) {
         }
 
         py::dict out;
-        nlohmann::json summary = road_inference_json(r);
+        nlohmann::json summary = road_inference_json(r, known ? &*known : nullptr);
         if (calibration) summary.update(road_calibration_json(*calibration));
         out["summary"] = to_python(summary);
         out["warnings"] = r.warnings;

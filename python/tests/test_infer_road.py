@@ -207,6 +207,13 @@ def test_calibration_against_a_reference_recovers_the_stiffness(tmp_path):
                              reference=known)
     with pytest.raises(roughride.InputError, match="one of the two"):
         roughride.infer_road("quarter-car", record, ["body.az"], calibrate="ks=1e4:3e4")
+    # A reference alone is compared, not fitted: the true IRI per segment it
+    # covers whole (the first four of 100 m), none for the whole record.
+    only = roughride.infer_road(truth, record, ["body.az"], noise={"body.az": NOISE}, draws=8, reference=known)
+    segs = only.summary["tracks"]["z"]["segments"]
+    assert "iri_true" not in only.summary["tracks"]["z"] and "calibrated" not in only.summary
+    assert [("iri_true" in s) for s in segs] == [True] * 4 + [False] * (len(segs) - 4)
+    assert segs[0]["iri_true"] == pytest.approx(segs[0]["iri"], rel=0.1)
 
 
 def test_merge_two_passes_and_find_a_shift(drive, inferred):

@@ -384,7 +384,7 @@ def test_road_infer_figures_name_their_axes_and_units():
     assert "true IRI" in labels and "whole record, true: 2.28 m/km" in labels
     assert "true profile" in [t.get_text() for t in rp.road_estimate(one).axes[0].get_legend().get_texts()]
     fig = rp.response_fit(one)
-    assert fig.axes[0].get_ylabel() == "body.az about its mean (m/s²)" and fig.axes[0].get_xlabel() == "time t (s)"
+    assert fig.axes[0].get_ylabel() == "body.az (m/s²)" and fig.axes[0].get_xlabel() == "time t (s)"
     legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert "re-simulated on the estimated road, R² = 0.95" in legend
     fig = rp.response_fit_psd(one)

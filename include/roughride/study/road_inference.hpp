@@ -129,9 +129,11 @@ struct RoadInferenceResult {
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);
 
-// The result as interfaces' JSON: model, speed_kmh, length_m, tracks (iri,
-// iri_lo, iri_hi, segments), mri, fit, and the choices made.
-nlohmann::json road_inference_json(const RoadInferenceResult& result);
+// The result as JSON: model, speed_kmh, length_m, tracks (iri, iri_lo,
+// iri_hi, segments), mri, fit, and the choices made; with a reference road
+// (in the record's position frame) its IRI beside the estimate's as
+// `iri_true`, per segment it covers whole and for a track it covers whole.
+nlohmann::json road_inference_json(const RoadInferenceResult& result, const RoadProfile* truth = nullptr);
 // The JSON with the series a report draws (`series`: the profile and its σ
 // decimated to at most max_points, the truth where `truth` is given, and
 // its IRI per segment beside the estimate's as `iri_true`; the channels'

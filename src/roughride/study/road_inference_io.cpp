@@ -133,13 +133,49 @@ DriveRecord drive_record_from_columns(const std::string& source, std::vector<std
 
 namespace {
 
+// A reference road on the estimate's grid where it covers it (one
+// stretch): its first grid index and elevations.
+struct TruthOnGrid {
+  std::size_t first = 0;
+  std::vector<double> z;
+};
+TruthOnGrid truth_on_grid(const RoadInferenceResult& r, const RoadProfile& truth, std::size_t t) {
+  TruthOnGrid g;
+  const std::size_t n = r.profile.samples();
+  const int tt = truth.tracks.size() > t ? int(t) : 0;
+  g.first = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double at = r.profile.x0 + double(k) * r.profile.dx;
+    if (at < truth.x0 - 1e-9 || at > truth.x0 + truth.length() + 1e-9) continue;
+    if (g.first == n) g.first = k;
+    if (k != g.first + g.z.size()) break;
+    g.z.push_back(sample_track(truth, tt, at - truth.x0).elevation);  // s from the profile's start
+  }
+  return g;
+}
+
+// The reference's IRI beside the estimate's: per segment it covers whole,
+// and for the track where it covers the whole estimate.
+void add_truth(nlohmann::json& track, const RoadInferenceResult& r, const TruthOnGrid& g) {
+  if (g.z.size() <= 16) return;
+  const double dx = r.profile.dx, x_first = r.profile.x0 + double(g.first) * dx;
+  if (g.first == 0 && g.z.size() == r.profile.samples()) track["iri_true"] = iri(g.z, dx);
+  for (auto& seg : track["segments"]) {
+    const double a = seg["start_m"].get<double>(), b = seg["end_m"].get<double>();
+    if (a < x_first - 1e-9 || b > x_first + double(g.z.size() - 1) * dx + 1e-9) continue;
+    const auto i0 = std::size_t(std::llround((a - x_first) / dx));
+    const auto i1 = std::min(g.z.size() - 1, std::size_t(std::llround((b - x_first) / dx)));
+    if (i1 > i0 + 16) seg["iri_true"] = iri(std::span<const double>(g.z.data() + i0, i1 - i0 + 1), dx);
+  }
+}
+
 nlohmann::json interval_json(const IriInterval& i) {
   return {{"iri", i.iri}, {"iri_lo", i.lo}, {"iri_hi", i.hi}, {"iri_of_profile", i.of_profile}};
 }
 
 }  // namespace
 
-nlohmann::json road_inference_json(const RoadInferenceResult& r) {
+nlohmann::json road_inference_json(const RoadInferenceResult& r, const RoadProfile* truth) {
   nlohmann::json tracks = nlohmann::json::object();
   for (std::size_t t = 0; t < r.iri.size(); ++t) {
     nlohmann::json j = interval_json(r.iri[t]);
@@ -151,6 +187,7 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
       segs.push_back(sj);
     }
     j["segments"] = segs;
+    if (truth != nullptr) add_truth(j, r, truth_on_grid(r, *truth, t));
     tracks[r.profile.track_names[t]] = j;
   }
   nlohmann::json fit = nlohmann::json::object();
@@ -188,7 +225,7 @@ nlohmann::json road_inference_json(const RoadInferenceResult& r) {
 
 nlohmann::json road_inference_report_json(const RoadInferenceResult& r, const Model& model, const RoadProfile* truth,
                                           std::size_t max_points) {
-  nlohmann::json out = road_inference_json(r);
+  nlohmann::json out = road_inference_json(r, truth);
   const std::size_t n = r.profile.samples();
   const std::size_t every = std::max<std::size_t>(1, (n + max_points - 1) / std::max<std::size_t>(1, max_points));
   nlohmann::json x = nlohmann::json::array(), tracks = nlohmann::json::object();
@@ -202,37 +239,17 @@ nlohmann::json road_inference_report_json(const RoadInferenceResult& r, const Mo
     }
     nlohmann::json tj = {{"z_m", z}, {"sd_m", sd}};
     if (truth != nullptr) {
-      // The truth on the estimate's grid where it covers it, high-passed as
-      // the estimate is; its IRI per segment beside the estimate's.
-      const int tt = truth->tracks.size() > t ? int(t) : 0;
-      std::vector<double> zt;
-      std::size_t first = n;
-      for (std::size_t k = 0; k < n; ++k) {
-        const double at = r.profile.x0 + double(k) * r.profile.dx;
-        if (at < truth->x0 || at > truth->x0 + truth->length()) continue;
-        if (first == n) first = k;
-        if (k != first + zt.size()) break;
-        zt.push_back(sample_track(*truth, tt, at - truth->x0).elevation);  // s from the profile's start
-      }
-      if (zt.size() > 16) {
-        std::vector<double> zf = zt;
-        if (r.highpass > 0 && double(zt.size()) * r.profile.dx > 2.0 * r.highpass)
-          zf = sos_filtfilt(butterworth(2, FilterBand::highpass, 1.0 / r.highpass, 0, 1.0 / r.profile.dx), zt);
+      // The truth where it covers the estimate, high-passed as the estimate is.
+      const TruthOnGrid g = truth_on_grid(r, *truth, t);
+      if (g.z.size() > 16) {
+        std::vector<double> zf = g.z;
+        if (r.highpass > 0 && double(g.z.size()) * r.profile.dx > 2.0 * r.highpass)
+          zf = sos_filtfilt(butterworth(2, FilterBand::highpass, 1.0 / r.highpass, 0, 1.0 / r.profile.dx), g.z);
         nlohmann::json tz = nlohmann::json::array();
         for (std::size_t k = 0; k < n; k += every)
-          tz.push_back(k >= first && k < first + zf.size() ? nlohmann::json(zf[k - first]) : nlohmann::json(nullptr));
+          tz.push_back(k >= g.first && k < g.first + zf.size() ? nlohmann::json(zf[k - g.first])
+                                                                : nlohmann::json(nullptr));
         tj["true_m"] = tz;
-        const double x_first = r.profile.x0 + double(first) * r.profile.dx;
-        out["tracks"][name]["iri_true"] = iri(zt, r.profile.dx);
-        auto& segs = out["tracks"][name]["segments"];
-        for (auto& seg : segs) {
-          const double a = seg["start_m"].get<double>(), b = seg["end_m"].get<double>();
-          if (a < x_first - 1e-9 || b > x_first + double(zt.size() - 1) * r.profile.dx + 1e-9) continue;
-          const auto i0 = std::size_t(std::llround((a - x_first) / r.profile.dx));
-          const auto i1 = std::min(zt.size() - 1, std::size_t(std::llround((b - x_first) / r.profile.dx)));
-          if (i1 > i0 + 16)
-            seg["iri_true"] = iri(std::span<const double>(zt.data() + i0, i1 - i0 + 1), r.profile.dx);
-        }
       }
     }
     tracks[name] = tj;
