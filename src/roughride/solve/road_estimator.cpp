@@ -15,9 +15,33 @@
 
 namespace roughride {
 
+// The draws' normals by Marsaglia's polar method on the portable uniforms:
+// no sine and cosine per pair (a sixth of the estimator's time with Box–
+// Muller's), the same numbers on every machine. The road generator keeps
+// Box–Muller, whose sequence its fixed-seed roads are.
 class RoadEstimator::Random : public detail::PortableRandom {
  public:
   using PortableRandom::PortableRandom;
+  double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * f;
+    has_spare_ = true;
+    return u * f;
+  }
+
+ private:
+  bool has_spare_ = false;
+  double spare_ = 0;
 };
 
 namespace {

@@ -250,21 +250,22 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   // Per draw, the IRI of the draw and of its error alone (draw − mean): the
   // error's share of the draws' roughness is the part the record leaves to
   // the prior, whose level is itself an estimate.
+  // The share is an average over draws: the first 16 give it to a few per
+  // cent, which the widening it enters (a fraction of σ(ln Gd)) does not feel.
+  const int me = std::min(m, 16);
   std::vector<IriStream> streams, errors;
-  for (int t = 0; t < tracks * m; ++t) {
-    streams.emplace_back(dx, options.segment, grid.x0);
-    errors.emplace_back(dx, options.segment, grid.x0);
-  }
+  for (int t = 0; t < tracks * m; ++t) streams.emplace_back(dx, options.segment, grid.x0);
+  for (int t = 0; t < tracks * me; ++t) errors.emplace_back(dx, options.segment, grid.x0);
   const auto sink = [&](const RoadEstimateExit& e) {
     for (int t = 0; t < tracks; ++t) {
       mean[std::size_t(t)].push_back(e.mean[std::size_t(t)]);
       var[std::size_t(t)].push_back(e.variance[std::size_t(t)]);
     }
     if (e.index < 0 || e.index >= std::int64_t(grid.points)) return;
-    for (int i = 0; i < tracks * m; ++i) {
-      streams[std::size_t(i)].push(e.draws[std::size_t(i)]);
-      errors[std::size_t(i)].push(e.draws[std::size_t(i)] - e.mean[std::size_t(i / m)]);
-    }
+    for (int i = 0; i < tracks * m; ++i) streams[std::size_t(i)].push(e.draws[std::size_t(i)]);
+    for (int t = 0; t < tracks; ++t)
+      for (int d = 0; d < me; ++d)
+        errors[std::size_t(t * me + d)].push(e.draws[std::size_t(t * m + d)] - e.mean[std::size_t(t)]);
   };
   std::vector<double> y(nc);
   for (std::size_t k = 0; k < grid.points; ++k) {
@@ -310,10 +311,11 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
     double& whole_error2 = whole_error2s[std::size_t(t)];
     for (int d = 0; d < m; ++d) {
       IriStream& s = streams[std::size_t(t * m + d)];
-      IriStream& e = errors[std::size_t(t * m + d)];
       seg_draws.push_back(s.finish());
-      seg_errors.push_back(e.finish());
       draws_total[std::size_t(t)].push_back(s.total());
+      if (d >= me) continue;
+      IriStream& e = errors[std::size_t(t * me + d)];
+      seg_errors.push_back(e.finish());
       whole_draw2 += s.total() * s.total();
       whole_error2 += e.total() * e.total();
     }
@@ -323,12 +325,14 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
     for (std::size_t i = 0; i < seg_profile.size(); ++i) {
       std::vector<double> v;
       double draw2 = 0, error2 = 0;
-      for (std::size_t d = 0; d < seg_draws.size(); ++d)
-        if (i < seg_draws[d].size() && i < seg_errors[d].size()) {
-          v.push_back(seg_draws[d][i].iri);
+      for (std::size_t d = 0; d < seg_draws.size(); ++d) {
+        if (i >= seg_draws[d].size()) continue;
+        v.push_back(seg_draws[d][i].iri);
+        if (d < seg_errors.size() && i < seg_errors[d].size()) {
           draw2 += seg_draws[d][i].iri * seg_draws[d][i].iri;
           error2 += seg_errors[d][i].iri * seg_errors[d][i].iri;
         }
+      }
       segs.push_back(widened(interval_of(v, seg_profile[i].iri, seg_profile[i].start_m, seg_profile[i].end_m), error2,
                              draw2, level_sd));
     }
