@@ -71,7 +71,7 @@ TEST(RoadInference, QuarterCarBodyAccelerometerRecoversIriPer100m) {
             << " %, covered " << 100 * s.covered << " %, whole " << 100 * s.whole_error << " %\n";
   // A body accelerometer at 0.03 m/s² sees the IRI band well at 72 km/h
   // (the published Kalman estimates reach 1–10 % of a profiler). Measured:
-  // 2.4 % per 100 m on the default grid (0.2 m, one record sample), 70 % of
+  // 2.3 % per 100 m on the default grid (0.2 m, one record sample), 70 % of
   // the segments' true IRI inside their 95 % interval: the engine's road has
   // content finer than the grid, which the vehicle feels and the grid cannot
   // hold (the likelihood counts it as extra noise, 0.09 m/s² here). 6 % per
@@ -109,8 +109,8 @@ TEST(RoadInference, SeatAloneOnTheTruck) {
   // A suspended seat filters much of the IRI band: what the seat does not
   // see comes from the prior, whose level is itself an estimate. The
   // interval must say so (and the output warn) rather than print a
-  // confident IRI. Measured: 1 % error of the whole record's IRI with a
-  // 95 % interval of ±17 % (before the level's uncertainty was counted the
+  // confident IRI. Measured: 1.5 % error of the whole record's IRI with a
+  // 95 % interval of ±16 % (before the level's uncertainty was counted the
   // interval claimed ±3.4 % around an IRI 10 % off).
   const Model model = load_model("truck-trailer-9dof", {{"c_tire", 0.0}});
   const Drive d = drive(model, "iso8608:C", 600, 72, {"seat.az"}, 100, 0.03, 0.0, 23);
@@ -171,7 +171,7 @@ TEST(RoadInference, TwoTracksFromTheFourWheelsOfASmallCar) {
     const Score s = score(d, r, t);
     std::cerr << "mini baja, 36 km/h, class B, four hubs: track " << r.profile.track_names[std::size_t(t)]
               << " segment error " << 100 * s.mean_abs_error << " %, whole " << 100 * s.whole_error << " %\n";
-    // Measured: 1.5–1.7 % per 100 m, the whole record within 1.4 %; the hubs
+    // Measured: 1.7–1.8 % per 100 m, the whole record within 1.2 %; the hubs'
     // accelerations see the IRI band well, so the bounds are those of the
     // quarter car above.
     EXPECT_LT(s.mean_abs_error, 0.06);
