@@ -3,11 +3,13 @@
 // sinusoids, not the estimator's Ornstein–Uhlenbeck prior), its record
 // sampled as a phone would (100 Hz, white noise, a constant bias), then
 // `infer_road` on it; the estimate's IRI per 100 m against the true road's.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -326,6 +328,85 @@ TEST(RoadEstimator, ConsistentOnItsOwnModel) {
   EXPECT_LT(s.whiteness, 0.1);
   EXPECT_NEAR(double(within1) / double(counted), 0.68, 0.1);
   EXPECT_NEAR(double(within2) / double(counted), 0.95, 0.05);
+}
+
+}  // namespace
+}  // namespace roughride
+
+namespace roughride {
+namespace {
+
+// The block reader against the whole-file reader: the same rows, the same
+// numbers, for block sizes that cut the record anywhere (a speed from `x`
+// needs the next row; the gap rule's step is fixed after 4 096 steps).
+TEST(DriveRecordReader, BlocksOfAnySizeGiveTheWholeRecord) {
+  const Model model = load_model("quarter-car");
+  const auto dir = std::filesystem::path(::testing::TempDir());
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (const char* kind : {"x", "v", "speed"}) {
+    std::string text = std::string("# a comment line\nt,body.az") + (std::string(kind) == "speed" ? "" : std::string(",") + kind) + "\n";
+    double t = 0, x = 0;
+    for (int i = 0; i < 9000; ++i) {
+      const double v = 20.0 + 2.0 * std::sin(0.001 * i);
+      t += 0.01 * (1.0 + 0.1 * std::sin(0.37 * i));
+      x += v * 0.01;
+      text += fmt::format("{:.6f},{:.6g}", t, 0.3 * n01(rng));
+      if (std::string(kind) == "x") text += fmt::format(",{:.6f}", x);
+      if (std::string(kind) == "v") text += fmt::format(",{:.6f}", v);
+      text += (i % 1000 == 17 ? "\n\n" : "\n");  // blank lines count in the line numbers
+    }
+    const std::string path = (dir / (std::string("blocks-") + kind + ".csv")).string();
+    std::ofstream(path) << text;
+    DriveRecordOptions o;
+    o.channels = {"body.az"};
+    o.speed = 20.0;
+    o.input_g = true;
+    const DriveRecord whole = read_drive_record(path, model, o);
+    for (std::size_t block : {std::size_t(1), std::size_t(7), std::size_t(4096), std::size_t(5000), std::size_t(20000)}) {
+      DriveRecordReader reader(path, model, o);
+      DriveRecord all, part;
+      all.channels.resize(1);
+      while (reader.next(part, block)) {
+        all.t.insert(all.t.end(), part.t.begin(), part.t.end());
+        all.lines.insert(all.lines.end(), part.lines.begin(), part.lines.end());
+        all.position.insert(all.position.end(), part.position.begin(), part.position.end());
+        all.speed.insert(all.speed.end(), part.speed.begin(), part.speed.end());
+        all.channels[0].insert(all.channels[0].end(), part.channels[0].begin(), part.channels[0].end());
+        EXPECT_EQ(part.notes, whole.notes);
+        EXPECT_EQ(part.scale, whole.scale);
+      }
+      EXPECT_EQ(all.t, whole.t) << kind << " " << block;
+      EXPECT_EQ(all.lines, whole.lines) << kind << " " << block;
+      EXPECT_EQ(all.position, whole.position) << kind << " " << block;
+      EXPECT_EQ(all.speed, whole.speed) << kind << " " << block;
+      EXPECT_EQ(all.channels[0], whole.channels[0]) << kind << " " << block;
+    }
+  }
+  // An error past the first block names its line, as the whole reader does.
+  std::string text = "t,body.az\n";
+  for (int i = 0; i < 6000; ++i) text += fmt::format("{:.4f},0.1\n", 0.01 * i + (i >= 5000 ? 0.5 : 0.0));
+  const std::string path = (dir / "blocks-gap.csv").string();
+  std::ofstream(path) << text;
+  DriveRecordOptions o;
+  o.channels = {"body.az"};
+  o.speed = 20.0;
+  for (bool blocks : {false, true}) {
+    try {
+      if (blocks) {
+        DriveRecordReader reader(path, model, o);
+        DriveRecord part;
+        while (reader.next(part, 100)) {
+        }
+      } else {
+        read_drive_record(path, model, o);
+      }
+      ADD_FAILURE() << "a gap accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 5002) << e.what();  // row 5000 (line 5002) comes 0.51 s after its predecessor
+      EXPECT_EQ(e.field(), "t");
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <istream>
 #include <optional>
 #include <span>
 #include <string>
@@ -33,6 +34,30 @@ struct CsvTable {
 CsvTable read_csv_table(const std::string& path);
 // Same from text already in memory (source names it in messages).
 CsvTable parse_csv_table(const std::string& text, const std::string& source);
+// Same from a stream.
+CsvTable read_csv_rows(std::istream& in, const std::string& source);
+
+// The same format a row at a time, for files read in blocks: the header is
+// read on construction, each next() parses one data row with the checks
+// and messages of read_csv_table (which is built on it).
+class CsvRowReader {
+ public:
+  CsvRowReader(std::istream& in, std::string source);
+  const std::vector<std::string>& names() const { return names_; }  // empty: no line at all
+  int header_line() const { return header_line_; }
+  // The next row's values (false at the end); line() is its 1-based line.
+  bool next(std::vector<double>& values);
+  int line() const { return row_line_; }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::istream& in_;
+  std::string source_;
+  std::vector<std::string> names_;
+  char sep_ = ',';
+  int line_ = 0, header_line_ = 0, row_line_ = 0;
+  std::optional<std::string> pending_;  // a header line that was numbers: the first row
+};
 
 // Uniform sampling of a table: from `rate` (Hz) when given, else from its `t`
 // or `time` column, which must increase with every step within 1 % of the

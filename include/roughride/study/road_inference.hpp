@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -53,6 +54,25 @@ struct DriveRecordOptions {
 // that input_g converts.
 DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, const DriveRecordOptions& options);
 DriveRecord read_drive_record(const std::string& path, const Model& model, const DriveRecordOptions& options);
+
+// The record read a block of rows at a time, for records longer than one
+// should hold: the same checks, rows and numbers as read_drive_record,
+// whatever the block size. (The gap rule's step is the median of the
+// record's first 4 096 steps, in both.)
+class DriveRecordReader {
+ public:
+  DriveRecordReader(const std::string& path, const Model& model, const DriveRecordOptions& options);
+  ~DriveRecordReader();
+  // The next rows, about max_rows of them (a row whose speed comes from
+  // `x` waits for the next one), into `block` (replaced); false once the
+  // file is done and no row is left.
+  bool next(DriveRecord& block, std::size_t max_rows);
+
+ private:
+  DriveRecordOptions options_;
+  struct State;
+  std::unique_ptr<State> state_;
+};
 // The same from columns already in memory (a record handed over as arrays):
 // `names[i]` names `columns[i]` as a CSV header would. Columns of unequal
 // length and values that are not finite are refused naming the column, as

@@ -55,50 +55,88 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
   return columns[std::size_t(i)];
 }
 
-CsvTable parse_csv_table(const std::string& text, const std::string& source) {
-  CsvTable t;
-  t.source = source;
-  std::istringstream in(text);
+CsvRowReader::CsvRowReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {
   std::string raw;
-  int lineno = 0;
-  char sep = ',';
-  bool have_header = false;
-  while (std::getline(in, raw)) {
-    ++lineno;
+  while (std::getline(in_, raw)) {
+    ++line_;
     const auto hash = raw.find('#');
     const std::string line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
     if (line.empty()) continue;
-    if (!have_header) {
-      sep = text::detect_delimiter(line, ",;\t");
-      auto fields = split_fields(line, sep);
-      double dummy;
-      const bool numeric = std::all_of(fields.begin(), fields.end(),
-                                       [&](const std::string& f) { return parse_double(f, dummy); });
-      have_header = true;
-      t.header_line = lineno;
-      t.columns.assign(fields.size(), {});
-      if (!numeric) {
-        for (auto& f : fields) {
-          if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
-          t.names.push_back(f);
-        }
-        continue;
+    sep_ = text::detect_delimiter(line, ",;\t");
+    auto fields = split_fields(line, sep_);
+    double dummy;
+    const bool numeric =
+        std::all_of(fields.begin(), fields.end(), [&](const std::string& f) { return parse_double(f, dummy); });
+    header_line_ = line_;
+    if (!numeric) {
+      for (auto& f : fields) {
+        if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+        names_.push_back(f);
       }
-      for (std::size_t i = 0; i < fields.size(); ++i) t.names.push_back(std::to_string(i + 1));
+      return;
     }
-    const auto fields = split_fields(line, sep);
-    if (fields.size() != t.names.size())
-      throw InputError(source, lineno, "",
-                       fmt::format("row has {} fields, the header has {}", fields.size(), t.names.size()));
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      double v;
-      if (!parse_double(fields[i], v))
-        throw InputError(source, lineno, t.names[i], fmt::format("'{}' is not a number", fields[i]));
-      if (!std::isfinite(v))
-        throw InputError(source, lineno, t.names[i], fmt::format("'{}' is not a finite number", fields[i]));
-      t.columns[i].push_back(v);
+    // No header: the names are the column numbers, and this line is a row.
+    for (std::size_t i = 0; i < fields.size(); ++i) names_.push_back(std::to_string(i + 1));
+    pending_ = line;
+    return;
+  }
+}
+
+bool CsvRowReader::next(std::vector<double>& values) {
+  std::string line;
+  int lineno = line_;
+  if (pending_) {
+    line = *pending_;
+    pending_.reset();
+    row_line_ = header_line_;
+  } else {
+    std::string raw;
+    bool found = false;
+    while (std::getline(in_, raw)) {
+      ++lineno;
+      const auto hash = raw.find('#');
+      line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
+      if (!line.empty()) {
+        found = true;
+        break;
+      }
     }
-    t.lines.push_back(lineno);
+    line_ = lineno;
+    if (!found) return false;
+    row_line_ = lineno;
+  }
+  const auto fields = split_fields(line, sep_);
+  if (fields.size() != names_.size())
+    throw InputError(source_, row_line_, "",
+                     fmt::format("row has {} fields, the header has {}", fields.size(), names_.size()));
+  values.resize(fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    double v;
+    if (!parse_double(fields[i], v))
+      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a number", fields[i]));
+    if (!std::isfinite(v))
+      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a finite number", fields[i]));
+    values[i] = v;
+  }
+  return true;
+}
+
+CsvTable parse_csv_table(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  return read_csv_rows(in, source);
+}
+
+CsvTable read_csv_rows(std::istream& in, const std::string& source) {
+  CsvTable t;
+  t.source = source;
+  CsvRowReader rows(in, source);
+  t.names = rows.names();
+  t.header_line = rows.header_line();
+  t.columns.assign(t.names.size(), {});
+  std::vector<double> values;
+  while (rows.next(values)) {
+    for (std::size_t i = 0; i < values.size(); ++i) t.columns[i].push_back(values[i]);
+    t.lines.push_back(rows.line());
   }
   if (t.names.empty()) throw InputError(source, 0, "", "no header and no data");
   if (t.rows() == 0) throw InputError(source, 0, "", "no data rows");

@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
 
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
@@ -14,91 +17,243 @@
 
 namespace roughride {
 
+namespace {
+
+// The record's rows checked and converted one at a time, shared by the
+// whole-table reader and the block reader so that both apply the same
+// checks to the same rows: time that increases, gaps (a step over
+// gap_factor times the median of the first kTypicalSteps steps), positions
+// that advance or speeds > 0, the channels in SI. Rows come in by push();
+// they go out, converted, by take(), once nothing later can change them
+// (the gap rule's step is fixed, and a speed from `x` has its next row).
+class RecordRows {
+ public:
+  static constexpr std::size_t kTypicalSteps = 4096;
+
+  RecordRows(std::string source, const std::vector<std::string>& names, int header_line, const Model& model,
+             const DriveRecordOptions& o)
+      : source_(std::move(source)), header_line_(header_line), o_(o) {
+    auto find = [&](const std::string& n) {
+      const auto it = std::find(names.begin(), names.end(), n);
+      return it == names.end() ? -1 : int(it - names.begin());
+    };
+    tc_ = find("t");
+    if (tc_ < 0) tc_ = find("time");
+    if (tc_ < 0) throw InputError(source_, header_line_, "t", "the record has no time column `t` (s)");
+    tname_ = names[std::size_t(tc_)];
+    if (o.channels.empty()) throw InputError("", 0, "--channels", "name at least one channel");
+    for (const auto& name : o.channels) {
+      const int c = find(name);
+      if (c < 0)
+        throw InputError(source_, header_line_, name,
+                         fmt::format("the record has no column '{}' (columns: {})", name, fmt::join(names, ", ")));
+      const int mc = model.find_channel(name);
+      if (mc < 0) {
+        std::vector<std::string> known;
+        for (const Channel& ch : model.channels) known.push_back(ch.name);
+        throw InputError(source_, header_line_, name,
+                         fmt::format("the model '{}' has no channel '{}' (channels: {})", model.name, name,
+                                     fmt::join(known, ", ")));
+      }
+      columns_.push_back(c);
+      scale_.push_back(o.input_g && converts_to_g(model.channels[std::size_t(mc)]) ? kStandardGravity : 1.0);
+    }
+    xc_ = find("x");
+    vc_ = find("v");
+    if (xc_ >= 0 && vc_ >= 0)
+      notes_.push_back("the record has both x and v: the speed is taken from x (its positions), v is not read");
+    if (o.speed && (xc_ >= 0 || vc_ >= 0))
+      notes_.push_back(fmt::format("the record has a{} column: the speed given ({:g} m/s) is not used",
+                                   xc_ >= 0 ? "n x" : " v", *o.speed));
+    if (xc_ < 0 && vc_ < 0) {
+      if (!o.speed)
+        throw InputError(source_, header_line_, "--speed",
+                         "the record has no `v` (m/s) or `x` (m) column: give the speed with --speed");
+      if (!(*o.speed > 0) || !std::isfinite(*o.speed))
+        throw InputError("", 0, "--speed", fmt::format("the speed is {:g}: it must be > 0", *o.speed));
+    }
+  }
+
+  void push(const double* values, int line) {
+    Row r;
+    r.line = line;
+    r.t = values[std::size_t(tc_)];
+    for (std::size_t c = 0; c < columns_.size(); ++c) r.y.push_back(values[std::size_t(columns_[c])] * scale_[c]);
+    if (xc_ >= 0) r.x = values[std::size_t(xc_)];
+    else if (vc_ >= 0) r.v = values[std::size_t(vc_)];
+    if (count_ > 0) {
+      if (!(r.t > last_t_))
+        throw InputError(source_, line, tname_, fmt::format("time does not increase ({:g} s after {:g} s)", r.t, last_t_));
+      if (xc_ >= 0 && !(r.x > last_x_))
+        throw InputError(source_, line, "x",
+                         fmt::format("the position does not advance ({:g} m after {:g} m): the speed must be > 0", r.x,
+                                     last_x_));
+      if (typical_ == 0 && steps_.size() < kTypicalSteps) steps_.push_back(r.t - last_t_);
+    }
+    if (vc_ >= 0 && xc_ < 0 && !(r.v > 0))
+      throw InputError(source_, line, "v", fmt::format("the speed is {:g} m/s: it must be > 0", r.v));
+    last_t_ = r.t;
+    last_x_ = r.x;
+    ++count_;
+    rows_.push_back(std::move(r));
+    if (typical_ == 0 && steps_.size() == kTypicalSteps) fix_typical();
+  }
+
+  // Rows now final, appended to `out`; with `end`, all of them.
+  void take(DriveRecord& out, bool end) {
+    if (end && typical_ == 0) {
+      if (count_ < 8) throw InputError(source_, header_line_, "record", fmt::format("{} rows: too short a record", count_));
+      fix_typical();
+    }
+    if (typical_ == 0) return;
+    // A speed from x needs the next row's position: the last row waits.
+    const std::size_t n = rows_.size(), ready = (end || xc_ < 0) ? n : (n > 0 ? n - 1 : 0);
+    for (std::size_t i = checked_; i < n; ++i) {
+      if (i == 0 && !have_prev_) continue;
+      const double t0 = i == 0 ? prev_.t : rows_[i - 1].t;
+      const double dt = rows_[i].t - t0;
+      if (dt > o_.gap_factor * typical_)
+        throw InputError(source_, rows_[i].line, tname_,
+                         fmt::format("a gap of {:g} s in the record ({:g} s after {:g} s; the record's step is {:g} "
+                                     "s): the road under it is unknown; split the record there",
+                                     dt, rows_[i].t, t0, typical_));
+    }
+    checked_ = n;
+    for (std::size_t i = 0; i < ready; ++i) {
+      const Row& r = rows_[i];
+      out.t.push_back(r.t);
+      out.lines.push_back(r.line);
+      for (std::size_t c = 0; c < r.y.size(); ++c) out.channels[c].push_back(r.y[c]);
+      double speed = 0, position = 0;
+      if (xc_ >= 0) {
+        const Row& a = (i == 0 ? (have_prev_ ? prev_ : r) : rows_[i - 1]);
+        const Row& b = (i + 1 < n ? rows_[i + 1] : r);
+        speed = (b.x - a.x) / (b.t - a.t);
+        position = r.x;
+      } else if (vc_ >= 0) {
+        speed = r.v;
+        position = emitted_ == 0 ? 0.0 : position_ + 0.5 * (r.v + last_v_) * (r.t - last_emitted_t_);
+      } else {
+        speed = *o_.speed;
+        if (emitted_ == 0) t_first_ = r.t;
+        position = *o_.speed * (r.t - t_first_);
+      }
+      out.speed.push_back(speed);
+      out.position.push_back(position);
+      position_ = position;
+      last_v_ = r.v;
+      last_emitted_t_ = r.t;
+      ++emitted_;
+    }
+    if (ready > 0) {
+      prev_ = rows_[ready - 1];
+      have_prev_ = true;
+      rows_.erase(rows_.begin(), rows_.begin() + std::ptrdiff_t(ready));
+      checked_ = rows_.size();
+    }
+  }
+
+  DriveRecord header() const {
+    DriveRecord r;
+    r.source = source_;
+    r.channel_names = o_.channels;
+    r.channels.assign(columns_.size(), {});
+    r.scale = scale_;
+    r.notes = notes_;
+    return r;
+  }
+  std::size_t count() const { return count_; }
+
+ private:
+  struct Row {
+    int line = 0;
+    double t = 0, x = 0, v = 0;
+    std::vector<double> y;
+  };
+  void fix_typical() {
+    std::vector<double> sorted = steps_;
+    if (sorted.empty()) {
+      typical_ = std::numeric_limits<double>::infinity();
+      return;
+    }
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    typical_ = sorted[sorted.size() / 2];
+  }
+
+  std::string source_, tname_;
+  int header_line_ = 0;
+  const DriveRecordOptions& o_;
+  int tc_ = -1, xc_ = -1, vc_ = -1;
+  std::vector<int> columns_;
+  std::vector<double> scale_;
+  std::vector<std::string> notes_;
+  std::vector<Row> rows_;          // pushed, not yet taken
+  std::vector<double> steps_;      // the first kTypicalSteps steps, for the gap rule
+  double typical_ = 0;             // s, once fixed
+  double last_t_ = 0, last_x_ = 0;
+  std::size_t count_ = 0, checked_ = 0, emitted_ = 0;
+  Row prev_;                       // the last row taken (a speed from x reads it)
+  bool have_prev_ = false;
+  double position_ = 0, last_v_ = 0, last_emitted_t_ = 0, t_first_ = 0;
+};
+
+}  // namespace
+
 DriveRecord drive_record_from_table(const CsvTable& table, const Model& model, const DriveRecordOptions& o) {
-  DriveRecord r;
-  r.source = table.source;
-  const std::size_t n = table.rows();
-  auto line = [&](std::size_t i) { return i < table.lines.size() ? table.lines[i] : 0; };
-  const std::string tname = time_column_name(table);
-  if (tname.empty())
-    throw InputError(table.source, table.header_line, "t", "the record has no time column `t` (s)");
-  if (n < 8) throw InputError(table.source, table.header_line, "record", fmt::format("{} rows: too short a record", n));
-  r.t = table.column(tname);
-  r.lines.assign(table.lines.begin(), table.lines.end());
-  std::vector<double> dt;
-  for (std::size_t i = 1; i < n; ++i) {
-    if (!(r.t[i] > r.t[i - 1]))
-      throw InputError(table.source, line(i), tname,
-                       fmt::format("time does not increase ({:g} s after {:g} s)", r.t[i], r.t[i - 1]));
-    dt.push_back(r.t[i] - r.t[i - 1]);
+  RecordRows rows(table.source, table.names, table.header_line, model, o);
+  DriveRecord r = rows.header();
+  std::vector<double> values(table.names.size());
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    for (std::size_t c = 0; c < values.size(); ++c) values[c] = table.columns[c][i];
+    rows.push(values.data(), i < table.lines.size() ? table.lines[i] : 0);
   }
-  std::vector<double> sorted = dt;
-  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
-  const double typical = sorted[sorted.size() / 2];
-  for (std::size_t i = 0; i < dt.size(); ++i)
-    if (dt[i] > o.gap_factor * typical)
-      throw InputError(table.source, line(i + 1), tname,
-                       fmt::format("a gap of {:g} s in the record ({:g} s after {:g} s; the record's step is {:g} s): "
-                                   "the road under it is unknown; split the record there",
-                                   dt[i], r.t[i + 1], r.t[i], typical));
-  if (o.channels.empty()) throw InputError("", 0, "--channels", "name at least one channel");
-  for (const auto& name : o.channels) {
-    const int c = table.find(name);
-    if (c < 0)
-      throw InputError(table.source, table.header_line, name,
-                       fmt::format("the record has no column '{}' (columns: {})", name, fmt::join(table.names, ", ")));
-    const int mc = model.find_channel(name);
-    if (mc < 0) {
-      std::vector<std::string> names;
-      for (const Channel& ch : model.channels) names.push_back(ch.name);
-      throw InputError(table.source, table.header_line, name,
-                       fmt::format("the model '{}' has no channel '{}' (channels: {})", model.name, name,
-                                   fmt::join(names, ", ")));
-    }
-    std::vector<double> v = table.columns[std::size_t(c)];
-    const double scale = o.input_g && converts_to_g(model.channels[std::size_t(mc)]) ? kStandardGravity : 1.0;
-    for (double& x : v) x *= scale;
-    r.scale.push_back(scale);
-    r.channel_names.push_back(name);
-    r.channels.push_back(std::move(v));
-  }
-  const int xc = table.find("x"), vc = table.find("v");
-  if (xc >= 0 && vc >= 0)
-    r.notes.push_back("the record has both x and v: the speed is taken from x (its positions), v is not read");
-  if (o.speed && (xc >= 0 || vc >= 0))
-    r.notes.push_back(fmt::format("the record has a{} column: the speed given ({:g} m/s) is not used",
-                                  xc >= 0 ? "n x" : " v", *o.speed));
-  if (xc >= 0) {
-    r.position = table.columns[std::size_t(xc)];
-    r.speed.resize(n);
-    for (std::size_t i = 1; i < n; ++i)
-      if (!(r.position[i] > r.position[i - 1]))
-        throw InputError(table.source, line(i), "x",
-                         fmt::format("the position does not advance ({:g} m after {:g} m): the speed must be > 0",
-                                     r.position[i], r.position[i - 1]));
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : i;
-      r.speed[i] = (r.position[b] - r.position[a]) / (r.t[b] - r.t[a]);
-    }
-  } else if (vc >= 0) {
-    r.speed = table.columns[std::size_t(vc)];
-    for (std::size_t i = 0; i < n; ++i)
-      if (!(r.speed[i] > 0))
-        throw InputError(table.source, line(i), "v", fmt::format("the speed is {:g} m/s: it must be > 0", r.speed[i]));
-    r.position.assign(n, 0.0);
-    for (std::size_t i = 1; i < n; ++i)
-      r.position[i] = r.position[i - 1] + 0.5 * (r.speed[i] + r.speed[i - 1]) * (r.t[i] - r.t[i - 1]);
-  } else {
-    if (!o.speed)
-      throw InputError(table.source, table.header_line, "--speed",
-                       "the record has no `v` (m/s) or `x` (m) column: give the speed with --speed");
-    if (!(*o.speed > 0) || !std::isfinite(*o.speed))
-      throw InputError("", 0, "--speed", fmt::format("the speed is {:g}: it must be > 0", *o.speed));
-    r.speed.assign(n, *o.speed);
-    r.position.resize(n);
-    for (std::size_t i = 0; i < n; ++i) r.position[i] = *o.speed * (r.t[i] - r.t[0]);
-  }
+  rows.take(r, true);
   return r;
+}
+
+struct DriveRecordReader::State {
+  std::ifstream file;
+  CsvRowReader csv;
+  RecordRows rows;
+  std::vector<double> values;
+  bool done = false;
+  State(const std::string& path, const Model& model, const DriveRecordOptions& o)
+      : file(path, std::ios::binary), csv(opened(file, path), path),
+        rows(path, csv.names(), csv.header_line(), model, o) {}
+  static std::istream& opened(std::ifstream& f, const std::string& path) {
+    if (!f) throw InputError(path, 0, "", "cannot open file");
+    return f;
+  }
+};
+
+DriveRecordReader::DriveRecordReader(const std::string& path, const Model& model, const DriveRecordOptions& options)
+    : options_(options) {
+  if (!std::ifstream(path)) throw InputError(path, 0, "", "cannot open file");
+  state_ = std::make_unique<State>(path, model, options_);
+}
+
+DriveRecordReader::~DriveRecordReader() = default;
+
+bool DriveRecordReader::next(DriveRecord& block, std::size_t max_rows) {
+  block = state_->rows.header();
+  if (state_->done) return false;
+  max_rows = std::max<std::size_t>(max_rows, 1);
+  while (block.t.size() < max_rows) {
+    // Read until some rows are final or the file ends.
+    std::size_t pushed = 0;
+    while (pushed < max_rows && state_->csv.next(state_->values)) {
+      state_->rows.push(state_->values.data(), state_->csv.line());
+      ++pushed;
+    }
+    const bool end = pushed < max_rows;
+    if (end && state_->rows.count() == 0) throw InputError(state_->csv.source(), 0, "", "no data rows");
+    state_->rows.take(block, end);
+    if (end) {
+      state_->done = true;
+      break;
+    }
+  }
+  return !block.t.empty() || !state_->done;
 }
 
 DriveRecord read_drive_record(const std::string& path, const Model& model, const DriveRecordOptions& options) {
