@@ -44,7 +44,10 @@ void run_infer(const InferArgs& a) {
   ro.channels = split_list(a.channels);
   ro.input_g = parse_output_units(a.input_units, "--input-units") == OutputUnits::g;
   if (!a.speed.empty()) ro.speed = parse_speed(a.speed);
-  const DriveRecord record = read_drive_record(a.record, model, ro);
+  // Without calibration the record is read in blocks and never held whole;
+  // calibration reads it whole (the reference stretch may lie anywhere).
+  const bool whole = !a.calibrate.empty();
+  const DriveRecord record = whole ? read_drive_record(a.record, model, ro) : DriveRecord{};
   RoadInferenceOptions o;
   o.noise = parse_set_options(a.noise);
   o.prior = a.prior;
@@ -74,7 +77,7 @@ void run_infer(const InferArgs& a) {
                                calibration->parameters[i].initial, calibration->parameters[i].lower,
                                calibration->parameters[i].upper);
   }
-  const RoadInferenceResult r = infer_road(model, record, o);
+  const RoadInferenceResult r = whole ? infer_road(model, record, o) : infer_road_file(model, a.record, ro, o);
   nlohmann::json summary = road_inference_json(r, reference ? &*reference : nullptr);
   if (calibration) summary.update(road_calibration_json(*calibration));
   if (!a.html.empty()) {

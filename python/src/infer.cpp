@@ -238,13 +238,18 @@ void register_infer(py::module_& m) {
             throw InputError("", 0, "speed", "expected a number of m/s");
           }
         }
+        // A file is read in blocks (never held whole) unless calibration
+        // needs it whole; the result is the same either way.
         DriveRecord record;
+        std::string path;
         if (py::isinstance<py::dict>(record_arg)) {
           record = record_from_dict(record_arg.cast<py::dict>(), *model, ro);
         } else if (py::isinstance<py::str>(record_arg) || py::hasattr(record_arg, "__fspath__")) {
-          const std::string path = fspath(record_arg).cast<std::string>();
-          py::gil_scoped_release unlocked;
-          record = read_drive_record(path, *model, ro);
+          path = fspath(record_arg).cast<std::string>();
+          if (!calibrate.is_none()) {
+            py::gil_scoped_release unlocked;
+            record = read_drive_record(path, *model, ro);
+          }
         } else {
           throw InputError("", 0, "record", "expected a CSV path or a dict of arrays {\"t\": ..., channel: ...}");
         }
@@ -290,7 +295,8 @@ void register_infer(py::module_& m) {
         RoadInferenceResult r;
         {
           py::gil_scoped_release unlocked;
-          r = infer_road(*model, record, o);
+          r = !path.empty() && calibrate.is_none() ? infer_road_file(*model, path, ro, o)
+                                                   : infer_road(*model, record, o);
         }
 
         py::dict out;

@@ -345,7 +345,8 @@ TEST(DriveRecordReader, BlocksOfAnySizeGiveTheWholeRecord) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n01(0.0, 1.0);
   for (const char* kind : {"x", "v", "speed"}) {
-    std::string text = std::string("# a comment line\nt,body.az") + (std::string(kind) == "speed" ? "" : std::string(",") + kind) + "\n";
+    std::string text = std::string("# a comment line\nt,body.az") +
+                       (std::string(kind) == "speed" ? "" : std::string(",") + kind) + "\n";
     double t = 0, x = 0;
     for (int i = 0; i < 9000; ++i) {
       const double v = 20.0 + 2.0 * std::sin(0.001 * i);
@@ -406,6 +407,42 @@ TEST(DriveRecordReader, BlocksOfAnySizeGiveTheWholeRecord) {
       EXPECT_EQ(e.line(), 5002) << e.what();  // row 5000 (line 5002) comes 0.51 s after its predecessor
       EXPECT_EQ(e.field(), "t");
     }
+  }
+}
+
+}  // namespace
+}  // namespace roughride
+
+namespace roughride {
+namespace {
+
+// The road from a file read in blocks against the same record in memory:
+// the same result, bit for bit, for any block size. The record is longer
+// than the first stretch the choices come from (5 km), so the run goes on
+// past it; the draws are few to keep it quick.
+TEST(RoadInference, AFileReadInBlocksGivesTheSameRoad) {
+  const Model model = load_model("quarter-car");
+  const Drive d = drive(model, "iso8608:C", 6000, 90, {"body.az"}, 100, 0.03, 0.2, 61);
+  const std::string path = ::testing::TempDir() + "/blocks-ride.csv";
+  {
+    std::ofstream f(path);
+    f << "t,x,body.az\n";
+    for (std::size_t i = 0; i < d.record.t.size(); ++i)
+      f << fmt::format("{:.17g},{:.17g},{:.17g}\n", d.record.t[i], d.record.position[i], d.record.channels[0][i]);
+  }
+  DriveRecordOptions ro;
+  ro.channels = {"body.az"};
+  RoadInferenceOptions o;
+  o.noise = {{"body.az", 0.03}};
+  o.draws = 4;
+  const RoadInferenceResult whole = infer_road(model, read_drive_record(path, model, ro), o);
+  EXPECT_GT(whole.length, 5500.0);
+  for (std::size_t block : {std::size_t(997), std::size_t(65536)}) {
+    const RoadInferenceResult r = infer_road_file(model, path, ro, o, block);
+    EXPECT_EQ(road_inference_json(r).dump(), road_inference_json(whole).dump()) << block;
+    ASSERT_EQ(r.profile.tracks.size(), 1u);
+    EXPECT_EQ(r.profile.tracks[0], whole.profile.tracks[0]) << block;
+    EXPECT_EQ(r.sd[0], whole.sd[0]) << block;
   }
 }
 

@@ -148,6 +148,13 @@ struct RoadInferenceResult {
 };
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);
+// The same from a record file read `block_rows` rows at a time (the record
+// is never held whole; the result, the estimated profile, is): the same
+// result as read_drive_record then infer_road, for any block size. The
+// choices (grid, level, noise, bias, lag) come from the record's first
+// 5 km in both.
+RoadInferenceResult infer_road_file(const Model& model, const std::string& path, const DriveRecordOptions& record,
+                                    const RoadInferenceOptions& options, std::size_t block_rows = 65536);
 
 // The result as JSON: model, speed_kmh, length_m, tracks (iri, iri_lo,
 // iri_hi, segments), mri, fit, and the choices made; with a reference road

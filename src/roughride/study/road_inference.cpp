@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -25,6 +26,7 @@ using detail::Grid;
 using detail::InferenceSetup;
 using detail::make_grid;
 using detail::median;
+using detail::GridPoint;
 
 namespace {
 
@@ -50,13 +52,15 @@ IriInterval interval_of(std::span<const double> draws, double of_profile, double
 // The report's series: a window of the record beside the model
 // re-simulated on the estimated road (shifted by their mean difference, the
 // sensor's offset), and both signals' Welch PSDs over the whole record past
-// the start's transient.
-void series_of(const Grid& grid, std::size_t skip, const std::vector<std::vector<double>>& resimulated,
-               const std::vector<double>& sum_e, double count, RoadInferenceSeries& out) {
-  const std::size_t nc = grid.y.size(), n = resimulated.empty() ? 0 : resimulated[0].size();
-  const double fs = 1.0 / std::max(1e-9, (grid.time.back() - grid.time.front()) / double(grid.points - 1));
+// the start's transient. `time`, `y`: every grid point's; `resimulated`:
+// from `skip` on.
+void series_of(const std::vector<double>& time, const std::vector<std::vector<double>>& y_all, std::size_t skip,
+               const std::vector<std::vector<double>>& resimulated, const std::vector<double>& sum_e, double count,
+               RoadInferenceSeries& out) {
+  const std::size_t nc = y_all.size(), n = resimulated.empty() ? 0 : resimulated[0].size();
+  const double fs = 1.0 / std::max(1e-9, (time.back() - time.front()) / double(time.size() - 1));
   const std::size_t window = std::min(n, std::size_t(std::ceil(30.0 * fs)));  // 30 s
-  out.t.assign(grid.time.begin() + std::ptrdiff_t(skip), grid.time.begin() + std::ptrdiff_t(skip + window));
+  out.t.assign(time.begin() + std::ptrdiff_t(skip), time.begin() + std::ptrdiff_t(skip + window));
   out.measured.assign(nc, {});
   out.resimulated.assign(nc, {});
   out.psd_measured.assign(nc, {});
@@ -65,7 +69,7 @@ void series_of(const Grid& grid, std::size_t skip, const std::vector<std::vector
   while (seg * 2 <= n && double(seg) < 20.0 * fs) seg *= 2;
   for (std::size_t c = 0; c < nc; ++c) {
     const double shift = sum_e[c] / count;
-    const std::span<const double> y(grid.y[c].data() + skip, n);
+    const std::span<const double> y(y_all[c].data() + skip, n);
     out.measured[c].assign(y.begin(), y.begin() + std::ptrdiff_t(window));
     for (std::size_t k = 0; k < window; ++k) out.resimulated[c].push_back(resimulated[c][k] + shift);
     const Spectrum pm = welch_psd(y, fs, seg), ps = welch_psd(resimulated[c], fs, seg);
@@ -74,6 +78,137 @@ void series_of(const Grid& grid, std::size_t skip, const std::vector<std::vector
     out.psd_resimulated[c] = ps.value;
   }
 }
+
+// The fit: the model re-simulated on the estimated road (unfiltered, the
+// rear axles' start included) against the record, after the start's
+// transient; R² of the mean-removed signals. Run a grid point at a time
+// behind the estimator (step k once the smoothed road at k + 1 is final),
+// so that the record is never held: the statistics of the points before
+// twice the transient wait in a buffer until the record's length says
+// where the transient ends (half the record, for a short one).
+class Resimulation {
+ public:
+  Resimulation(const Model& model, RoadEstimator& est, const RoadInferenceOptions& options, std::size_t nc, double dx,
+               double speed)
+      : model_(model), est_(est), series_(options.series), nc_(nc), dx_(dx),
+        skip_full_(std::size_t(std::ceil(8.0 * est.slowest_decay() * speed / dx))) {
+    const int nt = int(model.tires.size());
+    pos_.resize(std::size_t(nt));
+    for (int i = 0; i < nt; ++i) pos_[std::size_t(i)] = 1.0 + std::max(0.0, model.tires[std::size_t(i)].offset) / dx;
+    x_ = Eigen::VectorXd::Zero(est.linear_model().a.rows());
+    x_next_.resize(x_.size());
+    r_.resize(nt);
+    rate_.resize(nt);
+    r_next_.resize(nt);
+    sum_e_.assign(nc, 0);
+    sum_e2_.assign(nc, 0);
+    sum_y_.assign(nc, 0);
+    sum_y2_.assign(nc, 0);
+    early_.resize(nc);
+    if (series_) {
+      y_all_.resize(nc);
+      pred_all_.resize(nc);
+    }
+  }
+  std::size_t done() const { return k_; }
+
+  // Grid point k = done(); `after` the next one (nullptr at the last).
+  void step(const GridPoint& p, const GridPoint* after, const std::vector<std::vector<double>>& mean, std::size_t off) {
+    const int nt = int(model_.tires.size());
+    const Eigen::MatrixXd& shares = est_.track_shares();
+    auto road_at = [&](int i, double back) {  // tyre i's road at this step, `back` points behind
+      double r = 0;
+      for (int t = 0; t < int(mean.size()); ++t) {
+        if (shares(i, t) == 0) continue;
+        // Logical index p at step k is grid index k + 1 − p, stored at + off.
+        const double g = double(k_) + 1.0 - (pos_[std::size_t(i)] + back) + double(off);
+        const double f = std::floor(g);
+        const auto& z = mean[std::size_t(t)];
+        const std::size_t j = std::size_t(std::clamp(f, 0.0, double(z.size() - 2)));
+        const double w = std::clamp(g - double(j), 0.0, 1.0);
+        r += shares(i, t) * ((1 - w) * z[j] + w * z[j + 1]);
+      }
+      return r;
+    };
+    for (int i = 0; i < nt; ++i) {
+      r_[i] = road_at(i, 0.0);
+      rate_[i] = p.speed * (road_at(i, -1.0) - road_at(i, 1.0)) / (2.0 * dx_);
+    }
+    for (std::size_t c = 0; c < nc_; ++c) {
+      const auto& row = est_.measurement_row(int(c));
+      const double pred = row.on_state.dot(x_) + row.on_road.dot(r_) + row.on_rate.dot(rate_);
+      const double e = p.y[c] - pred;
+      if (k_ < 2 * skip_full_) {
+        early_[c].push_back({e, p.y[c]});
+      } else {
+        sum_e_[c] += e;
+        sum_e2_[c] += e * e;
+        sum_y_[c] += p.y[c];
+        sum_y2_[c] += p.y[c] * p.y[c];
+      }
+      if (series_) {
+        y_all_[c].push_back(p.y[c]);
+        pred_all_[c].push_back(pred);
+      }
+    }
+    if (series_) time_.push_back(p.time);
+    if (after != nullptr) {
+      const double h = after->time - p.time;
+      const auto& tr = est_.transition(h);
+      for (int i = 0; i < nt; ++i) r_next_[i] = (road_at(i, -1.0) - r_[i]) / h;  // the rate over the step
+      x_next_.noalias() = tr.phi * x_;
+      x_next_.noalias() += tr.g_road * r_;
+      x_next_.noalias() += tr.g_rate * r_next_;
+      x_.swap(x_next_);
+    }
+    ++k_;
+  }
+
+  // After the last point: each channel's R² into `fit`, the series.
+  void finish(std::vector<ChannelFit>& fit, RoadInferenceSeries& series) {
+    const std::size_t points = k_, skip = std::min(points / 2, skip_full_);
+    std::vector<double> se(nc_, 0), se2(nc_, 0), sy(nc_, 0), sy2(nc_, 0);
+    for (std::size_t c = 0; c < nc_; ++c) {
+      for (std::size_t k = skip; k < early_[c].size(); ++k) {
+        const auto [e, y] = early_[c][k];
+        se[c] += e;
+        se2[c] += e * e;
+        sy[c] += y;
+        sy2[c] += y * y;
+      }
+      se[c] += sum_e_[c];
+      se2[c] += sum_e2_[c];
+      sy[c] += sum_y_[c];
+      sy2[c] += sum_y2_[c];
+    }
+    const double n = double(points - skip);
+    for (std::size_t c = 0; c < nc_; ++c) {
+      const double var_e = se2[c] / n - (se[c] / n) * (se[c] / n);
+      const double var_y = sy2[c] / n - (sy[c] / n) * (sy[c] / n);
+      fit[c].r2 = var_y > 0 ? 1.0 - var_e / var_y : 0.0;
+    }
+    if (series_ && points - skip > 16) {
+      std::vector<std::vector<double>> resimulated(nc_);
+      for (std::size_t c = 0; c < nc_; ++c)
+        resimulated[c].assign(pred_all_[c].begin() + std::ptrdiff_t(skip), pred_all_[c].end());
+      series_of(time_, y_all_, skip, resimulated, se, n, series);
+    }
+  }
+
+ private:
+  const Model& model_;
+  RoadEstimator& est_;
+  bool series_;
+  std::size_t nc_;
+  double dx_;
+  std::size_t skip_full_, k_ = 0;
+  std::vector<double> pos_;
+  Eigen::VectorXd x_, x_next_, r_, rate_, r_next_;
+  std::vector<double> sum_e_, sum_e2_, sum_y_, sum_y2_;
+  std::vector<std::vector<std::pair<double, double>>> early_;  // per channel, (error, record) before 2·skip
+  std::vector<double> time_;                                    // series: every point's
+  std::vector<std::vector<double>> y_all_, pred_all_;
+};
 
 }  // namespace
 
@@ -229,8 +364,29 @@ InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, 
   return setup;
 }
 
-RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options) {
-  const Grid& grid = setup.grid;
+DriveRecord record_prefix(const DriveRecord& record) {
+  const double end = record.position.front() + kPrefixLength;
+  std::size_t n = 0;
+  while (n < record.position.size() && record.position[n] <= end) ++n;
+  n = std::max<std::size_t>(n, std::min<std::size_t>(record.position.size(), 2));
+  if (n == record.position.size()) return record;
+  DriveRecord p;
+  p.source = record.source;
+  p.channel_names = record.channel_names;
+  p.scale = record.scale;
+  p.notes = record.notes;
+  auto head = [n](const std::vector<double>& v) { return std::vector<double>(v.begin(), v.begin() + std::ptrdiff_t(n)); };
+  p.t = head(record.t);
+  p.position = head(record.position);
+  p.speed = head(record.speed);
+  p.lines.assign(record.lines.begin(), record.lines.begin() + std::ptrdiff_t(std::min(n, record.lines.size())));
+  for (const auto& c : record.channels) p.channels.push_back(head(c));
+  return p;
+}
+
+RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options,
+                                  const GridSource& next) {
+  const Grid& grid = setup.grid;  // the first stretch's: its x0, dx and source
   const RoadEstimatorOptions& eo = setup.estimator;
   RoadInferenceResult res = std::move(setup.result);
   const std::size_t nc = grid.y.size();
@@ -244,7 +400,7 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   // road) to points (one ahead of the last): the re-simulation reads them.
   std::vector<std::vector<double>> mean(static_cast<std::size_t>(tracks)), var(static_cast<std::size_t>(tracks));
   for (int t = 0; t < tracks; ++t) {
-    mean[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
+    mean[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));  // grows past the first stretch
     var[std::size_t(t)].reserve(grid.points + std::size_t(est.window()));
   }
   // Per draw, the IRI of the draw and of its error alone (draw − mean): the
@@ -256,24 +412,54 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   std::vector<IriStream> streams, errors;
   for (int t = 0; t < tracks * m; ++t) streams.emplace_back(dx, options.segment, grid.x0);
   for (int t = 0; t < tracks * me; ++t) errors.emplace_back(dx, options.segment, grid.x0);
+  std::size_t res_points = 0;  // grid points stepped so far (the IRI reads those, not the one ahead)
   const auto sink = [&](const RoadEstimateExit& e) {
     for (int t = 0; t < tracks; ++t) {
       mean[std::size_t(t)].push_back(e.mean[std::size_t(t)]);
       var[std::size_t(t)].push_back(e.variance[std::size_t(t)]);
     }
-    if (e.index < 0 || e.index >= std::int64_t(grid.points)) return;
+    if (e.index < 0 || e.index >= std::int64_t(res_points)) return;
     for (int i = 0; i < tracks * m; ++i) streams[std::size_t(i)].push(e.draws[std::size_t(i)]);
     for (int t = 0; t < tracks; ++t)
       for (int d = 0; d < me; ++d)
         errors[std::size_t(t * me + d)].push(e.draws[std::size_t(t * m + d)] - e.mean[std::size_t(t)]);
   };
-  std::vector<double> y(nc);
-  for (std::size_t k = 0; k < grid.points; ++k) {
-    for (std::size_t c = 0; c < nc; ++c) y[c] = grid.y[c][k];
-    const double h = k + 1 < grid.points ? grid.time[k + 1] - grid.time[k] : 0.0;
-    sink(est.step(y, grid.speed[k], h));
+  // The re-simulation runs behind the estimator: grid point j is
+  // re-simulated once the smoothed road at j + 1 has left the line (what
+  // the front tyre and its rate read); the grid points in between wait in
+  // `pending`.
+  Resimulation resim(model, est, options, nc, dx, speed);
+  std::deque<GridPoint> pending;
+  std::size_t points = 0;
+  GridPoint cur, nxt;
+  bool have = next(cur);
+  auto resimulate_ready = [&](std::int64_t final_index, bool end) {
+    while (!pending.empty() && (end || std::int64_t(resim.done()) + 1 <= final_index)) {
+      const GridPoint* after = pending.size() > 1 ? &pending[1] : nullptr;
+      resim.step(pending.front(), after, mean, std::size_t(-first));
+      pending.pop_front();
+    }
+  };
+  while (have) {
+    check_sample_count(double(points + 1), "the record's grid points", grid.source, 0, "dx");
+    const bool more = next(nxt);
+    const double h = more ? nxt.time - cur.time : 0.0;
+    const RoadEstimateExit& e = est.step(cur.y, cur.speed, h);
+    pending.push_back(cur);
+    ++points;
+    res_points = points;
+    sink(e);
+    resimulate_ready(e.index, false);
+    if (more) std::swap(cur, nxt);
+    have = more;
   }
+  if (points < 8)
+    throw InputError(
+        grid.source, 0, "record",
+        fmt::format("the record covers {:g} m: too short for a road", double(points ? points - 1 : 0) * dx));
   est.finish(sink);
+  resimulate_ready(0, true);
+  res.length = double(points - 1) * dx;
 
   // The profile on [x0, x0 + (points − 1)·dx]; IRI per track from the draws.
   res.profile.source = grid.source + " (estimated)";
@@ -300,9 +486,9 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   std::vector<double> whole_draw2s(std::size_t(tracks), 0.0), whole_error2s(std::size_t(tracks), 0.0);
   for (int t = 0; t < tracks; ++t) {
     std::vector<double> z(mean[std::size_t(t)].begin() + std::ptrdiff_t(off),
-                          mean[std::size_t(t)].begin() + std::ptrdiff_t(off + grid.points));
-    std::vector<double> sd(grid.points);
-    for (std::size_t k = 0; k < grid.points; ++k) sd[k] = std::sqrt(var[std::size_t(t)][off + k]);
+                          mean[std::size_t(t)].begin() + std::ptrdiff_t(off + points));
+    std::vector<double> sd(points);
+    for (std::size_t k = 0; k < points; ++k) sd[k] = std::sqrt(var[std::size_t(t)][off + k]);
     const double of_profile = iri(z, dx);
     const auto seg_profile = options.segment > 0 ? iri_segments(z, dx, options.segment, grid.x0)
                                                  : std::vector<IriSegment>{};
@@ -350,69 +536,12 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
                       whole_error2s[0] + whole_error2s[1], whole_draw2s[0] + whole_draw2s[1], level_sd);
   }
 
-  // The fit: the model re-simulated on the estimated road (unfiltered, the
-  // rear axles' start included) against the record, after the start's
-  // transient; R² of the mean-removed signals.
+  // The fit (the re-simulation's R², run behind the estimator above) and
+  // the innovations' statistics.
+  resim.finish(res.fit, res.series);
   {
-    const int nt = int(model.tires.size());
-    const Eigen::MatrixXd& shares = est.track_shares();
-    std::vector<double> pos(static_cast<std::size_t>(nt));
-    for (int i = 0; i < nt; ++i) pos[std::size_t(i)] = 1.0 + std::max(0.0, model.tires[std::size_t(i)].offset) / dx;
-    auto road_at = [&](std::size_t k, int i, double back) {  // tyre i's road at grid step k, `back` points behind
-      double r = 0;
-      for (int t = 0; t < tracks; ++t) {
-        if (shares(i, t) == 0) continue;
-        // Logical index p at step k is grid index k + 1 − p, stored at + off.
-        const double g = double(k) + 1.0 - (pos[std::size_t(i)] + back) + double(off);
-        const double f = std::floor(g);
-        const auto& z = mean[std::size_t(t)];
-        const std::size_t j = std::size_t(std::clamp(f, 0.0, double(z.size() - 2)));
-        const double w = std::clamp(g - double(j), 0.0, 1.0);
-        r += shares(i, t) * ((1 - w) * z[j] + w * z[j + 1]);
-      }
-      return r;
-    };
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(est.linear_model().a.rows()), x_next(x.size());
-    Eigen::VectorXd r(nt), rate(nt), r_next(nt);
-    const std::size_t skip = std::min(grid.points / 2, std::size_t(std::ceil(8.0 * est.slowest_decay() * speed / dx)));
-    std::vector<double> sum_e(nc, 0), sum_e2(nc, 0), sum_y(nc, 0), sum_y2(nc, 0);
-    std::size_t count = 0;
-    std::vector<std::vector<double>> resimulated(options.series ? nc : 0);
-    for (auto& v : resimulated) v.reserve(grid.points);
-    for (std::size_t k = 0; k < grid.points; ++k) {
-      for (int i = 0; i < nt; ++i) {
-        r[i] = road_at(k, i, 0.0);
-        rate[i] = grid.speed[k] * (road_at(k, i, -1.0) - road_at(k, i, 1.0)) / (2.0 * dx);
-      }
-      if (k >= skip) {
-        ++count;
-        for (std::size_t c = 0; c < nc; ++c) {
-          const auto& row = est.measurement_row(int(c));
-          const double pred = row.on_state.dot(x) + row.on_road.dot(r) + row.on_rate.dot(rate);
-          if (options.series) resimulated[c].push_back(pred);
-          const double e = grid.y[c][k] - pred;
-          sum_e[c] += e;
-          sum_e2[c] += e * e;
-          sum_y[c] += grid.y[c][k];
-          sum_y2[c] += grid.y[c][k] * grid.y[c][k];
-        }
-      }
-      if (k + 1 == grid.points) break;
-      const double h = grid.time[k + 1] - grid.time[k];
-      const auto& tr = est.transition(h);
-      for (int i = 0; i < nt; ++i) r_next[i] = (road_at(k, i, -1.0) - r[i]) / h;  // the rate over the step
-      x_next.noalias() = tr.phi * x;
-      x_next.noalias() += tr.g_road * r;
-      x_next.noalias() += tr.g_rate * r_next;
-      x.swap(x_next);
-    }
-    if (options.series && count > 16) series_of(grid, skip, resimulated, sum_e, double(count), res.series);
     for (std::size_t c = 0; c < nc; ++c) {
-      const double n = double(count);
-      const double var_e = sum_e2[c] / n - (sum_e[c] / n) * (sum_e[c] / n);
-      const double var_y = sum_y2[c] / n - (sum_y[c] / n) * (sum_y[c] / n);
       ChannelFit& f = res.fit[c];
-      f.r2 = var_y > 0 ? 1.0 - var_e / var_y : 0.0;
       const InnovationStatistics s = est.innovations(int(c));
       f.whiteness = s.whiteness;
       f.innovation_variance = s.normalised_variance;
@@ -456,7 +585,65 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
 }  // namespace detail
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
-  return detail::run_inference(model, detail::prepare_inference(model, record, options), options);
+  detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(record), options);
+  // The whole record through the grid cursor, as a file read in blocks
+  // would come: one block.
+  detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, record.channels.size());
+  std::vector<detail::GridPoint> points;
+  cursor.push(record, points);
+  cursor.finish(points);
+  std::size_t k = 0;
+  return detail::run_inference(model, std::move(setup), options, [&](detail::GridPoint& p) {
+    if (k == points.size()) return false;
+    p = std::move(points[k++]);
+    return true;
+  });
+}
+
+RoadInferenceResult infer_road_file(const Model& model, const std::string& path, const DriveRecordOptions& record,
+                                    const RoadInferenceOptions& options, std::size_t block_rows) {
+  DriveRecordReader reader(path, model, record);
+  // The first stretch, whole: the choices are made from it.
+  DriveRecord first, block;
+  bool more = true;
+  while (more && (first.position.empty() || first.position.back() - first.position.front() <= detail::kPrefixLength)) {
+    more = reader.next(block, block_rows);
+    if (first.t.empty()) {
+      first = block;
+    } else {
+      auto append = [](std::vector<double>& a, const std::vector<double>& b) { a.insert(a.end(), b.begin(), b.end()); };
+      append(first.t, block.t);
+      append(first.position, block.position);
+      append(first.speed, block.speed);
+      first.lines.insert(first.lines.end(), block.lines.begin(), block.lines.end());
+      for (std::size_t c = 0; c < first.channels.size(); ++c) append(first.channels[c], block.channels[c]);
+    }
+  }
+  if (first.t.size() < 8) throw InputError(path, 0, "record", fmt::format("{} rows: too short a record", first.t.size()));
+  detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(first), options);
+  detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, first.channels.size());
+  std::deque<detail::GridPoint> ready;
+  std::vector<detail::GridPoint> out;
+  cursor.push(first, out);
+  first = DriveRecord{};
+  ready.insert(ready.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
+  bool finished = false;
+  return detail::run_inference(model, std::move(setup), options, [&](detail::GridPoint& p) {
+    while (ready.empty() && !finished) {
+      out.clear();
+      if (more && (more = reader.next(block, block_rows))) {
+        cursor.push(block, out);
+      } else {
+        cursor.finish(out);
+        finished = true;
+      }
+      ready.insert(ready.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
+    }
+    if (ready.empty()) return false;
+    p = std::move(ready.front());
+    ready.pop_front();
+    return true;
+  });
 }
 
 }  // namespace roughride

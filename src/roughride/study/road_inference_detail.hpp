@@ -80,6 +80,72 @@ LevelFit fit_level(const Model& model, const RoadEstimator& est, const RoadEstim
 // The default grid step (m) for a record of step dx0 (road_inference_level.cpp).
 double axle_aligned_step(const Model& model, const std::vector<int>& channels, double speed, double dx0);
 
+// One grid point of a record read as it comes: the channels, the speed
+// and the time where the front tyre is at x0 + k·dx.
+struct GridPoint {
+  std::vector<double> y;  // per channel
+  double speed = 0, time = 0;
+};
+
+// Record rows in (in blocks, in order), grid points out, with make_grid's
+// interpolation to the last bit: a point strictly before a row is
+// interpolated between the rows around it, one on a row from that row on.
+class GridCursor {
+ public:
+  GridCursor(double x0, double dx, std::size_t channels) : x0_(x0), dx_(dx), nc_(channels) {}
+  // The rows of `block` in; ready points appended to `out`.
+  void push(const DriveRecord& block, std::vector<GridPoint>& out) {
+    for (std::size_t i = 0; i < block.t.size(); ++i) {
+      Row r{block.position[i], block.t[i], block.speed[i], {}};
+      r.y.resize(nc_);
+      for (std::size_t c = 0; c < nc_; ++c) r.y[c] = block.channels[c][i];
+      if (rows_ == 0) {
+        a_ = r;
+      } else if (rows_ == 1) {
+        b_ = r;
+      } else {
+        // make_grid moves to the next pair once a point reaches b: the
+        // points before b come from (a, b).
+        emit_before(b_.x, out);
+        a_ = std::move(b_);
+        b_ = std::move(r);
+      }
+      ++rows_;
+    }
+  }
+  // The last points (up to the last row), after the last block.
+  void finish(std::vector<GridPoint>& out) {
+    if (rows_ < 2) return;
+    const double last = b_.x;
+    const double n = std::floor((last - x0_) / dx_ + 1e-9) + 1.0;
+    while (double(k_) < n) emit(std::min(x0_ + double(k_) * dx_, last), out);
+  }
+  std::size_t rows() const { return rows_; }
+
+ private:
+  struct Row {
+    double x = 0, t = 0, speed = 0;
+    std::vector<double> y;
+  };
+  void emit_before(double limit, std::vector<GridPoint>& out) {
+    while (x0_ + double(k_) * dx_ < limit) emit(x0_ + double(k_) * dx_, out);
+  }
+  void emit(double s, std::vector<GridPoint>& out) {
+    const double f = std::clamp((s - a_.x) / (b_.x - a_.x), 0.0, 1.0);
+    GridPoint p;
+    p.time = a_.t + f * (b_.t - a_.t);
+    p.speed = a_.speed + f * (b_.speed - a_.speed);
+    p.y.resize(nc_);
+    for (std::size_t c = 0; c < nc_; ++c) p.y[c] = a_.y[c] + f * (b_.y[c] - a_.y[c]);
+    out.push_back(std::move(p));
+    ++k_;
+  }
+  double x0_, dx_;
+  std::size_t nc_;
+  Row a_, b_;
+  std::size_t rows_ = 0, k_ = 0;
+};
+
 // The grid, the estimator's options (noise, bias, level, lag fitted to the
 // record) and the result's header filled in; no estimate yet.
 struct InferenceSetup {
@@ -114,7 +180,14 @@ LikelihoodFit fit_by_likelihood(const Model& model, RoadEstimatorOptions probe, 
                                 const std::vector<bool>& noise_given, const ModelFamily* family,
                                 std::size_t max_points, bool hold_given = false);
 InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options);
-// The estimate, the IRI intervals and the fit, for a prepared record.
-RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options);
+// The estimate, the IRI intervals and the fit, over the grid points that
+// `next` hands out in order (false: no more), from x0 = setup.grid.x0.
+using GridSource = std::function<bool(GridPoint&)>;
+RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options,
+                                  const GridSource& next);
+// The record's first stretch, from which the choices are made (the whole
+// record when shorter): rows up to kPrefixLength m past the first.
+constexpr double kPrefixLength = 5000.0;  // m
+DriveRecord record_prefix(const DriveRecord& record);
 
 }  // namespace roughride::detail

@@ -83,7 +83,8 @@ class RecordRows {
     else if (vc_ >= 0) r.v = values[std::size_t(vc_)];
     if (count_ > 0) {
       if (!(r.t > last_t_))
-        throw InputError(source_, line, tname_, fmt::format("time does not increase ({:g} s after {:g} s)", r.t, last_t_));
+        throw InputError(source_, line, tname_,
+                         fmt::format("time does not increase ({:g} s after {:g} s)", r.t, last_t_));
       if (xc_ >= 0 && !(r.x > last_x_))
         throw InputError(source_, line, "x",
                          fmt::format("the position does not advance ({:g} m after {:g} m): the speed must be > 0", r.x,
