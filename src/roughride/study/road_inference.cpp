@@ -7,11 +7,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
-
 
 #include "roughride/error.hpp"
 #include "roughride/limits.hpp"
@@ -281,7 +279,6 @@ InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, 
 
   res.model = model.name;
   res.speed = speed;
-  res.length = double(grid.points - 1) * dx;
   res.highpass = options.highpass;
   {
     // The level: one model, linearised once for the fit.
@@ -429,15 +426,20 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   // the front tyre and its rate read); the grid points in between wait in
   // `pending`.
   Resimulation resim(model, est, options, nc, dx, speed);
-  std::deque<GridPoint> pending;
+  // A ring of the grid points waiting, sized once (the wait is about one
+  // delay line); its storage is reused, nothing allocated per point.
+  std::vector<GridPoint> pending(std::size_t(est.window()) + 4);
+  std::size_t pending_head = 0, pending_size = 0;
+  auto pending_at = [&](std::size_t i) -> GridPoint& { return pending[(pending_head + i) % pending.size()]; };
   std::size_t points = 0;
   GridPoint cur, nxt;
   bool have = next(cur);
   auto resimulate_ready = [&](std::int64_t final_index, bool end) {
-    while (!pending.empty() && (end || std::int64_t(resim.done()) + 1 <= final_index)) {
-      const GridPoint* after = pending.size() > 1 ? &pending[1] : nullptr;
-      resim.step(pending.front(), after, mean, std::size_t(-first));
-      pending.pop_front();
+    while (pending_size > 0 && (end || std::int64_t(resim.done()) + 1 <= final_index)) {
+      const GridPoint* after = pending_size > 1 ? &pending_at(1) : nullptr;
+      resim.step(pending_at(0), after, mean, std::size_t(-first));
+      pending_head = (pending_head + 1) % pending.size();
+      --pending_size;
     }
   };
   while (have) {
@@ -445,7 +447,11 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
     const bool more = next(nxt);
     const double h = more ? nxt.time - cur.time : 0.0;
     const RoadEstimateExit& e = est.step(cur.y, cur.speed, h);
-    pending.push_back(cur);
+    if (pending_size == pending.size()) throw NumericalError("the re-simulation fell behind the road estimator");
+    GridPoint& slot = pending_at(pending_size++);
+    slot.y.assign(cur.y.begin(), cur.y.end());
+    slot.speed = cur.speed;
+    slot.time = cur.time;
     ++points;
     res_points = points;
     sink(e);
@@ -586,16 +592,22 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
 
 RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
   detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(record), options);
-  // The whole record through the grid cursor, as a file read in blocks
-  // would come: one block.
+  // The record's rows through the grid cursor one at a time, as a file read
+  // in blocks feeds it.
   detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, record.channels.size());
-  std::vector<detail::GridPoint> points;
-  cursor.push(record, points);
-  cursor.finish(points);
-  std::size_t k = 0;
-  return detail::run_inference(model, std::move(setup), options, [&](detail::GridPoint& p) {
-    if (k == points.size()) return false;
-    p = std::move(points[k++]);
+  std::size_t i = 0;
+  bool ended = false;
+  return detail::run_inference(model, std::move(setup), options, [&](GridPoint& p) {
+    while (!cursor.pop(p)) {
+      if (i < record.t.size()) {
+        cursor.add(record, i++);
+      } else if (!ended) {
+        cursor.end();
+        ended = true;
+      } else {
+        return false;
+      }
+    }
     return true;
   });
 }
@@ -604,7 +616,8 @@ RoadInferenceResult infer_road_file(const Model& model, const std::string& path,
                                     const RoadInferenceOptions& options, std::size_t block_rows) {
   DriveRecordReader reader(path, model, record);
   // The first stretch, whole: the choices are made from it.
-  DriveRecord first, block;
+  DriveRecord block;
+  DriveRecord first;
   bool more = true;
   while (more && (first.position.empty() || first.position.back() - first.position.front() <= detail::kPrefixLength)) {
     more = reader.next(block, block_rows);
@@ -622,26 +635,25 @@ RoadInferenceResult infer_road_file(const Model& model, const std::string& path,
   if (first.t.size() < 8) throw InputError(path, 0, "record", fmt::format("{} rows: too short a record", first.t.size()));
   detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(first), options);
   detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, first.channels.size());
-  std::deque<detail::GridPoint> ready;
-  std::vector<detail::GridPoint> out;
-  cursor.push(first, out);
+  // Rows from the first stretch, then from each block as it is read.
+  std::swap(block, first);
   first = DriveRecord{};
-  ready.insert(ready.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
-  bool finished = false;
-  return detail::run_inference(model, std::move(setup), options, [&](detail::GridPoint& p) {
-    while (ready.empty() && !finished) {
-      out.clear();
-      if (more && (more = reader.next(block, block_rows))) {
-        cursor.push(block, out);
+  std::size_t i = 0;
+  bool ended = false;
+  return detail::run_inference(model, std::move(setup), options, [&](GridPoint& p) {
+    while (!cursor.pop(p)) {
+      if (i < block.t.size()) {
+        cursor.add(block, i++);
+      } else if (more) {
+        more = reader.next(block, block_rows);
+        i = 0;
+      } else if (!ended) {
+        cursor.end();
+        ended = true;
       } else {
-        cursor.finish(out);
-        finished = true;
+        return false;
       }
-      ready.insert(ready.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
     }
-    if (ready.empty()) return false;
-    p = std::move(ready.front());
-    ready.pop_front();
     return true;
   });
 }

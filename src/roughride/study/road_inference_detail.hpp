@@ -37,34 +37,6 @@ struct Grid {
   std::vector<double> speed, time;     // m/s, s
 };
 
-inline Grid make_grid(const DriveRecord& r, double dx) {
-  Grid g;
-  g.source = r.source;
-  g.x0 = r.position.front();
-  g.dx = dx;
-  const double length = r.position.back() - g.x0;
-  const double n = std::floor(length / dx + 1e-9) + 1.0;
-  check_sample_count(n, fmt::format("a record of {:g} m on a grid of {:g} m", length, dx), r.source, 0, "dx");
-  g.points = std::size_t(n);
-  if (g.points < 8)
-    throw InputError(r.source, 0, "record", fmt::format("the record covers {:g} m: too short for a road", length));
-  g.y.assign(r.channels.size(), std::vector<double>(g.points));
-  g.speed.resize(g.points);
-  g.time.resize(g.points);
-  std::size_t i = 0;
-  for (std::size_t k = 0; k < g.points; ++k) {
-    const double s = std::min(g.x0 + double(k) * dx, r.position.back());
-    while (i + 2 < r.position.size() && r.position[i + 1] <= s) ++i;
-    const double f = std::clamp((s - r.position[i]) / (r.position[i + 1] - r.position[i]), 0.0, 1.0);
-    g.time[k] = r.t[i] + f * (r.t[i + 1] - r.t[i]);
-    g.speed[k] = r.speed[i] + f * (r.speed[i + 1] - r.speed[i]);
-    for (std::size_t c = 0; c < r.channels.size(); ++c)
-      g.y[c][k] = r.channels[c][i] + f * (r.channels[c][i + 1] - r.channels[c][i]);
-  }
-  return g;
-}
-
-
 // The record's level: its PSD in bands from the body mode to near Nyquist
 // fitted as Gd(n0)·U(f) + N (the model's response to the prior's road of
 // unit Gd(n0), plus the sensor's white noise), by least squares on the
@@ -87,64 +59,98 @@ struct GridPoint {
   double speed = 0, time = 0;
 };
 
-// Record rows in (in blocks, in order), grid points out, with make_grid's
-// interpolation to the last bit: a point strictly before a row is
-// interpolated between the rows around it, one on a row from that row on.
+// Record rows in (in order), grid points out: linear between the rows
+// around each point, a point exactly on a row taken from that row on (so
+// the last bit does not depend on how the rows arrive). Pull-based: add a
+// row only once pop() has nothing more; storage is reused, nothing is
+// allocated per row or point.
 class GridCursor {
  public:
-  GridCursor(double x0, double dx, std::size_t channels) : x0_(x0), dx_(dx), nc_(channels) {}
-  // The rows of `block` in; ready points appended to `out`.
-  void push(const DriveRecord& block, std::vector<GridPoint>& out) {
-    for (std::size_t i = 0; i < block.t.size(); ++i) {
-      Row r{block.position[i], block.t[i], block.speed[i], {}};
-      r.y.resize(nc_);
-      for (std::size_t c = 0; c < nc_; ++c) r.y[c] = block.channels[c][i];
-      if (rows_ == 0) {
-        a_ = r;
-      } else if (rows_ == 1) {
-        b_ = r;
-      } else {
-        // make_grid moves to the next pair once a point reaches b: the
-        // points before b come from (a, b).
-        emit_before(b_.x, out);
-        a_ = std::move(b_);
-        b_ = std::move(r);
-      }
-      ++rows_;
+  GridCursor(double x0, double dx, std::size_t channels) : x0_(x0), dx_(dx), nc_(channels) {
+    a_.y.resize(channels);
+    b_.y.resize(channels);
+  }
+  // Row i of `r`.
+  void add(const DriveRecord& r, std::size_t i) {
+    if (rows_ >= 2) std::swap(a_, b_);
+    Row& to = rows_ == 0 ? a_ : b_;
+    to.x = r.position[i];
+    to.t = r.t[i];
+    to.speed = r.speed[i];
+    for (std::size_t c = 0; c < nc_; ++c) to.y[c] = r.channels[c][i];
+    ++rows_;
+  }
+  // No more rows: the points up to the last row become ready.
+  void end() {
+    ended_ = true;
+    last_points_ = rows_ >= 2 ? std::size_t(std::floor((b_.x - x0_) / dx_ + 1e-9) + 1.0) : 0;
+  }
+  // The next point into `p` (its storage reused); false until another row
+  // (or, after end(), once every point is out).
+  bool pop(GridPoint& p) {
+    if (rows_ < 2) return false;
+    double s = x0_ + double(k_) * dx_;
+    if (!ended_) {
+      if (!(s < b_.x)) return false;
+    } else {
+      if (k_ >= last_points_) return false;
+      s = std::min(s, b_.x);
     }
+    const double f = std::clamp((s - a_.x) / (b_.x - a_.x), 0.0, 1.0);
+    p.time = a_.t + f * (b_.t - a_.t);
+    p.speed = a_.speed + f * (b_.speed - a_.speed);
+    p.y.resize(nc_);
+    for (std::size_t c = 0; c < nc_; ++c) p.y[c] = a_.y[c] + f * (b_.y[c] - a_.y[c]);
+    ++k_;
+    return true;
   }
-  // The last points (up to the last row), after the last block.
-  void finish(std::vector<GridPoint>& out) {
-    if (rows_ < 2) return;
-    const double last = b_.x;
-    const double n = std::floor((last - x0_) / dx_ + 1e-9) + 1.0;
-    while (double(k_) < n) emit(std::min(x0_ + double(k_) * dx_, last), out);
-  }
-  std::size_t rows() const { return rows_; }
 
  private:
   struct Row {
     double x = 0, t = 0, speed = 0;
     std::vector<double> y;
   };
-  void emit_before(double limit, std::vector<GridPoint>& out) {
-    while (x0_ + double(k_) * dx_ < limit) emit(x0_ + double(k_) * dx_, out);
-  }
-  void emit(double s, std::vector<GridPoint>& out) {
-    const double f = std::clamp((s - a_.x) / (b_.x - a_.x), 0.0, 1.0);
-    GridPoint p;
-    p.time = a_.t + f * (b_.t - a_.t);
-    p.speed = a_.speed + f * (b_.speed - a_.speed);
-    p.y.resize(nc_);
-    for (std::size_t c = 0; c < nc_; ++c) p.y[c] = a_.y[c] + f * (b_.y[c] - a_.y[c]);
-    out.push_back(std::move(p));
-    ++k_;
-  }
   double x0_, dx_;
   std::size_t nc_;
   Row a_, b_;
-  std::size_t rows_ = 0, k_ = 0;
+  std::size_t rows_ = 0, k_ = 0, last_points_ = 0;
+  bool ended_ = false;
 };
+
+// The record on the estimate's grid (the cursor over all its rows).
+inline Grid make_grid(const DriveRecord& r, double dx) {
+  Grid g;
+  g.source = r.source;
+  g.x0 = r.position.front();
+  g.dx = dx;
+  const double length = r.position.back() - g.x0;
+  const double n = std::floor(length / dx + 1e-9) + 1.0;
+  check_sample_count(n, fmt::format("a record of {:g} m on a grid of {:g} m", length, dx), r.source, 0, "dx");
+  g.points = std::size_t(n);
+  if (g.points < 8)
+    throw InputError(r.source, 0, "record", fmt::format("the record covers {:g} m: too short for a road", length));
+  g.y.assign(r.channels.size(), std::vector<double>(g.points));
+  g.speed.resize(g.points);
+  g.time.resize(g.points);
+  GridCursor cursor(g.x0, dx, r.channels.size());
+  GridPoint p;
+  std::size_t k = 0;
+  auto take = [&] {
+    while (cursor.pop(p)) {
+      g.time[k] = p.time;
+      g.speed[k] = p.speed;
+      for (std::size_t c = 0; c < p.y.size(); ++c) g.y[c][k] = p.y[c];
+      ++k;
+    }
+  };
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    cursor.add(r, i);
+    take();
+  }
+  cursor.end();
+  take();
+  return g;
+}
 
 // The grid, the estimator's options (noise, bias, level, lag fitted to the
 // record) and the result's header filled in; no estimate yet.
