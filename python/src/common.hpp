@@ -62,6 +62,11 @@ std::vector<int> channel_indices(const Model& model, py::handle channels, const 
 
 nlohmann::json stats_json(const Statistics& s);
 // A `set` argument: None or {name: number} -> overrides (InputError otherwise).
+// {name: number} as (name, value) pairs, in the dict's order; None: none.
+// InputError naming `field` for another type or a value that is no number
+// ("<what> of '<name>' is not a number").
+std::vector<std::pair<std::string, double>> named_numbers(py::handle dict, const char* field, const char* expected,
+                                                          const char* what);
 ParameterOverrides overrides_from(py::handle set);
 
 // The ROAD of a run of `model`, as the CLI's --road and its options make it:

@@ -36,19 +36,7 @@ std::vector<std::string> channel_names(py::handle channels) {
 }
 
 std::vector<std::pair<std::string, double>> noise_of(py::handle noise) {
-  std::vector<std::pair<std::string, double>> out;
-  if (noise.is_none()) return out;
-  if (!py::isinstance<py::dict>(noise))
-    throw InputError("", 0, "noise", "expected a dict {channel: sigma} in the record's units");
-  for (auto kv : py::reinterpret_borrow<py::dict>(noise)) {
-    const std::string name = py::str(kv.first);
-    try {
-      out.emplace_back(name, kv.second.cast<double>());
-    } catch (const py::cast_error&) {
-      throw InputError("", 0, "noise", "the noise σ of '" + name + "' is not a number");
-    }
-  }
-  return out;
+  return named_numbers(noise, "noise", "a dict {channel: sigma} in the record's units", "the noise σ");
 }
 
 // A record given as {name: 1-D array}: its columns, copied once into the
@@ -98,21 +86,6 @@ py::dict segments_dict(const std::vector<IriInterval>& segs) {
   d["iri_hi"] = owned_array(std::move(hi));
   d["iri_of_profile"] = owned_array(std::move(of_profile));
   return d;
-}
-
-ParameterOverrides overrides_of(py::handle set) {
-  ParameterOverrides out;
-  if (set.is_none()) return out;
-  if (!py::isinstance<py::dict>(set)) throw InputError("", 0, "set", "expected a dict {parameter: value}");
-  for (auto kv : py::reinterpret_borrow<py::dict>(set)) {
-    const std::string name = py::str(kv.first);
-    try {
-      out.emplace_back(name, kv.second.cast<double>());
-    } catch (const py::cast_error&) {
-      throw InputError("", 0, "set", "the value of '" + name + "' is not a number");
-    }
-  }
-  return out;
 }
 
 // "P=LO:HI,…" as the CLI's --calibrate, or {P: (LO, HI)}: the text the
@@ -210,7 +183,7 @@ void register_infer(py::module_& m) {
         const py::object fspath = py::module_::import("os").attr("fspath");
         std::shared_ptr<const Model> model;
         std::string model_name;
-        const ParameterOverrides sets = overrides_of(set);
+        const ParameterOverrides sets = overrides_from(set);
         if (py::isinstance<Model>(model_arg)) {
           if (!sets.empty()) throw InputError("", 0, "set", "set= applies to a model given by name or file");
           if (!calibrate.is_none())

@@ -9,21 +9,26 @@
 
 namespace roughride::python {
 
-ParameterOverrides overrides_from(py::handle set) {
-  ParameterOverrides out;
-  if (set.is_none()) return out;
-  if (!py::isinstance<py::dict>(set)) throw InputError("", 0, "set", "expected a dict {name: value}");
-  for (auto kv : py::reinterpret_borrow<py::dict>(set)) {
+std::vector<std::pair<std::string, double>> named_numbers(py::handle dict, const char* field, const char* expected,
+                                                          const char* what) {
+  std::vector<std::pair<std::string, double>> out;
+  if (dict.is_none()) return out;
+  if (!py::isinstance<py::dict>(dict)) throw InputError("", 0, field, std::string("expected ") + expected);
+  for (auto kv : py::reinterpret_borrow<py::dict>(dict)) {
     const std::string name = py::str(kv.first);
     double value = 0;
     try {
       value = kv.second.cast<double>();
     } catch (const py::cast_error&) {
-      throw InputError("", 0, "set", "the value of '" + name + "' is not a number");
+      throw InputError("", 0, field, std::string(what) + " of '" + name + "' is not a number");
     }
     out.emplace_back(name, value);
   }
   return out;
+}
+
+ParameterOverrides overrides_from(py::handle set) {
+  return named_numbers(set, "set", "a dict {name: value}", "the value");
 }
 
 void register_models(py::module_& m) {
