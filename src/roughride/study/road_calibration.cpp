@@ -10,6 +10,7 @@
 
 #include "road_inference_detail.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/tokenizer.hpp"
 #include "roughride/solve/road_estimator.hpp"
 
 namespace roughride {
@@ -197,14 +198,8 @@ std::vector<CalibrationParameter> parse_calibration_ranges(const std::string& te
     p.name = item.substr(0, eq);
     p.where = "--calibrate";
     const auto number = [&](const std::string& s) {
-      std::size_t used = 0;
       double v = 0;
-      try {
-        v = std::stod(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || s.empty() || !std::isfinite(v))
+      if (!text::parse_double(s, v) || !std::isfinite(v))
         throw InputError("", 0, "--calibrate", fmt::format("'{}': '{}' is not a number", item, s));
       return v;
     };

@@ -254,7 +254,9 @@ LikelihoodFit fit_by_likelihood(const Model& model, RoadEstimatorOptions probe, 
     w[np] = u[np] - d;
     const double down = guarded(w.data());
     const double curvature = (up + down - 2.0 * best) / (d * d);
-    if (judged && curvature < 0) out.sd_log = 1.0 / std::sqrt(-curvature);
+    // A step the estimator could not run (a likelihood of −max) leaves the
+    // curvature infinite: the level then counts as not determined.
+    if (judged && curvature < 0 && std::isfinite(curvature)) out.sd_log = 1.0 / std::sqrt(-curvature);
   }
   out.evaluations = evaluations;
   if (!judged) {

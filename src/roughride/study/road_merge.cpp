@@ -8,6 +8,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/road/profile.hpp"
 #include "roughride/signal/align.hpp"
 
 namespace roughride {
@@ -15,14 +16,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Linear interpolation of a uniform series at x (m); NaN outside it.
+// A uniform series at x (m), linear between samples (the profile's own
+// sampling); NaN outside it.
 double at(const std::vector<double>& v, double x0, double dx, double x) {
   const double u = (x - x0) / dx;
   if (u < -1e-9 || u > double(v.size() - 1) + 1e-9) return kNaN;
-  const double f = std::clamp(std::floor(u), 0.0, double(v.size() - 2));
-  const std::size_t i = std::size_t(f);
-  const double w = std::clamp(u - f, 0.0, 1.0);
-  return (1 - w) * v[i] + w * v[i + 1];
+  return sample_series(v, dx, std::clamp(x - x0, 0.0, dx * double(v.size() - 1))).elevation;
 }
 
 }  // namespace
