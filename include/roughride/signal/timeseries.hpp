@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace roughride {
@@ -57,6 +58,8 @@ class CsvRowReader {
   char sep_ = ',';
   int line_ = 0, header_line_ = 0, row_line_ = 0;
   std::optional<std::string> pending_;  // a header line that was numbers: the first row
+  std::string raw_;                     // the line last read
+  std::vector<std::string_view> fields_;  // its fields, views into raw_
 };
 
 // Uniform sampling of a table: from `rate` (Hz) when given, else from its `t`

@@ -83,39 +83,41 @@ CsvRowReader::CsvRowReader(std::istream& in, std::string source) : in_(in), sour
 }
 
 bool CsvRowReader::next(std::vector<double>& values) {
-  std::string line;
-  int lineno = line_;
+  // Views into the line read (the shared tokenizer's), in buffers kept
+  // across rows: nothing is allocated per row or field.
+  std::string_view line;
   if (pending_) {
-    line = *pending_;
+    raw_ = *pending_;
     pending_.reset();
+    line = raw_;
     row_line_ = header_line_;
   } else {
-    std::string raw;
     bool found = false;
-    while (std::getline(in_, raw)) {
-      ++lineno;
-      const auto hash = raw.find('#');
-      line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
-      if (!line.empty()) {
+    while (std::getline(in_, raw_)) {
+      ++line_;
+      std::string_view v = raw_;
+      v = text::trim_view(v.substr(0, v.find('#')));
+      if (!v.empty()) {
+        line = v;
         found = true;
         break;
       }
     }
-    line_ = lineno;
     if (!found) return false;
-    row_line_ = lineno;
+    row_line_ = line_;
   }
-  const auto fields = split_fields(line, sep_);
-  if (fields.size() != names_.size())
+  text::split_fields(line, sep_, fields_);
+  if (fields_.size() != names_.size())
     throw InputError(source_, row_line_, "",
-                     fmt::format("row has {} fields, the header has {}", fields.size(), names_.size()));
-  values.resize(fields.size());
-  for (std::size_t i = 0; i < fields.size(); ++i) {
+                     fmt::format("row has {} fields, the header has {}", fields_.size(), names_.size()));
+  values.resize(fields_.size());
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    const std::string_view f = text::trim_view(fields_[i]);
     double v;
-    if (!parse_double(fields[i], v))
-      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a number", fields[i]));
+    if (!text::parse_double(f, v))
+      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a number", f));
     if (!std::isfinite(v))
-      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a finite number", fields[i]));
+      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a finite number", f));
     values[i] = v;
   }
   return true;
