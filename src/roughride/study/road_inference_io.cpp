@@ -76,14 +76,9 @@ class RecordRows {
 
   void push(const double* values, int line) {
     Row r;
-    if (!spare_.empty()) {  // the channels' storage of a row already taken
-      r.y = std::move(spare_.back());
-      spare_.pop_back();
-    }
     r.line = line;
     r.t = values[std::size_t(tc_)];
-    r.y.resize(columns_.size());
-    for (std::size_t c = 0; c < columns_.size(); ++c) r.y[c] = values[std::size_t(columns_[c])] * scale_[c];
+    for (std::size_t c = 0; c < columns_.size(); ++c) r.y.push_back(values[std::size_t(columns_[c])] * scale_[c]);
     if (xc_ >= 0) r.x = values[std::size_t(xc_)];
     else if (vc_ >= 0) r.v = values[std::size_t(vc_)];
     if (count_ > 0) {
@@ -154,7 +149,6 @@ class RecordRows {
     if (ready > 0) {
       prev_ = rows_[ready - 1];
       have_prev_ = true;
-      for (std::size_t i = 0; i < ready; ++i) spare_.push_back(std::move(rows_[i].y));
       rows_.erase(rows_.begin(), rows_.begin() + std::ptrdiff_t(ready));
       checked_ = rows_.size();
     }
@@ -195,7 +189,6 @@ class RecordRows {
   std::vector<double> scale_;
   std::vector<std::string> notes_;
   std::vector<Row> rows_;          // pushed, not yet taken
-  std::vector<std::vector<double>> spare_;  // taken rows' channel storage, for the next rows
   std::vector<double> steps_;      // the first kTypicalSteps steps, for the gap rule
   double typical_ = 0;             // s, once fixed
   double last_t_ = 0, last_x_ = 0;
