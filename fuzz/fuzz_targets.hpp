@@ -35,6 +35,9 @@
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/study/road_calibration.hpp"
+#include "roughride/study/road_inference.hpp"
+#include "roughride/study/road_merge.hpp"
 
 namespace fuzz {
 
@@ -219,10 +222,46 @@ struct Target {
   const char* name;  // harness name: fuzz/NAME.cpp, corpus folders
   void (*run)(const std::uint8_t*, std::size_t);
 };
+// Ride records (road infer RECORD): the whole-file reader and the block
+// reader (blocks of 3 rows) must agree, both refusing the input or both
+// giving the same rows and numbers; the same text as a road infer estimate
+// (road merge's input) and as --calibrate ranges.
+inline void road_record(const std::uint8_t* data, std::size_t size) {
+  static const roughride::Model model = roughride::load_model("quarter-car");
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string path = write_input(data, size, ".csv");
+  roughride::DriveRecordOptions o;
+  o.channels = {"body.az"};
+  o.speed = 20.0;
+  o.input_g = size % 2 == 1;
+  std::optional<roughride::DriveRecord> whole;
+  expect_input_errors_only([&] { whole = roughride::read_drive_record(path, model, o); });
+  std::optional<roughride::DriveRecord> blocks;
+  expect_input_errors_only([&] {
+    roughride::DriveRecordReader reader(path, model, o);
+    roughride::DriveRecord all, part;
+    all.channels.resize(1);
+    while (reader.next(part, 3)) {
+      all.t.insert(all.t.end(), part.t.begin(), part.t.end());
+      all.position.insert(all.position.end(), part.position.begin(), part.position.end());
+      all.speed.insert(all.speed.end(), part.speed.begin(), part.speed.end());
+      all.lines.insert(all.lines.end(), part.lines.begin(), part.lines.end());
+      all.channels[0].insert(all.channels[0].end(), part.channels[0].begin(), part.channels[0].end());
+    }
+    blocks = std::move(all);
+  });
+  if (whole.has_value() != blocks.has_value()) std::abort();
+  if (whole && (whole->t != blocks->t || whole->position != blocks->position || whole->speed != blocks->speed ||
+                whole->lines != blocks->lines || whole->channels[0] != blocks->channels[0]))
+    std::abort();
+  expect_input_errors_only([&] { (void)roughride::road_estimate_from_table(roughride::parse_csv_table(text, "fuzz.csv")); });
+  expect_input_errors_only([&] { (void)roughride::parse_calibration_ranges(text, model); });
+}
+
 inline const Target kTargets[] = {
     {"fuzz_model", model},           {"fuzz_profile_csv", profile_csv}, {"fuzz_profile_erd", profile_erd},
     {"fuzz_profile_crg", profile_crg}, {"fuzz_timeseries", timeseries}, {"fuzz_specs", specs},
-    {"fuzz_coastdown", coastdown},
+    {"fuzz_coastdown", coastdown},   {"fuzz_road_record", road_record},
 };
 
 }  // namespace fuzz

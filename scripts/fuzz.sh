@@ -39,6 +39,7 @@ seed() {  # seed directories of a harness
     fuzz_specs) echo fuzz/corpus/specs ;;
     fuzz_coastdown) echo fuzz/corpus/coastdown tests/data/coastdown ;;
     fuzz_drive) echo fuzz/corpus/drive ;;
+    fuzz_road_record) echo fuzz/corpus/road_record ;;
   esac
 }
 
