@@ -25,7 +25,7 @@ struct ImpactArgs {
   RoadCliOptions road;
   double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3, piece = 5000;
   int jobs = 0;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, distributions = false;
 };
 
 // "IRI" on a one-track road, "IRI left"/"IRI right" on two.
@@ -79,6 +79,9 @@ void register_impact_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress messages on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->add_flag("--distributions", a->distributions,
+                "With --json: add the distributions the HTML report draws (the seat's PSDs and one-third octaves "
+                "per axis, the tyre-load histograms, the road's PSD, an excerpt of the worst segment)");
   cmd->add_option("--html", a->html,
                   "Also write a self-contained HTML report (tables, figures as inline SVG, the inputs, the verdicts "
                   "explained); drawn by the Python package (docs/figures.md)");
@@ -109,6 +112,7 @@ void register_impact_verb(CLI::App& app) {
     opt.jobs = a->jobs;
     if (!(a->piece >= 0) || !std::isfinite(a->piece)) throw InputError("", 0, "--piece", "the piece length must be >= 0 m");
     opt.piece_length = a->piece;
+    opt.distributions = a->distributions || !a->html.empty();
     std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
     if (road.length() > 5000) {
       bar.emplace("roughride impact", a->quiet);
@@ -117,8 +121,9 @@ void register_impact_verb(CLI::App& app) {
     const ImpactReport r = assess_impact(model, road, sim, opt);
     if (bar) bar->finish();
 
+    nlohmann::json report = impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent);
     if (!a->html.empty())
-      write_html_report("impact", impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent),
+      write_html_report("impact", report,
                         {{"verb", "impact"}, {"model", a->model}, {"model_source", model.source}, {"set", a->sets},
                          {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"segment_m", a->segment},
                          {"exposure", a->exposure}, {"solver", a->solver}, {"rate_hz", a->rate},
@@ -126,7 +131,8 @@ void register_impact_verb(CLI::App& app) {
                          {"sn_exponent", a->sn_exponent}},
                         a->html);
     if (a->json) {
-      print_json(impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent));
+      if (!a->distributions) report.erase("distributions");
+      print_json(report);
       return;
     }
     std::cout << fmt::format("Road impact: {} at {:.0f} km/h over {} ({:.0f} m), exposure {:.1f} h, seat {}\n\n", r.model,

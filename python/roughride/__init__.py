@@ -237,17 +237,20 @@ def impact(model: Model, road: RoadLike, speed: Union[float, str], *, length: fl
            exposure: Union[str, float] = "8h", rate: float = 1000.0, solver: str = "auto",
            longitudinal: str = "constant", bsfc: float = 200.0, damage_exponent: float = 4.0,
            sn_exponent: float = 3.0, seat_z: str = "", seat_x: str = "", seat_y: str = "",
-           seat_roll: str = "", seat_pitch: str = "") -> dict:
+           seat_roll: str = "", seat_pitch: str = "", distributions: bool = False) -> dict:
     """The road-impact report (``roughride impact``): the dict ``impact --json``
     prints (segments, total, tyres, fatigue). `road` as in :func:`simulate`;
-    exposure in s or as "8h", "90min"."""
+    exposure in s or as "8h", "90min". With `distributions`, also what the
+    HTML report draws (``impact --json --distributions``): the seat's PSDs
+    and one-third octaves per axis, the tyre-load histograms, the road's PSD
+    and an excerpt of the worst segment."""
     road, _ = _road_kwargs(road, {})
     return _core.impact(model, road, speed, length=length, dx=dx, seed=seed, tracks=tracks,
                         coherence=coherence, track_width=track_width, units=units, strict=strict,
                         same_track=same_track, add=list(add), segment=segment, exposure=exposure, rate=rate,
                         solver=solver, longitudinal=longitudinal, bsfc=bsfc, damage_exponent=damage_exponent,
                         sn_exponent=sn_exponent, seat_z=seat_z, seat_x=seat_x, seat_y=seat_y,
-                        seat_roll=seat_roll, seat_pitch=seat_pitch)
+                        seat_roll=seat_roll, seat_pitch=seat_pitch, distributions=distributions)
 
 
 class RoadInference(Mapping):

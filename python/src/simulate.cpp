@@ -196,7 +196,7 @@ void register_simulate(py::module_& m) {
          bool same_track, const std::vector<std::string>& add, double segment, py::object exposure, double rate,
          const std::string& solver, const std::string& longitudinal, double bsfc, double damage_exponent,
          double sn_exponent, const std::string& seat_z, const std::string& seat_x, const std::string& seat_y,
-         const std::string& seat_roll, const std::string& seat_pitch) {
+         const std::string& seat_roll, const std::string& seat_pitch, bool distributions) {
         std::optional<RoadProfile> storage;
         const RoadProfile& profile = road_for_model(
             model, road, road_args(length, dx, seed, tracks, coherence, track_width, units, strict, same_track, add),
@@ -223,6 +223,7 @@ void register_simulate(py::module_& m) {
         opt.seat_y = seat_y;
         opt.seat_roll = seat_roll;
         opt.seat_pitch = seat_pitch;
+        opt.distributions = distributions;
         ImpactReport r;
         {
           py::gil_scoped_release unlocked;
@@ -237,8 +238,9 @@ void register_simulate(py::module_& m) {
       py::arg("rate") = 1000.0, py::arg("solver") = "auto", py::arg("longitudinal") = "constant",
       py::arg("bsfc") = 200.0, py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0,
       py::arg("seat_z") = "", py::arg("seat_x") = "", py::arg("seat_y") = "", py::arg("seat_roll") = "",
-      py::arg("seat_pitch") = "",
-      "`roughride impact`: the road-impact report as the dict `impact --json` prints.");
+      py::arg("seat_pitch") = "", py::arg("distributions") = false,
+      "`roughride impact`: the road-impact report as the dict `impact --json` prints (with distributions=True, "
+      "as `impact --json --distributions` prints).");
 }
 
 }  // namespace roughride::python

@@ -4,6 +4,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -87,5 +88,37 @@ std::vector<double> irfft(std::span<const std::complex<double>> half, std::size_
 // Smallest even size >= n whose only prime factors are 2, 3 and 5 (fast for
 // KissFFT's mixed-radix butterflies).
 std::size_t fft_fast_size(std::size_t n);
+
+// Welch's PSD of a stream, one sample at a time: the estimate welch_psd(x,
+// fs, segment_length) gives for the samples added (Hann, 50 % overlap, mean
+// removed per segment), without holding the record — a ring of one segment
+// and the running sum of periodograms. Nothing is allocated after
+// construction. merge() adds a later stream's periodograms (the segments
+// that would straddle the join are not formed), so pieces of one run
+// simulated apart can be joined in order.
+class WelchAccumulator {
+ public:
+  // segment_length ≥ 2 samples, fs > 0 (Hz, or samples per metre).
+  WelchAccumulator(double fs, std::size_t segment_length);
+  WelchAccumulator(WelchAccumulator&&) noexcept;
+  WelchAccumulator& operator=(WelchAccumulator&&) noexcept;
+  ~WelchAccumulator();
+  void add(double x);
+  void merge(const WelchAccumulator& later);
+  std::size_t segments() const;      // periodograms averaged so far
+  std::size_t segment_length() const;
+  // The one-sided density (unit²/Hz); empty when no segment is complete.
+  Spectrum result() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// A spectrum averaged over log-spaced intervals, `per_decade` of them per
+// decade, for drawing a long spectrum in few points: each interval's value
+// is the mean of the bins in it, at the mean of their frequencies; empty
+// intervals are left out, and so is the zero-frequency bin.
+Spectrum log_averaged(const Spectrum& s, int per_decade);
 
 }  // namespace roughride

@@ -10,11 +10,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "roughride/assess/fatigue.hpp"
 #include "roughride/assess/vibration.hpp"
+#include "roughride/assess/weighting.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
 #include "roughride/solve/simulate.hpp"
@@ -51,6 +53,12 @@ struct ImpactOptions {
   // pieces, a run at varying speed or of given duration, or a vehicle
   // with a mode that does not decay runs uncut. 0: never cut.
   double piece_length = 5000;
+  // The distributions behind the figures (ImpactReport::distributions): the
+  // seat's spectra per axis, the tyre-load histograms, the road's PSD and
+  // an excerpt of the worst segment. Off by default (the HTML report asks
+  // for them); they cost one Welch accumulation per seat axis, one
+  // histogram per tyre and a re-run of the worst segment.
+  bool distributions = false;
 };
 
 // Fatigue of one load history of the run (a tyre's contact force or an
@@ -105,6 +113,45 @@ struct ImpactFigures {
   double duration_s = 0;
 };
 
+// What the figures of an impact report draw (ImpactOptions::distributions).
+struct ImpactDistributions {
+  // The seat per axis the model has (order x, y, z, roll, pitch): the
+  // unweighted and the weighted one-sided PSD (Welch, Hann, 50 % overlap,
+  // segments of `psd_segment_s`), averaged over 1/24-decade intervals for
+  // drawing, and the one-third-octave r.m.s. of the unweighted acceleration
+  // in the bands 0.5–80 Hz (those below the Nyquist frequency), from the
+  // PSD before averaging. Translations in m/s², rotations in rad/s².
+  struct SeatSpectrum {
+    std::string axis, channel;
+    Weighting weighting = Weighting::Wk;
+    std::vector<double> frequency_hz, psd, weighted_psd;  // Hz; unit²/Hz
+    std::vector<double> band_hz, band_rms;                // nominal centre, Hz; unit
+  };
+  std::vector<SeatSpectrum> seat;
+  double psd_segment_s = 0;
+  std::size_t psd_segments = 0;  // periodograms averaged
+  // Tyre loads as a share of the static load, P/P_static, counted in bins of
+  // `load_ratio_edges` (from 0; a lifted tyre counts in the first); the last
+  // count of each tyre is the samples above the last edge.
+  std::vector<double> load_ratio_edges;
+  std::vector<std::vector<double>> tire_load_counts;  // per tyre (model order)
+  std::vector<double> tire_static_N, tire_offset_m;   // N; m behind the front-most tyre (axles share it)
+  // The road: the displacement PSD per track (m³ against cycles/m, averaged
+  // over 1/24 decades) and its ISO 8608 class (Gd(n0) fitted with w = 2).
+  std::vector<std::vector<double>> road_n, road_gd;
+  std::vector<std::string> road_class;
+  std::vector<double> road_gd_n0;  // m³
+  // The worst segment (highest seat a_w): its first `excerpt` seconds (at
+  // most 10), re-simulated from a lead-in, decimated to at most 2 500
+  // points: the seat's vertical acceleration (m/s²), the load of the
+  // segment's worst tyre (N) and the road under that tyre (m).
+  int worst_segment = -1;  // index into ImpactReport::segments; −1: no excerpt (a rig run)
+  std::string excerpt_tire;
+  double excerpt_rate_hz = 0;  // of the points kept
+  std::size_t excerpt_decimation = 1;  // every n-th output sample kept
+  std::vector<double> excerpt_t, excerpt_x, excerpt_seat_az, excerpt_tire_load, excerpt_road_z;  // s, m, m/s², N, m
+};
+
 struct ImpactReport {
   std::string model, road;
   double speed = 0;  // m/s
@@ -117,6 +164,7 @@ struct ImpactReport {
   std::vector<ImpactFatigue> fatigue;  // tyres, then elements, model order
   std::size_t pieces = 1;  // how many pieces the run was cut into (ImpactOptions::piece_length)
   double lead_in_s = 0;    // s, each piece's lead-in (0: one run)
+  std::optional<ImpactDistributions> distributions;  // with ImpactOptions::distributions
 };
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,

@@ -298,4 +298,105 @@ Spectrum amplitude_spectrum(std::span<const double> x, double fs) {
   return s;
 }
 
+// ---- streaming Welch ------------------------------------------------------------
+
+struct WelchAccumulator::State {
+  double fs;
+  std::size_t len, step;
+  std::vector<double> window, ring, segment, sum;
+  std::vector<cpx> spec;
+  double window_power = 0;
+  std::size_t added = 0;        // samples seen
+  std::size_t head = 0;         // ring index of the next sample
+  std::size_t count = 0;        // periodograms in `sum`
+  RealFft plan;
+  State(double fs_, std::size_t n)
+      : fs(fs_), len(n), step(std::max<std::size_t>(1, n / 2)), window(hann(n)), ring(n, 0.0), segment(n),
+        sum(n / 2 + 1, 0.0), spec(n / 2 + 1), plan(n) {
+    for (double v : window) window_power += v * v;
+  }
+};
+
+WelchAccumulator::WelchAccumulator(double fs, std::size_t segment_length) {
+  if (!(fs > 0) || !std::isfinite(fs)) throw InputError("", 0, "fs", "sampling rate must be positive");
+  if (segment_length < 2) throw InputError("", 0, "segment_length", "a Welch segment needs at least 2 samples");
+  state_ = std::make_unique<State>(fs, segment_length);
+}
+WelchAccumulator::WelchAccumulator(WelchAccumulator&&) noexcept = default;
+WelchAccumulator& WelchAccumulator::operator=(WelchAccumulator&&) noexcept = default;
+WelchAccumulator::~WelchAccumulator() = default;
+
+void WelchAccumulator::add(double x) {
+  State& s = *state_;
+  s.ring[s.head] = x;
+  s.head = s.head + 1 == s.len ? 0 : s.head + 1;
+  ++s.added;
+  // A segment ends at samples len, len + step, len + 2·step, … as welch_psd's do.
+  if (s.added < s.len || (s.added - s.len) % s.step != 0) return;
+  double mean = 0;
+  for (std::size_t j = 0; j < s.len; ++j) {
+    const std::size_t r = s.head + j < s.len ? s.head + j : s.head + j - s.len;  // oldest first
+    s.segment[j] = s.ring[r];
+    mean += s.ring[r];
+  }
+  mean /= double(s.len);
+  for (std::size_t j = 0; j < s.len; ++j) s.segment[j] = (s.segment[j] - mean) * s.window[j];
+  s.plan.transform(s.segment.data(), s.spec.data());
+  for (std::size_t k = 0; k < s.sum.size(); ++k) s.sum[k] += std::norm(s.spec[k]);
+  ++s.count;
+}
+
+void WelchAccumulator::merge(const WelchAccumulator& later) {
+  State& s = *state_;
+  const State& o = *later.state_;
+  if (o.len != s.len || o.fs != s.fs)
+    throw std::invalid_argument("WelchAccumulator::merge: different segment lengths or rates");
+  for (std::size_t k = 0; k < s.sum.size(); ++k) s.sum[k] += o.sum[k];
+  s.count += o.count;
+}
+
+std::size_t WelchAccumulator::segments() const { return state_->count; }
+std::size_t WelchAccumulator::segment_length() const { return state_->len; }
+
+Spectrum WelchAccumulator::result() const {
+  const State& s = *state_;
+  Spectrum out;
+  if (s.count == 0) return out;
+  const std::size_t bins = s.sum.size();
+  out.frequency.resize(bins);
+  out.value.resize(bins);
+  const double scale = 1.0 / (double(s.count) * s.fs * s.window_power);
+  for (std::size_t k = 0; k < bins; ++k) {
+    out.frequency[k] = double(k) * s.fs / double(s.len);
+    out.value[k] = s.sum[k] * scale * (is_mirrored(k, s.len) ? 2.0 : 1.0);
+  }
+  return out;
+}
+
+Spectrum log_averaged(const Spectrum& s, int per_decade) {
+  if (per_decade < 1) throw std::invalid_argument("log_averaged: per_decade must be at least 1");
+  Spectrum out;
+  std::size_t k = 0;
+  while (k < s.frequency.size() && !(s.frequency[k] > 0)) ++k;
+  while (k < s.frequency.size()) {
+    const double lo = std::floor(std::log10(s.frequency[k]) * per_decade);
+    const double hi = std::pow(10.0, (lo + 1) / per_decade);
+    double f = 0, v = 0;
+    std::size_t n = 0;
+    for (; k < s.frequency.size() && s.frequency[k] < hi; ++k, ++n) {
+      f += s.frequency[k];
+      v += s.value[k];
+    }
+    if (n == 0) {  // a rounding edge: the bin sits on the boundary
+      f = s.frequency[k];
+      v = s.value[k];
+      n = 1;
+      ++k;
+    }
+    out.frequency.push_back(f / double(n));
+    out.value.push_back(v / double(n));
+  }
+  return out;
+}
+
 }  // namespace roughride

@@ -21,6 +21,7 @@
 #include "roughride/solve/modal.hpp"
 #include "roughride/solve/spectral.hpp"
 #include "block_pipeline.hpp"
+#include "impact_distributions.hpp"
 #include "roughride/parallel.hpp"
 
 namespace roughride {
@@ -125,6 +126,7 @@ struct PieceAccumulators {
   std::size_t first_segment = 0;
   std::vector<SegmentAccumulators> segments;
   std::vector<FatigueAccumulator> tire_fatigue, element_fatigue;
+  std::optional<detail::DistributionAccumulators> distributions;  // ImpactOptions::distributions
 };
 
 // How many decay times of the slowest motion a lead-in lasts (e^-27.6 =
@@ -136,6 +138,14 @@ constexpr double kPieceLeadIns = 10;
 // band limit of Wk, Wd and We (ISO 2631-1 Table A.2), ω/√2 (1/s).
 const double kWeightingDecayRate = 2 * M_PI * 0.4 / std::sqrt(2.0);
 
+// The lead-in after which a run's start is forgotten (s): kLeadInDecays
+// decay times of the slowest of the vehicle's modes and the seat
+// weighting's; 0 for a vehicle with a mode that does not decay.
+double lead_in_time(const Model& model, double speed) {
+  const double decay = std::min(slowest_decay_rate(model, speed), kWeightingDecayRate);  // 1/s
+  return decay > 0 ? kLeadInDecays / decay : 0.0;
+}
+
 // The pieces of a run (ImpactOptions::piece_length), as output sample
 // ranges of the whole run: fixed by the road, model, speed and rate.
 std::vector<Piece> plan_pieces(const Model& model, const SimulationOptions& opt, const ImpactOptions& options,
@@ -146,9 +156,8 @@ std::vector<Piece> plan_pieces(const Model& model, const SimulationOptions& opt,
   if (!(options.piece_length > 0) || opt.longitudinal != LongitudinalMode::constant || opt.duration > 0 || opt.rig ||
       !opt.forces.empty())
     return whole;
-  const double decay = std::min(slowest_decay_rate(model, opt.speed), kWeightingDecayRate);  // 1/s
-  if (!(decay > 0)) return whole;
-  const double lead_time = kLeadInDecays / decay;  // s
+  const double lead_time = lead_in_time(model, opt.speed);  // s
+  if (!(lead_time > 0)) return whole;
   const double piece_m = std::max(options.piece_length, kPieceLeadIns * lead_time * opt.speed);
   const std::size_t count = std::size_t(std::floor(length / piece_m));
   if (count < 2) return whole;
@@ -259,6 +268,10 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   // each piece's samples in place; one run (of a length known only at its
   // end, when the speed varies) appends.
   std::array<std::vector<double>, kSeatAxes> record;
+  // The Welch segment of the seat spectra: one length for every piece.
+  std::size_t shortest_piece = samples_total;
+  for (const Piece& p : pieces) shortest_piece = std::min(shortest_piece, p.end - p.first);
+  const std::size_t psd_segment = detail::seat_psd_segment(shortest_piece, opt.rate);
   if (!stream && pieces.size() > 1)
     for (std::size_t ax : axes) record[ax].assign(samples_total, 0.0);
 
@@ -296,6 +309,9 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
         WeightingFilter(kSeatAxisWeighting[4], opt.rate)};
     out.tire_fatigue.assign(nt, FatigueAccumulator(fatigue_options));
     out.element_fatigue.assign(ne, FatigueAccumulator(fatigue_options));
+    if (options.distributions)
+      out.distributions.emplace(axes.size(), opt.rate, psd_segment,
+                                std::span<const double>(static_loads.data(), std::size_t(static_loads.size())));
     std::size_t sample = piece.lead_from;  // global index of the next record
     SegmentAccumulators* current = nullptr;
     std::size_t current_segment = 0;
@@ -341,6 +357,12 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
         out.tire_fatigue[t].add(loads[t]);
         acc.loads[t].add(loads[t]);
         acc.damage[t].add(loads[t]);
+      }
+      if (out.distributions) {
+        std::array<double, kSeatAxes> seat_now{};
+        for (std::size_t a = 0; a < axes.size(); ++a) seat_now[a] = raw[axes[a]];
+        out.distributions->add(std::span<const double>(seat_now.data(), axes.size()),
+                               std::span<const double>(loads, nt));
       }
     };
     detail::BlockPipeline pipeline(stride, pipeline_workers, [&](const double* rec, std::size_t n) {
@@ -402,6 +424,8 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     for (std::size_t t = 0; t < nt; ++t) tire_fatigue[t].merge(piece_acc[p].tire_fatigue[t]);
     for (std::size_t e = 0; e < ne; ++e) element_fatigue[e].merge(piece_acc[p].element_fatigue[e]);
   }
+  std::optional<detail::DistributionAccumulators> distributions = std::move(piece_acc.front().distributions);
+  for (std::size_t p = 1; p < piece_acc.size() && distributions; ++p) distributions->merge(*piece_acc[p].distributions);
   piece_acc.clear();
 
   if (!stream) {
@@ -536,6 +560,27 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   for (std::size_t e = 0; e < model.elements.size(); ++e)
     fatigue_of(element_fatigue[e], model.element_names[e], "element");
   check_report_finite(report);
+  if (distributions) {
+    ImpactDistributions d;
+    std::vector<detail::SeatAxisInfo> info;
+    for (std::size_t ax : axes)
+      info.push_back({kSeatAxisName[ax], model.channels[std::size_t(seat[ax])].name, kSeatAxisWeighting[ax]});
+    detail::finish_distributions(d, *distributions, info, model, road);
+    // The worst segment for the rider: the highest seat a_w.
+    std::size_t worst = 0;
+    for (std::size_t k = 1; k < report.segments.size(); ++k)
+      if (report.segments[k].aw > report.segments[worst].aw) worst = k;
+    if (!report.segments.empty()) {
+      const ImpactFigures& w = report.segments[worst];
+      std::size_t tire = 0;
+      for (std::size_t i = 0; i < model.tire_names.size(); ++i)
+        if (model.tire_names[i] == w.worst_tire) tire = i;
+      detail::worst_segment_excerpt(d, model, contact, road, opt, w.start_m, w.end_m, lead_in_time(model, opt.speed),
+                                    seat[kZ], tire);
+      if (!d.excerpt_t.empty()) d.worst_segment = int(worst);
+    }
+    report.distributions = std::move(d);
+  }
   return report;
 }
 

@@ -26,6 +26,41 @@ nlohmann::json seat_axes_json(const ImpactFigures& f) {
   return axes;
 }
 
+nlohmann::json distributions_json(const ImpactDistributions& d, const ImpactReport& r) {
+  nlohmann::json seat = nlohmann::json::object();
+  for (const auto& s : d.seat)
+    seat[s.axis] = {{"channel", s.channel},
+                    {"weighting", std::string(weighting_name(s.weighting))},
+                    {"frequency_hz", s.frequency_hz},
+                    {"psd", s.psd},
+                    {"weighted_psd", s.weighted_psd},
+                    {"third_octave", {{"nominal_hz", s.band_hz}, {"rms", s.band_rms}}}};
+  nlohmann::json tires = nlohmann::json::object();
+  for (std::size_t i = 0; i < d.tire_load_counts.size() && i < r.tire_names.size(); ++i)
+    tires[r.tire_names[i]] = {{"static_N", d.tire_static_N[i]}, {"offset_m", d.tire_offset_m[i]},
+                              {"counts", d.tire_load_counts[i]}};
+  nlohmann::json road = nlohmann::json::object();
+  for (std::size_t t = 0; t < d.road_n.size() && t < r.tracks.size(); ++t)
+    road[r.tracks[t]] = {{"n", d.road_n[t]}, {"gd", d.road_gd[t]}, {"iso8608_class", d.road_class[t]},
+                         {"gd_n0", d.road_gd_n0[t]}};
+  nlohmann::json j = {{"seat", seat},
+                      {"psd_segment_s", d.psd_segment_s},
+                      {"psd_segments", d.psd_segments},
+                      {"tire_loads", {{"ratio_edges", d.load_ratio_edges}, {"tires", tires}}},
+                      {"road_psd", road}};
+  if (d.worst_segment >= 0)
+    j["worst_segment"] = {{"index", d.worst_segment},
+                          {"tire", d.excerpt_tire},
+                          {"rate_hz", d.excerpt_rate_hz},
+                          {"decimation", d.excerpt_decimation},
+                          {"t", d.excerpt_t},
+                          {"x", d.excerpt_x},
+                          {"seat_az", d.excerpt_seat_az},
+                          {"tire_load_N", d.excerpt_tire_load},
+                          {"road_z", d.excerpt_road_z}};
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json impact_figures_json(const ImpactFigures& f, const std::vector<std::string>& tracks) {
@@ -61,11 +96,13 @@ nlohmann::json impact_report_json(const ImpactReport& r, double segment_m, doubl
   for (std::size_t i = 0; i < r.tire_names.size(); ++i)
     tires[r.tire_names[i]] = {{"dlc", r.tire_dlc[i]}, {"lift_off_share", r.tire_lift_off_share[i]},
                               {"road_damage_factor", r.tire_damage_factor[i]}};
-  return {{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", segment_m},
-          {"exposure_s", exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
-          {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
-          {"fatigue", fatigue_json(r, sn_exponent)},
-          {"pieces", {{"count", r.pieces}, {"lead_in_s", r.lead_in_s}}}};
+  nlohmann::json j = {{"model", r.model}, {"road", r.road}, {"speed_kmh", r.speed * 3.6}, {"segment_m", segment_m},
+                      {"exposure_s", exposure_s}, {"seat_channel", r.seat_channel}, {"segments", segments},
+                      {"total", impact_figures_json(r.total, r.tracks)}, {"tires", tires},
+                      {"fatigue", fatigue_json(r, sn_exponent)},
+                      {"pieces", {{"count", r.pieces}, {"lead_in_s", r.lead_in_s}}}};
+  if (r.distributions) j["distributions"] = distributions_json(*r.distributions, r);
+  return j;
 }
 
 }  // namespace roughride
