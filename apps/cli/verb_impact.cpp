@@ -128,6 +128,7 @@ void register_impact_verb(CLI::App& app) {
                          {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"segment_m", a->segment},
                          {"exposure", a->exposure}, {"solver", a->solver}, {"rate_hz", a->rate},
                          {"longitudinal", a->forward.longitudinal}, {"damage_exponent", a->damage_exponent},
+                         {"bsfc_g_per_kwh", a->forward.bsfc},
                          {"sn_exponent", a->sn_exponent}},
                         a->html);
     if (a->json) {

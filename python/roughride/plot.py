@@ -28,7 +28,8 @@ import roughride
 __all__ = [
     "time_history", "profile_psd", "acceleration_psd", "third_octave", "frf", "densities",
     "rms_vs_speed", "impact_segments", "coherence", "mode_shapes", "road_estimate", "iri_segments",
-    "response_fit", "response_fit_psd", "save", "main",
+    "response_fit", "response_fit_psd", "seat_third_octaves", "seat_psds", "tire_load_distribution",
+    "worst_segment", "save", "main",
 ]
 
 from ._plot_base import (  # noqa: F401  (save and unit_text are public)
@@ -36,6 +37,7 @@ from ._plot_base import (  # noqa: F401  (save and unit_text are public)
     TICK, WIDTH, _as_list, _axes, _fs_of, _label, _legend, _lib, _new_figure, _road,
     _Run, _squared, _title, save, unit_text,
 )
+from ._plot_impact import seat_psds, seat_third_octaves, tire_load_distribution, worst_segment  # noqa: F401
 
 
 # ----------------------------------------------------------------------------- 1. time history
@@ -98,7 +100,16 @@ def profile_psd(road, *, track=None, segment=None, detrend: bool = True, title: 
     ``road analyze`` does (``detrend=False``: the raw elevations) — or the PSD
     itself, a mapping with ``n`` and ``gd`` (the CSV ``road analyze -o``
     writes)."""
-    if isinstance(road, Mapping):
+    if isinstance(road, Mapping) and road and all(isinstance(v, Mapping) for v in road.values()):
+        # Per track: {n, gd} with its class (the impact report's road_psd).
+        spectra = []
+        for tr, p in road.items():
+            if "n" not in p or "gd" not in p:
+                raise ValueError(f"the PSD of track {tr!r} needs 'n' (cycles/m) and 'gd' (m³)")
+            iso = ({"class": p["iso8608_class"], "gd_n0": float(p["gd_n0"]), "band": (0.011, 2.83)}
+                   if p.get("iso8608_class") else None)
+            spectra.append((tr, np.asarray(p["n"], dtype=float), np.asarray(p["gd"], dtype=float), iso))
+    elif isinstance(road, Mapping):
         if "n" not in road or "gd" not in road:
             raise ValueError("a PSD needs 'n' (cycles/m) and 'gd' (m³)")
         spectra = [("PSD", np.asarray(road["n"], dtype=float), np.asarray(road["gd"], dtype=float), None)]

@@ -78,6 +78,8 @@ def _num(v: Any, digits: int = 4) -> str:
         return _e(v)
     if math.isnan(f):
         return "–"
+    if 10 ** digits <= abs(f) < 1e9:  # 27318 to 4 digits: 27320, not 2.732e+04
+        return str(int(round(f, digits - 1 - int(math.floor(math.log10(abs(f)))))))
     return f"{f:.{digits}g}"
 
 
@@ -213,11 +215,91 @@ def _impact_verdicts(rep: Mapping) -> list[str]:
         out.append(_verdict(
             "ok", f"Energy: the suspension and tyres dissipate {_num(t['energy_per_km_J'] / 1000, 4)} kJ per km, "
             "energy the engine supplies and the dampers and tyres turn into heat and wear."))
-    if t.get("fuel_roughness_l_per_100km") is not None:
+    fuel = t.get("fuel")
+    if fuel:
         out.append(_verdict(
-            "warn", f"Fuel: {_num(t['fuel_l_per_100km'], 4)} L/100 km, of which "
-            f"{_num(t['fuel_roughness_l_per_100km'], 3)} L/100 km is the roughness's share (against the profile "
-            "smoothed over 30 m)."))
+            "warn" if (fuel.get("roughness_l_per_100km") or 0) > 0.01 * (fuel.get("l_per_100km") or 0) else "ok",
+            f"Fuel: {_num(fuel['l_per_100km'], 4)} L/100 km, of which {_num(fuel['roughness_l_per_100km'], 3)} "
+            "L/100 km is the roughness's share (against the same road smoothed over 30 m)."))
+    return out
+
+
+def _impact_wear_and_fuel(report: Mapping, inputs: Mapping) -> list[str]:
+    """Where the energy goes (wear indicators), and the fuel of a cruise run."""
+    t = report["total"]
+    out = []
+    wear = t.get("wear")
+    if wear:
+        total = sum(float(wear.get(k) or 0) for k in ("dampers_j_per_km", "tires_j_per_km", "friction_j_per_km"))
+        rows = [(name, (wear.get(key) or 0) / 1000, 100 * (wear.get(key) or 0) / total if total > 0 else None)
+                for name, key in (("dampers", "dampers_j_per_km"), ("tyres", "tires_j_per_km"),
+                                  ("friction", "friction_j_per_km"))]
+        out.append("<h2>Wear: where the energy goes</h2>")
+        out.append("<p>The energy the suspension and tyres dissipate per km, by where the heat goes: damper heat "
+                   "ages the dampers' oil and seals, tyre hysteresis heats and wears the tyres, dry friction "
+                   "wears the leaf springs' interleaves.</p>")
+        out.append(_table(("where", "kJ/km", "share %"), [(a, _Shown(_num(b, 4)), _Shown(_fixed(c, 1)))
+                                                           for a, b, c in rows]))
+    fuel = t.get("fuel")
+    if fuel:
+        bsfc = inputs.get("bsfc_g_per_kwh")
+        out.append("<h2>Fuel</h2>")
+        share = (100 * fuel["roughness_l_per_100km"] / fuel["l_per_100km"]) if fuel["l_per_100km"] else None
+        out.append(_verdict(
+            "warn" if (share or 0) > 1 else "ok",
+            f"Cruising at the set speed the vehicle burns {_num(fuel['l_per_100km'], 4)} L/100 km"
+            + (f" at a brake-specific fuel consumption of {_num(bsfc, 4)} g/kWh" if bsfc else "")
+            + f"; on the same road smoothed over 30 m (grades kept, roughness removed) "
+            f"{_num(fuel['smooth_l_per_100km'], 4)} L/100 km, so the roughness costs "
+            f"{_num(fuel['roughness_l_per_100km'], 3)} L/100 km"
+            + (f" ({_fixed(share, 2)} % of the fuel)." if share is not None else ".")))
+        # Litres per 100 km to the millilitre: the drive's work is known far better, the BSFC not.
+        rows = [[f"{sg['start_m']:.0f}–{sg['end_m']:.0f}", *[_Shown(_fixed(sg["fuel"][k], 3)) for k in
+                                                            ("l_per_100km", "smooth_l_per_100km",
+                                                             "roughness_l_per_100km")]]
+                for sg in report.get("segments", []) if sg.get("fuel")]
+        rows.append(["whole road", *[_Shown(_fixed(fuel[k], 3)) for k in
+                                     ("l_per_100km", "smooth_l_per_100km", "roughness_l_per_100km")]])
+        out.append(_table(("segment m", "fuel L/100 km", "smoothed road L/100 km", "roughness L/100 km"), rows))
+    return out
+
+
+def _impact_distribution_figures(report: Mapping) -> list[str]:
+    from . import plot
+
+    d = report["distributions"]
+    hours = report.get("exposure_s", 28800) / 3600
+    out = ["<h2>The seat</h2>"]
+    out.append(_figure_or_note(
+        lambda: plot.seat_third_octaves(report),
+        f"One-third-octave band r.m.s. of the seat's acceleration per axis over the whole road, against the "
+        f"ISO 2631 (1978) boundaries for {hours:g} h a day: reduced comfort (dotted), fatigue-decreased "
+        "proficiency (solid), exposure limit (dashed); vertical boundaries for z, horizontal for x and y."))
+    out.append(_figure_or_note(
+        lambda: plot.seat_psds(report),
+        "The seat's acceleration PSDs, unweighted (solid) and with the ISO 2631-1 frequency weighting of the "
+        "axis (dashed: Wk vertical, Wd horizontal, We rotations); the weighted curve's area is a_w²."))
+    out.append("<h2>Tyre loads</h2>")
+    out.append(_figure_or_note(
+        lambda: plot.tire_load_distribution(report),
+        "Distribution of each axle's tyre loads over their static loads; the DLC is the standard deviation of "
+        "P/P_static, and a tyre at zero load has left the road."))
+    if d.get("worst_segment"):
+        w = d["worst_segment"]
+        seg = report["segments"][int(w["index"])]
+        out.append("<h2>The worst segment</h2>")
+        out.append(_figure_or_note(
+            lambda: plot.worst_segment(report),
+            f"The segment {seg['start_m']:.0f}–{seg['end_m']:.0f} m, where the seat's a_w is highest "
+            f"({_num(seg['seat']['aw'], 3)} m/s²): its first {float(w['t'][-1]):.3g} s simulated again from a "
+            f"lead-in, with the load of its worst tyre ({_e(w['tire'])}) and the road under that tyre."))
+    if d.get("road_psd"):
+        classes = ", ".join(f"{k}: class {v['iso8608_class']}" for k, v in d["road_psd"].items() if v.get("iso8608_class"))
+        out.append("<h2>The road</h2>")
+        out.append(_figure_or_note(
+            lambda: plot.profile_psd(d["road_psd"]),
+            "The road's displacement PSD against the ISO 8608 classes (shaded bands)"
+            + (f"; {classes}, Gd(n0) fitted with waviness 2." if classes else ".")))
     return out
 
 
@@ -242,8 +324,9 @@ def impact_html(report: Mapping, inputs: Optional[Mapping] = None) -> str:
                 ("minimum tyre load", "N", safety.get("min_tire_load")),
                 ("road-damage factor", "–", t.get("road_damage_factor")),
                 ("energy dissipated", "kJ/km", (t.get("energy_per_km_J") or 0) / 1000)]
-    if t.get("fuel_l_per_100km") is not None:
-        summary.append(("fuel", "L/100 km", t["fuel_l_per_100km"]))
+    if t.get("fuel"):
+        summary.append(("fuel", "L/100 km", t["fuel"]["l_per_100km"]))
+        summary.append(("fuel: the roughness's share", "L/100 km", t["fuel"]["roughness_l_per_100km"]))
     body.append(_table(("measure", "unit", "value"), summary, left=2))
     if report.get("segments"):
         body.append("<h2>Along the road</h2>")
@@ -258,6 +341,9 @@ def impact_html(report: Mapping, inputs: Optional[Mapping] = None) -> str:
         heads = ["segment m", *[f"IRI {k} m/km" for k in tracks], "a_w m/s²", "VDV", "A(8) m/s²", "comfort",
                  "DLC", "lift %", "damage", "kJ/km"]
         body.append(_table(heads, rows))
+    body += _impact_wear_and_fuel(report, inputs)
+    if report.get("distributions"):
+        body += _impact_distribution_figures(report)
     if report.get("tires"):
         body.append("<h2>Tyres</h2>")
         body.append(_table(("tyre", "DLC", "lift-off %", "road-damage factor"),

@@ -355,7 +355,15 @@ void register_signals(py::module_& m) {
 
   m.def(
       "iso2631_1978",
-      [](double exposure_h, const std::string& kind) {
+      [](double exposure_h, const std::string& kind, const std::string& direction) {
+        Boundary1978Direction d;
+        if (direction == "vertical" || direction == "z")
+          d = Boundary1978Direction::vertical;
+        else if (direction == "horizontal" || direction == "x" || direction == "y")
+          d = Boundary1978Direction::horizontal;
+        else
+          throw InputError("", 0, "direction",
+                           fmt::format("unknown direction '{}' (vertical, horizontal)", direction));
         Boundary1978 k;
         if (kind == "fatigue_decreased_proficiency" || kind == "fdp")
           k = Boundary1978::fatigue_decreased_proficiency;
@@ -368,22 +376,24 @@ void register_signals(py::module_& m) {
                            fmt::format("unknown boundary '{}' (fatigue_decreased_proficiency, reduced_comfort, "
                                        "exposure_limit)", kind));
         std::vector<double> f, v;
-        for (const auto& p : iso2631_1978_table()) {
+        for (const auto& p : iso2631_1978_table(d)) {
           f.push_back(p.nominal_hz);
-          v.push_back(*iso2631_1978_boundary(p.nominal_hz, exposure_h, k));
+          v.push_back(*iso2631_1978_boundary(p.nominal_hz, exposure_h, k, d));
         }
         py::dict out;
         out["nominal_hz"] = owned_array(std::move(f));
         out["rms"] = owned_array(std::move(v));
         out["exposure_h"] = exposure_h;
         out["kind"] = kind == "fdp" ? std::string("fatigue_decreased_proficiency") : kind;
+        out["direction"] = d == Boundary1978Direction::vertical ? "vertical" : "horizontal";
         return out;
       },
       py::arg("exposure_h") = 8.0, py::arg("kind") = "fatigue_decreased_proficiency",
-      "ISO 2631 (1978) vertical boundary per one-third-octave band, 1–80 Hz: nominal_hz and rms (m/s²) for an "
+      py::arg("direction") = "vertical",
+      "ISO 2631 (1978) boundary per one-third-octave band, 1–80 Hz: nominal_hz and rms (m/s²) for an "
       "exposure of exposure_h hours (1/60 … 24, interpolated between the tabulated times); kind "
-      "fatigue_decreased_proficiency, reduced_comfort (÷3.15) or exposure_limit (×2). Data as in "
-      "docs/science (not verified against the printed standard).");
+      "fatigue_decreased_proficiency, reduced_comfort (÷3.15) or exposure_limit (×2); direction vertical (z) "
+      "or horizontal (x, y). Data as in docs/human-vibration.md (not verified against the printed standard).");
 
   m.def(
       "iso2631_1978_durations",

@@ -102,7 +102,9 @@ def test_report_renders_in_chromium(browser, reports, kind, tmp_path):
     assert console == [], console
     # Every inline figure is in the rendered document, with its drawing.
     n_svg = source.count("<svg")
-    assert n_svg >= 2 if kind != "impact" else n_svg >= 1
+    # The impact page: the measures along the road, the seat (bands, PSDs), the tyre loads, the worst
+    # segment and the road.
+    assert n_svg >= 2 if kind != "impact" else n_svg == 6
     assert dom.count("<svg") == n_svg
     assert len(re.findall(r"<path\b", dom)) > 50 * n_svg
     assert "<table" in dom

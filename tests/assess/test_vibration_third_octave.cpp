@@ -88,3 +88,19 @@ TEST(ThirdOctave, Boundaries1978InterpolateLogLog) {
     previous = v;
   }
 }
+
+TEST(ThirdOctave, HorizontalBoundaries1978) {
+  const auto h = Boundary1978Direction::horizontal;
+  const auto fdp = Boundary1978::fatigue_decreased_proficiency;
+  for (double f : {1.0, 1.25, 1.6, 2.0}) EXPECT_NEAR(*iso2631_1978_boundary(f, 8, fdp, h), 0.224, 1e-12);
+  // Above 2 Hz in proportion to frequency (the nominal values within their 1.3 % rounding).
+  for (double f : {2.5, 4.0, 8.0, 16.0, 31.5, 80.0})
+    EXPECT_NEAR(*iso2631_1978_boundary(f, 8, fdp, h) / (0.112 * f), 1.0, 0.013) << f;
+  // Every duration and kind scales it as the vertical curve.
+  for (double hours : {1.0, 2.5, 16.0})
+    for (auto kind : {fdp, Boundary1978::reduced_comfort, Boundary1978::exposure_limit}) {
+      const double ratio_v = *iso2631_1978_boundary(5, hours, kind) / *iso2631_1978_boundary(5, 8);
+      EXPECT_NEAR(*iso2631_1978_boundary(5, hours, kind, h) / *iso2631_1978_boundary(5, 8, fdp, h), ratio_v, 1e-12);
+    }
+  EXPECT_FALSE(iso2631_1978_boundary(100, 8, fdp, h));
+}

@@ -35,9 +35,9 @@ double band_rms(std::span<const double> frequency, std::span<const double> psd, 
 std::vector<double> third_octave_rms(std::span<const double> frequency, std::span<const double> psd,
                                      std::span<const ThirdOctaveBand> bands);
 
-// ISO 2631 (1978) vertical boundaries, r.m.s. acceleration per one-third-octave
-// band in m/s². Data-driven from ISO 2631 (1978) (not verified against
-// the printed standard).
+// ISO 2631 (1978) boundaries, r.m.s. acceleration per one-third-octave band
+// in m/s², vertical (z) and horizontal (x, y). Data-driven from ISO 2631
+// (1978) (not verified against the printed standard).
 enum class Boundary1978 {
   fatigue_decreased_proficiency,  // the table
   reduced_comfort,                // table / 3.15
@@ -47,8 +47,10 @@ struct Boundary1978Point {
   double nominal_hz;
   double fdp_8h;  // m/s², fatigue-decreased proficiency boundary for 8 h
 };
+enum class Boundary1978Direction { vertical, horizontal };
 // The 8 h table, 1 … 80 Hz.
-std::span<const Boundary1978Point> iso2631_1978_table();
+std::span<const Boundary1978Point> iso2631_1978_table(
+    Boundary1978Direction direction = Boundary1978Direction::vertical);
 // The exposure times the standard tabulates, in hours (1 min, 16 min, 25 min,
 // 1, 2.5, 4, 8, 16, 24 h), with the flat 4–8 Hz level of the
 // fatigue-decreased proficiency boundary (m/s²): 1 h 1.18, 8 h 0.315, ….
@@ -62,6 +64,7 @@ std::span<const Boundary1978Duration> iso2631_1978_durations();
 // flat level is interpolated log–log, as read off the standard's
 // exposure-time figure; outside, InputError). nullopt for bands outside 1–80 Hz.
 std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h,
-                                            Boundary1978 kind = Boundary1978::fatigue_decreased_proficiency);
+                                            Boundary1978 kind = Boundary1978::fatigue_decreased_proficiency,
+                                            Boundary1978Direction direction = Boundary1978Direction::vertical);
 
 }  // namespace roughride

@@ -20,6 +20,15 @@ const std::array<Boundary1978Point, 20> kFdp8h = {{
     {25, 1.0},    {31.5, 1.25}, {40, 1.6},   {50, 2.0},    {63, 2.5},    {80, 3.15},
 }};
 
+// The longitudinal and transverse (x, y) boundary for 8 h: flat at
+// 0.224 m/s² from 1 to 2 Hz, rising in proportion to frequency above
+// (ISO 2631 (1978), the horizontal table).
+const std::array<Boundary1978Point, 20> kFdp8hHorizontal = {{
+    {1, 0.224},   {1.25, 0.224}, {1.6, 0.224}, {2, 0.224},   {2.5, 0.280}, {3.15, 0.355}, {4, 0.450},
+    {5, 0.560},   {6.3, 0.710},  {8, 0.900},   {10, 1.12},   {12.5, 1.40}, {16, 1.80},    {20, 2.24},
+    {25, 2.80},   {31.5, 3.55},  {40, 4.50},   {50, 5.60},   {63, 7.10},   {80, 9.00},
+}};
+
 // Flat 4–8 Hz level of the fatigue-decreased proficiency boundary per
 // exposure time the 1978 standard tabulates (1 min … 24 h). 1 h and 8 h are
 // ISO 2631 (1978); the others are the standard's table as it is
@@ -109,14 +118,20 @@ std::vector<double> third_octave_rms(std::span<const double> f, std::span<const 
   return out;
 }
 
-std::span<const Boundary1978Point> iso2631_1978_table() { return kFdp8h; }
+std::span<const Boundary1978Point> iso2631_1978_table(Boundary1978Direction direction) {
+  return direction == Boundary1978Direction::vertical ? std::span<const Boundary1978Point>(kFdp8h)
+                                                      : std::span<const Boundary1978Point>(kFdp8hHorizontal);
+}
 std::span<const Boundary1978Duration> iso2631_1978_durations() { return kDurations; }
 
-std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h, Boundary1978 kind) {
+std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h, Boundary1978 kind,
+                                            Boundary1978Direction direction) {
   const double flat = flat_level_at(exposure_h);
-  for (const auto& p : kFdp8h) {
+  for (const auto& p : iso2631_1978_table(direction)) {
     if (std::abs(band_hz / p.nominal_hz - 1.0) > 0.03) continue;
-    // Other durations keep the shape of the 8 h curve (ISO 2631 (1978)).
+    // Other durations keep the shape of the 8 h curve (ISO 2631 (1978)); the
+    // horizontal curve scales as the vertical (its flat levels per duration
+    // follow the vertical ones within about 1 %).
     double v = p.fdp_8h * flat / 0.315;
     if (kind == Boundary1978::reduced_comfort) v /= 3.15;
     if (kind == Boundary1978::exposure_limit) v *= 2.0;

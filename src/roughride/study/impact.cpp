@@ -447,7 +447,9 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   // Fuel (cruise), per 100 km of the stretch.
   const bool cruising = opt.longitudinal == LongitudinalMode::cruise;
   const auto fuel_per_100km = [&](double drive_energy, double metres) {
-    return metres > 0 ? fuel_litres(drive_energy, opt) * 1e5 / metres : 0.0;
+    // A stretch where the drive's net work is negative (downhill, slowing)
+    // burns none: no fuel is won back.
+    return metres > 0 ? fuel_litres(std::max(drive_energy, 0.0), opt) * 1e5 / metres : 0.0;
   };
   // The same cruise over the smoothed profile: the drive's work per segment.
   std::vector<double> smooth_energy(nseg, 0.0);
