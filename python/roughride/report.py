@@ -383,14 +383,56 @@ def _changes_figure(sweep: Mapping, key: str):
     return fig
 
 
+# Each headline figure: its table heading with the unit, how it is shown, and the table it goes in.
+def _sweep_columns(keys: Sequence[str]) -> list[tuple]:
+    from ._plot_sweep import FIGURE_ORDER, SHARE
+
+    def fmt(digits=4, scale=1.0, fixed=None):
+        def f(v):
+            if v is None:
+                return _Shown("–")
+            return _Shown(_fixed(scale * float(v), fixed) if fixed is not None else _num(scale * float(v), digits))
+        return f
+
+    spec = {
+        "aw_x": ("a_w,x", "m/s²", fmt(), "ride"), "aw_y": ("a_w,y", "m/s²", fmt(), "ride"),
+        "aw_z": ("a_w,z", "m/s²", fmt(), "ride"), "aw_roll": ("a_w,roll", "rad/s²", fmt(), "ride"),
+        "aw_pitch": ("a_w,pitch", "rad/s²", fmt(), "ride"), "av_health": ("a_v", "m/s²", fmt(), "ride"),
+        "a8": ("A(8)", "m/s²", fmt(), "ride"), "a8_av": ("A(8) of a_v", "m/s²", fmt(), "ride"),
+        "vdv": ("VDV", "m/s^1.75", fmt(), "ride"),
+        "dlc": ("DLC", "–", fmt(fixed=3), "loads"), "lift_off_share": ("lift-off", "%", fmt(scale=100, fixed=2), "loads"),
+        "min_tire_load_N": ("min. tyre load", "kN", fmt(scale=1e-3, fixed=2), "loads"),
+        "road_damage_factor": ("road damage", "–", fmt(fixed=3), "loads"),
+        "energy_per_km_J": ("energy", "kJ/km", fmt(scale=1e-3), "energy"),
+        "fuel_l_per_100km": ("fuel", "L/100 km", fmt(fixed=3), "energy"),
+        "fuel_roughness_l_per_100km": ("fuel: roughness", "L/100 km", fmt(fixed=3), "energy"),
+        SHARE: ("roughness share", "%", fmt(fixed=2), "energy"),
+    }
+    out = []
+    for k in sorted(keys, key=lambda k: (FIGURE_ORDER.index(k) if k in FIGURE_ORDER else len(FIGURE_ORDER), k)):
+        if k in spec:
+            out.append((k, *spec[k]))
+        elif k.startswith("iri_"):
+            out.append((k, f"IRI {k[4:]}", "m/km", fmt(fixed=2), "loads"))
+        else:
+            out.append((k, k, "", fmt(), "energy"))
+    return out
+
+
+_SWEEP_TABLES = (("ride", "The seat"), ("loads", "Tyre loads and the road"), ("energy", "Energy and fuel"))
+
+
 def sweep_html(sweep: Mapping, inputs: Optional[Mapping] = None) -> str:
     """The HTML report of a sweep: `sweep` is the ``sweep --json`` object
     (``roughride.sweep()``)."""
     from . import plot
+    from ._plot_sweep import SHARE, _value, sweep_groups, varied_figures
 
     inputs = dict(inputs or {})
     results = sweep["results"]
     keys = list(results[0]["figures"])
+    if "fuel_l_per_100km" in keys and "fuel_roughness_l_per_100km" in keys:
+        keys.append(SHARE)
     nominal = results[0]
     body = [f"<p>{_e(sweep.get('model', '?'))}: {len(results)} cases around the nominal "
             f"({_num(nominal['speed_kmh'], 4)} km/h on {_e(nominal['road'])}, seed {nominal['seed']}), one "
@@ -407,26 +449,50 @@ def sweep_html(sweep: Mapping, inputs: Optional[Mapping] = None) -> str:
                              f"<b>{_e(best[0])}</b> ({100 * best[1]:+.1f} %)."))
     if "a8" in keys:
         over = [r["case"] for r in results if r["figures"].get("a8", 0) > _EU_A8[0]]
-        body.append(_verdict("warn" if over else "ok",
+        over_limit = [r["case"] for r in results if r["figures"].get("a8", 0) > _EU_A8[1]]
+        body.append(_verdict("bad" if over_limit else "warn" if over else "ok",
                              f"{len(over)} of {len(results)} cases exceed the EU daily exposure action value A(8) = "
-                             f"{_EU_A8[0]} m/s²" + (f": {_e(', '.join(over))}." if over else ".")))
+                             f"{_EU_A8[0]} m/s²" + (f" ({_e(', '.join(over))})" if over else "")
+                             + f", and {len(over_limit)} the limit value {_EU_A8[1]} m/s²"
+                             + (f" ({_e(', '.join(over_limit))})." if over_limit else ".")))
     if "lift_off_share" in keys:
         lifted = [r["case"] for r in results if (r["figures"].get("lift_off_share") or 0) > 0]
         body.append(_verdict("bad" if lifted else "ok",
                              ("Tyres leave the road in " + _e(", ".join(lifted)) + ".") if lifted
                              else "No case lifts a tyre off the road."))
+    columns = _sweep_columns(keys)
     body.append("<h2>Cases</h2>")
-    body.append(_table(["case", "speed km/h", *keys],
-                       [[r["case"], r["speed_kmh"], *[r["figures"].get(k) for k in keys]] for r in results]))
+    for table, heading in _SWEEP_TABLES:
+        cols = [c for c in columns if c[4] == table]
+        if not cols:
+            continue
+        body.append(f"<h3>{_e(heading)}</h3>")
+        body.append(_table(["case", "speed km/h", *[f"{c[1]} {c[2]}".strip() for c in cols]],
+                           [[r["case"], _Shown(_num(r["speed_kmh"], 4)), *[c[3](_value(r, c[0]) if c[0] == SHARE
+                                                                               else r["figures"].get(c[0]))
+                                                                          for c in cols]] for r in results]))
     body.append("<h2>Change against the nominal (%)</h2>")
-    body.append(_table(["case", *keys],
-                       [[r["case"], *[None if r["change"].get(k) is None else 100 * r["change"][k] for k in keys]]
-                        for r in results[1:]]))
-    speeds = plot.speed_cases(sweep)
-    if len(speeds) >= 2:
-        figs = [k for k in ("aw_z", "a8", "dlc", "road_damage_factor", "energy_per_km_J") if k in keys]
-        body.append(_figure_or_note(lambda: plot.rms_vs_speed(sweep, figures=figs),
-                                    "Headline figures against speed (the nominal and the speed cases)."))
+    for table, heading in _SWEEP_TABLES:
+        cols = [c for c in columns if c[4] == table and c[0] != SHARE]
+        if not cols:
+            continue
+        body.append(f"<h3>{_e(heading)}</h3>")
+        body.append(_table(["case", *[c[1] for c in cols]],
+                           [[r["case"], *[_Shown("–" if r["change"].get(c[0]) is None
+                                                 else f"{100 * r['change'][c[0]]:+.1f}") for c in cols]]
+                            for r in results[1:]]))
+    groups = sweep_groups(sweep)
+    if groups:
+        body.append("<h2>Against what was swept</h2>")
+    for g in groups:
+        figs = varied_figures(g)
+        if not figs:
+            continue
+        what = {"speed": "speed", "road": "the road's roughness (IRI)", "seed": "the road's seed"}.get(
+            g["by"], f"the parameter {g['by']}")
+        body.append(_figure_or_note(lambda g=g, figs=figs: plot.sweep_figures(sweep, g["by"], figs),
+                                    f"Every headline figure that changes with {what}: the nominal case (filled) "
+                                    f"and the cases that change only {what}."))
     if any(not r["case"].startswith("speed=") for r in results[1:]):
         body.append(_figure_or_note(lambda: _changes_figure(sweep, main_key),
                                     f"Relative change of {main_key} per case (speed cases left out)."))

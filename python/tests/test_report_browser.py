@@ -52,6 +52,22 @@ def open_page(browser, page, tmp_path, *, screenshot=None, size=(1000, 2400)):
     return console, dom.stdout
 
 
+def overflow(browser, page, tmp_path, width=1000):
+    """How the page fits a window `width` px wide, measured in the browser:
+    whether the document scrolls sideways, and how many tables do."""
+    probe = tmp_path / f"probe-{page.name}"
+    script = ("<script>document.body.setAttribute('data-fit', JSON.stringify({page: "
+              "document.documentElement.scrollWidth > window.innerWidth, tables: "
+              "[...document.querySelectorAll('.scroll')].filter(e => e.scrollWidth > e.clientWidth + 1).length}))"
+              "</script>")
+    probe.write_text(page.read_text().replace("</body>", script + "</body>"))
+    console, dom = open_page(browser, probe, tmp_path, size=(width, 1200))
+    assert console == [], console
+    found = re.search(r'data-fit="([^"]*)"', dom)
+    assert found, "the probe did not run"
+    return json.loads(found.group(1).replace("&quot;", '"'))
+
+
 def inked_share(png):
     """Share of pixels that are not (nearly) white."""
     img = matplotlib.image.imread(str(png))[..., :3]
@@ -65,6 +81,14 @@ def test_the_console_check_sees_an_error(browser, tmp_path):
                     "</body></html>")
     console, _ = open_page(browser, page, tmp_path)
     assert any("control-error" in line for line in console), console
+
+
+def test_the_overflow_probe_sees_a_wide_table(browser, tmp_path):
+    page = tmp_path / "wide.html"
+    row = "".join(f"<td>column {i} of a very wide table</td>" for i in range(40))
+    page.write_text(f'<!DOCTYPE html><html><body><div class="scroll" style="overflow-x:auto"><table><tr>{row}</tr>'
+                    "</table></div></body></html>")
+    assert overflow(browser, page, tmp_path) == {"page": False, "tables": 1}
 
 
 @pytest.fixture(scope="module")
@@ -110,6 +134,8 @@ def test_report_renders_in_chromium(browser, reports, kind, tmp_path):
     assert "<table" in dom
     # The page rendered: text, tables and figures put ink on a good share of it.
     assert inked_share(shot) > 0.03
+    # Nothing scrolls sideways in a window 1000 px wide: not the page, not a table.
+    assert overflow(browser, page, tmp_path) == {"page": False, "tables": 0}
 
 
 def test_a_figure_alone_is_not_blank(browser, reports, tmp_path):

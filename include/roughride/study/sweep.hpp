@@ -72,6 +72,7 @@ struct SweepFigure {
 struct SweepResult {
   SweepCase spec;
   ParameterOverrides parameters;  // the case's changes as absolute values, in their order
+  ParameterOverrides nominal_parameters;  // the nominal model's values of the parameters the case changes
   ImpactReport report;            // the whole-road impact report (segment length 0)
   std::vector<SweepFigure> figures;
   // Per figure, (value − nominal) / nominal; nullopt where the nominal value

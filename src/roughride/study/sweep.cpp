@@ -116,6 +116,9 @@ std::vector<SweepResult> run_sweep(const std::vector<SweepCase>& cases, const Sw
     try {
       if (!nominal) nominal = load_model(options.model, options.base);
       results[i].parameters = resolve_changes(*nominal, c.changes, c.origin);
+      for (const auto& [name, value] : results[i].parameters)
+        for (const auto& [pname, pvalue] : nominal->parameters)
+          if (pname == name) results[i].nominal_parameters.emplace_back(name, pvalue);
       Model m = results[i].parameters.empty() ? *nominal
                                               : load_model(options.model, merge_overrides(options.base, results[i].parameters));
       auto& road = roads[{c.road, c.seed}];
