@@ -82,7 +82,10 @@ void signal_table(const SignalOptions& o) {
       std::string row = fmt::format("  {:<10}", f.label);
       for (std::size_t i = 0; i < series.size(); ++i) {
         row += fmt::format(" {:>{}.6g}", stats[i].*f.member, w);
-        if (i >= ncol) row += fmt::format(" {:>8.2f}", diffs[i].*f.member);
+        if (i >= ncol) {
+          const double d = diffs[i].*f.member;  // NaN: the reference is near zero
+          row += std::isfinite(d) ? fmt::format(" {:>8.2f}", d) : fmt::format(" {:>8}", "–");
+        }
       }
       std::cout << row << "\n";
     }

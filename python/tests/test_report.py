@@ -85,8 +85,8 @@ def test_sweep_report_has_every_case():
     words = " ".join(s.text)
     for r in sw["results"]:
         assert r["case"] in words
-    # Figures against speed and the bar chart of changes.
-    assert s.tags.count("svg") == 2
+    # Figures against speed, against ks, and the bar chart of changes.
+    assert s.tags.count("svg") == 3
     worst = max(sw["results"][1:], key=lambda r: r["change"]["aw_z"])
     assert f"raises aw_z most is {worst['case']}" in words.replace("  ", " ")
 

@@ -79,6 +79,16 @@ TEST(StatisticsTable, PercentDifferenceFromTheReference) {
   EXPECT_DOUBLE_EQ(d.rms, 25.0);
   EXPECT_DOUBLE_EQ(d.mean, 50.0);  // relative to |reference|
   EXPECT_TRUE(std::isnan(d.skewness));
+  // A mean near zero beside the signal's r.m.s. has no percentage: −0.0009
+  // against an r.m.s. of 1.2 would read "−839 %".
+  ref.rms = 1.2;
+  ref.mean = -0.0009;
+  sim.mean = 0.0066;
+  ref.max = 3.5;
+  sim.max = 3.7;
+  const Statistics near = percent_difference(ref, sim);
+  EXPECT_TRUE(std::isnan(near.mean));
+  EXPECT_NEAR(near.max, 100 * 0.2 / 3.5, 1e-12);
   EXPECT_EQ(statistics_fields().size(), 10u);
   EXPECT_EQ(statistics_fields()[1].key, "ra");
 }

@@ -70,8 +70,10 @@ struct StatisticsField {
 std::span<const StatisticsField> statistics_fields();
 
 // 100·(value − reference)/|reference| for every field above (count and std
-// copied from value), NaN where the reference field is 0: the "difference in
-// %" of a simulated run from a measured one.
+// copied from value): the "difference in %" of a simulated run from a
+// measured one. NaN where the reference field is near zero, so that its
+// percentage says nothing: 0 for the scale figures, below 5 % of the
+// reference's r.m.s. for the mean, min and max, below 0.05 for the skewness.
 Statistics percent_difference(const Statistics& reference, const Statistics& value);
 
 }  // namespace roughride

@@ -105,9 +105,17 @@ std::span<const StatisticsField> statistics_fields() {
 
 Statistics percent_difference(const Statistics& reference, const Statistics& value) {
   Statistics d = value;
+  // A percentage of a number near zero says nothing (a mean of −0.0009 m/s²
+  // beside an r.m.s. of 1.2 would differ by "−839 %"): the location figures
+  // (mean, min, max) count as near zero below 5 % of the reference's r.m.s.,
+  // the skewness below 0.05 in size.
+  const double scale = std::abs(reference.rms);
   for (const auto& f : statistics_fields()) {
     const double r = reference.*f.member;
-    d.*f.member = r != 0 ? 100.0 * (value.*f.member - r) / std::abs(r) : std::numeric_limits<double>::quiet_NaN();
+    const bool location = f.member == &Statistics::mean || f.member == &Statistics::min || f.member == &Statistics::max;
+    const double near_zero = location ? 0.05 * scale : f.member == &Statistics::skewness ? 0.05 : 0.0;
+    d.*f.member = std::abs(r) > near_zero && r != 0 ? 100.0 * (value.*f.member - r) / std::abs(r)
+                                                     : std::numeric_limits<double>::quiet_NaN();
   }
   d.std = value.std;
   return d;
