@@ -51,6 +51,19 @@ FIGURE_NAMES = {
     "iri_z": "IRI", "iri_left": "IRI left", "iri_right": "IRI right",
 }
 
+# Units of channels by their name's last part, for a file whose columns carry no unit (axis labels only).
+SUFFIX_UNITS = {
+    "az": "m/s^2", "ax": "m/s^2", "ay": "m/s^2", "travel": "m", "deflection": "m", "velocity": "m/s",
+    "force": "N", "load": "N", "z": "m", "pitch": "rad", "roll": "rad", "roll_deg": "deg",
+    "aroll": "rad/s^2", "apitch": "rad/s^2", "v": "m/s",
+}
+
+
+def unit_of_name(name: str) -> str:
+    """A channel's unit guessed from its name's last part ("seat.az": m/s²), "" when unknown."""
+    return SUFFIX_UNITS.get(str(name).rsplit(".", 1)[-1], "")
+
+
 KIND_NAMES = {
     "fatigue_decreased_proficiency": "fatigue-decreased proficiency",
     "reduced_comfort": "reduced comfort",
@@ -153,6 +166,7 @@ class _Run:
             self.units = dict(result.units)
             self.values = result.channels
             sm = result.summary
+            self.summary = dict(sm)
             # the rate the run was sampled at, exactly: samples over its duration
             self.rate = (sm["samples"] - 1) / sm["duration_s"] if sm.get("duration_s") else None
         elif isinstance(result, Mapping):
@@ -164,6 +178,7 @@ class _Run:
             self.names = [k for k in result if k not in ("t", "x", "units")]
             self.values = {k: np.asarray(result[k], dtype=float) for k in self.names}
             self.rate = None
+            self.summary = {}
         else:
             raise TypeError(f"expected a SimulationResult or a mapping of arrays, not {type(result).__name__}")
 

@@ -17,16 +17,12 @@ import numpy as np
 
 import roughride
 
+from ._plot_base import SUFFIX_UNITS
+
 KINDS = ("time", "psd", "third-octave", "density", "frf", "speed", "segments", "profile-psd", "coherence",
          "modes")
 SERIES_KINDS = ("time", "psd", "third-octave", "density")
 PROFILE_SUFFIXES = (".erd", ".crg", ".txt", ".dat")
-
-# Units of channels by their name's last part, for a CSV read without --model (axis labels only).
-SUFFIX_UNITS = {
-    "az": "m/s^2", "ax": "m/s^2", "ay": "m/s^2", "travel": "m", "deflection": "m", "velocity": "m/s",
-    "force": "N", "load": "N", "z": "m", "pitch": "rad", "roll": "rad", "roll_deg": "deg",
-}
 
 EPILOG = """\
 kinds and their INPUT:

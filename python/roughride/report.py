@@ -28,7 +28,6 @@ import html
 import io
 import json
 import math
-import os
 import sys
 from collections.abc import Mapping
 from typing import Any, Optional, Sequence
@@ -37,7 +36,7 @@ import numpy as np
 
 import roughride
 
-from ._plot_base import atomic_write_text
+from ._plot_base import _squared, atomic_write_text, unit_text
 
 __all__ = ["impact_html", "sweep_html", "compare_html", "road_infer_html", "network_html", "write", "main"]
 
@@ -517,10 +516,20 @@ def _read_columns(path: str, columns: Sequence[str]):
     return t, {c: np.ascontiguousarray(data[:, index[c]]) for c in columns}
 
 
-def _compare_figures(result: Mapping, inputs: Mapping) -> list[str]:
-    from matplotlib.figure import Figure
+def _compare_units(result: Mapping, inputs: Mapping) -> dict:
+    """Each compared channel's unit: given in the inputs, else guessed from its name ("seat.az": m/s²)."""
+    from ._plot_base import unit_of_name
 
+    given = dict(inputs.get("units") or {})
+    out = {}
+    for name, c in result["channels"].items():
+        out[name] = given.get(name) or unit_of_name(name) or unit_of_name(c.get("simulated_column", ""))
+    return out
+
+
+def _compare_figures(result: Mapping, inputs: Mapping) -> list[str]:
     from . import plot
+    from ._plot_base import _label
 
     measured, simulated = inputs.get("measured", result["measured"]), inputs.get("simulated", result["simulated"])
     mcols = list(inputs.get("columns") or [c for c in result["channels"]])
@@ -529,36 +538,55 @@ def _compare_figures(result: Mapping, inputs: Mapping) -> list[str]:
     ts, s = _read_columns(simulated, scols)
     fs_m = 1 / np.median(np.diff(tm)) if tm is not None else inputs.get("rate_hz")
     fs_s = 1 / np.median(np.diff(ts)) if ts is not None else inputs.get("sim_rate_hz", fs_m)
+    if not fs_m or not fs_s:
+        raise ValueError("the files have no time column and no --rate was given")
+    units = _compare_units(result, inputs)
     out = []
     for mc, sc in zip(mcols, scols):
-        fig = Figure(figsize=(6.5, 2.6))
-        ax = fig.add_subplot()
-        xm = tm if tm is not None else np.arange(len(m[mc])) / fs_m
-        xs = ts if ts is not None else np.arange(len(s[sc])) / fs_s
-        ax.plot(xm, m[mc], lw=0.7, label=f"measured {mc}", gid=f"measured:{mc}")
-        ax.plot(xs, s[sc], lw=0.7, label=f"simulated {sc}", alpha=0.8, gid=f"simulated:{sc}")
-        ax.set_xlabel("t (s)", fontsize=9)
-        ax.set_ylabel(mc, fontsize=9)
-        ax.legend(fontsize=8, loc="upper right")
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        out.append(_figure(fig, f"Time histories of {mc}: measured and simulated."))
-        if fs_m and fs_s:
-            out.append(_figure_or_note(
-                lambda: plot.acceleration_psd({f"measured {mc}": m[mc], f"simulated {sc}": s[sc]},
-                                              fs={f"measured {mc}": fs_m, f"simulated {sc}": fs_s}),
-                f"Welch PSDs of {mc}: measured and simulated."))
-        out.append(_figure_or_note(lambda: plot.densities({f"measured {mc}": m[mc], f"simulated {sc}": s[sc]},
-                                                          xlabel=mc),
-                                   f"Probability densities of {mc} on shared bins, each beside its Gaussian."))
+        unit = units.get(mc, "")
+        c = result["channels"].get(mc, {})
+        psd = c.get("psd", {})
+        band = tuple(psd.get("band_hz") or inputs.get("band_hz") or (0.5, 30))
+        # The two sources as runs of one channel: one colour, solid measured, dashed simulated.
+        runs = [{"t": tm if tm is not None else np.arange(len(m[mc])) / fs_m, mc: m[mc], "units": {mc: unit}},
+                {"t": ts if ts is not None else np.arange(len(s[sc])) / fs_s, mc: s[sc], "units": {mc: unit}}]
+        out.append(_figure_or_note(
+            lambda: plot.time_history(runs, [mc], labels=["measured", f"simulated ({sc})" if sc != mc else "simulated"]),
+            f"Time histories of {mc}: measured (solid) and simulated (dashed)."))
+        out.append(_figure_or_note(
+            lambda: plot.acceleration_psd(runs, [mc], labels=["measured", "simulated"], units={mc: unit}, band=band,
+                                          segment=psd.get("measured_segment")),
+            f"Welch PSDs of {mc} over the compared band {band[0]:g}–{band[1]:g} Hz, with the segments the "
+            "comparison used: measured (solid) and simulated (dashed)."))
+        out.append(_figure_or_note(lambda: plot.densities({"measured": m[mc], "simulated": s[sc]},
+                                                          xlabel=_label(mc, unit or None)),
+                                   f"Probability densities and distribution functions of {mc} on shared bins, each "
+                                   "beside its Gaussian."))
     return out
+
+
+def _hz(v: Any, resolution: Optional[float]) -> str:
+    """A frequency to the decimals its resolution supports."""
+    f = _finite_or_none(v)
+    if f is None:
+        return "–"
+    if not resolution:
+        return _num(f, 3)
+    decimals = max(0, -int(math.floor(math.log10(resolution))))
+    return f"{f:.{decimals}f}"
 
 
 def compare_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
     """The HTML report of a comparison: `result` is the ``compare --json``
     object; `inputs` names the files and columns (for the figures)."""
     inputs = dict(inputs or {})
+    units = _compare_units(result, inputs)
+    # The measured file's rate, for the spectral resolution.
+    try:
+        tm, _ = _read_columns(inputs.get("measured", result["measured"]), [])
+        rate = 1 / float(np.median(np.diff(tm))) if tm is not None and len(tm) > 1 else inputs.get("rate_hz")
+    except (OSError, ValueError):
+        rate = inputs.get("rate_hz")
     body = [f"<p>Measured <code>{_e(result['measured'])}</code> against simulated "
             f"<code>{_e(result['simulated'])}</code>: {result.get('samples', '?')} common samples aligned by "
             f"{_e(result.get('alignment', '?'))}.</p>"]
@@ -568,24 +596,38 @@ def compare_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
     for name, c in result["channels"].items():
         r2, diff = c.get("r2"), c.get("rms_difference_pct")
         pk = c.get("peak_frequency", {})
+        seg = c.get("psd", {}).get("measured_segment")
+        df = float(rate) / float(seg) if rate and seg else None
         css = "ok" if (r2 or 0) > 0.7 and abs(diff or 0) < 10 else "warn"
+        fm, fsim = _finite_or_none(pk.get("measured_hz")), _finite_or_none(pk.get("simulated_hz"))
+        if fm is not None and fsim is not None and df and abs(fm - fsim) < df:
+            peak = (f"the spectral peaks coincide within the spectral resolution of {_num(df, 2)} Hz "
+                    f"(at {_hz(fm, df)} Hz)")
+        else:
+            peak = (f"the spectral peak lies at {_hz(fsim, df)} Hz against {_hz(fm, df)} Hz measured "
+                    f"({_fixed(100 * (pk.get('relative_error') or 0), 1)} %"
+                    + (f"; resolution {_num(df, 2)} Hz)" if df else ")"))
         body.append(_verdict(
-            css, f"<b>{_e(name)}</b>: the simulation's r.m.s. is {_num(diff, 3)} % off the measurement's, R² = "
-            f"{_num(r2, 3)} (1 is a perfect match point by point, 0 no better than the measured mean), and the "
-            f"spectral peak lies at {_num(pk.get('simulated_hz'), 3)} Hz against {_num(pk.get('measured_hz'), 3)} Hz "
-            f"measured ({_num(100 * (pk.get('relative_error') or 0), 3)} %)."))
+            css, f"<b>{_e(name)}</b>: the simulation's r.m.s. is {_fixed(diff, 1)} % off the measurement's, R² = "
+            f"{_fixed(r2, 2)} (1 is a perfect match point by point, 0 no better than the measured mean), and "
+            f"{peak}."))
     body.append("<h2>Statistics</h2>")
     stats = ("mean", "ra", "rq", "variance", "rms", "skewness", "kurtosis", "min", "max", "range")
     for name, c in result["channels"].items():
+        u = unit_text(units.get(name) or None)
+        unit_of = {"variance": _squared(units.get(name) or None), "skewness": "–", "kurtosis": "–"}
         body.append(f"<h3>{_e(name)}</h3>")
-        rows = [(k, c["measured"].get(k), c["simulated"].get(k)) for k in stats if k in c["measured"]]
-        rows += [("R²", c.get("r2"), None), ("correlation", c.get("correlation"), None),
-                 ("r.m.s. difference %", c.get("rms_difference_pct"), None)]
-        body.append(_table(("statistic", "measured", "simulated"), rows))
+        rows = [(k, unit_of.get(k, u), c["measured"].get(k), c["simulated"].get(k)) for k in stats
+                if k in c["measured"]]
+        rows += [("R²", "–", _Shown(_fixed(c.get("r2"), 3)), _Shown("")),
+                 ("correlation", "–", _Shown(_fixed(c.get("correlation"), 3)), _Shown("")),
+                 ("r.m.s. difference", "%", _Shown(_fixed(c.get("rms_difference_pct"), 1)), _Shown(""))]
+        body.append(_table(("statistic", "unit", "measured", "simulated"), rows, left=2))
         bands = c.get("psd", {}).get("bands", [])
         if bands:
-            body.append(_table(("band Hz", "measured r.m.s.", "simulated r.m.s.", "ratio"),
-                               [(b["nominal"], b["measured_rms"], b["simulated_rms"], b["ratio"]) for b in bands],
+            body.append(_table(("band Hz", f"measured r.m.s. {u}", f"simulated r.m.s. {u}", "ratio –"),
+                               [(_Shown(f"{b['nominal']:g}"), b["measured_rms"], b["simulated_rms"],
+                                 _Shown(_fixed(b["ratio"], 3))) for b in bands],
                                left=0))
     try:
         figures = _compare_figures(result, inputs)

@@ -122,8 +122,14 @@ def test_time_history_draws_the_run_and_the_road_under_it(run, road, tmp_path):
     assert xt[0] - run.t[0] <= step and run.t[-1] - xt[-1] <= step
     assert axs[2].get_xlim() == pytest.approx((run.t[0], run.t[-1]))
     inside = (road.x >= run.x.min()) & (road.x <= run.x.max())
-    np.testing.assert_allclose(zr, road["z"][inside] * 1e3)
+    # Detrended: the profile less its least-squares line over the stretch drawn (no mean, no slope left).
+    z = road["z"][inside]
+    np.testing.assert_allclose(zr, (z - np.polyval(np.polyfit(road.x[inside], z, 1), road.x[inside])) * 1e3)
+    assert abs(np.mean(zr)) < 1e-9 and "detrended" in axs[2].get_ylabel()
     np.testing.assert_allclose(xt, np.interp(road.x[inside], run.x, run.t))
+    # As measured, on request.
+    raw = rp.time_history(run, ["body.az"], road, detrend_road=False)
+    np.testing.assert_allclose(line(raw, "road:z")[1], z * 1e3)
 
 
 def test_time_history_against_distance_and_a_mapping(run, road, tmp_path):

@@ -117,7 +117,33 @@ def test_compare_report_draws_both_files(cli, tmp_path):
     assert not s.external
     assert s.tags.count("svg") == 3  # time histories, PSDs, densities
     words = " ".join(s.text)
-    assert f"{res['channels']['body.az']['r2']:.3g}" in words
+    c = res["channels"]["body.az"]
+    # Rounded to what the data supports: R² to 2 decimals in the verdict, 3 in the table; the r.m.s.
+    # difference to 0.1 %.
+    assert f"R² = {c['r2']:.2f}" in words and f"{c['rms_difference_pct']:.1f} % off" in words
+    # Units on the tables and the PSD in (m/s²)²/Hz, the PSD's axis within the compared band.
+    assert "m/s²" in words and "(m/s²)²" in words and "measured r.m.s. m/s²" in words
+    text = out.read_text()
+    assert "PSD (1/Hz)" not in text and "compared band 0.5–30 Hz" in text
+
+
+def test_compare_figures_respect_the_band(cli, tmp_path):
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    cli.run("simulate", "quarter-car", "--road", "iso8608:C", "--length", 150, "--speed", 60, "-o", a)
+    cli.run("simulate", "quarter-car", "--road", "iso8608:C", "--length", 150, "--speed", 60, "--set", "cs=1500",
+            "-o", b)
+    res = cli.json("compare", a, b, "-c", "susp.travel", "--band", "1:12")
+    import matplotlib
+    matplotlib.use("Agg")
+    inputs = {"measured": str(a), "simulated": str(b), "columns": ["susp.travel"]}
+    figures = report._compare_figures(res, inputs)
+    assert len(figures) == 3 and "compared band 1–12 Hz" in figures[1]
+    assert all("<svg" in f for f in figures)
+    import roughride.plot as rp
+    t, m = report._read_columns(str(a), ["susp.travel"])
+    fig = rp.acceleration_psd([{"t": t, "susp.travel": m["susp.travel"], "units": {"susp.travel": "m"}}],
+                              ["susp.travel"], band=(1, 12))
+    assert fig.axes[0].get_xlim() == (1, 12) and "(m²/Hz)" in fig.axes[0].get_ylabel()
 
 
 def test_report_module_rejects_a_wrong_result(tmp_path):
