@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "python_module.hpp"
+#include "roughride/solve/motion_json.hpp"
 #include "roughride/error.hpp"
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/kinematics.hpp"
@@ -20,6 +22,7 @@ struct ModelArgs {
   bool json = false;
   bool matrices = false;
   std::string sprung;  // model check: the body held for the suspension kinematics
+  std::string html;    // modes: the animated page
 };
 
 // model check's suspension table: per tyre, wheel rate, camber gain, track
@@ -210,10 +213,19 @@ void register_model_verbs(CLI::App& app) {
     auto* cmd = app.add_subcommand("modes", "Natural frequencies, damping ratios and mode shapes about static equilibrium");
     add_model_args(cmd, *a);
     cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->add_option("--html", a->html,
+                    "Also write a self-contained page that animates each mode in three views (side, front, top), with "
+                    "play, pause and a mode chooser, and draws the shapes beside them; drawn by the Python package "
+                    "(docs/figures.md)");
     cmd->callback([a] {
       const Model m = load_model(a->model, parse_set_options(a->sets));
       const ModalResult r = modal_analysis(m);
       warn_ignored(r.ignored);
+      if (!a->html.empty())
+        write_html_report("modes", {{"model", m.name}, {"dof", m.dof()}, {"sketch", sketch_json(m)},
+                                    {"modes", mode_sketch_json(m, r)}},
+                          {{"verb", "modes"}, {"model", a->model}, {"model_source", m.source}, {"set", a->sets}},
+                          a->html);
       if (a->json) {
         nlohmann::json modes = nlohmann::json::array();
         for (const Mode& mode : r.modes)

@@ -9,6 +9,10 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "python_module.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/motion.hpp"
+#include "roughride/solve/motion_json.hpp"
 #include "roughride/solve/simulate_json.hpp"
 #include "roughride/study/unevenness.hpp"
 #include "roughride/error.hpp"
@@ -28,6 +32,8 @@ namespace {
 
 struct SimulateArgs {
   std::string model, speed, solver = "auto", channels, output, longitudinal = "constant", drive, rig, units = "si";
+  std::string html;            // the animated page
+  std::size_t frames = 1500;   // its most frames
   std::vector<std::string> sets, forces, measured;
   RoadCliOptions road;
   double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
@@ -139,9 +145,28 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   // sample's equilibria, for the rates at each wheel.
   const bool ramp = opt.rig && a.rig.rfind("ramp:", 0) == 0;
   RigEnds ends;
+  // --html: the sketch points' motion, the road under the tyres and the
+  // channels, every n-th sample so that the page holds at most --frames.
+  std::optional<SketchMotionRecorder> motion;
+  if (!a.html.empty()) {
+    const double seconds = opt.duration > 0 ? opt.duration
+                           : opt.rig        ? (road ? road->length() : 0.0)
+                                            : (opt.distance > 0 ? opt.distance : road ? road->length() : 0.0) /
+                                                  std::max(speed, 1e-9);
+    motion.emplace(model, opt.rate, std::size_t(std::min(seconds * opt.rate, 1e9)) + 1, a.frames);
+  }
+  DetailedSampleSink detailed;
+  if (ramp) detailed = record_rig_ends(model, ends, sink);
+  if (motion)
+    detailed = [&, inner = detailed](double t, double x, std::span<const double> v, const Workspace& ws) {
+      if (inner)
+        inner(t, x, v, ws);
+      else if (sink)
+        sink(t, x, v);
+      motion->record(t, x, v, ws);
+    };
   const auto started = std::chrono::steady_clock::now();
-  const SimulationSummary s = !ramp ? simulate(model, road, opt, sink)
-                                    : simulate_detailed(model, road, opt, record_rig_ends(model, ends, sink));
+  const SimulationSummary s = !detailed ? simulate(model, road, opt, sink) : simulate_detailed(model, road, opt, detailed);
   const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (file) {
     file->stream().write(buffer.data(), std::streamsize(buffer.size()));
@@ -180,6 +205,20 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
                                 cell(c["wheel_rate_n_per_m"]), cell(c["geometric_wheel_rate_n_per_m"]));
   }
   if (!a.forces.empty()) json["forces"] = a.forces;
+  if (motion) {
+    // The page's data: the model's sketch, the motion and the road strip it drives over.
+    const SketchMotion& m = motion->motion();
+    nlohmann::json strip;
+    if (road && !opt.rig && !m.x.empty()) {
+      double behind = 0;
+      for (const Tire& t : model.tires) behind = std::max(behind, t.offset);
+      strip = road_strip_json(*road, m.x.front() - behind - 5.0, m.x.back() + 5.0, 6000);
+    }
+    json["animation"] = {{"model", model.name}, {"speed_kmh", speed * 3.6}, {"rig", opt.rig},
+                         {"road_source", road ? road->source : std::string("flat")},
+                         {"sketch", sketch_json(model)}, {"motion", sketch_motion_json(model, m, s.channels)},
+                         {"road", strip}};
+  }
   const LongitudinalSummary& l = s.longitudinal;
   std::optional<UnevennessCost> uneven;
   if (a.unevenness) {
@@ -299,6 +338,13 @@ void register_simulate_verb(CLI::App& app) {
   cmd->add_option("--channels", a->channels, "Channels to report, comma-separated (default: all the model's channels)");
   cmd->add_option("-o,--output", a->output, "Write the time series as CSV: t,x,<channels>");
   cmd->add_flag("--json", a->json, "Print one JSON object with the per-channel statistics");
+  cmd->add_option("--html", a->html,
+                  "Also write a self-contained page that animates the run: the model's sketch, its wheels and the road "
+                  "under them (displacements scaled, said on the page), play, pause and a time slider, and the "
+                  "channels' traces with a moving cursor; drawn by the Python package (docs/figures.md)");
+  cmd->add_option("--frames", a->frames,
+                  "--html: the most frames the page holds; a longer run is decimated to them, and the page says so")
+      ->capture_default_str();
   cmd->add_option("--measured", a->measured,
                   "A measured run at one of the speeds, SPEED:FILE (repeatable, or comma-separated): the r.m.s. of "
                   "its columns named after the reported channels beside the simulated r.m.s. and the difference in % "
@@ -341,6 +387,10 @@ void register_simulate_verb(CLI::App& app) {
       if (std::none_of(speeds.begin(), speeds.end(), [&](double v) { return std::abs(v - m.speed) < 1e-9 * v; }))
         throw InputError("", 0, "--measured",
                          fmt::format("{} is at {:g} km/h, which is not among --speed", m.file, m.speed * 3.6));
+    if (!a->html.empty() && speeds.size() > 1)
+      throw InputError("", 0, "--html", "--html animates one run: give one --speed (or run once per speed)");
+    if (a->frames < 2 || a->frames > 100000)
+      throw InputError("", 0, "--frames", "the page's frames must be between 2 and 100000");
     std::vector<nlohmann::json> results;
     std::vector<std::string> rows;
     std::string comparison;
@@ -367,6 +417,14 @@ void register_simulate_verb(CLI::App& app) {
       }
       results.push_back(json);
       rows.push_back(text);
+    }
+    if (!a->html.empty()) {
+      write_html_report("simulate", results.front()["animation"],
+                        {{"verb", "simulate"}, {"model", a->model}, {"model_source", model.source}, {"set", a->sets},
+                         {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"solver", a->solver},
+                         {"rate_hz", a->rate}},
+                        a->html);
+      results.front().erase("animation");
     }
     if (a->json) {
       if (results.size() == 1)

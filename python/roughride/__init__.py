@@ -19,7 +19,7 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Mapping
-from typing import Any, Iterator, Sequence, Union
+from typing import Any, Iterator, Optional, Sequence, Union
 
 import numpy as np
 
@@ -87,7 +87,7 @@ class SimulationResult(Mapping):
     channel names.
     """
 
-    __slots__ = ("t", "x", "names", "units", "quantities", "summary", "_values")
+    __slots__ = ("t", "x", "names", "units", "quantities", "summary", "motion", "_values")
 
     def __init__(self, run: dict):
         self.t: np.ndarray = run["t"]
@@ -96,6 +96,8 @@ class SimulationResult(Mapping):
         self.units: dict[str, str] = dict(zip(run["names"], run["units"]))
         self.quantities: dict[str, str] = dict(zip(run["names"], run["quantities"]))
         self.summary: dict[str, Any] = run["summary"]
+        # With simulate(motion_frames=N): the model's motion, for roughride.animate.run_html; else None.
+        self.motion: Optional[dict] = run.get("motion")
         self._values: dict[str, np.ndarray] = dict(zip(run["names"], run["values"]))
 
     def __getitem__(self, name: str) -> np.ndarray:
@@ -153,7 +155,7 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
              add: Sequence[str] = (), rate: float = 1000.0, solver: str = "auto", rtol: float = 1e-3,
              atol: float = 1e-6, step: float = 0.0, duration: float = 0.0, distance: float = 0.0,
              channels: Union[None, str, Sequence[str]] = None, longitudinal: str = "constant",
-             wind: float = 0.0, bsfc: float = 200.0, forces: Sequence[str] = ()):
+             wind: float = 0.0, bsfc: float = 200.0, forces: Sequence[str] = (), motion_frames: int = 0):
     """Time-domain response of `model` driven over `road` (``roughride simulate``).
 
     road: a generator spec ("iso8608:C", "hac:...", "flat"), a profile file
@@ -163,7 +165,9 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
     of results). length: the length of a generated road and, for any road, the
     distance to travel (0: the whole profile), as the CLI's --length. The
     other keywords are the CLI's options of the same names (wind in km/h;
-    forces: --force's inputs, e.g. ["engine:z=200@60"]).
+    forces: --force's inputs, e.g. ["engine:z=200@60"]). motion_frames > 0
+    also records the model's motion for ``roughride.animate.run_html`` in at
+    most that many frames (``result.motion``; ``simulate --html``).
     Returns a :class:`SimulationResult` (a list of them for several speeds).
     """
     road, _ = _road_kwargs(road, {})
@@ -171,7 +175,8 @@ def simulate(model: Model, road: RoadLike, speed: Union[float, str, Sequence[Uni
                           coherence=coherence, track_width=track_width, units=units, strict=strict,
                           same_track=same_track, add=list(add), rate=rate, solver=solver, rtol=rtol,
                           atol=atol, step=step, duration=duration, distance=distance, channels=channels,
-                          longitudinal=longitudinal, wind=wind, bsfc=bsfc, forces=list(forces))
+                          longitudinal=longitudinal, wind=wind, bsfc=bsfc, forces=list(forces),
+                          motion_frames=motion_frames)
     results = [SimulationResult(r) for r in runs]
     for r in results:
         for tyre, s in r.summary["tires"].items():
@@ -394,6 +399,8 @@ class RoadMerge(Mapping):
         self.x: np.ndarray = self.profile.x
         self.sd: dict[str, np.ndarray] = dict(run["sd"])
         self.summary: dict[str, Any] = run["summary"]
+        # With simulate(motion_frames=N): the model's motion, for roughride.animate.run_html; else None.
+        self.motion: Optional[dict] = run.get("motion")
 
     def __getitem__(self, track: str) -> np.ndarray:
         return self.profile[track]

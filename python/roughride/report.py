@@ -1068,8 +1068,18 @@ def network_html(result: Mapping, inputs: Optional[Mapping] = None) -> str:
 
 # ---- command line --------------------------------------------------------------
 
+def _modes_page(result: Mapping, inputs: Mapping) -> str:
+    from .animate import modes_html
+    return modes_html(result, inputs)
+
+
+def _run_page(result: Mapping, inputs: Mapping) -> str:
+    from .animate import run_html
+    return run_html(result, inputs)
+
+
 _BUILDERS = {"impact": impact_html, "sweep": sweep_html, "compare": compare_html, "road_infer": road_infer_html,
-             "network": network_html}
+             "network": network_html, "modes": _modes_page, "simulate": _run_page}
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

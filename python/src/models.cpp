@@ -6,6 +6,7 @@
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/modal.hpp"
+#include "roughride/solve/motion_json.hpp"
 
 namespace roughride::python {
 
@@ -167,6 +168,21 @@ void register_models(py::module_& m) {
         return r.modes;
       },
       py::arg("model"), "Natural frequencies, damping ratios and mode shapes (`roughride modes`).");
+  m.def(
+      "sketch_json", [](const Model& model) { return to_python(sketch_json(model)); }, py::arg("model"),
+      "The model's drawing geometry as the animated pages read it: points, bodies, rest positions (m), tyres.");
+  m.def(
+      "mode_sketch_json",
+      [](const Model& model) {
+        ModalResult r;
+        {
+          py::gil_scoped_release unlocked;
+          r = modal_analysis(model);
+        }
+        return to_python(mode_sketch_json(model, r));
+      },
+      py::arg("model"),
+      "Each mode's displacement of the sketch points (points × 3, the largest point's displacement 1).");
 }
 
 }  // namespace roughride::python

@@ -18,6 +18,11 @@
 #include "roughride/study/impact.hpp"
 #include "roughride/study/impact_json.hpp"
 #include "roughride/solve/simulate_json.hpp"
+#include "roughride/solve/forces.hpp"
+#include "roughride/solve/motion.hpp"
+#include "roughride/solve/motion_json.hpp"
+
+#include <optional>
 
 namespace roughride::python {
 
@@ -28,6 +33,7 @@ struct SimArgs {
   std::string solver = "auto", longitudinal = "constant";
   bool rig = false;  // `road` holds actuator histories (SimulationOptions::rig)
   std::vector<std::string> forces;  // force inputs in the CLI's form (simulate --force)
+  std::size_t motion_frames = 0;    // > 0: record the sketch's motion (SketchMotionRecorder) in that many frames at most
 };
 
 // One run: {"t", "x", "names", "units", "quantities", "values" (arrays), "summary"}.
@@ -35,6 +41,8 @@ struct SimArgs {
 // too (a rig's quasi-static load case).
 py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a, const std::vector<int>& channels,
                   double speed, double road_length, RigEnds* ends = nullptr) {
+  if (a.motion_frames == 1 || a.motion_frames > 100000)
+    throw InputError("", 0, "motion_frames", "the frames of the motion must be 0 (none) or 2 to 100000");
   SimulationOptions opt;
   opt.solver = parse_solver(a.solver);
   opt.longitudinal = parse_longitudinal(a.longitudinal);
@@ -76,10 +84,22 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   };
   SimulationSummary s;
   double compute_s = 0;
+  std::optional<SketchMotionRecorder> motion;
+  if (a.motion_frames > 0) motion.emplace(model, opt.rate, expected, a.motion_frames);
   {
     py::gil_scoped_release unlocked;
     const auto started = std::chrono::steady_clock::now();
-    s = ends ? simulate_detailed(model, &road, opt, record_rig_ends(model, *ends, sink)) : simulate(model, &road, opt, sink);
+    DetailedSampleSink detailed;
+    if (ends) detailed = record_rig_ends(model, *ends, sink);
+    if (motion)
+      detailed = [&, inner = detailed](double ti, double xi, std::span<const double> v, const Workspace& ws) {
+        if (inner)
+          inner(ti, xi, v, ws);
+        else
+          sink(ti, xi, v);
+        motion->record(ti, xi, v, ws);
+      };
+    s = detailed ? simulate_detailed(model, &road, opt, detailed) : simulate(model, &road, opt, sink);
     compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
   py::dict out;
@@ -98,6 +118,18 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   out["units"] = units;
   out["quantities"] = quantities;
   out["values"] = arrays;
+  if (motion) {
+    const SketchMotion& mo = motion->motion();
+    nlohmann::json strip;
+    if (!opt.rig && !mo.x.empty()) {
+      double behind = 0;
+      for (const Tire& tire : model.tires) behind = std::max(behind, tire.offset);
+      strip = road_strip_json(road, mo.x.front() - behind - 5.0, mo.x.back() + 5.0, 6000);
+    }
+    out["motion"] = to_python({{"model", model.name}, {"speed_kmh", speed * 3.6}, {"rig", opt.rig},
+                               {"road_source", road.source}, {"sketch", sketch_json(model)},
+                               {"motion", sketch_motion_json(model, mo, s.channels)}, {"road", strip}});
+  }
   return out;
 }
 
@@ -127,7 +159,8 @@ void register_simulate(py::module_& m) {
          int tracks, const std::string& coherence, double track_width, const std::string& units, bool strict,
          bool same_track, const std::vector<std::string>& add, double rate, const std::string& solver, double rtol,
          double atol, double step, double duration, double distance, py::object channels,
-         const std::string& longitudinal, double wind, double bsfc, const std::vector<std::string>& forces) {
+         const std::string& longitudinal, double wind, double bsfc, const std::vector<std::string>& forces,
+         std::size_t motion_frames) {
         const std::vector<int> ids = channel_indices(model, channels, "channels");
         const std::vector<double> speeds = parse_speed_list_arg(speed);
         std::optional<RoadProfile> storage;
@@ -146,6 +179,7 @@ void register_simulate(py::module_& m) {
         a.wind_kmh = wind;
         a.bsfc = bsfc;
         a.forces = forces;
+        a.motion_frames = motion_frames;
         py::list runs;
         for (double v : speeds) runs.append(run_once(model, profile, a, ids, v, length));
         return runs;
@@ -157,6 +191,7 @@ void register_simulate(py::module_& m) {
       py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("step") = 0.0, py::arg("duration") = 0.0,
       py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
       py::arg("wind") = 0.0, py::arg("bsfc") = 200.0, py::arg("forces") = std::vector<std::string>{},
+      py::arg("motion_frames") = 0,
       "Low-level `roughride simulate`: a list of run dicts, one per speed (roughride.simulate wraps it).");
 
   m.def(

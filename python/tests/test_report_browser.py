@@ -32,15 +32,16 @@ def browser():
                 "can): the HTML reports were not opened in a browser")
 
 
-def open_page(browser, page, tmp_path, *, screenshot=None, size=(1000, 2400)):
-    """Runs headless Chromium on `page`: (stderr console lines, the DOM after
-    rendering). With `screenshot`, also writes a PNG of the window."""
+def open_page(browser, page, tmp_path, *, screenshot=None, size=(1000, 2400), fragment=None):
+    """Runs headless Chromium on `page` (with `fragment`, the URL's #part):
+    (stderr console lines, the DOM after rendering). With `screenshot`, also
+    writes a PNG of the window."""
     profile = tmp_path / "profile"
     common = [browser, "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
               "--no-first-run", "--no-default-browser-check", "--hide-scrollbars", f"--user-data-dir={profile}",
               f"--window-size={size[0]},{size[1]}", "--enable-logging=stderr", "--v=0"]
     env = dict(os.environ, HOME=str(tmp_path))
-    url = page.resolve().as_uri()
+    url = page.resolve().as_uri() + (f"#{fragment}" if fragment else "")
     dom = subprocess.run(common + ["--dump-dom", url], capture_output=True, text=True, timeout=120, env=env)
     assert dom.returncode == 0, dom.stderr[-2000:]
     console = [line for line in dom.stderr.splitlines() if ":CONSOLE" in line]
