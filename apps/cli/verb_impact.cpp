@@ -113,6 +113,7 @@ void register_impact_verb(CLI::App& app) {
     if (!(a->piece >= 0) || !std::isfinite(a->piece)) throw InputError("", 0, "--piece", "the piece length must be >= 0 m");
     opt.piece_length = a->piece;
     opt.distributions = a->distributions || !a->html.empty();
+    opt.features = a->road.add;
     std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
     if (road.length() > 5000) {
       bar.emplace("roughride impact", a->quiet);
@@ -199,6 +200,20 @@ void register_impact_verb(CLI::App& app) {
                                "= {:.3f} m/s²; EU highest-axis A(8) = {:.3f} m/s²\n(x, y, z in m/s², roll and pitch "
                                "in rad/s²)\n",
                                r.total.av_health, r.total.a8_av, r.total.a8);
+    }
+    if (!r.features.empty()) {
+      std::cout << "\nRoad features (from the front tyre reaching each until the last tyre has left it, plus 1 s):\n";
+      for (const ImpactFeature& f : r.features) {
+        const FeaturePeaks& p = f.peaks;
+        if (p.samples == 0) {
+          std::cout << fmt::format("  {}: not reached by the run\n", p.window.spec);
+          continue;
+        }
+        std::cout << fmt::format("  {}: {:.2f} to {:.2f} m, {:.3f} to {:.3f} s; seat {} {:+.3g} to {:+.3g} m/s², tyre "
+                                 "load {:.0f} N ({}) to {:.0f} N ({})\n",
+                                 p.window.spec, p.window.from_m, p.window.to_m, p.t_from, p.t_to, r.seat_channel,
+                                 f.seat_az_min, f.seat_az_max, f.tire_load_min, f.tire_min, f.tire_load_max, f.tire_max);
+      }
     }
     std::size_t name_w = std::string("tyre/element").size();
     for (const auto& f : r.fatigue) name_w = std::max(name_w, f.name.size());

@@ -9,6 +9,7 @@
 #include "roughride/solve/motion_json.hpp"
 #include "roughride/error.hpp"
 #include "roughride/model/builtin.hpp"
+#include "roughride/model/axles.hpp"
 #include "roughride/model/kinematics.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/modal.hpp"
@@ -23,6 +24,7 @@ struct ModelArgs {
   bool matrices = false;
   std::string sprung;  // model check: the body held for the suspension kinematics
   std::string html;    // modes: the animated page
+  bool verbose = false;  // model check: every tyre's load and kinematics, every coordinate
 };
 
 // model check's suspension table: per tyre, wheel rate, camber gain, track
@@ -104,6 +106,17 @@ void add_model_args(CLI::App* cmd, ModelArgs& a) {
 
 // JSON output carries names and text from the model file; text that is not
 // UTF-8 is the file's fault (the parser refuses it; this is the last guard).
+nlohmann::json axles_json(const Model& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const AxleGroup& g : axle_groups(m)) {
+    std::vector<std::string> tires;
+    for (int i : g.tires) tires.push_back(m.tire_names[std::size_t(i)]);
+    out.push_back({{"name", g.name}, {"offset_m", g.offset_m}, {"tires", tires}, {"load_N", g.load_N},
+                   {"load_kg", g.load_kg}, {"load_share", g.load_share}, {"static_deflection_m", g.deflection_m}});
+  }
+  return out;
+}
+
 void print_model_json(const std::string& file, const nlohmann::json& j) {
   std::string text;
   try {
@@ -177,6 +190,9 @@ void register_model_verbs(CLI::App& app) {
     cmd->add_flag("--json", a->json, "Print one JSON object");
     cmd->add_option("--sprung", a->sprung,
                     "The body held while each wheel travels (default: the heaviest body; `ground`: none)");
+    cmd->add_flag("--verbose", a->verbose,
+                  "Also each tyre's static load and suspension kinematics and every coordinate (shown anyway for "
+                  "models of up to 6 tyres)");
     cmd->add_flag("--matrices", a->matrices,
                   "With --json: add the compiled equations (mass matrix, element and tyre rows, parameters; linear models)");
     cmd->callback([a] {
@@ -193,17 +209,39 @@ void register_model_verbs(CLI::App& app) {
         for (const auto& ch : m.channels) channel_names.push_back(ch.name);
         nlohmann::json out = {{"model", m.name}, {"dof", m.dof()}, {"total_mass", m.total_mass},
                               {"static_tire_loads", loads}, {"coordinates", m.dof_names}, {"channels", channel_names},
-                              {"suspension", kinematics_json(kinematics)}};
+                              {"suspension", kinematics_json(kinematics)}, {"axles", axles_json(m)}};
         if (a->matrices) out["matrices"] = matrices_json(m);
         print_model_json(m.source, out);
         return;
       }
-      std::cout << fmt::format("model       {}\ndof         {} ({})\ntotal mass  {:.1f} kg (weight {:.0f} N)\n", m.name,
-                               m.dof(), fmt::join(m.dof_names, ", "), m.total_mass, m.total_mass * m.gravity);
-      std::cout << "static tyre loads:\n";
-      for (std::size_t i = 0; i < m.tires.size(); ++i)
-        std::cout << fmt::format("  {:<16} {:>10.1f} N\n", m.tire_names[i], m.static_state.tire_load[Eigen::Index(i)]);
-      std::cout << fmt::format("  {:<16} {:>10.1f} N\n", "sum", sum) << kinematics_text(kinematics) << "channels: ";
+      // A summary a reader takes in at once: the axles first; every tyre and
+      // every coordinate for a small model or with --verbose.
+      constexpr std::size_t kFewTires = 6;
+      const bool detail = a->verbose || m.tires.size() <= kFewTires;
+      std::cout << fmt::format("model       {}\n", m.name);
+      if (detail || m.dof_names.size() <= 12)
+        std::cout << fmt::format("dof         {} ({})\n", m.dof(), fmt::join(m.dof_names, ", "));
+      else
+        std::cout << fmt::format("dof         {} (--verbose lists them)\n", m.dof());
+      std::cout << fmt::format("total mass  {:.1f} kg (weight {:.0f} N)\n", m.total_mass, m.total_mass * m.gravity);
+      const std::vector<AxleGroup> axles = axle_groups(m);
+      std::cout << "axles (tyres at one position along the vehicle):\n";
+      std::cout << fmt::format("  {:<12} {:>8} {:>5} {:>10} {:>9} {:>7} {:>11}\n", "axle", "behind m", "tyres",
+                               "load kN", "load kg", "share %", "static mm");
+      for (const AxleGroup& g : axles)
+        std::cout << fmt::format("  {:<12} {:>8.2f} {:>5} {:>10.2f} {:>9.0f} {:>7.1f} {:>11.1f}\n", g.name, g.offset_m,
+                                 g.tires.size(), g.load_N / 1000, g.load_kg, 100 * g.load_share, 1000 * g.deflection_m);
+      std::cout << fmt::format("  {:<12} {:>8} {:>5} {:>10.2f} {:>9.0f}\n", "sum", "", m.tires.size(), sum / 1000,
+                               m.gravity > 0 ? sum / m.gravity : 0.0);
+      if (detail) {
+        std::cout << "static tyre loads:\n";
+        for (std::size_t i = 0; i < m.tires.size(); ++i)
+          std::cout << fmt::format("  {:<16} {:>10.1f} N\n", m.tire_names[i], m.static_state.tire_load[Eigen::Index(i)]);
+        std::cout << fmt::format("  {:<16} {:>10.1f} N\n", "sum", sum) << kinematics_text(kinematics);
+      } else {
+        std::cout << "(--verbose: each tyre's static load and suspension kinematics)\n";
+      }
+      std::cout << "channels: ";
       for (const auto& ch : m.channels) std::cout << ch.name << " ";
       std::cout << "\nok\n";
     });
@@ -223,7 +261,7 @@ void register_model_verbs(CLI::App& app) {
       warn_ignored(r.ignored);
       if (!a->html.empty())
         write_html_report("modes", {{"model", m.name}, {"dof", m.dof()}, {"sketch", sketch_json(m)},
-                                    {"modes", mode_sketch_json(m, r)}},
+                                    {"modes", mode_sketch_json(m, r)}, {"notes", modal_notes(r)}},
                           {{"verb", "modes"}, {"model", a->model}, {"model_source", m.source}, {"set", a->sets}},
                           a->html);
       if (a->json) {
@@ -231,13 +269,14 @@ void register_model_verbs(CLI::App& app) {
         for (const Mode& mode : r.modes)
           modes.push_back({{"index", mode.index}, {"undamped_hz", mode.undamped_hz}, {"damped_hz", mode.damped_hz},
                            {"damping_ratio", mode.damping_ratio}, {"dominant", mode.dominant}});
-        print_json({{"model", m.name}, {"dof", m.dof()}, {"modes", modes}});
+        print_json({{"model", m.name}, {"dof", m.dof()}, {"modes", modes}, {"notes", modal_notes(r)}});
         return;
       }
       std::cout << fmt::format("{:>5} {:>12} {:>10} {:>9}  {}\n", "mode", "undamped Hz", "damped Hz", "damping", "dominant");
       for (const Mode& mode : r.modes)
         std::cout << fmt::format("{:>5} {:>12.4f} {:>10.4f} {:>9.4f}  {}\n", mode.index, mode.undamped_hz, mode.damped_hz,
                                  mode.damping_ratio, mode.dominant);
+      for (const std::string& note : modal_notes(r)) std::cout << "note: " << note << "\n";
     });
   }
 }

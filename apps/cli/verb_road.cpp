@@ -82,7 +82,7 @@ void run_generate(const GenerateArgs& a) {
     print_json({{"output", a.output}, {"psd", spec}, {"seed", a.seed}, {"samples", road.samples()},
                 {"x0_m", road.x0}, {"length_m", road.length()}, {"dx_m", road.dx}, {"tracks", tracks}});
   } else {
-    std::cerr << fmt::format("roughride: wrote {} ({} samples, {} track{}, {} m at {} m)\n", a.output,
+    std::cerr << fmt::format("roughride: wrote {} ({} samples, {} track{}, {:.6g} m at {:.6g} m)\n", a.output,
                              road.samples(), road.tracks.size(), road.tracks.size() == 1 ? "" : "s", road.length(),
                              road.dx);
   }
@@ -153,7 +153,7 @@ void run_analyze(const AnalyzeArgs& a) {
     print_json(profile_analysis_json(r, road.source, ao.detrend));
     return;
   }
-  std::cout << fmt::format("profile {}: {} samples, dx {} m, length {:.2f} m{}\n", road.source, r.samples, r.dx_m,
+  std::cout << fmt::format("profile {}: {} samples, dx {:.6g} m, length {:.2f} m{}\n", road.source, r.samples, r.dx_m,
                            r.length_m, ao.detrend ? " (statistics and PSD about the least-squares line)" : "");
   std::cout << fmt::format("{:<8} {:>9} {:>6} {:>12} {:>8} {:>9} {:>9} {:>9} {:>9}\n", "track", "IRI m/km", "class",
                            "Gd(n0) 1e-6", "w fit", "Rq mm", "Ra mm", "skew", "kurt");

@@ -94,7 +94,7 @@ void run_coherence(const TwoTrackArgs& a) {
     print_json(j);
     return;
   }
-  std::cout << fmt::format("coherence of left and right, {}: {} samples at {} m, {} segments of {} ({:.4g} cycles/m "
+  std::cout << fmt::format("coherence of left and right, {}: {} samples at {:.6g} m, {} segments of {} ({:.4g} cycles/m "
                            "resolution)\n",
                            road.source, road.samples(), road.dx, segments, seg, df);
   std::cout << fmt::format("{:>12} {:>12} {:>10}{}\n", "n from", "n to", "gamma2", has_target ? "     target" : "");
@@ -130,7 +130,7 @@ void run_roll(const TwoTrackArgs& a) {
     print_json(j);
     return;
   }
-  std::cout << fmt::format("roll excitation of {} over a {} m track ({} samples, {:.1f} m):\n", road.source,
+  std::cout << fmt::format("roll excitation of {} over a {:.6g} m track ({} samples, {:.1f} m):\n", road.source,
                            a.track_width, road.samples(), road.length());
   std::cout << fmt::format("  peak {:.3f} deg at x = {:.2f} m; rms {:.3f} deg, std {:.3f} deg, mean {:.3f} deg, "
                            "min {:.3f}, max {:.3f} deg\n",

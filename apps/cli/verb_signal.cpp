@@ -46,14 +46,14 @@ std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double
     SosFilter f;
     if (o.lowpass) {
       f = butterworth(o.order, FilterBand::lowpass, *o.lowpass, *o.lowpass, fs);
-      steps.push_back(fmt::format("low-pass {} Hz, order {}, zero-phase", *o.lowpass, o.order));
+      steps.push_back(fmt::format("low-pass {:.6g} Hz, order {}, zero-phase", *o.lowpass, o.order));
     } else if (o.highpass) {
       f = butterworth(o.order, FilterBand::highpass, *o.highpass, *o.highpass, fs);
-      steps.push_back(fmt::format("high-pass {} Hz, order {}, zero-phase", *o.highpass, o.order));
+      steps.push_back(fmt::format("high-pass {:.6g} Hz, order {}, zero-phase", *o.highpass, o.order));
     } else {
       const auto [lo, hi] = parse_range(o.bandpass, "--bandpass");
       f = butterworth(o.order, FilterBand::bandpass, lo, hi, fs);
-      steps.push_back(fmt::format("band-pass {}-{} Hz, order {}, zero-phase", lo, hi, o.order));
+      steps.push_back(fmt::format("band-pass {:.6g}-{:.6g} Hz, order {}, zero-phase", lo, hi, o.order));
     }
     x = sos_filtfilt(f, x);
   }
@@ -66,7 +66,7 @@ std::vector<double> preprocess_signal(const SignalOptions& o, std::vector<double
                        "a wavenumber low-pass needs a distance-domain file (an evenly spaced 'x' column, e.g. the "
                        "output of `signal distance`), or the distance operation");
     x = lowpass_wavenumber(x, 1.0 / fs, *o.lowpass_wavenumber, o.order);
-    steps.push_back(fmt::format("low-pass {} cycles/m, order {}, zero-phase", *o.lowpass_wavenumber, o.order));
+    steps.push_back(fmt::format("low-pass {:.6g} cycles/m, order {}, zero-phase", *o.lowpass_wavenumber, o.order));
   }
   return x;
 }

@@ -198,7 +198,7 @@ void signal_lag(SignalRun& r) {
     std::cout << fmt::format("  against {} '{}': {} lags by {:.6g} {} ({:.3f} samples), peak correlation {:.4f}{}\n",
                              o.reference, ref_column, o.column, seconds, unit, lag.lag, lag.correlation,
                              lag.at_limit ? " AT THE SEARCH LIMIT (widen --max-shift)" : "");
-    std::cout << fmt::format("  aligned with the reference: {} − {:.6g} {}\n", r.ch.abscissa, shift, unit);
+    std::cout << fmt::format("  aligned with the reference: {} − {} {}\n", r.ch.abscissa, shift, unit);
   }
   if (lag.at_limit)
     std::cerr << fmt::format("roughride: warning: the correlation peaks at the ±{} sample search limit: no lag "

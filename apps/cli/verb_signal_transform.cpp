@@ -47,7 +47,7 @@ void signal_integrate(SignalRun& r) {
   j["velocity"] = stats_json(sv);
   j["displacement"] = stats_json(sd);
   if (human) {
-    std::cout << fmt::format("  drift control: linear detrend + zero-phase high-pass {} Hz (order {}) before and "
+    std::cout << fmt::format("  drift control: linear detrend + zero-phase high-pass {:.6g} Hz (order {}) before and "
                              "after each integration\n",
                              d.highpass_hz, d.order);
     std::cout << fmt::format("  velocity:     rms {:.6g}, min {:.6g}, max {:.6g}\n", sv.rms, sv.min, sv.max);

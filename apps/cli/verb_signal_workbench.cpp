@@ -109,7 +109,9 @@ void signal_table(const SignalOptions& o) {
       cols[1].push_back(double(stats[i].count));
       for (std::size_t k = 0; k < fields.size(); ++k) {
         cols[2 + k].push_back(stats[i].*fields[k].member);
-        cols[2 + fields.size() + k].push_back(i < ncol ? 0.0 : diffs[i].*fields[k].member);
+        // The file keeps the raw percentages (NaN only for a zero reference): other tools read it back.
+        const Statistics raw = percent_difference(stats[i % ncol], stats[i], false);
+        cols[2 + fields.size() + k].push_back(i < ncol ? 0.0 : raw.*fields[k].member);
       }
     }
     std::vector<std::span<const double>> spans(cols.begin(), cols.end());

@@ -14,6 +14,7 @@
 #include "roughride/solve/motion.hpp"
 #include "roughride/solve/motion_json.hpp"
 #include "roughride/solve/simulate_json.hpp"
+#include "roughride/study/features.hpp"
 #include "roughride/study/unevenness.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
@@ -122,9 +123,19 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   std::optional<AtomicOutputFile> file;
   fmt::memory_buffer buffer;
   SampleSink sink;
+  // A run whose speed is a state (coastdown, cruise, drive) writes it too: v in m/s, after x.
+  const bool speed_column = opt.longitudinal != LongitudinalMode::constant && !opt.rig;
+  double current_speed = 0;  // m/s, set per sample by the detailed sink below
+  // A rig run writes each actuator's displacement beside the response
+  // (input.<tyre>, m), so a transmissibility needs no input file of one's own.
+  const bool input_columns = opt.rig;
+  Eigen::VectorXd current_inputs = Eigen::VectorXd::Zero(Eigen::Index(model.tires.size()));
   if (!a.output.empty()) {
     file.emplace(a.output);
     std::vector<std::string> header{"t", "x"};
+    if (speed_column) header.push_back("v");
+    if (input_columns)
+      for (const std::string& tyre : model.tire_names) header.push_back("input." + tyre);
     const auto& ids = opt.channels;
     if (ids.empty())
       for (const auto& ch : model.channels) header.push_back(ch.name);
@@ -133,12 +144,25 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     file->stream() << fmt::format("{}\n", fmt::join(header, ","));
     sink = [&](double t, double x, std::span<const double> values) {
       fmt::format_to(std::back_inserter(buffer), "{:.6f},{:.6f}", t, x);
+      if (speed_column) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", current_speed);
+      if (input_columns)
+        for (Eigen::Index k = 0; k < current_inputs.size(); ++k)
+          fmt::format_to(std::back_inserter(buffer), ",{:.9g}", current_inputs[k]);
       for (std::size_t k = 0; k < values.size(); ++k) fmt::format_to(std::back_inserter(buffer), ",{:.9g}", values[k] * scale[k]);
       buffer.push_back('\n');
       if (buffer.size() > (1 << 20)) {
         file->stream().write(buffer.data(), std::streamsize(buffer.size()));
         buffer.clear();
       }
+    };
+  }
+  // Each --add feature: the peak responses while the vehicle meets it.
+  std::optional<FeaturePeakAccumulator> features;
+  if (road && !opt.rig && !a.road.add.empty()) {
+    features.emplace(feature_windows(model, a.road.add, speed), reported.size());
+    sink = [&, inner = sink](double t, double x, std::span<const double> v) {
+      if (inner) inner(t, x, v);
+      features->add(t, x, v);
     };
   }
   // The quasi-static load case (a ramp on the rig): the first and the last
@@ -157,13 +181,15 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   }
   DetailedSampleSink detailed;
   if (ramp) detailed = record_rig_ends(model, ends, sink);
-  if (motion)
+  if (motion || ((speed_column || input_columns) && sink))
     detailed = [&, inner = detailed](double t, double x, std::span<const double> v, const Workspace& ws) {
+      current_speed = ws.speed;
+      if (input_columns) current_inputs = ws.road_elevation;
       if (inner)
         inner(t, x, v, ws);
       else if (sink)
         sink(t, x, v);
-      motion->record(t, x, v, ws);
+      if (motion) motion->record(t, x, v, ws);
     };
   const auto started = std::chrono::steady_clock::now();
   const SimulationSummary s = !detailed ? simulate(model, road, opt, sink) : simulate_detailed(model, road, opt, detailed);
@@ -276,6 +302,28 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
     if (several) text += fmt::format("{:>7.1f} ", opt.speed * 3.6);
     text += fmt::format("{:<20} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g} {:>12.5g}  {}\n", ch.name, st.mean * f,
                         st.rms * f, st.std * f, st.min * f, st.max * f, output_unit(ch, units));
+  }
+  if (features) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const FeaturePeaks& p : features->peaks()) {
+      nlohmann::json peaks = nlohmann::json::object();
+      const bool met = p.samples > 0;
+      text += met ? fmt::format("feature {}: front tyre {:.2f} to {:.2f} m, t {:.3f} to {:.3f} s\n", p.window.spec,
+                                p.window.from_m, p.window.to_m, p.t_from, p.t_to)
+                  : fmt::format("feature {}: not reached by the run\n", p.window.spec);
+      for (std::size_t k = 0; met && k < reported.size(); ++k) {
+        const Channel& ch = model.channels[std::size_t(reported[k])];
+        peaks[ch.name] = {{"max", p.max[k] * scale[k]}, {"min", p.min[k] * scale[k]},
+                          {"unit", output_unit(ch, units)}};
+        text += fmt::format("  {:<20} max {:>12.5g}  min {:>12.5g}  {}\n", ch.name, p.max[k] * scale[k],
+                            p.min[k] * scale[k], output_unit(ch, units));
+      }
+      nlohmann::json j = {{"spec", p.window.spec}, {"start_m", p.window.start_m}, {"end_m", p.window.end_m},
+                          {"window_m", {p.window.from_m, p.window.to_m}}, {"reached", met}, {"peaks", peaks}};
+      if (met) j["window_s"] = {p.t_from, p.t_to};
+      list.push_back(std::move(j));
+    }
+    json["features"] = list;
   }
   return {json, text};
 }

@@ -399,8 +399,6 @@ class RoadMerge(Mapping):
         self.x: np.ndarray = self.profile.x
         self.sd: dict[str, np.ndarray] = dict(run["sd"])
         self.summary: dict[str, Any] = run["summary"]
-        # With simulate(motion_frames=N): the model's motion, for roughride.animate.run_html; else None.
-        self.motion: Optional[dict] = run.get("motion")
 
     def __getitem__(self, track: str) -> np.ndarray:
         return self.profile[track]

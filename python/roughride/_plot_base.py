@@ -103,6 +103,21 @@ def unit_text(unit: Optional[str]) -> str:
     return u
 
 
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def sci_text(value: float, digits: int = 3) -> str:
+    """A number in scientific notation as printed: 2.57·10⁻⁴ (no "e-04"), plain between 0.01 and 10⁴."""
+    v = float(value)
+    if v == 0 or not np.isfinite(v) or 1e-2 <= abs(v) < 1e4:
+        return f"{v:.{digits}g}"
+    exp = int(np.floor(np.log10(abs(v))))
+    mant = v / 10 ** exp
+    if round(abs(mant), digits - 1) >= 10:
+        mant, exp = mant / 10, exp + 1
+    return f"{mant:.{digits}g}·10{str(exp).translate(_SUPERSCRIPT)}"
+
+
 def _label(name: str, unit: Optional[str]) -> str:
     return f"{name} ({unit_text(unit)})"
 

@@ -36,8 +36,10 @@ def modes_data(model) -> dict:
     ``mode_sketch_json``)."""
     from . import _core
 
-    return {"model": model.name, "dof": model.dof, "sketch": _core.sketch_json(model),
-            "modes": _core.mode_sketch_json(model)}
+    modes = _core.mode_sketch_json(model)
+    notes = list(_core.modal_notes(model))
+    return {"model": model.name, "dof": model.dof, "sketch": _core.sketch_json(model), "modes": modes,
+            "notes": notes}
 
 
 def _e(x: Any) -> str:
@@ -229,6 +231,7 @@ def modes_html(data: Mapping, inputs: Optional[Mapping] = None) -> str:
             f"left, to the right), top (x to the right, y up).</p>",
             '<div class="controls"><button id="play">pause</button><span>phase <span id="phase">0</span>°</span>'
             '</div><div class="legend" id="legend"></div>',
+            *[f"<p class=\"note\">Note: {_e(n)}.</p>" for n in data.get("notes", [])],
             "<table><tr><th>mode</th><th>undamped Hz</th><th>damped Hz</th><th>ζ –</th>"
             f"<th class=\"l\">dominant</th></tr>{rows}</table>"]
     for m in modes:

@@ -35,7 +35,7 @@ __all__ = [
 from ._plot_base import (  # noqa: F401  (save and unit_text are public)
     FIGURE_NAMES, FIGURE_UNITS, FONT, ISO8608_CLASSES, ISO8608_N0, ISO8608_W, KIND_NAMES, KIND_STYLES,
     TICK, WIDTH, _as_list, _axes, _fs_of, _label, _legend, _lib, _new_figure, _road,
-    _Run, _squared, _title, save, unit_text,
+    _Run, _squared, _title, save, sci_text, unit_text,
 )
 from ._plot_signals import (  # noqa: F401
     _one_psd, _psd_curves, _spectral_list, acceleration_psd, densities, third_octave, time_history,
@@ -102,7 +102,7 @@ def profile_psd(road, *, track=None, segment=None, detrend: bool = True, title: 
         ax.loglog(band, iso["gd_n0"] * (band / ISO8608_N0) ** -ISO8608_W, "--", lw=1.0, color=f"C{i}",
                   gid=f"class:{tr}",
                   label=f"{tr + ': ' if several else ''}class {iso['class']}, "
-                        f"Gd(n0) = {iso['gd_n0'] * 1e6:.3g}e-6 m³")
+                        f"Gd(n0) = {sci_text(iso['gd_n0'])} m³")
     nn = np.geomspace(lo_n, hi_n, 100)
     shape = (nn / ISO8608_N0) ** -ISO8608_W
     ymin = np.min(ax.get_lines()[0].get_ydata()) * 0.3

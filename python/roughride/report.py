@@ -343,6 +343,22 @@ def impact_html(report: Mapping, inputs: Optional[Mapping] = None) -> str:
     body += _impact_wear_and_fuel(report, inputs)
     if report.get("distributions"):
         body += _impact_distribution_figures(report)
+    if report.get("features"):
+        body.append("<h2>Road features</h2>")
+        body.append("<p>Each feature added to the road, from the front tyre reaching it until the last tyre has left "
+                    "it plus 1 s, and the peak responses in that window.</p>")
+        rows = []
+        for f in report["features"]:
+            if not f.get("reached"):
+                rows.append([f["spec"], "not reached", "", "", "", ""])
+                continue
+            rows.append([f["spec"], _Shown(f"{f['window_m'][0]:.1f}–{f['window_m'][1]:.1f}"),
+                         _Shown(f"{f['window_s'][0]:.2f}–{f['window_s'][1]:.2f}"),
+                         _Shown(f"{f['seat_az_min']:+.3g} to {f['seat_az_max']:+.3g}"),
+                         _Shown(f"{f['tire_load_min_N'] / 1000:.2f} ({_e(f['tire_min'])})"),
+                         _Shown(f"{f['tire_load_max_N'] / 1000:.2f} ({_e(f['tire_max'])})")])
+        body.append(_table(("feature", "window m", "window s", f"seat {report.get('seat_channel', '')} m/s²",
+                            "lowest tyre load kN", "highest tyre load kN"), rows))
     if report.get("tires"):
         body.append("<h2>Tyres</h2>")
         body.append(_table(("tyre", "DLC", "lift-off %", "road-damage factor"),

@@ -183,6 +183,17 @@ void register_models(py::module_& m) {
       },
       py::arg("model"),
       "Each mode's displacement of the sketch points (points × 3, the largest point's displacement 1).");
+  m.def(
+      "modal_notes",
+      [](const Model& model) {
+        ModalResult r;
+        {
+          py::gil_scoped_release unlocked;
+          r = modal_analysis(model);
+        }
+        return modal_notes(r);
+      },
+      py::arg("model"), "What `roughride modes` notes below its table (damped frequencies above the undamped ones).");
 }
 
 }  // namespace roughride::python

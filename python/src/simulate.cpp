@@ -72,8 +72,12 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
     if (opt.longitudinal == LongitudinalMode::coastdown) seconds = 0;  // unknown: grow as needed
     if (seconds * opt.rate < 2e8) expected = std::size_t(seconds * opt.rate) + 2;
   }
-  std::vector<double> t, x;
+  std::vector<double> t, x, speeds;
   std::vector<std::vector<double>> values(ids.size());
+  // A run whose speed is a state (coastdown, cruise, drive) reports it as the channel v (m/s).
+  const bool speed_channel = opt.longitudinal != LongitudinalMode::constant && !opt.rig;
+  // A rig run reports each actuator's displacement as the channel input.<tyre> (m).
+  std::vector<std::vector<double>> inputs(opt.rig ? model.tires.size() : 0);
   t.reserve(expected);
   x.reserve(expected);
   for (auto& v : values) v.reserve(expected);
@@ -91,13 +95,15 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
     const auto started = std::chrono::steady_clock::now();
     DetailedSampleSink detailed;
     if (ends) detailed = record_rig_ends(model, *ends, sink);
-    if (motion)
+    if (motion || speed_channel || !inputs.empty())
       detailed = [&, inner = detailed](double ti, double xi, std::span<const double> v, const Workspace& ws) {
+        if (speed_channel) speeds.push_back(ws.speed);
+        for (std::size_t k = 0; k < inputs.size(); ++k) inputs[k].push_back(ws.road_elevation[Eigen::Index(k)]);
         if (inner)
           inner(ti, xi, v, ws);
         else
           sink(ti, xi, v);
-        motion->record(ti, xi, v, ws);
+        if (motion) motion->record(ti, xi, v, ws);
       };
     s = detailed ? simulate_detailed(model, &road, opt, detailed) : simulate(model, &road, opt, sink);
     compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -105,6 +111,16 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   py::dict out;
   out["summary"] = to_python(simulation_summary_json(model, opt, s, compute_s));
   std::vector<std::string> names, units, quantities;
+  if (speed_channel) {
+    names.push_back("v");
+    units.push_back("m/s");
+    quantities.push_back("speed");
+  }
+  for (const std::string& tyre : inputs.empty() ? std::vector<std::string>{} : model.tire_names) {
+    names.push_back("input." + tyre);
+    units.push_back("m");
+    quantities.push_back("displacement");
+  }
   for (int i : ids) {
     names.push_back(model.channels[std::size_t(i)].name);
     units.push_back(model.channels[std::size_t(i)].unit);
@@ -113,6 +129,8 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   out["t"] = owned_array(std::move(t));
   out["x"] = owned_array(std::move(x));
   py::list arrays;
+  if (speed_channel) arrays.append(owned_array(std::move(speeds)));
+  for (auto& v : inputs) arrays.append(owned_array(std::move(v)));
   for (auto& v : values) arrays.append(owned_array(std::move(v)));
   out["names"] = names;
   out["units"] = units;
@@ -259,6 +277,7 @@ void register_simulate(py::module_& m) {
         opt.seat_roll = seat_roll;
         opt.seat_pitch = seat_pitch;
         opt.distributions = distributions;
+        opt.features = add;
         ImpactReport r;
         {
           py::gil_scoped_release unlocked;

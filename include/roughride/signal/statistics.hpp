@@ -74,6 +74,8 @@ std::span<const StatisticsField> statistics_fields();
 // measured one. NaN where the reference field is near zero, so that its
 // percentage says nothing: 0 for the scale figures, below 5 % of the
 // reference's r.m.s. for the mean, min and max, below 0.05 for the skewness.
-Statistics percent_difference(const Statistics& reference, const Statistics& value);
+// With near_zero = false only a reference of exactly 0 gives NaN (the raw
+// figures, for a file that other tools read back).
+Statistics percent_difference(const Statistics& reference, const Statistics& value, bool near_zero = true);
 
 }  // namespace roughride

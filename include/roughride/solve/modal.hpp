@@ -17,7 +17,8 @@ struct Mode {
   double undamped_hz = 0;    // Hz
   double damped_hz = 0;      // Hz; 0 for an overdamped mode
   double damping_ratio = 0;  // −Re(λ)/|λ| of the matched state-matrix eigenvalue
-  std::string dominant;      // e.g. "tractor.pitch"
+  std::string dominant;      // e.g. "tractor.pitch"; where modes share it, with the next coordinate and its
+                             // phase: "wheel_rl.z + wheel_rr.z" (in phase), "wheel_rl.z − wheel_rr.z"
   Eigen::VectorXd shape;     // mass-normalised, in full coordinates
 };
 
@@ -29,6 +30,13 @@ struct ModalResult {
 // Series spring-dampers enter the undamped problem as their springs (damper
 // locked) and the damped problem exactly, through their internal states.
 ModalResult modal_analysis(const Model& model);
+
+// What a reader of the modes should be told: where a damped frequency
+// exceeds the undamped one (damping that is not proportional to mass and
+// stiffness couples the modes, and the coupled motion can be faster than
+// the undamped mode alone; the undamped frequency is the mode's without
+// dampers), one sentence naming the modes.
+std::vector<std::string> modal_notes(const ModalResult& result);
 
 // The slowest decay rate of the linearised free response at `speed` (m/s):
 // min −Re λ over the state matrix's eigenvalues, 1/s. ≤ 0 when some motion

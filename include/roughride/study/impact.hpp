@@ -20,6 +20,7 @@
 #include "roughride/model/model.hpp"
 #include "roughride/road/profile.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/study/features.hpp"
 
 namespace roughride {
 
@@ -59,6 +60,10 @@ struct ImpactOptions {
   // for them); they cost one Welch accumulation per seat axis, one
   // histogram per tyre and a re-run of the worst segment.
   bool distributions = false;
+  // The road features added to the road (--add specs): each reported with
+  // the window in which the vehicle meets it and the peak responses there
+  // (ImpactReport::features).
+  std::vector<std::string> features;
 };
 
 // Fatigue of one load history of the run (a tyre's contact force or an
@@ -152,6 +157,15 @@ struct ImpactDistributions {
   std::vector<double> excerpt_t, excerpt_x, excerpt_seat_az, excerpt_tire_load, excerpt_road_z;  // s, m, m/s², N, m
 };
 
+// A road feature's window and the peaks in it: the seat's vertical
+// acceleration (unweighted, m/s²) and the tyre loads (N).
+struct ImpactFeature {
+  FeaturePeaks peaks;  // signals: the seat's vertical acceleration, then each tyre's load
+  double seat_az_max = 0, seat_az_min = 0;          // m/s²
+  double tire_load_min = 0, tire_load_max = 0;      // N, over the tyres
+  std::string tire_min, tire_max;                   // which tyre
+};
+
 struct ImpactReport {
   std::string model, road;
   double speed = 0;  // m/s
@@ -165,6 +179,7 @@ struct ImpactReport {
   std::size_t pieces = 1;  // how many pieces the run was cut into (ImpactOptions::piece_length)
   double lead_in_s = 0;    // s, each piece's lead-in (0: one run)
   std::optional<ImpactDistributions> distributions;  // with ImpactOptions::distributions
+  std::vector<ImpactFeature> features;                // ImpactOptions::features, in their order
 };
 
 ImpactReport assess_impact(const Model& model, const RoadProfile& road, const SimulationOptions& simulation,

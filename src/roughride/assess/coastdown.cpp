@@ -46,13 +46,13 @@ CoastdownRunResult coastdown_run(const CoastdownTiming& c, double time_resolutio
                      fmt::format("the section length must be positive (got {})", *c.section_length));
   if (!(c.t2 > c.t1))
     throw InputError("", 0, "t2",
-                     fmt::format("the first pair's interval t2 - t1 = {} s is not positive", c.t2 - c.t1));
+                     fmt::format("the first pair's interval t2 - t1 = {:.6g} s is not positive", c.t2 - c.t1));
   if (!(c.t3 > c.t2))
     throw InputError("", 0, "t3",
-                     fmt::format("times do not increase: t3 = {} s is not after t2 = {} s", c.t3, c.t2));
+                     fmt::format("times do not increase: t3 = {:.6g} s is not after t2 = {:.6g} s", c.t3, c.t2));
   if (!(c.t4 > c.t3))
     throw InputError("", 0, "t4",
-                     fmt::format("the last pair's interval t4 - t3 = {} s is not positive", c.t4 - c.t3));
+                     fmt::format("the last pair's interval t4 - t3 = {:.6g} s is not positive", c.t4 - c.t3));
 
   CoastdownRunResult r;
   r.v_i = c.pair_length / (c.t2 - c.t1);
@@ -76,7 +76,7 @@ CoastdownRunResult coastdown_run(const CoastdownTiming& c, double time_resolutio
   const double eps = 1e-9 * hi;  // rounding of the arithmetic itself
   if (vs < lo - tol_lo - eps || vs > hi + tol_hi + eps)
     throw InputError("", 0, "section_length_m",
-                     fmt::format("inconsistent table: the section's mean speed {:.4f} m/s ({} m between the pair "
+                     fmt::format("inconsistent table: the section's mean speed {:.4f} m/s ({:.6g} m between the pair "
                                  "midpoints in {:.6g} s) is not between v_f = {:.4f} and v_i = {:.4f} m/s; a vehicle "
                                  "coasting over the section cannot give these times (check the section length and "
                                  "the order of the times)",

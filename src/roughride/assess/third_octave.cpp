@@ -86,7 +86,7 @@ int third_octave_index(double f_hz) {
 
 std::vector<ThirdOctaveBand> third_octave_bands(double f_min_hz, double f_max_hz) {
   if (!(f_min_hz > 0) || !(f_max_hz >= f_min_hz))
-    throw InputError("", 0, "band", fmt::format("band {}:{} Hz is not a positive range", f_min_hz, f_max_hz));
+    throw InputError("", 0, "band", fmt::format("band {:.6g}:{:.6g} Hz is not a positive range", f_min_hz, f_max_hz));
   // Nominal values differ from exact centres by up to ~1.3 % (31.5 vs 31.62),
   // so a bound within 2 % of a centre includes that band.
   const int k0 = int(std::ceil(10.0 * std::log10(f_min_hz / 1.02)));

@@ -219,7 +219,7 @@ WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const Vibration
   r.exposure_s = opt.exposure_s;
   if (in.fs < 250.0)
     r.warnings.push_back(fmt::format(
-        "sampling rate {} Hz is below 250 Hz: the weightings' band up to 100 Hz is cut at {} Hz", in.fs,
+        "sampling rate {:.6g} Hz is below 250 Hz: the weightings' band up to 100 Hz is cut at {:.6g} Hz", in.fs,
         in.fs / 2));
   if (r.duration_s < 60.0)
     r.warnings.push_back(fmt::format(
@@ -229,7 +229,7 @@ WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const Vibration
   // from 2 kHz up (1 % at 1 kHz, 1.2 % low at 500 Hz near the top band).
   if (opt.method == WeightingMethod::iir && in.fs < 2000.0)
     r.warnings.push_back(fmt::format(
-        "the IIR weighting at {} Hz is off ISO 2631-1 Annex B by more than 0.5 % near the top bands (it meets "
+        "the IIR weighting at {:.6g} Hz is off ISO 2631-1 Annex B by more than 0.5 % near the top bands (it meets "
         "0.5 % from 2 000 Hz); the FFT weighting (the default) meets it at any rate", in.fs));
 
   // Weight the channels two at a time (one complex FFT carries two real

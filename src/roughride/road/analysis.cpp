@@ -71,7 +71,7 @@ Iso8608Fit classify_iso8608(const Spectrum& psd, double n_min, double n_max) {
   }
   if (t.size() < 2)
     throw InputError("", 0, "psd",
-                     fmt::format("profile too short to fit an ISO 8608 class (needs two third-octave bands within {}..{} "
+                     fmt::format("profile too short to fit an ISO 8608 class (needs two third-octave bands within {:.6g}..{} "
                                  "cycles/m)",
                                  lo, hi));
   const double m = double(t.size());

@@ -274,7 +274,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
   for (double off : offsets) {
     if (off < vs.front() - 1e-9 || off > vs.back() + 1e-9)
       throw InputError(path, 0, "offsets",
-                       fmt::format("lateral offset {} m is outside the grid {}..{} m", off, vs.front(), vs.back()));
+                       fmt::format("lateral offset {:.6g} m is outside the grid {:.6g}..{:.6g} m", off, vs.front(), vs.back()));
     std::size_t k = std::size_t(std::upper_bound(vs.begin(), vs.end(), off) - vs.begin());
     k = std::clamp<std::size_t>(k, 1, vs.size() - 1) - 1;
     lo_index.push_back(k);
@@ -425,7 +425,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
     road.dx = h.u_inc;
     if (!std::isnan(h.u_end) && std::abs(h.u_start + double(nrec - 1) * h.u_inc - h.u_end) > 0.5 * h.u_inc)
       throw InputError(path, 0, "REFERENCE_LINE_END_U",
-                       fmt::format("{} records at {} m do not reach u = {} m", nrec, h.u_inc, h.u_end));
+                       fmt::format("{} records at {:.6g} m do not reach u = {:.6g} m", nrec, h.u_inc, h.u_end));
   }
   return road;
 }

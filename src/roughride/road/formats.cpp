@@ -193,7 +193,7 @@ struct GridCheck {
 RoadProfile resample(const std::vector<double>& x, RoadProfile road, double dx_new) {
   const double x0 = x.front(), x1 = x.back();
   const double count = std::floor((x1 - x0) / dx_new + 1e-9) + 1;
-  check_sample_count(count, fmt::format("resampling {}..{} m at {:g} m", x0, x1, dx_new), road.source, 0, "x");
+  check_sample_count(count, fmt::format("resampling {:.6g}..{:.6g} m at {:g} m", x0, x1, dx_new), road.source, 0, "x");
   const std::size_t m = std::size_t(count);
   for (auto& z : road.tracks) {
     std::vector<double> out(m);
@@ -294,7 +294,7 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
     if (!grid.regular && !keep_x) {
       if (options.strict)
         throw InputError(path, in.line_number(), names[0],
-                         fmt::format("irregular spacing at x = {} (intervals {}–{} m); without --strict it is resampled",
+                         fmt::format("irregular spacing at x = {} (intervals {}–{:.6g} m); without --strict it is resampled",
                                      x, grid.min_inc, grid.max_inc));
       *irregular = true;
       return road;  // caller re-reads keeping x

@@ -26,7 +26,7 @@ std::size_t sample_count(double length, double dx) {
   if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
   if (!(length > 0)) throw InputError("", 0, "length", "length must be positive");
   const double n = std::floor(length / dx + 1e-9) + 1.0;
-  if (n < 2) throw InputError("", 0, "length", fmt::format("length {} m is shorter than one interval {} m", length, dx));
+  if (n < 2) throw InputError("", 0, "length", fmt::format("length {:.6g} m is shorter than one interval {:.6g} m", length, dx));
   check_sample_count(n, fmt::format("a road of {:g} m at {:g} m", length, dx), "", 0, "length");
   return std::size_t(n);
 }
@@ -52,7 +52,7 @@ RoadProfile generate_fft(const RoadPsd& psd, const GenerateOptions& o) {
   if (lo < 0) lo = (psd.kind == PsdKind::iso8608 || psd.kind == PsdKind::powerlaw) ? 0.011 : 0.0;
   const double hi = o.n_max > 0 ? o.n_max : nyquist;
   if (hi > nyquist * (1 + 1e-12))
-    throw InputError("", 0, "band", fmt::format("upper band edge {} cycles/m is above the Nyquist frequency {} of dx = {} m",
+    throw InputError("", 0, "band", fmt::format("upper band edge {:.6g} cycles/m is above the Nyquist frequency {} of dx = {:.6g} m",
                                                 hi, nyquist, o.dx));
   if (!(lo < hi)) throw InputError("", 0, "band", fmt::format("band {}:{} is empty", lo, hi));
 

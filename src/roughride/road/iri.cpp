@@ -24,7 +24,7 @@ void check_inputs(std::size_t n, double dx, const IriOptions& o) {
   const std::size_t k = base_samples(dx, o);
   if (n < k + 1)
     throw InputError("", 0, "profile",
-                     fmt::format("{} samples at {} m are too few for the IRI (need at least {})", n, dx, k + 1));
+                     fmt::format("{} samples at {:.6g} m are too few for the IRI (need at least {})", n, dx, k + 1));
 }
 
 // Runs the golden car over the slopes of elevation series y(i), i < n, and

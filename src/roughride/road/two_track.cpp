@@ -84,7 +84,7 @@ std::vector<double> lateral_track(const RoadProfile& road, double offset, double
     throw InputError("", 0, "track-width", "track width must be a positive number of metres");
   if (!std::isfinite(offset) || std::abs(offset) > 0.5 * track_width * (1 + 1e-12))
     throw InputError("", 0, "offset",
-                     fmt::format("offset {} m lies outside the tracks at ±{} m (no extrapolation)", offset,
+                     fmt::format("offset {:.6g} m lies outside the tracks at ±{:.6g} m (no extrapolation)", offset,
                                  0.5 * track_width));
   const auto [l, r] = left_right_tracks(road, "a lateral interpolation");
   const double t = std::clamp(offset / track_width + 0.5, 0.0, 1.0);  // 0 right, 1 left
@@ -97,7 +97,7 @@ std::vector<double> surface_line(const RoadProfile& road, double v) {
   if (road.track_offsets.size() != road.tracks.size())
     throw InputError(road.source, 0, "tracks",
                      fmt::format("the road's {} tracks have no recorded lateral positions: a tyre reading the "
-                                 "surface at y = {} m cannot be placed between them",
+                                 "surface at y = {:.6g} m cannot be placed between them",
                                  road.tracks.size(), v));
   // Tracks in order of position, right (most negative v) first.
   std::vector<std::size_t> order(road.tracks.size());

@@ -76,7 +76,7 @@ SpectralComparison compare_spectra(std::span<const double> zeta, double fs_m, st
   c.band_lo_hz = opt.band_lo_hz;
   c.band_hi_hz = std::min(opt.band_hi_hz, 0.5 * std::min(fs_m, fs_s));
   if (!(c.band_hi_hz > c.band_lo_hz))
-    throw InputError("", 0, "--band", fmt::format("band starts above the Nyquist frequency {} Hz", c.band_hi_hz));
+    throw InputError("", 0, "--band", fmt::format("band starts above the Nyquist frequency {:.6g} Hz", c.band_hi_hz));
   const auto segment = [&](std::size_t n, double fs) { return comparison_segment(n, fs, opt); };
   c.measured_segment = segment(zeta.size(), fs_m);
   c.simulated_segment = segment(eta.size(), fs_s);

@@ -184,8 +184,8 @@ std::vector<double> lowpass_wavenumber(std::span<const double> x, double dx, dou
   if (!(dx > 0) || !std::isfinite(dx)) throw InputError("", 0, "dx", "distance step must be positive");
   if (!(k_cut > 0 && k_cut < 0.5 / dx))
     throw InputError("", 0, "lowpass_wavenumber",
-                     fmt::format("cut-off {} cycles/m must lie between 0 and the Nyquist wavenumber {} cycles/m "
-                                 "(step {} m)",
+                     fmt::format("cut-off {:.6g} cycles/m must lie between 0 and the Nyquist wavenumber {:.6g} cycles/m "
+                                 "(step {:.6g} m)",
                                  k_cut, 0.5 / dx, dx));
   return sos_filtfilt(butterworth(order, FilterBand::lowpass, k_cut, k_cut, 1.0 / dx), x);
 }

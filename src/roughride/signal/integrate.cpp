@@ -45,7 +45,7 @@ IntegratedMotion integrate_acceleration(std::span<const double> a, double fs, co
   if (a.size() < 4) throw InputError("", 0, "", "need at least four samples to integrate");
   if (d.highpass_hz < 0 || d.highpass_hz >= fs / 2)
     throw InputError("", 0, "--highpass",
-                     fmt::format("drift high-pass {} Hz must lie between 0 and Nyquist {} Hz", d.highpass_hz, fs / 2));
+                     fmt::format("drift high-pass {:.6g} Hz must lie between 0 and Nyquist {:.6g} Hz", d.highpass_hz, fs / 2));
   if (d.order < 1) throw InputError("", 0, "--order", "filter order must be at least 1");
   SosFilter hp;
   if (d.highpass_hz > 0) hp = butterworth(d.order, FilterBand::highpass, d.highpass_hz, d.highpass_hz, fs);

@@ -22,7 +22,7 @@ double grid_step(const DistanceSeries& s, const char* which) {
   for (std::size_t i = 1; i < s.x.size(); ++i)
     if (std::abs(s.x[i] - s.x[i - 1] - dx) > 0.01 * dx)
       throw InputError("", 0, which,
-                       fmt::format("distance grid not uniform at x = {} m (step {} m, mean {} m)", s.x[i],
+                       fmt::format("distance grid not uniform at x = {:.6g} m (step {:.6g} m, mean {:.6g} m)", s.x[i],
                                    s.x[i] - s.x[i - 1], dx));
   return dx;
 }
@@ -34,7 +34,7 @@ void check_increasing(const DistanceSeries& s, const char* which) {
   if (s.x.size() < 2) throw InputError("", 0, which, "needs at least two samples");
   for (std::size_t i = 1; i < s.x.size(); ++i)
     if (!(s.x[i] > s.x[i - 1]))
-      throw InputError("", 0, which, fmt::format("distance does not increase at x = {} m (sample {})", s.x[i], i));
+      throw InputError("", 0, which, fmt::format("distance does not increase at x = {:.6g} m (sample {})", s.x[i], i));
 }
 
 // Pearson correlation of the window a (already centred, sum of squares aa)
@@ -146,9 +146,9 @@ PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeri
   check_increasing(reference, "reference");
   if (o.degree < 0 || o.degree > 12) throw InputError("", 0, "degree", "shift polynomial degree must be 0 to 12");
   if (!(o.max_lag >= dx) || !std::isfinite(o.max_lag))
-    throw InputError("", 0, "max_lag", fmt::format("max lag {} m must be at least one sample ({} m)", o.max_lag, dx));
+    throw InputError("", 0, "max_lag", fmt::format("max lag {:.6g} m must be at least one sample ({:.6g} m)", o.max_lag, dx));
   if (!(o.window >= 8 * dx) || !std::isfinite(o.window))
-    throw InputError("", 0, "window", fmt::format("window {} m must hold at least 8 samples ({} m)", o.window, 8 * dx));
+    throw InputError("", 0, "window", fmt::format("window {:.6g} m must hold at least 8 samples ({:.6g} m)", o.window, 8 * dx));
   if (!(o.step >= 0) || !std::isfinite(o.step)) throw InputError("", 0, "step", "window step must be positive");
   if (!(o.min_correlation >= -1 && o.min_correlation <= 1))
     throw InputError("", 0, "min_correlation", "minimum correlation must lie in [-1, 1]");
@@ -170,7 +170,7 @@ PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeri
   const long lo_c = std::max(ia + h, h + K), hi_c = std::min(ib - h, long(n) - 1 - h - K);
   if (hi_c < lo_c)
     throw InputError("", 0, "window",
-                     fmt::format("window {} m plus twice the max lag {} m is longer than the common span {} m",
+                     fmt::format("window {:.6g} m plus twice the max lag {:.6g} m is longer than the common span {:.6g} m",
                                  o.window, o.max_lag, double(ib - ia) * dx));
   const long st = std::max(1L, long(std::lround((o.step > 0 ? o.step : 0.5 * o.window) / dx)));
   const long m = (hi_c - lo_c) / st + 1;
@@ -228,7 +228,7 @@ PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeri
       outl += v.status == WindowStatus::outlier;
     }
     return fmt::format("the run does not correlate with the reference{}: {} of {} windows kept, {} needed for a "
-                       "degree-{} shift ({} below correlation {}, {} peaked at the ±{} m lag limit, {} flat, {} "
+                       "degree-{} shift ({} below correlation {}, {} peaked at the ±{:.6g} m lag limit, {} flat, {} "
                        "outliers)",
                        when, count_used(out.windows), out.windows.size(), need, o.degree, weak, o.min_correlation,
                        limit, o.max_lag, flat, outl);

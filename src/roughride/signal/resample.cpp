@@ -120,7 +120,7 @@ DistanceSeries time_to_distance(std::span<const double> t, std::span<const doubl
     s[i] = fit.distance(t[i]);
     if (i && !(s[i] > s[i - 1]))
       throw InputError("", 0, "marks",
-                       fmt::format("fitted distance stops increasing at t = {} s (vehicle stopped, or the "
+                       fmt::format("fitted distance stops increasing at t = {:.6g} s (vehicle stopped, or the "
                                    "polynomial degree is too high for the marks)",
                                    t[i]));
   }

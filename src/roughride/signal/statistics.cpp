@@ -103,7 +103,7 @@ std::span<const StatisticsField> statistics_fields() {
   return fields;
 }
 
-Statistics percent_difference(const Statistics& reference, const Statistics& value) {
+Statistics percent_difference(const Statistics& reference, const Statistics& value, bool near_zero_rule) {
   Statistics d = value;
   // A percentage of a number near zero says nothing (a mean of −0.0009 m/s²
   // beside an r.m.s. of 1.2 would differ by "−839 %"): the location figures
@@ -113,7 +113,8 @@ Statistics percent_difference(const Statistics& reference, const Statistics& val
   for (const auto& f : statistics_fields()) {
     const double r = reference.*f.member;
     const bool location = f.member == &Statistics::mean || f.member == &Statistics::min || f.member == &Statistics::max;
-    const double near_zero = location ? 0.05 * scale : f.member == &Statistics::skewness ? 0.05 : 0.0;
+    const double near_zero =
+        !near_zero_rule ? 0.0 : location ? 0.05 * scale : f.member == &Statistics::skewness ? 0.05 : 0.0;
     d.*f.member = std::abs(r) > near_zero && r != 0 ? 100.0 * (value.*f.member - r) / std::abs(r)
                                                      : std::numeric_limits<double>::quiet_NaN();
   }

@@ -188,7 +188,7 @@ Sampling table_sampling(const CsvTable& table, std::optional<double> rate) {
       throw InputError(table.source, table.lines[i], tname, fmt::format("time does not increase ({} after {})", t[i], t[i - 1]));
     if (std::abs(dt - mean_dt) > 0.01 * mean_dt)
       throw InputError(table.source, table.lines[i], tname,
-                       fmt::format("sampling is not uniform (step {} s, mean {} s); give --rate HZ if the "
+                       fmt::format("sampling is not uniform (step {:.6g} s, mean {:.6g} s); give --rate HZ if the "
                                    "times are only rounded, or resample first with "
                                    "`roughride signal FILE --column C resample --to-rate HZ`",
                                    dt, mean_dt));

@@ -140,7 +140,11 @@ RoadContact make_rig_contact(const Model& model, const RoadProfile& histories) {
     if (model.tires[i].kind != TireKind::point)
       throw InputError(histories.source, 0, name,
                        fmt::format("tyre '{}' is not a point tyre: a rig drives point tyres only (the plate under a "
-                                   "footprint, enveloping or rigid-ring tyre is not modelled)", name));
+                                   "footprint, enveloping or rigid-ring tyre is not modelled). Instead, drive the "
+                                   "input as a road: a profile whose elevation is the actuator's history laid out "
+                                   "at a constant speed (x = v·t; `simulate --road FILE --speed V`), which the tyre "
+                                   "then envelops as on a real road; or give the model point tyres",
+                                   name));
     const int k = histories.track_index(name);
     if (k < 0)
       throw InputError(histories.source, 0, name,

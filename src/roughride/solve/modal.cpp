@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <complex>
 #include <limits>
+#include <map>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "roughride/error.hpp"
 #include "roughride/model/element_law.hpp"
@@ -13,6 +17,32 @@
 #include "roughride/tire/slip.hpp"
 
 namespace roughride {
+
+namespace {
+
+// Modes that share their dominant coordinate (a pair of wheels on an axle:
+// both rear wheels' bounce and tramp read "wheel_rl.z") are told apart by
+// the next coordinate's share and phase: "wheel_rl.z + wheel_rr.z" (in
+// phase) against "wheel_rl.z − wheel_rr.z" (in opposition).
+void label_alike_modes(const Model& model, std::vector<Mode>& modes) {
+  std::map<std::string, int> count;
+  for (const Mode& m : modes) ++count[m.dominant];
+  for (Mode& m : modes) {
+    if (count[m.dominant] < 2) continue;
+    const Eigen::ArrayXd energy = model.full_inertia.array() * m.shape.array().square();
+    Eigen::Index first, second = -1;
+    energy.maxCoeff(&first);
+    double best = 0;
+    for (Eigen::Index k = 0; k < energy.size(); ++k)
+      if (k != first && energy[k] > best) best = energy[k], second = k;
+    if (second < 0 || !(best > 0.05 * energy[first])) continue;
+    const bool same_phase = m.shape[first] * m.shape[second] > 0;
+    m.dominant = fmt::format("{} {} {}", model.full_dof_names[std::size_t(first)], same_phase ? "+" : "−",
+                             model.full_dof_names[std::size_t(second)]);
+  }
+}
+
+}  // namespace
 
 ModalResult modal_analysis(const Model& model) {
   const LinearModel lin = linearize(model);
@@ -112,7 +142,20 @@ ModalResult modal_analysis(const Model& model) {
     result.modes[std::size_t(i)].damped_hz = 0;
     result.modes[std::size_t(i)].damping_ratio = std::max(zeta, 1.0);
   }
+  label_alike_modes(model, result.modes);
   return result;
+}
+
+std::vector<std::string> modal_notes(const ModalResult& result) {
+  std::vector<std::string> above;
+  for (const Mode& m : result.modes)
+    if (m.damped_hz > m.undamped_hz * (1 + 1e-6))
+      above.push_back(fmt::format("{} ({:.4f} against {:.4f} Hz)", m.index, m.damped_hz, m.undamped_hz));
+  if (above.empty()) return {};
+  return {fmt::format("the damped frequency exceeds the undamped one in mode{} {}: the dampers are not proportional "
+                      "to the masses and springs, so they couple the modes, and the coupled, damped motion can be "
+                      "faster than the mode alone; the undamped frequency is the mode's without dampers",
+                      above.size() > 1 ? "s" : "", fmt::join(above, ", "))};
 }
 
 double slowest_decay_rate(const Model& model, double speed) {

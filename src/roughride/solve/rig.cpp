@@ -29,7 +29,7 @@ RoadProfile rig_histories(const CsvTable& table) {
     for (std::size_t r = 0; r < table.rows(); ++r)
       if (!(std::abs(table.columns[c][r]) <= kMaxElevation))
         throw InputError(table.source, table.lines[r], table.names[c],
-                         fmt::format("displacement {} m is not plausible", table.columns[c][r]));
+                         fmt::format("displacement {:.6g} m is not plausible", table.columns[c][r]));
     p.track_names.push_back(table.names[c]);
     p.tracks.push_back(table.columns[c]);
   }

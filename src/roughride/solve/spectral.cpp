@@ -63,7 +63,7 @@ CoherenceModel effective_coherence(const RoadInput& road) {
 
 void check_band(double f_min, double f_max, int points) {
   if (!(f_min > 0) || !(f_max > f_min) || !std::isfinite(f_max))
-    throw InputError("", 0, "--band", fmt::format("band {}:{} Hz must have 0 < FMIN < FMAX", f_min, f_max));
+    throw InputError("", 0, "--band", fmt::format("band {:.6g}:{:.6g} Hz must have 0 < FMIN < FMAX", f_min, f_max));
   if (points < 2) throw InputError("", 0, "--points", fmt::format("{} points: need at least 2", points));
 }
 

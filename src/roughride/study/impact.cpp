@@ -9,6 +9,7 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <thread>
 
 #include "roughride/assess/energy.hpp"
@@ -127,6 +128,7 @@ struct PieceAccumulators {
   std::vector<SegmentAccumulators> segments;
   std::vector<FatigueAccumulator> tire_fatigue, element_fatigue;
   std::optional<detail::DistributionAccumulators> distributions;  // ImpactOptions::distributions
+  std::optional<FeaturePeakAccumulator> features;                   // ImpactOptions::features
 };
 
 // How many decay times of the slowest motion a lead-in lasts (e^-27.6 =
@@ -302,6 +304,8 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   // so the figures are the same whatever the thread count.
   const std::size_t nt = model.tires.size(), ne = model.elements.size();
   const std::size_t stride = 1 + kSeatAxes + 4 + nt + ne;
+  const std::vector<FeatureWindow> feature_list =
+      opt.rig ? std::vector<FeatureWindow>{} : feature_windows(model, options.features, opt.speed);
   const auto run_piece = [&](const Piece& piece, PieceAccumulators& out, int pipeline_workers) {
     std::array<WeightingFilter, kSeatAxes> filter = {
         WeightingFilter(kSeatAxisWeighting[0], opt.rate), WeightingFilter(kSeatAxisWeighting[1], opt.rate),
@@ -309,10 +313,12 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
         WeightingFilter(kSeatAxisWeighting[4], opt.rate)};
     out.tire_fatigue.assign(nt, FatigueAccumulator(fatigue_options));
     out.element_fatigue.assign(ne, FatigueAccumulator(fatigue_options));
+    if (!feature_list.empty()) out.features.emplace(feature_list, 1 + nt);
     if (options.distributions)
       out.distributions.emplace(axes.size(), opt.rate, psd_segment,
                                 std::span<const double>(static_loads.data(), std::size_t(static_loads.size())));
     std::size_t sample = piece.lead_from;  // global index of the next record
+    std::vector<double> feature_sample(1 + nt);
     SegmentAccumulators* current = nullptr;
     std::size_t current_segment = 0;
     const auto consume = [&](const double* rec) {
@@ -357,6 +363,11 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
         out.tire_fatigue[t].add(loads[t]);
         acc.loads[t].add(loads[t]);
         acc.damage[t].add(loads[t]);
+      }
+      if (out.features) {
+        feature_sample[0] = raw[kZ];
+        std::copy(loads, loads + nt, feature_sample.begin() + 1);
+        out.features->add(double(i) / opt.rate, x, feature_sample);
       }
       if (out.distributions) {
         std::array<double, kSeatAxes> seat_now{};
@@ -425,6 +436,8 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
     for (std::size_t e = 0; e < ne; ++e) element_fatigue[e].merge(piece_acc[p].element_fatigue[e]);
   }
   std::optional<detail::DistributionAccumulators> distributions = std::move(piece_acc.front().distributions);
+  std::optional<FeaturePeakAccumulator> features = std::move(piece_acc.front().features);
+  for (std::size_t p = 1; p < piece_acc.size() && features; ++p) features->merge(*piece_acc[p].features);
   for (std::size_t p = 1; p < piece_acc.size() && distributions; ++p) distributions->merge(*piece_acc[p].distributions);
   piece_acc.clear();
 
@@ -562,6 +575,22 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   for (std::size_t e = 0; e < model.elements.size(); ++e)
     fatigue_of(element_fatigue[e], model.element_names[e], "element");
   check_report_finite(report);
+  if (features)
+    for (const FeaturePeaks& p : features->peaks()) {
+      ImpactFeature f;
+      f.peaks = p;
+      if (p.samples > 0) {
+        f.seat_az_max = p.max[0];
+        f.seat_az_min = p.min[0];
+        f.tire_load_min = std::numeric_limits<double>::infinity();
+        f.tire_load_max = -std::numeric_limits<double>::infinity();
+        for (std::size_t t = 0; t < nt; ++t) {
+          if (p.min[1 + t] < f.tire_load_min) f.tire_load_min = p.min[1 + t], f.tire_min = model.tire_names[t];
+          if (p.max[1 + t] > f.tire_load_max) f.tire_load_max = p.max[1 + t], f.tire_max = model.tire_names[t];
+        }
+      }
+      report.features.push_back(std::move(f));
+    }
   if (distributions) {
     ImpactDistributions d;
     std::vector<detail::SeatAxisInfo> info;

@@ -102,6 +102,25 @@ nlohmann::json impact_report_json(const ImpactReport& r, double segment_m, doubl
                       {"fatigue", fatigue_json(r, sn_exponent)},
                       {"pieces", {{"count", r.pieces}, {"lead_in_s", r.lead_in_s}}}};
   if (r.distributions) j["distributions"] = distributions_json(*r.distributions, r);
+  if (!r.features.empty()) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const ImpactFeature& f : r.features) {
+      const FeaturePeaks& p = f.peaks;
+      nlohmann::json one = {{"spec", p.window.spec}, {"start_m", p.window.start_m}, {"end_m", p.window.end_m},
+                            {"window_m", {p.window.from_m, p.window.to_m}}, {"reached", p.samples > 0}};
+      if (p.samples > 0) {
+        one["window_s"] = {p.t_from, p.t_to};
+        one["seat_az_max"] = f.seat_az_max;
+        one["seat_az_min"] = f.seat_az_min;
+        one["tire_load_min_N"] = f.tire_load_min;
+        one["tire_min"] = f.tire_min;
+        one["tire_load_max_N"] = f.tire_load_max;
+        one["tire_max"] = f.tire_max;
+      }
+      list.push_back(std::move(one));
+    }
+    j["features"] = list;
+  }
   return j;
 }
 
