@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from typing import Optional, Sequence
 
@@ -20,7 +21,8 @@ import roughride
 from ._plot_base import SUFFIX_UNITS
 
 KINDS = ("time", "psd", "third-octave", "density", "frf", "speed", "segments", "profile-psd", "coherence",
-         "modes")
+         "modes", "sweep", "rms-speed", "seat-octaves", "seat-psd", "tire-loads", "worst-segment", "road-psd")
+IMPACT_KINDS = ("seat-octaves", "seat-psd", "tire-loads", "worst-segment", "road-psd")
 SERIES_KINDS = ("time", "psd", "third-octave", "density")
 PROFILE_SUFFIXES = (".erd", ".crg", ".txt", ".dat")
 
@@ -35,12 +37,21 @@ kinds and their INPUT:
   frf           the CSV `roughride frf -o` writes (f,magnitude,phase_deg; --model M --channels C for the
                 unit) or `frf --json` output; several overlay
   speed         a `roughride sweep --json` file: --figures (default aw_z) against speed
+  sweep         a `roughride sweep --json` file: every figure the cases change (or --figures) against what was
+                swept: --by speed|road|seed|PARAMETER (default: the first the sweep has)
+  rms-speed     a `roughride simulate --speed A,B,… [--measured SPEED:FILE] --json` file: each channel's r.m.s.
+                against speed (--channels), the measured runs as markers
+  seat-octaves, seat-psd, tire-loads, worst-segment, road-psd
+                a `roughride impact --json --distributions` file: the seat's one-third octaves per axis against
+                ISO 2631 (1978) (--exposure), its PSDs, the tyre loads per axle, the worst segment, the road's PSD
   segments      a `roughride impact --json` file: --figures (default iri,aw,dlc,road_damage_factor,
                 energy_per_km_J) per segment
   profile-psd   a road profile (.csv, .erd, .crg, .txt/.dat), a generator spec with --length/--seed, or the
                 PSD CSV `roughride road analyze -o` writes (n,gd)
   coherence     a two-track profile (--target SPEC), or the CSV `roughride road coherence -o` writes
-  modes         a model name or model file: --count mode shapes
+  modes         a model name or model file: --count mode shapes in --views (default side,front,top)
+Several time-series CSVs overlay on time, psd and third-octave (one colour per channel, a line style per
+file); --labels names them (default: what differs between the file names).
 Without --kind the kind is inferred where the input says it (sweep/impact/frf JSON, the coherence and
 FRF CSVs, profile files, models); a time-series CSV needs --kind. Output: .png or .svg from -o's suffix.
 Exit status: 0 written, 2 bad input or options (nothing written), 1 matplotlib (or a binding) missing.
@@ -53,7 +64,7 @@ class Failure(Exception):
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="python -m roughride.plot",
+        prog=os.environ.get("ROUGHRIDE_PLOT_PROG", "python -m roughride.plot"),
         description="Draw a figure of roughride results (docs/figures.md).",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s), or a model for --kind modes")
@@ -72,7 +83,14 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--model", metavar="MODEL", help="model of a CSV's channels (their units)")
     p.add_argument("--count", type=int, default=6, help="modes: how many (default 6)")
     p.add_argument("--dpi", type=int, default=100, help="PNG resolution (default 100)")
-    p.add_argument("--figures", metavar="A,B", help="speed, segments: the figures or measures to draw")
+    p.add_argument("--figures", metavar="A,B", help="speed, segments, sweep: the figures or measures to draw")
+    p.add_argument("--labels", metavar="A,B", help="the legend's name of each input (time, psd, third-octave, density)")
+    p.add_argument("--xlim", "--band", dest="xlim", metavar="LO:HI",
+                   help="the horizontal axis' range (psd: the frequency band, Hz; time: s)")
+    p.add_argument("--xscale", choices=("log", "linear"), help="psd: the frequency axis (default log)")
+    p.add_argument("--yscale", choices=("log", "linear"), help="psd: the PSD axis (default log)")
+    p.add_argument("--by", metavar="WHAT", help="sweep: speed, road, seed or a parameter's name")
+    p.add_argument("--views", default="side,front,top", metavar="A,B", help="modes: the views (side, front, top)")
     return p
 
 
@@ -176,7 +194,8 @@ def infer_kind(path: str) -> str:
         d = _read_json(path)
         if isinstance(d, dict):
             if "results" in d:
-                return "speed"
+                first = (d["results"] or [{}])[0]
+                return "sweep" if "figures" in first else "rms-speed"
             if "segments" in d:
                 return "segments"
             if "magnitude" in d and "frequency_hz" in d:
@@ -261,15 +280,37 @@ def _hours(text: str) -> list[float]:
     return out
 
 
-def _range(text: Optional[str]):
+def _input_labels(paths: list, given: Optional[str]) -> list:
+    """The legend's name of each input: --labels, else what differs between the file names
+    (run-60kmh.csv, run-80kmh.csv: "60kmh", "80kmh")."""
+    if given:
+        labels = [s.strip() for s in given.split(",")]
+        if len(labels) != len(paths):
+            raise Failure(f"--labels: {len(labels)} labels for {len(paths)} inputs")
+        return labels
+    stems = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    if len(set(stems)) < len(stems):
+        return [f"input {i + 1}" for i in range(len(paths))]
+    # Whole words: the tokens between - _ . and spaces that all names share at either end are left out.
+    tokens = [re.split(r"[-_. ]+", s) for s in stems]
+    head = 0
+    while all(len(t) > head + 1 for t in tokens) and len({t[head] for t in tokens}) == 1:
+        head += 1
+    tail = 0
+    while all(len(t) > head + tail + 1 for t in tokens) and len({t[-1 - tail] for t in tokens}) == 1:
+        tail += 1
+    return [" ".join(t[head:len(t) - tail]) for t in tokens]
+
+
+def _range(text: Optional[str], option: str = "--range"):
     if not text:
         return None
     try:
         lo, hi = (float(v) for v in text.split(":"))
     except ValueError:
-        raise Failure(f"--range: {text!r} is not LO:HI") from None
+        raise Failure(f"{option}: {text!r} is not LO:HI") from None
     if not hi > lo:
-        raise Failure(f"--range: {text!r}: HI must exceed LO")
+        raise Failure(f"{option}: {text!r}: HI must exceed LO")
     return lo, hi
 
 
@@ -337,37 +378,56 @@ def _figure(kind: str, args):
         if kind in SERIES_KINDS:
             units = _units(args)
             series = [_Series(p, units) for p in inputs]
+            xlim = _range(args.xlim, "--xlim")
             if kind == "time":
-                if len(series) != 1:
-                    raise Failure("--kind time takes one CSV")
                 s = series[0]
                 road = None
                 if args.road:
                     current = args.road
                     road = _load_profile(args.road, args)
                     current = s.path
-                return rp.time_history(s.mapping(s.pick(wanted, False)), None, road, title=title)
+                chans = s.pick(wanted, False)
+                if len(series) == 1:
+                    return rp.time_history(s.mapping(chans), None, road, xlim=xlim, title=title)
+                for other in series[1:]:
+                    current = other.path
+                    other.pick(chans, False)
+                return rp.time_history([o.mapping(chans) for o in series], None, road, xlim=xlim,
+                                       labels=_input_labels(inputs, args.labels), title=title)
             if kind == "third-octave":
-                if len(series) != 1:
-                    raise Failure("--kind third-octave takes one CSV")
                 s = series[0]
                 chans = s.pick(wanted, True)
                 if wanted and len(wanted) != 1:
                     raise Failure("--kind third-octave draws one channel: give one in --channels")
                 c = chans[0]
-                return rp.third_octave(s.columns[c], c, fs=s.fs, exposures=_hours(args.exposure), title=title)
+                if len(series) == 1:
+                    return rp.third_octave(s.columns[c], c, fs=s.fs, exposures=_hours(args.exposure), title=title)
+                for other in series[1:]:
+                    current = other.path
+                    other.pick([c], True)
+                return rp.third_octave([o.mapping([c]) for o in series], c, exposures=_hours(args.exposure),
+                                       labels=_input_labels(inputs, args.labels), title=title)
+            if kind == "psd" and len(series) > 1:
+                chans = s_chans = series[0].pick(wanted, True)
+                for other in series[1:]:
+                    current = other.path
+                    other.pick(s_chans, True)
+                return rp.acceleration_psd([o.mapping(chans) for o in series], chans,
+                                           labels=_input_labels(inputs, args.labels), band=xlim,
+                                           xscale=args.xscale or "log", yscale=args.yscale or "log", title=title)
             signals, rates, sunits = {}, {}, {}
             for s in series:
                 current = s.path
                 for c in s.pick(wanted, kind == "psd"):
-                    label = c if len(series) == 1 else f"{os.path.basename(s.path)}: {c}"
+                    label = c if len(series) == 1 else f"{_input_labels(inputs, args.labels)[series.index(s)]}: {c}"
                     k = 2
                     while label in signals:          # the same file twice
                         label = f"{os.path.basename(s.path)} ({k}): {c}"
                         k += 1
                     signals[label], rates[label], sunits[label] = s.columns[c], s.fs, s.units[c]
             if kind == "psd":
-                return rp.acceleration_psd(signals, fs=rates, units=sunits, title=title)
+                return rp.acceleration_psd(signals, fs=rates, units=sunits, band=xlim, xscale=args.xscale or "log",
+                                           yscale=args.yscale or "log", title=title)
             us = set(sunits.values())
             chans = {label.rsplit(": ", 1)[-1] for label in signals}
             name = chans.pop() if len(chans) == 1 else "value"
@@ -406,6 +466,32 @@ def _figure(kind: str, args):
                 return rp.rms_vs_speed(d, figures or ("aw_z",), title=title)
             return rp.impact_segments(d, figures or ("iri", "aw", "dlc", "road_damage_factor", "energy_per_km_J"),
                                       title=title)
+        if kind in ("sweep", "rms-speed") or kind in IMPACT_KINDS:
+            if len(inputs) != 1:
+                raise Failure(f"--kind {kind} takes one JSON file")
+            d = _read_json(inputs[0])
+            if not isinstance(d, dict):
+                raise Failure(f"{inputs[0]}: not a JSON object")
+            if kind == "sweep":
+                if "results" not in d or not d["results"] or "figures" not in d["results"][0]:
+                    raise Failure(f"{inputs[0]}: not `roughride sweep --json` output")
+                groups = [g["by"] for g in rp.sweep_groups(d)]
+                by = args.by or (groups[0] if groups else "speed")
+                return rp.sweep_figures(d, by, figures or None, title=title)
+            if kind == "rms-speed":
+                return rp.channel_rms_vs_speed(d, wanted or None, title=title)
+            if "distributions" not in d:
+                raise Failure(f"{inputs[0]}: no distributions: run `roughride impact … --json --distributions`")
+            if kind == "seat-octaves":
+                hours = _hours(args.exposure)
+                return rp.seat_third_octaves(d, exposure_h=hours[0] if args.exposure != "1,8" else None, title=title)
+            if kind == "seat-psd":
+                return rp.seat_psds(d, title=title)
+            if kind == "tire-loads":
+                return rp.tire_load_distribution(d, title=title)
+            if kind == "worst-segment":
+                return rp.worst_segment(d, title=title)
+            return rp.profile_psd(d["distributions"]["road_psd"], title=title)
         if kind == "profile-psd":
             if os.path.exists(inputs[0]) and _header(inputs[0])[:2] == ["n", "gd"]:   # road analyze -o
                 names, rows = read_csv(inputs[0])
@@ -426,7 +512,8 @@ def _figure(kind: str, args):
             return rp.coherence(road, args.target, title=title)
         if kind == "modes":
             model = roughride.load_model(inputs[0])
-            return rp.mode_shapes(model, count=args.count, title=title)
+            return rp.mode_shapes(model, count=args.count, views=[v for v in args.views.split(",") if v],
+                                  title=title)
     except Failure:
         raise
     except (roughride.InputError, ValueError, KeyError, TypeError, IndexError, OSError) as e:
@@ -438,8 +525,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = _parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     for i in range(len(argv) - 1):      # --range -3:3: a negative bound is a value, not an option
-        if argv[i] == "--range" and argv[i + 1][:1] == "-":
-            argv[i:i + 2] = [f"--range={argv[i + 1]}", ""]
+        if argv[i] in ("--range", "--xlim", "--band") and argv[i + 1][:1] == "-":
+            argv[i:i + 2] = [f"{argv[i]}={argv[i + 1]}", ""]
     argv = [a for a in argv if a != ""]
     try:
         args = parser.parse_args(argv)

@@ -168,3 +168,50 @@ def sweep_figures(sweep: Mapping, by: str = "speed", figures=None, *, title: Opt
         cell(last).tick_params(labelbottom=True)
     _title(fig, title)
     return fig
+
+
+def channel_rms_vs_speed(result: Mapping, channels=None, *, title: Optional[str] = None):
+    """The r.m.s. of channels against speed from ``simulate --speed A,B,… --json``
+    (its ``results``, one per speed): a line per channel through the simulated
+    r.m.s., the measured runs' r.m.s. (``--measured SPEED:FILE``) as markers
+    at their speeds; one panel per unit."""
+    from ._plot_base import _legend, unit_text
+
+    runs = list(result.get("results") or [result])
+    if not runs or "channels" not in runs[0] or "speed_kmh" not in runs[0]:
+        raise ValueError("not `roughride simulate --speed … --json` output (results with speed_kmh and channels)")
+    runs = sorted(runs, key=lambda r: float(r["speed_kmh"]))
+    names = list(channels) if channels else list(runs[0]["channels"])
+    for c in names:
+        if c not in runs[0]["channels"]:
+            raise ValueError(f"no channel {c!r} in the runs (channels: {', '.join(runs[0]['channels'])})")
+    units = {c: runs[0]["channels"][c].get("unit", "") for c in names}
+    by_unit: dict = {}
+    for c in names:
+        by_unit.setdefault(units[c], []).append(c)
+    fig = _new_figure(min(1.1 + 2.4 * len(by_unit), 9.5))
+    axs = _axes(fig, len(by_unit), 1, sharex=True)[:, 0]
+    speeds = np.array([float(r["speed_kmh"]) for r in runs])
+    k = 0
+    for ax, (unit, chans) in zip(axs, by_unit.items()):
+        for c in chans:
+            y = np.array([float(r["channels"][c]["rms"]) for r in runs])
+            ax.plot(speeds, y, "-", lw=1.1, color=f"C{k % 10}", marker=".", label=f"{c}, simulated",
+                    gid=f"simulated:{c}")
+            mx, my = [], []
+            for r in runs:
+                for m in r.get("measured", []):
+                    if c in m.get("channels", {}):
+                        mx.append(float(r["speed_kmh"]))
+                        my.append(float(m["channels"][c]["rms"]))
+            if mx:
+                ax.plot(mx, my, "o", ms=6, mfc="none", mec=f"C{k % 10}", mew=1.3, ls="none",
+                        label=f"{c}, measured", gid=f"measured:{c}")
+            k += 1
+        ax.set_ylabel(f"r.m.s. ({unit_text(unit or None)})", fontsize=FONT)
+        ax.tick_params(labelsize=TICK)
+        _legend(ax, loc="upper left")
+    axs[-1].set_xlabel("speed (km/h)", fontsize=FONT)
+    model = runs[0].get("model")
+    _title(fig, title if title is not None else (f"{model}: r.m.s. against speed" if model else None))
+    return fig

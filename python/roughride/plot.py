@@ -29,7 +29,7 @@ __all__ = [
     "time_history", "profile_psd", "acceleration_psd", "third_octave", "frf", "densities",
     "rms_vs_speed", "impact_segments", "coherence", "mode_shapes", "road_estimate", "iri_segments",
     "response_fit", "response_fit_psd", "seat_third_octaves", "seat_psds", "tire_load_distribution",
-    "worst_segment", "sweep_figures", "sweep_groups", "save", "main",
+    "worst_segment", "sweep_figures", "sweep_groups", "channel_rms_vs_speed", "save", "main",
 ]
 
 from ._plot_base import (  # noqa: F401  (save and unit_text are public)
@@ -42,7 +42,7 @@ from ._plot_signals import (  # noqa: F401
 )
 from ._plot_modes import mode_shapes  # noqa: F401
 from ._plot_infer import iri_segments, response_fit, response_fit_psd, road_estimate  # noqa: F401
-from ._plot_sweep import sweep_figures, sweep_groups  # noqa: F401
+from ._plot_sweep import channel_rms_vs_speed, sweep_figures, sweep_groups  # noqa: F401
 from ._plot_impact import seat_psds, seat_third_octaves, tire_load_distribution, worst_segment  # noqa: F401
 
 

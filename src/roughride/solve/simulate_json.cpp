@@ -18,7 +18,8 @@ nlohmann::json simulation_summary_json(const Model& model, const SimulationOptio
       if (!std::isfinite(v))
         throw NumericalError(fmt::format("channel '{}' at {:g} km/h is not finite: the response diverged", name,
                                          opt.speed * 3.6));
-    channels[name] = {{"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max}};
+    channels[name] = {{"mean", st.mean}, {"rms", st.rms}, {"std", st.std}, {"min", st.min}, {"max", st.max},
+                      {"unit", model.channels[std::size_t(s.channels[k])].unit}};
   }
   nlohmann::json tires = nlohmann::json::object();
   for (std::size_t i = 0; i < model.tires.size(); ++i)
