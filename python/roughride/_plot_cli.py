@@ -453,7 +453,9 @@ def _figure(kind: str, args):
                     elif len(wanted) == 1 and args.model:
                         raise Failure(f"{args.model}: no channel {wanted[0]!r}")
                 data.append(d)
-            return rp.frf(data, title=title)
+            return rp.frf(data, band=_range(args.xlim, "--xlim"),
+                          labels=_input_labels(inputs, args.labels) if len(data) > 1 or args.labels else None,
+                          title=title)
         if kind in ("speed", "segments"):
             if len(inputs) != 1:
                 raise Failure(f"--kind {kind} takes one JSON file")

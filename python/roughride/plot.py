@@ -127,15 +127,21 @@ def profile_psd(road, *, track=None, segment=None, detrend: bool = True, title: 
 
 # ----------------------------------------------------------------------------- 5. FRF
 
-def frf(data, *, phase: bool = True, title: Optional[str] = None):
+def frf(data, *, phase: bool = True, band=None, labels=None, title: Optional[str] = None):
     """Frequency response: magnitude (log-log) and phase (deg) panels of a
-    ``frf()`` dict, a list of them, or a mapping label → frf dict."""
+    ``frf()`` dict, a list of them, or a mapping label → frf dict; `band`
+    (lo, hi) in Hz limits the frequency axis (and the magnitude's range to
+    what lies in it); `labels` name the curves of a list."""
     if isinstance(data, Mapping) and "magnitude" in data:
         items = [(None, data)]
     elif isinstance(data, Mapping):
         items = list(data.items())
     else:
         items = [(None, d) for d in data]
+    if labels is not None:
+        if len(labels) != len(items):
+            raise ValueError(f"{len(labels)} labels for {len(items)} FRFs")
+        items = [(str(lab), d) for lab, (_, d) in zip(labels, items)]
     fig = _new_figure(4.6 if phase else 3.2)
     axs = _axes(fig, 2 if phase else 1, 1, sharex=True, gridspec_kw={"height_ratios": [2, 1]} if phase else None)[:, 0]
     units = set()
@@ -158,6 +164,16 @@ def frf(data, *, phase: bool = True, title: Optional[str] = None):
         axs[1].set_ylim(-185, 185)
         axs[1].set_yticks([-180, -90, 0, 90, 180])
     axs[-1].set_xlabel("frequency f (Hz)", fontsize=FONT)
+    if band is not None:
+        lo, hi = (float(v) for v in band)
+        if not hi > lo:
+            raise ValueError(f"the band {lo:g}:{hi:g} Hz is empty")
+        axs[0].set_xlim(lo, hi)
+        inside = [np.asarray(d["magnitude"], dtype=float)[(np.asarray(d["frequency_hz"]) >= lo)
+                                                           & (np.asarray(d["frequency_hz"]) <= hi)] for _, d in items]
+        inside = np.concatenate([v[v > 0] for v in inside]) if inside else np.array([])
+        if inside.size:
+            axs[0].set_ylim(inside.min() / 2, inside.max() * 2)
     _legend(axs[0], loc="best")
     _title(fig, title)
     return fig
