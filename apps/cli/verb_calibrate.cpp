@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "roughride/error.hpp"
 #include "progress.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/study/calibrate.hpp"
@@ -19,7 +20,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string study, output, algorithm;
-  int max_evaluations = 0;
+  int max_evaluations = 0, jobs = 0;
   bool json = false, quiet = false, evaluate_only = false;
 };
 
@@ -68,6 +69,8 @@ void run_calibrate(const CalibrateArgs& a) {
   CalibrationStudy study = read_calibration_study(a.study);
   if (!a.algorithm.empty()) study.algorithm = parse_calibration_algorithm(a.algorithm);
   if (a.max_evaluations > 0) study.max_evaluations = a.max_evaluations;
+  if (a.jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
+  study.jobs = a.jobs;
   const std::string output = !a.output.empty() ? a.output : !study.output.empty() ? study.output : default_output(a.study);
 
   const std::vector<RoadProfile> roads = load_calibration_roads(study, [](const Model& model, const CalibrationRun& run) {
@@ -180,6 +183,10 @@ void register_calibrate_verb(CLI::App& app) {
   cmd->add_option("-o,--output", a->output, "Fitted model file to write");
   cmd->add_option("--algorithm", a->algorithm, "Override the study's algorithm");
   cmd->add_option("--max-evaluations", a->max_evaluations, "Override the study's evaluation budget (per stage)");
+  cmd->add_option("--jobs", a->jobs,
+                  "Threads for each evaluation's runs, which are independent (a coastdown's sections, a ride's "
+                  "speeds): 1 runs them in turn; default the machine's. The fit is the same for any value. A point "
+                  "the optimiser asks for again is not evaluated again");
   cmd->add_flag("--evaluate-only", a->evaluate_only,
                 "Only evaluate the objective at the initial values (check a study; writes nothing)");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");

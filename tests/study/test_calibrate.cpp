@@ -5,6 +5,8 @@
 // published lateral CG offset of the tractor-semitrailer.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -186,9 +188,24 @@ channels:
   for (int r = 0; r < 2; ++r) s.terms[std::size_t(r)].measured_value = truth.terms[std::size_t(r)].simulated;
   EXPECT_GT(truth.terms[0].simulated, 2 * truth.terms[1].simulated);  // drag counts at 100 km/h
 
-  const CalibrationResult fit = calibrate(s, roads);
+  // Every point evaluated once: the progress reports each evaluation, and no two share their values.
+  std::set<std::vector<double>> points;
+  int reported = 0;
+  const CalibrationResult fit = calibrate(s, roads, [&](const CalibrationProgress& p) {
+    ++reported;
+    points.insert(*p.values);
+  });
   EXPECT_NEAR(fit.fitted[0] / 0.7, 1.0, 1e-3);
   EXPECT_NEAR(fit.fitted[1] / 0.012, 1.0, 1e-3);
+  EXPECT_EQ(reported, fit.evaluations);
+  EXPECT_EQ(points.size(), std::size_t(fit.evaluations));
+  // The two coastdowns run in parallel or in turn: the same objective, bit for bit.
+  CalibrationStudy serial = s;
+  serial.jobs = 1;
+  CalibrationStudy parallel = s;
+  parallel.jobs = 2;
+  EXPECT_EQ(evaluate_calibration(serial, {0.5, 0.01}, roads).objective,
+            evaluate_calibration(parallel, {0.5, 0.01}, roads).objective);
 }
 
 TEST(Calibrate, WheelLoadsGiveThePublishedLateralOffset) {

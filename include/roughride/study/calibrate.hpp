@@ -114,6 +114,10 @@ struct CalibrationStudy {
   std::uint64_t seed = 1;             // NLopt's random seed (global algorithms)
   std::string output;                 // fitted model file ("" : chosen by the CLI)
   SimulationOptions simulation;       // solver and tolerances of every run
+  // Threads for one evaluation's runs, which are independent (the sections
+  // of a coastdown, the speeds of a ride): 1 runs them in turn, 0 on as
+  // many threads as the machine has. The objective is the same for any value.
+  int jobs = 0;
 };
 
 // Reads a study file; measured files are read and put on position here.

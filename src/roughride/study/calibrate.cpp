@@ -8,6 +8,7 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <exception>
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include <memory>
 
 #include "roughride/error.hpp"
+#include "roughride/parallel.hpp"
 #include "roughride/model/description.hpp"
 #include "roughride/signal/compare.hpp"
 #include "roughride/signal/filter.hpp"
@@ -178,8 +180,17 @@ CalibrationEvaluation evaluate_calibration(const CalibrationStudy& s, const std:
                                            const std::vector<RoadProfile>& roads) {
   const Model model = load_model(s.model, overrides_for(s, values));
   std::vector<RunRecord> runs = plan_runs(s, model);
+  // The runs are independent (each its own record; the model and roads are
+  // read only): in parallel, each failure rethrown in run order.
+  std::vector<std::size_t> needed;
   for (std::size_t r = 0; r < runs.size(); ++r)
-    if (runs[r].needed) simulate_run(model, roads.at(r), s, r, runs[r]);
+    if (runs[r].needed) needed.push_back(r);
+  const auto errors = detail::parallel_for(needed.size(), detail::worker_count(needed.size(), s.jobs), [&](std::size_t k) {
+    const std::size_t r = needed[k];
+    simulate_run(model, roads.at(r), s, r, runs[r]);
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 
   CalibrationEvaluation e;
   for (const CalibrationTerm& t : s.terms) {
@@ -245,8 +256,14 @@ struct Search {
     return v;
   }
 
+  // Every point evaluated and its objective: a point the optimiser asks for
+  // again (a polish starting from the best point, a simplex that shrinks
+  // back onto a vertex) costs nothing and is not counted.
+  std::map<std::vector<double>, double> seen;
+
   double evaluate(const double* u) {
     const std::vector<double> values = values_of(u);
+    if (const auto it = seen.find(values); it != seen.end()) return it->second;
     ++evaluations;
     CalibrationProgress pr;
     pr.evaluation = evaluations;
@@ -278,6 +295,7 @@ struct Search {
     }
     pr.objective = pr.failure.empty() ? f : std::numeric_limits<double>::quiet_NaN();
     pr.best = best;
+    seen.emplace(values, f);
     if (progress) progress(pr);
     return f;
   }
@@ -325,7 +343,7 @@ std::string run_stage(Search& search, CalibrationAlgorithm algorithm, std::vecto
 CalibrationResult calibrate(const CalibrationStudy& study, const std::vector<RoadProfile>& roads,
                             const std::function<void(const CalibrationProgress&)>& progress) {
   if (study.parameters.empty()) throw InputError(study.file, 0, "parameters", "no parameter to fit");
-  Search search{study, roads, progress, nullptr, {}, 0, 0, std::numeric_limits<double>::infinity(), 0, {}, {}, {}, false};
+  Search search{study, roads, progress, nullptr, {}, 0, 0, std::numeric_limits<double>::infinity(), 0, {}, {}, {}, false, {}};
   std::vector<double> u;
   CalibrationResult result;
   for (const CalibrationParameter& p : study.parameters) {
