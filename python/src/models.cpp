@@ -32,6 +32,16 @@ ParameterOverrides overrides_from(py::handle set) {
   return named_numbers(set, "set", "a dict {name: value}", "the value");
 }
 
+namespace {
+
+// The modal analysis with the interpreter free for other threads.
+ModalResult modal_unlocked(const Model& model) {
+  py::gil_scoped_release unlocked;
+  return modal_analysis(model);
+}
+
+}  // namespace
+
 void register_models(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model",
                                             "A compiled vehicle model (immutable). Made by load_model().")
@@ -160,12 +170,7 @@ void register_models(py::module_& m) {
   m.def(
       "modes",
       [](const Model& model) {
-        ModalResult r;
-        {
-          py::gil_scoped_release unlocked;
-          r = modal_analysis(model);
-        }
-        return r.modes;
+        return modal_unlocked(model).modes;
       },
       py::arg("model"), "Natural frequencies, damping ratios and mode shapes (`roughride modes`).");
   m.def(
@@ -174,24 +179,14 @@ void register_models(py::module_& m) {
   m.def(
       "mode_sketch_json",
       [](const Model& model) {
-        ModalResult r;
-        {
-          py::gil_scoped_release unlocked;
-          r = modal_analysis(model);
-        }
-        return to_python(mode_sketch_json(model, r));
+        return to_python(mode_sketch_json(model, modal_unlocked(model)));
       },
       py::arg("model"),
       "Each mode's displacement of the sketch points (points × 3, the largest point's displacement 1).");
   m.def(
       "modal_notes",
       [](const Model& model) {
-        ModalResult r;
-        {
-          py::gil_scoped_release unlocked;
-          r = modal_analysis(model);
-        }
-        return modal_notes(r);
+        return modal_notes(modal_unlocked(model));
       },
       py::arg("model"), "What `roughride modes` notes below its table (damped frequencies above the undamped ones).");
 }
