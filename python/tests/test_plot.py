@@ -571,3 +571,33 @@ def test_figures_draw_in_threads(run, tmp_path):
     images = [imread(p) for p in paths]
     for img in images[1:]:
         np.testing.assert_array_equal(img, images[0])
+
+
+# ----------------------------------------------------------------------------- units on every axis
+
+def test_every_figure_kind_names_its_units(quarter, run, road, spectrum, files):
+    """Each labelled axis of each kind names its quantity and a unit in parentheses (– for a ratio)."""
+    import json
+    import re
+
+    sweep = json.loads((files / "sweep.json").read_text())
+    impact = json.loads((files / "impact.json").read_text())
+    two = roughride.generate("iso8608:C", length=200, seed=4, tracks=2, coherence="paper-fit")
+    figures = {
+        "time": rp.time_history(run, ["body.az", "susp.travel"], road),
+        "profile-psd": rp.profile_psd(road),
+        "psd": rp.acceleration_psd(spectrum, ["seat.az"]),
+        "third-octave": rp.third_octave(spectrum, "seat.az"),
+        "frf": rp.frf(roughride.frf(quarter, "body.az", "tire", points=100)),
+        "density": rp.densities({"60 km/h": run["body.az"]}, xlabel="body.az (m/s²)"),
+        "speed": rp.rms_vs_speed(sweep, ["aw_z", "dlc"]),
+        "sweep": rp.sweep_figures(sweep, "speed"),
+        "segments": rp.impact_segments(impact),
+        "coherence": rp.coherence(two, "paper-fit"),
+        "modes": rp.mode_shapes(quarter, count=2),
+    }
+    for kind, fig in figures.items():
+        labels = [lab for ax in fig.axes if ax.get_visible() for lab in (ax.get_xlabel(), ax.get_ylabel()) if lab]
+        assert labels, kind
+        for label in labels:
+            assert re.search(r"\([^()]*[A-Za-z–%$²³°][^()]*\)", label), (kind, label)

@@ -226,3 +226,19 @@ def test_road_infer_report_renders_in_chromium(browser, road_infer_page, tmp_pat
         img = matplotlib.image.imread(str(alone))[..., :3]
         assert inked_share(alone) > 0.02, i
         assert float(np.mean(img.min(axis=2) < 0.3)) > 0.002, i
+
+
+def test_network_view_renders_in_chromium(browser, tmp_path):
+    # The network view, from a ranked result as roughride.network gives it (made-up numbers).
+    import roughride.report as report
+    from test_report import _network_result
+
+    page = tmp_path / "network.html"
+    report.write(report.network_html(_network_result()), str(page))
+    shot = tmp_path / "network.png"
+    console, dom = open_page(browser, page, tmp_path, screenshot=shot)
+    assert console == [], console
+    n_svg = page.read_text().count("<svg")
+    assert n_svg >= 2 and dom.count("<svg") == n_svg
+    assert inked_share(shot) > 0.03
+    assert overflow(browser, page, tmp_path) == {"page": False, "tables": 0}
