@@ -139,7 +139,9 @@ else()
   file(GLOB PY_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/src/*.cpp)
   # The CLI's road and speed conventions (load_road_for, parse_speed) are
   # compiled in as they are, so that Python runs get the CLI's defaults.
-  pybind11_add_module(roughride_python MODULE ${PY_BINDING_SOURCES} ${CMAKE_SOURCE_DIR}/apps/cli/cli_common.cpp)
+  # NO_EXTRAS: no link-time optimisation of the bindings (they only call into the library, which is built
+  # without it): a serial LTO link cost a quarter of a minute of every clean build.
+  pybind11_add_module(roughride_python MODULE NO_EXTRAS ${PY_BINDING_SOURCES} ${CMAKE_SOURCE_DIR}/apps/cli/cli_common.cpp)
   target_include_directories(roughride_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/cli ${CMAKE_SOURCE_DIR}/python/src)
   target_link_libraries(roughride_python PRIVATE roughride_lib CLI11::CLI11)
   set_target_properties(roughride_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${ROUGHRIDE_PY_DIR})
