@@ -171,10 +171,22 @@ else()
   # pytest (python/tests): the package against the CLI, run by `make test`.
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _rr_pytest OUTPUT_QUIET ERROR_QUIET)
   if(_rr_pytest EQUAL 0)
+    # Two entries, so that ctest runs them beside each other and beside the
+    # C++ tests: the reports and the pages in the browser, and the rest. Both
+    # start first (COST): they are the longest.
+    set(PY_TESTS ${CMAKE_SOURCE_DIR}/python/tests)
+    set(PY_REPORT_TESTS ${PY_TESTS}/test_report.py ${PY_TESTS}/test_report_browser.py ${PY_TESTS}/test_animate_browser.py)
+    set(PY_IGNORE)
+    foreach(t ${PY_REPORT_TESTS})
+      list(APPEND PY_IGNORE --ignore=${t})
+    endforeach()
     add_test(NAME python.pytest
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PY_TESTS} ${PY_IGNORE}
              WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
+    add_test(NAME python.reports
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PY_REPORT_TESTS}
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(python.pytest python.reports PROPERTIES TIMEOUT 600 COST 1000
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ROUGHRIDE_BIN=$<TARGET_FILE:roughride>;ROUGHRIDE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   else()
     message(STATUS "roughride: python3-pytest not found for ${Python3_EXECUTABLE}: the Python tests are not registered")
