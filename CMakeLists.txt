@@ -144,6 +144,9 @@ else()
   pybind11_add_module(roughride_python MODULE NO_EXTRAS ${PY_BINDING_SOURCES} ${CMAKE_SOURCE_DIR}/apps/cli/cli_common.cpp)
   target_include_directories(roughride_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/cli ${CMAKE_SOURCE_DIR}/python/src)
   target_link_libraries(roughride_python PRIVATE roughride_lib CLI11::CLI11)
+  # The bindings are glue (argument conversion, then a call into the library, which keeps -O3): -O1
+  # compiles pybind11's templates in about half the time.
+  target_compile_options(roughride_python PRIVATE $<$<CONFIG:Release>:-O1>)
   set_target_properties(roughride_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${ROUGHRIDE_PY_DIR})
   file(GLOB PY_PACKAGE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/roughride/*.py
        ${CMAKE_SOURCE_DIR}/python/roughride/*.pyi ${CMAKE_SOURCE_DIR}/python/roughride/py.typed)
@@ -171,22 +174,11 @@ else()
   # pytest (python/tests): the package against the CLI, run by `make test`.
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _rr_pytest OUTPUT_QUIET ERROR_QUIET)
   if(_rr_pytest EQUAL 0)
-    # Two entries, so that ctest runs them beside each other and beside the
-    # C++ tests: the reports and the pages in the browser, and the rest. Both
-    # start first (COST): they are the longest.
-    set(PY_TESTS ${CMAKE_SOURCE_DIR}/python/tests)
-    set(PY_REPORT_TESTS ${PY_TESTS}/test_report.py ${PY_TESTS}/test_report_browser.py ${PY_TESTS}/test_animate_browser.py)
-    set(PY_IGNORE)
-    foreach(t ${PY_REPORT_TESTS})
-      list(APPEND PY_IGNORE --ignore=${t})
-    endforeach()
+    # The longest test: started first (COST), beside the C++ tests.
     add_test(NAME python.pytest
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PY_TESTS} ${PY_IGNORE}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests
              WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-    add_test(NAME python.reports
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PY_REPORT_TESTS}
-             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-    set_tests_properties(python.pytest python.reports PROPERTIES TIMEOUT 600 COST 1000
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600 COST 1000
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ROUGHRIDE_BIN=$<TARGET_FILE:roughride>;ROUGHRIDE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   else()
     message(STATUS "roughride: python3-pytest not found for ${Python3_EXECUTABLE}: the Python tests are not registered")

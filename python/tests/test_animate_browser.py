@@ -28,7 +28,8 @@ def shot(browser, page, fragment, tmp_path, name):
     target.write_text(page.read_text())
     png = tmp_path / f"{name}.png"
     # open_page takes a file; the fragment goes on its URL.
-    console, _ = open_page(browser, target, tmp_path, screenshot=png, size=(1000, 1400), fragment=fragment)
+    console, _ = open_page(browser, target, tmp_path, screenshot=png, size=(1000, 1400), fragment=fragment,
+                           dom=False)
     assert console == [], console
     return png
 

@@ -32,41 +32,55 @@ def browser():
                 "can): the HTML reports were not opened in a browser")
 
 
-def open_page(browser, page, tmp_path, *, screenshot=None, size=(1000, 2400), fragment=None):
+def open_page(browser, page, tmp_path, *, screenshot=None, size=(1000, 2400), fragment=None, dom=True):
     """Runs headless Chromium on `page` (with `fragment`, the URL's #part):
-    (stderr console lines, the DOM after rendering). With `screenshot`, also
-    writes a PNG of the window."""
+    (stderr console lines, the DOM after rendering; "" with dom=False, which
+    saves a browser start). With `screenshot`, also writes a PNG of the window."""
     profile = tmp_path / "profile"
     common = [browser, "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
               "--no-first-run", "--no-default-browser-check", "--hide-scrollbars", f"--user-data-dir={profile}",
               f"--window-size={size[0]},{size[1]}", "--enable-logging=stderr", "--v=0"]
     env = dict(os.environ, HOME=str(tmp_path))
     url = page.resolve().as_uri() + (f"#{fragment}" if fragment else "")
-    dom = subprocess.run(common + ["--dump-dom", url], capture_output=True, text=True, timeout=120, env=env)
-    assert dom.returncode == 0, dom.stderr[-2000:]
-    console = [line for line in dom.stderr.splitlines() if ":CONSOLE" in line]
+    console, text = [], ""
+    if dom:
+        run = subprocess.run(common + ["--dump-dom", url], capture_output=True, text=True, timeout=120, env=env)
+        assert run.returncode == 0, run.stderr[-2000:]
+        console = [line for line in run.stderr.splitlines() if ":CONSOLE" in line]
+        text = run.stdout
     if screenshot is not None:
         shot = subprocess.run(common + [f"--screenshot={screenshot}", url], capture_output=True, text=True,
                               timeout=120, env=env)
         assert shot.returncode == 0 and screenshot.exists(), shot.stderr[-2000:]
         console += [line for line in shot.stderr.splitlines() if ":CONSOLE" in line]
-    return console, dom.stdout
+    return console, text
 
 
-def overflow(browser, page, tmp_path, width=1000):
-    """How the page fits a window `width` px wide, measured in the browser:
-    whether the document scrolls sideways, and how many tables do."""
+_PROBE = ("<script>document.body.setAttribute('data-fit', JSON.stringify({page: "
+          "document.documentElement.scrollWidth > window.innerWidth, tables: "
+          "[...document.querySelectorAll('.scroll')].filter(e => e.scrollWidth > e.clientWidth + 1).length}))"
+          "</script>")
+
+
+def with_probe(page, tmp_path):
+    """A copy of `page` that measures, in the browser, whether it scrolls sideways (read by `fit`)."""
     probe = tmp_path / f"probe-{page.name}"
-    script = ("<script>document.body.setAttribute('data-fit', JSON.stringify({page: "
-              "document.documentElement.scrollWidth > window.innerWidth, tables: "
-              "[...document.querySelectorAll('.scroll')].filter(e => e.scrollWidth > e.clientWidth + 1).length}))"
-              "</script>")
-    probe.write_text(page.read_text().replace("</body>", script + "</body>"))
-    console, dom = open_page(browser, probe, tmp_path, size=(width, 1200))
-    assert console == [], console
+    probe.write_text(page.read_text().replace("</body>", _PROBE + "</body>"))
+    return probe
+
+
+def fit(dom):
+    """What the probe measured: whether the document scrolls sideways, and how many tables do."""
     found = re.search(r'data-fit="([^"]*)"', dom)
     assert found, "the probe did not run"
     return json.loads(found.group(1).replace("&quot;", '"'))
+
+
+def overflow(browser, page, tmp_path, width=1000):
+    """How the page fits a window `width` px wide (see with_probe)."""
+    console, dom = open_page(browser, with_probe(page, tmp_path), tmp_path, size=(width, 1200))
+    assert console == [], console
+    return fit(dom)
 
 
 def inked_share(png):
@@ -123,7 +137,8 @@ def test_report_renders_in_chromium(browser, reports, kind, tmp_path):
     page = reports / f"{kind}.html"
     source = page.read_text()
     shot = tmp_path / f"{kind}.png"
-    console, dom = open_page(browser, page, tmp_path, screenshot=shot)
+    # The page with the probe that measures its fit (it only sets an attribute): one load for both.
+    console, dom = open_page(browser, with_probe(page, tmp_path), tmp_path, screenshot=shot)
     assert console == [], console
     # Every inline figure is in the rendered document, with its drawing.
     n_svg = source.count("<svg")
@@ -136,7 +151,7 @@ def test_report_renders_in_chromium(browser, reports, kind, tmp_path):
     # The page rendered: text, tables and figures put ink on a good share of it.
     assert inked_share(shot) > 0.03
     # Nothing scrolls sideways in a window 1000 px wide: not the page, not a table.
-    assert overflow(browser, page, tmp_path) == {"page": False, "tables": 0}
+    assert fit(dom) == {"page": False, "tables": 0}
 
 
 def test_a_figure_alone_is_not_blank(browser, reports, tmp_path):
@@ -145,7 +160,7 @@ def test_a_figure_alone_is_not_blank(browser, reports, tmp_path):
     page = tmp_path / "figure.html"
     page.write_text(f"<!DOCTYPE html><html><body style='margin:0;background:#fff'>{svg}</body></html>")
     shot = tmp_path / "figure.png"
-    console, _ = open_page(browser, page, tmp_path, screenshot=shot, size=(800, 1000))
+    console, _ = open_page(browser, page, tmp_path, screenshot=shot, size=(800, 1000), dom=False)
     assert console == []
     img = matplotlib.image.imread(str(shot))[..., :3]
     # Lines, ticks and labels: dark pixels, and more than a frame's worth.
@@ -221,7 +236,8 @@ def test_road_infer_report_renders_in_chromium(browser, road_infer_page, tmp_pat
         page = tmp_path / f"figure{i}.html"
         page.write_text(f"<!DOCTYPE html><html><body style='margin:0;background:#fff'>{svg}</body></html>")
         alone = tmp_path / f"figure{i}.png"
-        console, _ = open_page(browser, page, tmp_path, screenshot=alone, size=(int(width) + 1, int(height) + 1))
+        console, _ = open_page(browser, page, tmp_path, screenshot=alone, size=(int(width) + 1, int(height) + 1),
+                               dom=False)
         assert console == [], (i, console)
         img = matplotlib.image.imread(str(alone))[..., :3]
         assert inked_share(alone) > 0.02, i
@@ -236,9 +252,9 @@ def test_network_view_renders_in_chromium(browser, tmp_path):
     page = tmp_path / "network.html"
     report.write(report.network_html(_network_result()), str(page))
     shot = tmp_path / "network.png"
-    console, dom = open_page(browser, page, tmp_path, screenshot=shot)
+    console, dom = open_page(browser, with_probe(page, tmp_path), tmp_path, screenshot=shot)
     assert console == [], console
     n_svg = page.read_text().count("<svg")
     assert n_svg >= 2 and dom.count("<svg") == n_svg
     assert inked_share(shot) > 0.03
-    assert overflow(browser, page, tmp_path) == {"page": False, "tables": 0}
+    assert fit(dom) == {"page": False, "tables": 0}
