@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <span>
@@ -144,16 +145,17 @@ struct LongitudinalSummary {
   // cruise), and the fuel at the given BSFC (L/100 km; the driveline's
   // losses are the road load's, so the drive's work is the engine's). A
   // drive history's fuel is that of its positive work (traction_energy: no
-  // fuel is won back while it brakes); cruise's of its net work.
+  // fuel is won back while it brakes); cruise's of its net work, none when that is negative.
   double drive_energy = 0, drive_power_mean = 0, drive_force_mean = 0, speed_deviation_max = 0;
   double traction_energy = 0;  // J, the drive's positive work (drive)
   double fuel_l_per_100km = 0;
 };
 
 // Litres of fuel for `drive_energy` J at the wheels: J → kWh, × BSFC (g/kWh)
-// → g → kg, ÷ density (kg/L). The run's and the impact report's one formula.
+// → g → kg, ÷ density (kg/L). Net work below zero (downhill, slowing) burns
+// none: no fuel is won back. The run's and the impact report's one formula.
 inline double fuel_litres(double drive_energy, const SimulationOptions& options) {
-  return drive_energy / 3.6e6 * options.bsfc / 1000.0 / options.fuel_density;
+  return std::max(drive_energy, 0.0) / 3.6e6 * options.bsfc / 1000.0 / options.fuel_density;
 }
 
 struct SimulationSummary {

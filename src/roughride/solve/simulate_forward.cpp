@@ -330,10 +330,10 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
     L.drive_power_mean = t_end > 0 ? L.drive_energy / t_end : 0.0;
     L.drive_force_mean = L.distance > 0 ? L.drive_energy / L.distance : 0.0;
     L.speed_deviation_max = cruise.active ? deviation : 0.0;
-    // A drive history's fuel: its positive work only (braking wins none back).
+    // A drive history's fuel: its positive work only (braking wins none back);
+    // cruise's: its net work, none when that is negative.
     L.traction_energy = driven ? y1[forward.traction_index()] : std::max(L.drive_energy, 0.0);
-    const double fuelled = driven ? L.traction_energy : L.drive_energy;
-    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(fuelled, opt) * 1e5 / L.distance : 0.0;
+    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(L.traction_energy, opt) * 1e5 / L.distance : 0.0;
   }
   double sum = 0;
   for (const auto& c : L.causes) sum += c.second;

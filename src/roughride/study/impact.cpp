@@ -460,9 +460,7 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
   // Fuel (cruise), per 100 km of the stretch.
   const bool cruising = opt.longitudinal == LongitudinalMode::cruise;
   const auto fuel_per_100km = [&](double drive_energy, double metres) {
-    // A stretch where the drive's net work is negative (downhill, slowing)
-    // burns none: no fuel is won back.
-    return metres > 0 ? fuel_litres(std::max(drive_energy, 0.0), opt) * 1e5 / metres : 0.0;
+    return metres > 0 ? fuel_litres(drive_energy, opt) * 1e5 / metres : 0.0;
   };
   // The same cruise over the smoothed profile: the drive's work per segment.
   std::vector<double> smooth_energy(nseg, 0.0);
@@ -606,8 +604,9 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       std::size_t tire = 0;
       for (std::size_t i = 0; i < model.tire_names.size(); ++i)
         if (model.tire_names[i] == w.worst_tire) tire = i;
-      detail::worst_segment_excerpt(d, model, contact, road, opt, w.start_m, w.end_m, lead_in_time(model, opt.speed),
-                                    seat[kZ], tire);
+      // The pieces' lead-in where the run was cut (one linearisation, not two).
+      const double lead = report.pieces > 1 ? report.lead_in_s : lead_in_time(model, opt.speed);
+      detail::worst_segment_excerpt(d, model, contact, road, opt, w.start_m, w.end_m, lead, seat[kZ], tire);
       if (!d.excerpt_t.empty()) d.worst_segment = int(worst);
     }
     report.distributions = std::move(d);
