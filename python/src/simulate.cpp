@@ -78,6 +78,8 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   const bool speed_channel = opt.longitudinal != LongitudinalMode::constant && !opt.rig;
   // A rig run reports each actuator's displacement as the channel input.<tyre> (m).
   std::vector<std::vector<double>> inputs(opt.rig ? model.tires.size() : 0);
+  if (speed_channel) speeds.reserve(expected);
+  for (auto& v : inputs) v.reserve(expected);
   t.reserve(expected);
   x.reserve(expected);
   for (auto& v : values) v.reserve(expected);

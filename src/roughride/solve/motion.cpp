@@ -16,6 +16,12 @@ SketchMotionRecorder::SketchMotionRecorder(const Model& model, double rate_hz, s
                                                     std::max<std::size_t>(1, max_frames));
   motion_.frame_rate_hz = rate_hz / double(motion_.decimation);
   rows_ = model.sketch_rows * model.coordinate_map;
+  // The frames the run will give, reserved once: nothing grows per sample.
+  const std::size_t frames = expected_samples / motion_.decimation + 2;
+  motion_.t.reserve(frames);
+  motion_.x.reserve(frames);
+  motion_.displacement.reserve(frames * 3 * motion_.points);
+  motion_.road.reserve(frames * motion_.tires);
   dz_.resize(model.dof());
   d_.resize(rows_.rows());
 }

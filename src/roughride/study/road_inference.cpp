@@ -590,17 +590,19 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
 
 }  // namespace detail
 
-RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
-  detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(record), options);
-  // The record's rows through the grid cursor one at a time, as a file read
-  // in blocks feeds it.
-  detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, record.channels.size());
-  std::size_t i = 0;
-  bool ended = false;
-  return detail::run_inference(model, std::move(setup), options, [&](GridPoint& p) {
+namespace {
+
+// The grid points of a record's rows, pulled one at a time (the estimator's
+// source): the rows of `block`, then of each block `refill(block)` loads
+// (false: there is no more), then the cursor's last points.
+template <class Block, class Refill>
+auto grid_points(detail::GridCursor& cursor, Block& block, Refill refill) {
+  return [&cursor, &block, refill, i = std::size_t(0), ended = false](GridPoint& p) mutable {
     while (!cursor.pop(p)) {
-      if (i < record.t.size()) {
-        cursor.add(record, i++);
+      if (i < block.t.size()) {
+        cursor.add(block, i++);
+      } else if (refill(block)) {
+        i = 0;
       } else if (!ended) {
         cursor.end();
         ended = true;
@@ -609,7 +611,18 @@ RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, co
       }
     }
     return true;
-  });
+  };
+}
+
+}  // namespace
+
+RoadInferenceResult infer_road(const Model& model, const DriveRecord& record, const RoadInferenceOptions& options) {
+  detail::InferenceSetup setup = detail::prepare_inference(model, detail::record_prefix(record), options);
+  // The record's rows through the grid cursor one at a time, as a file read
+  // in blocks feeds it.
+  detail::GridCursor cursor(setup.grid.x0, setup.grid.dx, record.channels.size());
+  return detail::run_inference(model, std::move(setup), options,
+                               grid_points(cursor, record, [](const DriveRecord&) { return false; }));
 }
 
 RoadInferenceResult infer_road_file(const Model& model, const std::string& path, const DriveRecordOptions& record,
@@ -638,24 +651,11 @@ RoadInferenceResult infer_road_file(const Model& model, const std::string& path,
   // Rows from the first stretch, then from each block as it is read.
   std::swap(block, first);
   first = DriveRecord{};
-  std::size_t i = 0;
-  bool ended = false;
-  return detail::run_inference(model, std::move(setup), options, [&](GridPoint& p) {
-    while (!cursor.pop(p)) {
-      if (i < block.t.size()) {
-        cursor.add(block, i++);
-      } else if (more) {
-        more = reader.next(block, block_rows);
-        i = 0;
-      } else if (!ended) {
-        cursor.end();
-        ended = true;
-      } else {
-        return false;
-      }
-    }
-    return true;
-  });
+  return detail::run_inference(model, std::move(setup), options, grid_points(cursor, block, [&](DriveRecord& b) {
+                                 if (!more) return false;
+                                 more = reader.next(b, block_rows);
+                                 return true;
+                               }));
 }
 
 }  // namespace roughride
