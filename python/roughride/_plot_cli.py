@@ -408,10 +408,10 @@ def _figure(kind: str, args):
                 return rp.third_octave([o.mapping([c]) for o in series], c, exposures=_hours(args.exposure),
                                        labels=_input_labels(inputs, args.labels), title=title)
             if kind == "psd" and len(series) > 1:
-                chans = s_chans = series[0].pick(wanted, True)
+                chans = series[0].pick(wanted, True)
                 for other in series[1:]:
                     current = other.path
-                    other.pick(s_chans, True)
+                    other.pick(chans, True)
                 return rp.acceleration_psd([o.mapping(chans) for o in series], chans,
                                            labels=_input_labels(inputs, args.labels), band=xlim,
                                            xscale=args.xscale or "log", yscale=args.yscale or "log", title=title)

@@ -166,8 +166,9 @@ def _spectral_list(data) -> Optional[list]:
     return None
 
 
-def _psd_curves(data, channels, fs, units=None, segment=None) -> list[tuple]:
-    """(label, f, psd, unit of the signal, colour index, line-style index) per curve."""
+def _psd_curves(data, channels, fs, units=None, segment=None, labels=None) -> list[tuple]:
+    """(label, f, psd, unit of the signal, colour index, line-style index) per
+    curve; `labels` name the runs of a list of runs."""
     curves = []
     spectra = _spectral_list(data)
     if spectra is not None:
@@ -190,7 +191,7 @@ def _psd_curves(data, channels, fs, units=None, segment=None) -> list[tuple]:
     if runs is not None or _is_run(data):
         several = runs is not None
         runs = runs or [_Run(data)]
-        names = run_labels(runs, None) if several else [None]
+        names = run_labels(runs, labels) if several else [None]
         chosen = runs[0].pick(channels) if channels else runs[0].acceleration_channels()
         for si, (run, name) in enumerate(zip(runs, names)):
             rate = run.rate or _fs_of(run.t)
@@ -224,9 +225,7 @@ def acceleration_psd(data, channels=None, *, fs=None, units=None, labels=None, s
     a mapping label → signal with `fs` (Hz, or a mapping label → Hz) and
     optional `units` (label → unit). `band` (lo, hi) in Hz limits the
     frequency axis; `xscale`, `yscale`: "log" or "linear"."""
-    curves = _psd_curves(data, channels, fs, units, segment)
-    if labels is not None and _runs(data) is not None:
-        curves = _relabel(curves, labels)
+    curves = _psd_curves(data, channels, fs, units, segment, labels)
     if not curves:
         raise ValueError("no channel to draw")
     by_unit: dict[str, list] = {}
@@ -254,18 +253,6 @@ def acceleration_psd(data, channels=None, *, fs=None, units=None, labels=None, s
     axs[-1].set_xlabel("frequency f (Hz)", fontsize=FONT)
     _title(fig, title)
     return fig
-
-
-def _relabel(curves: list, labels) -> list:
-    """Curves of several runs with the runs named by `labels` (one per line style)."""
-    labels = [str(v) for v in labels]
-    if len(labels) != max(c[5] for c in curves) + 1:
-        raise ValueError(f"{len(labels)} labels for {max(c[5] for c in curves) + 1} runs")
-    out = []
-    for label, f, p, unit, ci, si in curves:
-        channel = label.rsplit(", ", 1)[0] if ", " in label else label
-        out.append((f"{channel}, {labels[si]}", f, p, unit, ci, si))
-    return out
 
 
 # ----------------------------------------------------------------------------- 4. one-third octaves

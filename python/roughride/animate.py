@@ -284,10 +284,7 @@ const margin = 0.15 * size + radius;
 const boxes = {side: [lo[0] - margin - 2, hi[0] + margin + 2, Math.min(lo[2], 0) - 0.25 * size, hi[2] + margin],
                front: [lo[1] - margin, hi[1] + margin, Math.min(lo[2], 0) - 0.25 * size, hi[2] + margin]};
 const views = {};
-for (const name of Object.keys(boxes)) {
-  const a = VIEWS[name], b = boxes[name];
-  views[name] = makeView(document.getElementById('v-' + name), b);
-}
+for (const name of Object.keys(boxes)) views[name] = makeView(document.getElementById('v-' + name), boxes[name]);
 legend(document.getElementById('legend'), S);
 // The traces: each channel in its own band, with its range.
 const tc = document.getElementById('traces'), tctx = tc.getContext('2d');

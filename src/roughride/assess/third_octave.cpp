@@ -130,8 +130,8 @@ std::optional<double> iso2631_1978_boundary(double band_hz, double exposure_h, B
   for (const auto& p : iso2631_1978_table(direction)) {
     if (std::abs(band_hz / p.nominal_hz - 1.0) > 0.03) continue;
     // Other durations keep the shape of the 8 h curve (ISO 2631 (1978)); the
-    // horizontal curve scales as the vertical (its flat levels per duration
-    // follow the vertical ones within about 1 %).
+    // horizontal curve is scaled by the vertical flat levels' ratios (the
+    // only levels per duration the table holds).
     double v = p.fdp_8h * flat / 0.315;
     if (kind == Boundary1978::reduced_comfort) v /= 3.15;
     if (kind == Boundary1978::exposure_limit) v *= 2.0;
