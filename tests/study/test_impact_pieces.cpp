@@ -99,6 +99,7 @@ TEST(ImpactPieces, TruckInPiecesEqualsOneRun) {
   // lead-in would start from rest in the middle of the road. Streaming seat
   // weighting too, its filters brought to the run's state by the lead-in.
   cut.seat_weighting = whole.seat_weighting = ImpactOptions::SeatWeighting::streaming;
+  expect_same_report(assess_impact(model, road, sim, whole), assess_impact(model, road, sim, cut), 1e-9);
   cut.shocks = whole.shocks = true;  // ISO 2631-5 streams through the cut too
   expect_same_report(assess_impact(model, road, sim, whole), assess_impact(model, road, sim, cut), 1e-9);
 }

@@ -361,9 +361,10 @@ ImpactReport assess_impact(const Model& model, const RoadProfile& road, const Si
       }
       SegmentAccumulators& acc = *current;
       ++acc.samples;
-      if (stream) acc.seat.add(raw, weighted);
-      if (shock_stream) acc.shocks.add(shock_peaks, raw[kZ]);
-      else if (pieces.size() > 1)
+      if (stream) {
+        acc.seat.add(raw, weighted);
+        if (shock_stream) acc.shocks.add(shock_peaks, raw[kZ]);
+      } else if (pieces.size() > 1)
         for (std::size_t ax : axes) record[ax][i] = raw[ax];
       else
         for (std::size_t ax : axes) record[ax].push_back(raw[ax]);
