@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "python_module.hpp"
 #include "roughride/solve/forces.hpp"
+#include "roughride/model/channel_lookup.hpp"
 #include "roughride/solve/motion.hpp"
 #include "roughride/solve/motion_json.hpp"
 #include "roughride/solve/simulate_json.hpp"
@@ -65,19 +66,6 @@ std::vector<MeasuredRun> load_measured_runs(const std::vector<std::string>& spec
   return runs;
 }
 
-std::vector<int> select_channels(const Model& m, const std::string& list) {
-  std::vector<int> out;
-  for (const auto& name : split_list(list)) {
-    const int i = m.find_channel(name);
-    if (i < 0) {
-      std::string names;
-      for (const auto& ch : m.channels) names += (names.empty() ? "" : ", ") + ch.name;
-      throw InputError("", 0, "--channels", fmt::format("model '{}' has no channel '{}' (channels: {})", m.name, name, names));
-    }
-    out.push_back(i);
-  }
-  return out;
-}
 
 // One simulation at `speed`: the JSON object and the text block (with a
 // km/h column when `several`).
@@ -110,7 +98,7 @@ std::pair<nlohmann::json, std::string> run_once(const SimulateArgs& a, const Mod
   // --length sizes a generated road and, for any road, is the distance to
   // travel (beyond a file's end the road continues flat); --distance too.
   opt.distance = opt.rig ? 0.0 : a.distance > 0 ? a.distance : a.road.length;
-  opt.channels = select_channels(model, a.channels);
+  opt.channels = require_channels(model, split_list(a.channels), "--channels");
   opt.forces = forces;
   // --units: each reported channel's factor from SI (accelerations in g).
   const OutputUnits units = parse_output_units(a.units, "--output-units");

@@ -12,6 +12,7 @@
 #include "roughride/assess/third_octave.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/model/channel_lookup.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/solve/spectral.hpp"
 
@@ -70,13 +71,6 @@ LoadCase parse_case(const std::string& text, int number) {
 }
 
 
-int find_channel_or_throw(const Model& m, const std::string& name, const std::string& option) {
-  const int i = m.find_channel(name);
-  if (i >= 0) return i;
-  std::string names;
-  for (const auto& ch : m.channels) names += (names.empty() ? "" : ", ") + ch.name;
-  throw InputError("", 0, option, fmt::format("model '{}' has no channel '{}' (channels: {})", m.name, name, names));
-}
 
 std::string fmt_speed(double v) { return fmt::format("{:g}", std::round(v * 3.6 * 1000) / 1000); }
 
@@ -192,10 +186,10 @@ void register_spectral(CLI::App& app) {
       opt.f_min = f_min;
       opt.f_max = f_max;
       opt.points = check_points(a->points);
-      for (const auto& name : split_list(a->channels)) opt.channels.push_back(find_channel_or_throw(model, name, "--channels"));
+      for (const auto& name : split_list(a->channels)) opt.channels.push_back(require_channel(model, name, "--channels"));
       opt.weightings = acceleration_weightings(model);
       if (a->seat == "none") opt.seat_channel = -2;
-      else if (!a->seat.empty()) opt.seat_channel = find_channel_or_throw(model, a->seat, "--seat");
+      else if (!a->seat.empty()) opt.seat_channel = require_channel(model, a->seat, "--seat");
       opt.keep_psd = !a->output.empty();
 
       for (double v : speeds) {
@@ -343,7 +337,7 @@ void register_frf(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print one JSON object with the whole curve");
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
-    const int channel = find_channel_or_throw(model, a->channel, "--channel");
+    const int channel = require_channel(model, a->channel, "--channel");
     int tyre = -1;
     double speed = 0;
     std::optional<ForceInput> force;

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "roughride/io/option_values.hpp"
+#include "roughride/model/channel_lookup.hpp"
 #include "roughride/study/run_inputs.hpp"
 #include "roughride/error.hpp"
 #include "roughride/signal/compare_json.hpp"
@@ -94,17 +95,7 @@ std::vector<int> channel_indices(const Model& model, py::handle channels, const 
     names = split_list(channels.cast<std::string>());
   else
     for (py::handle c : channels) names.push_back(c.cast<std::string>());
-  std::vector<int> out;
-  for (const auto& name : names) {
-    const int i = model.find_channel(name);
-    if (i < 0) {
-      std::string all;
-      for (const auto& ch : model.channels) all += (all.empty() ? "" : ", ") + ch.name;
-      throw InputError("", 0, field, fmt::format("model '{}' has no channel '{}' (channels: {})", model.name, name, all));
-    }
-    out.push_back(i);
-  }
-  return out;
+  return require_channels(model, names, field);
 }
 
 nlohmann::json stats_json(const Statistics& s) { return statistics_json(s); }

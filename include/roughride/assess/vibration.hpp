@@ -16,6 +16,31 @@ namespace roughride {
 
 // --- Quantities of one weighted signal a_w(t) ---------------------------------
 
+// Running sums of one weighted signal for its r.m.s. and VDV, sample by
+// sample and mergeable in record order (long double: hours of record at
+// kilohertz rates lose nothing). weighted_rms and vibration_dose_value are
+// these sums over a whole record; a streaming assessment keeps them per
+// segment.
+struct WeightedSums {
+  long double a2 = 0, a4 = 0;  // Σa², Σa⁴
+  std::size_t n = 0;
+  void add(double a) {
+    const long double v2 = (long double)a * a;
+    a2 += v2;
+    a4 += v2 * v2;
+    ++n;
+  }
+  void merge(const WeightedSums& later) {
+    a2 += later.a2;
+    a4 += later.a4;
+    n += later.n;
+  }
+  // √(Σa²/n); 0 without samples.
+  double rms() const;
+  // (Σa⁴/fs)^¼ at the sampling rate fs (Hz).
+  double vdv(double fs) const;
+};
+
 // r.m.s. over the record, unit of a_w.
 double weighted_rms(std::span<const double> aw);
 // Vibration dose value (∫ a_w⁴ dt)^¼, m/s^1.75 for a_w in m/s².

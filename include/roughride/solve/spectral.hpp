@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "roughride/assess/weighting.hpp"
+#include "roughride/model/channel_lookup.hpp"  // acceleration_weightings, seat_channel
 #include "roughride/model/model.hpp"
 #include "roughride/solve/excitation.hpp"
 #include "roughride/road/generate.hpp"
@@ -190,13 +191,6 @@ struct SpectralCase {
 };
 std::vector<SpectralResult> spectral_sweep(std::span<const SpectralCase> cases, int jobs = 0);
 
-// ISO 2631-1 weighting per channel: acceleration channels only; Wk for
-// vertical (z) translation, Wd for x/y, We for rotations, from the direction
-// the compiled channel measures (Channel::axis, Channel::rotational).
-std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model);
-// The automatic seat channel: the first Wk-weighted channel whose name starts
-// with "seat", else the first Wk-weighted channel; -1 if none.
-int seat_channel(const Model& model, const std::vector<std::optional<Weighting>>& weightings);
 
 // Lateral distance (m) between the model's left and right tyres (mean over
 // tyre pairs, from the compiled tyre positions; for a model of `surface`

@@ -22,21 +22,23 @@ double nan_to_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 }  // namespace
 
+double WeightedSums::rms() const { return n ? double(std::sqrt(a2 / (long double)n)) : 0.0; }
+
+double WeightedSums::vdv(double fs) const {
+  check_rate(fs);
+  return double(std::pow(a4 / fs, 0.25L));
+}
+
 double weighted_rms(std::span<const double> aw) {
-  if (aw.empty()) return 0.0;
-  long double s = 0;
-  for (double v : aw) s += (long double)v * v;
-  return double(std::sqrt(s / (long double)aw.size()));
+  WeightedSums s;
+  for (double v : aw) s.add(v);
+  return s.rms();
 }
 
 double vibration_dose_value(std::span<const double> aw, double fs) {
-  check_rate(fs);
-  long double s = 0;
-  for (double v : aw) {
-    const long double v2 = (long double)v * v;
-    s += v2 * v2;
-  }
-  return double(std::pow(s / fs, 0.25L));
+  WeightedSums s;
+  for (double v : aw) s.add(v);
+  return s.vdv(fs);
 }
 
 double motion_sickness_dose(std::span<const double> awf, double fs) {

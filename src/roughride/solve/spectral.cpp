@@ -258,30 +258,6 @@ Eigen::MatrixXcd road_input_spectrum(const Model& model, const RoadInput& road, 
   return s;
 }
 
-// ---- Channel helpers ------------------------------------------------------------
-
-std::vector<std::optional<Weighting>> acceleration_weightings(const Model& model) {
-  std::vector<std::optional<Weighting>> out(model.channels.size());
-  for (std::size_t i = 0; i < model.channels.size(); ++i) {
-    const Channel& ch = model.channels[i];
-    if (ch.quantity != ChannelQuantity::acceleration) continue;
-    const Eigen::Vector3d a = ch.axis.cwiseAbs();
-    if (ch.rotational) out[i] = Weighting::We;
-    else out[i] = a.z() >= std::max(a.x(), a.y()) ? Weighting::Wk : Weighting::Wd;
-  }
-  return out;
-}
-
-int seat_channel(const Model& model, const std::vector<std::optional<Weighting>>& weightings) {
-  int first = -1;
-  for (std::size_t i = 0; i < model.channels.size() && i < weightings.size(); ++i) {
-    if (weightings[i] != Weighting::Wk) continue;
-    if (model.channels[i].name.rfind("seat", 0) == 0) return int(i);
-    if (first < 0) first = int(i);
-  }
-  return first;
-}
-
 double model_track_width(const Model& model) {
   double yl = 0, yr = 0;
   int nl = 0, nr = 0;

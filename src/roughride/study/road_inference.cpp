@@ -13,6 +13,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/limits.hpp"
+#include "roughride/model/channel_lookup.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/signal/filter.hpp"
@@ -218,14 +219,7 @@ InferenceSetup prepare_inference(const Model& model, const DriveRecord& record, 
   if (record.t.size() < 8) throw InputError(record.source, 0, "record", "fewer than 8 rows: too short a record");
   std::vector<int> channels;
   for (const auto& name : record.channel_names) {
-    const int ch = model.find_channel(name);
-    if (ch < 0) {
-      std::vector<std::string> names;
-      for (const Channel& c : model.channels) names.push_back(c.name);
-      throw InputError(record.source, 0, "--channels",
-                       fmt::format("the model '{}' has no channel '{}' (channels: {})", model.name, name,
-                                   fmt::join(names, ", ")));
-    }
+    const int ch = require_channel(model, name, "--channels", record.source);
     channels.push_back(ch);
   }
   std::vector<double> steps;

@@ -9,6 +9,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/model/channel_lookup.hpp"
 #include "roughride/model/channel_units.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/signal/filter.hpp"
@@ -47,14 +48,7 @@ class RecordRows {
       if (c < 0)
         throw InputError(source_, header_line_, name,
                          fmt::format("the record has no column '{}' (columns: {})", name, fmt::join(names, ", ")));
-      const int mc = model.find_channel(name);
-      if (mc < 0) {
-        std::vector<std::string> known;
-        for (const Channel& ch : model.channels) known.push_back(ch.name);
-        throw InputError(source_, header_line_, name,
-                         fmt::format("the model '{}' has no channel '{}' (channels: {})", model.name, name,
-                                     fmt::join(known, ", ")));
-      }
+      const int mc = require_channel(model, name, name, source_, header_line_);
       columns_.push_back(c);
       scale_.push_back(o.input_g && converts_to_g(model.channels[std::size_t(mc)]) ? kStandardGravity : 1.0);
     }
