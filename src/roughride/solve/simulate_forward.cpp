@@ -124,6 +124,79 @@ class CvodeStepper {
   void* mem_ = nullptr;
 };
 
+// The cruise control's set speed and gains, or the drive history, of a run
+// (neither in a coastdown), checked against the model.
+void forward_inputs(const Model& model, const SimulationOptions& opt, ForwardMotion::Cruise& cruise,
+                    ForwardMotion::Drive& drive) {
+  if (opt.longitudinal == LongitudinalMode::cruise) {
+    const double m_eff = model.total_mass + model.road_load.rotating_mass;
+    cruise = {true, opt.speed, m_eff / 2.0, m_eff / 20.0};
+  }
+  if (opt.longitudinal == LongitudinalMode::drive) {
+    if (opt.drive.at.empty())
+      throw InputError("", 0, "--drive", "the drive mode needs a drive history (--drive FILE: t or x, and force, torque or power)");
+    validate_drive_history(opt.drive);
+    if (opt.drive.quantity == DriveHistory::Quantity::torque && !(model.road_load.drive_radius > 0))
+      throw InputError(model.source, 0, "road_load.drive_radius",
+                       fmt::format("model '{}': a torque history needs the driven tyres' rolling radius, "
+                                   "road_load.drive_radius (m), to turn it into a force at the wheels",
+                                   model.name));
+    drive = {&opt.drive, model.road_load.drive_radius, opt.stop_speed};
+  }
+}
+
+// The energy account of the forward motion (simulate.hpp LongitudinalSummary)
+// between the run's first state y0 and its last y1 (at t_end, s):
+// E_kg from the speed's change, and its causes from the work states.
+// `deviation`: cruise's largest |v − v_set| (m/s), 0 otherwise.
+void energy_account(const Model& model, const ForwardMotion& forward, const SimulationOptions& opt,
+                    const Eigen::VectorXd& y0, const Eigen::VectorXd& y1, double t_end, double deviation,
+                    LongitudinalSummary& L) {
+  const int n = model.dof(), distance_index = model.state_size() - 1, v_index = forward.speed_index();
+  const bool driven = opt.longitudinal == LongitudinalMode::drive;
+  L.mode = opt.longitudinal;
+  L.v_initial = opt.speed;
+  L.v_final = forward.speed(y1.data());
+  L.distance = y1[distance_index];
+  L.effective_mass = forward.effective_mass();
+  L.stopped = L.v_final < opt.stop_speed;
+  // (v0² − v²)/2 = −(v − v0)·(v + v0)/2, from the state's change itself.
+  L.e_kg = -0.5 * y1[v_index] * (L.v_initial + L.v_final);
+  Workspace w0(model), w1(model);
+  Eigen::VectorXd scratch(forward.state_size());
+  forward.derivative(y0.data(), w0, scratch.data());
+  forward.derivative(y1.data(), w1, scratch.data());
+  const double m = L.effective_mass;
+  const auto potential = [&](const Eigen::VectorXd& y) { return -model.gravity_force.dot(y.head(n)); };
+  const auto vibration = [&](const Eigen::VectorXd& y, const Workspace& w) {
+    return forward.vibration_kinetic_energy(y.data()) + stored_energy(model, w);
+  };
+  using W = ForwardMotion::Work;
+  L.causes = {{"aero", y1[forward.work_index(W::aero)] / m},
+              {"rolling", y1[forward.work_index(W::rolling)] / m},
+              {"driveline", y1[forward.work_index(W::driveline)] / m},
+              {"grade", (potential(y1) - potential(y0)) / m},
+              {"vibration", (vibration(y1, w1) - vibration(y0, w0)) / m},
+              {"dampers", y1[forward.work_index(W::dampers)] / m},
+              {"tires", y1[forward.work_index(W::tires)] / m},
+              {"friction", y1[forward.work_index(W::friction)] / m},
+              {"drive", -y1[forward.work_index(W::drive)] / m},
+              {"enveloping", y1[forward.work_index(W::enveloping)] / m}};
+  if (opt.longitudinal == LongitudinalMode::cruise || driven) {
+    L.drive_energy = y1[forward.work_index(W::drive)];
+    L.drive_power_mean = t_end > 0 ? L.drive_energy / t_end : 0.0;
+    L.drive_force_mean = L.distance > 0 ? L.drive_energy / L.distance : 0.0;
+    L.speed_deviation_max = deviation;
+    // A drive history's fuel: its positive work only (braking wins none back);
+    // cruise's: its net work, none when that is negative.
+    L.traction_energy = driven ? y1[forward.traction_index()] : std::max(L.drive_energy, 0.0);
+    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(L.traction_energy, opt) * 1e5 / L.distance : 0.0;
+  }
+  double sum = 0;
+  for (const auto& c : L.causes) sum += c.second;
+  L.residual = L.e_kg - sum;
+}
+
 }  // namespace
 
 // A run whose speed is a state (forward.hpp): coastdown, cruise or a drive
@@ -139,23 +212,9 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
   if (!road && !(opt.duration > 0) && !(opt.distance > 0))
     throw InputError("", 0, "--duration", "nothing to simulate: give a road, a distance or a duration");
   detail::ForwardMotion::Cruise cruise;
-  if (opt.longitudinal == LongitudinalMode::cruise) {
-    const double m_eff = model.total_mass + model.road_load.rotating_mass;
-    cruise = {true, opt.speed, m_eff / 2.0, m_eff / 20.0};
-  }
   detail::ForwardMotion::Drive drive;
+  forward_inputs(model, opt, cruise, drive);
   const bool driven = opt.longitudinal == LongitudinalMode::drive;
-  if (driven) {
-    if (opt.drive.at.empty())
-      throw InputError("", 0, "--drive", "the drive mode needs a drive history (--drive FILE: t or x, and force, torque or power)");
-    validate_drive_history(opt.drive);
-    if (opt.drive.quantity == DriveHistory::Quantity::torque && !(model.road_load.drive_radius > 0))
-      throw InputError(model.source, 0, "road_load.drive_radius",
-                       fmt::format("model '{}': a torque history needs the driven tyres' rolling radius, "
-                                   "road_load.drive_radius (m), to turn it into a force at the wheels",
-                                   model.name));
-    drive = {&opt.drive, model.road_load.drive_radius, opt.stop_speed};
-  }
   const detail::ForwardMotion forward(model, contact, opt.wind, opt.speed, cruise, drive);
   const int size = forward.state_size(), n = model.dof();
   const int distance_index = model.state_size() - 1, v_index = forward.speed_index();
@@ -294,50 +353,7 @@ void simulate_forward(const Model& model, const RoadContact& contact, const Road
   recorder.finish();
   summary.duration = t_end;
 
-  // The energy account of the forward motion (simulate.hpp LongitudinalSummary).
-  LongitudinalSummary& L = summary.longitudinal;
-  const Eigen::VectorXd& y1 = out;  // the state at t_end
-  L.mode = opt.longitudinal;
-  L.v_initial = opt.speed;
-  L.v_final = forward.speed(y1.data());
-  L.distance = y1[distance_index];
-  L.effective_mass = forward.effective_mass();
-  L.stopped = L.v_final < opt.stop_speed;
-  // (v0² − v²)/2 = −(v − v0)·(v + v0)/2, from the state's change itself.
-  L.e_kg = -0.5 * y1[v_index] * (L.v_initial + L.v_final);
-  Workspace w0(model), w1(model);
-  Eigen::VectorXd scratch(size);
-  forward.derivative(y0.data(), w0, scratch.data());
-  forward.derivative(y1.data(), w1, scratch.data());
-  const double m = L.effective_mass;
-  const auto potential = [&](const Eigen::VectorXd& y) { return -model.gravity_force.dot(y.head(n)); };
-  const auto vibration = [&](const Eigen::VectorXd& y, const Workspace& w) {
-    return forward.vibration_kinetic_energy(y.data()) + stored_energy(model, w);
-  };
-  using W = detail::ForwardMotion::Work;
-  L.causes = {{"aero", y1[forward.work_index(W::aero)] / m},
-              {"rolling", y1[forward.work_index(W::rolling)] / m},
-              {"driveline", y1[forward.work_index(W::driveline)] / m},
-              {"grade", (potential(y1) - potential(y0)) / m},
-              {"vibration", (vibration(y1, w1) - vibration(y0, w0)) / m},
-              {"dampers", y1[forward.work_index(W::dampers)] / m},
-              {"tires", y1[forward.work_index(W::tires)] / m},
-              {"friction", y1[forward.work_index(W::friction)] / m},
-              {"drive", -y1[forward.work_index(W::drive)] / m},
-              {"enveloping", y1[forward.work_index(W::enveloping)] / m}};
-  if (cruise.active || driven) {
-    L.drive_energy = y1[forward.work_index(W::drive)];
-    L.drive_power_mean = t_end > 0 ? L.drive_energy / t_end : 0.0;
-    L.drive_force_mean = L.distance > 0 ? L.drive_energy / L.distance : 0.0;
-    L.speed_deviation_max = cruise.active ? deviation : 0.0;
-    // A drive history's fuel: its positive work only (braking wins none back);
-    // cruise's: its net work, none when that is negative.
-    L.traction_energy = driven ? y1[forward.traction_index()] : std::max(L.drive_energy, 0.0);
-    L.fuel_l_per_100km = L.distance > 0 ? fuel_litres(L.traction_energy, opt) * 1e5 / L.distance : 0.0;
-  }
-  double sum = 0;
-  for (const auto& c : L.causes) sum += c.second;
-  L.residual = L.e_kg - sum;
+  energy_account(model, forward, opt, y0, out, t_end, cruise.active ? deviation : 0.0, summary.longitudinal);
 }
 
 }  // namespace roughride::detail
