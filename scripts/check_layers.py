@@ -8,9 +8,12 @@ library includes from apps/ or python/, and the Python bindings do not
 include the command line's files. Prints every arrow against the order and
 exits 1 if there is one that is not in KNOWN (the leaks still to be
 removed, each named; one that is gone must be struck from KNOWN too).
+The Python package's modules import one another without a circle (a
+function's own imports included: a lazy import still ties two modules).
 
     python3 scripts/check_layers.py [--count]
 """
+import ast
 import os
 import re
 import sys
@@ -73,7 +76,56 @@ def against_the_order(path, room, header, target):
     return False
 
 
+def python_imports():
+    """{module: set of the package's modules it imports} for python/roughride."""
+    folder = os.path.join(ROOT, "python", "roughride")
+    modules = {n[:-3] for n in os.listdir(folder) if n.endswith(".py")}
+    graph = {}
+    for m in sorted(modules):
+        with open(os.path.join(folder, m + ".py")) as f:
+            tree = ast.parse(f.read(), m)
+        deps = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                if node.level == 1:
+                    names = [node.module] if node.module else [a.name for a in node.names]
+                elif node.module and node.module.startswith("roughride."):
+                    names = [node.module.split(".")[1]]
+                elif node.module == "roughride":
+                    names = [a.name for a in node.names]
+                else:
+                    names = []
+            elif isinstance(node, ast.Import):
+                names = [a.name.split(".")[1] for a in node.names if a.name.startswith("roughride.")]
+            else:
+                continue
+            deps |= {n.split(".")[0] for n in names if n and n.split(".")[0] in modules and n.split(".")[0] != m}
+        graph[m] = deps
+    return graph
+
+
+def python_circles():
+    """The import circles of the Python package, each as a list of modules."""
+    graph, circles, seen = python_imports(), [], set()
+    def visit(m, path):
+        for d in sorted(graph[m]):
+            if d in path:
+                circle = path[path.index(d):]
+                key = frozenset(circle)
+                if key not in seen:
+                    seen.add(key)
+                    circles.append(circle + [d])
+            elif len(path) < len(graph):
+                visit(d, path + [d])
+    for m in sorted(graph):
+        visit(m, [m])
+    return circles
+
+
 def main():
+    circles = python_circles()
+    for c in circles:
+        print("import circle in the Python package: " + " -> ".join(c), file=sys.stderr)
     bad = [(p, h) for p, r, h, t in arrows() if against_the_order(p, r, h, t)]
     known = [(p, h) for p, h in bad if (p, h) in KNOWN or (KNOWN_PYTHON_CLI and p.startswith("python/src/"))]
     new = [x for x in bad if x not in known]
@@ -86,7 +138,7 @@ def main():
         print(f"against the layer order: {p} includes {h}", file=sys.stderr)
     for p, h in stale:
         print(f"gone, strike it from KNOWN: {p} includes {h}", file=sys.stderr)
-    return 1 if new or stale else 0
+    return 1 if new or stale or circles else 0
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from typing import Optional
 
 from ._network_study import MEASURES, wkt_lines
-from .report import _e, _figure_or_note, _inputs_section, _num, _page, _table, _verdict
+from ._html_base import _e, _figure_or_note, _inputs_section, _num, _page, _table, _verdict
 
 _SHOWN = ("iri", "seat_aw", "a8", "dlc", "lift_share", "damage", "energy_kj_per_km")
 

@@ -18,7 +18,12 @@ import numpy as np
 
 import roughride
 
-from ._plot_base import SUFFIX_UNITS
+from ._plot_base import SUFFIX_UNITS, save, unit_text
+from ._plot_figures import coherence, frf, impact_segments, profile_psd, rms_vs_speed
+from ._plot_impact import seat_psds, seat_third_octaves, tire_load_distribution, worst_segment
+from ._plot_modes import mode_shapes
+from ._plot_signals import acceleration_psd, densities, third_octave, time_history
+from ._plot_sweep import channel_rms_vs_speed, sweep_figures, sweep_groups
 
 KINDS = ("time", "psd", "third-octave", "density", "frf", "speed", "segments", "profile-psd", "coherence",
          "modes", "sweep", "rms-speed", "seat-octaves", "seat-psd", "tire-loads", "worst-segment", "road-psd")
@@ -236,7 +241,7 @@ class _Series:
             raise Failure(f"{path}:1: no channel columns beside t and x")
         self.units = {c: units.get(c, SUFFIX_UNITS.get(c.rsplit(".", 1)[-1], "")) for c in self.channels}
         try:
-            from .plot import _fs_of
+            from ._plot_base import _fs_of
             self.fs = _fs_of(self.columns["t"])
         except ValueError as e:
             raise Failure(f"{path}: {e}") from None
@@ -336,7 +341,6 @@ def _load_profile(path: str, args) -> "roughride.Road":
 
 def _spectral_csv(kind: str, inputs: list, wanted: list, args):
     """The PSD CSV `roughride spectral -o` writes: f, then CHANNEL or CHANNEL@RUN columns (unit²/Hz)."""
-    import roughride.plot as rp
 
     if len(inputs) != 1:
         raise Failure(f"--kind {kind} takes one PSD CSV")
@@ -356,16 +360,15 @@ def _spectral_csv(kind: str, inputs: list, wanted: list, args):
             raise Failure(f"{path}: no channel {w!r} (columns: {', '.join(chans)})")
         chosen += match
     if kind == "psd":
-        return rp.acceleration_psd(spectrum, chosen or None, title=args.title)
+        return acceleration_psd(spectrum, chosen or None, title=args.title)
     if not chosen:
         chosen = [c for c in chans if chans[c]["unit"] == "m/s^2"][:1] or list(chans)[:1]
     if len(chosen) != 1:
         raise Failure(f"{path}: --kind third-octave draws one column: choose one of {', '.join(chosen)}")
-    return rp.third_octave(spectrum, chosen[0], exposures=_hours(args.exposure), title=args.title)
+    return third_octave(spectrum, chosen[0], exposures=_hours(args.exposure), title=args.title)
 
 
 def _figure(kind: str, args):
-    import roughride.plot as rp
 
     inputs = list(args.inputs)
     wanted = [c for c in (args.channels or "").split(",") if c]
@@ -388,11 +391,11 @@ def _figure(kind: str, args):
                     current = s.path
                 chans = s.pick(wanted, False)
                 if len(series) == 1:
-                    return rp.time_history(s.mapping(chans), None, road, xlim=xlim, title=title)
+                    return time_history(s.mapping(chans), None, road, xlim=xlim, title=title)
                 for other in series[1:]:
                     current = other.path
                     other.pick(chans, False)
-                return rp.time_history([o.mapping(chans) for o in series], None, road, xlim=xlim,
+                return time_history([o.mapping(chans) for o in series], None, road, xlim=xlim,
                                        labels=_input_labels(inputs, args.labels), title=title)
             if kind == "third-octave":
                 s = series[0]
@@ -401,18 +404,18 @@ def _figure(kind: str, args):
                     raise Failure("--kind third-octave draws one channel: give one in --channels")
                 c = chans[0]
                 if len(series) == 1:
-                    return rp.third_octave(s.columns[c], c, fs=s.fs, exposures=_hours(args.exposure), title=title)
+                    return third_octave(s.columns[c], c, fs=s.fs, exposures=_hours(args.exposure), title=title)
                 for other in series[1:]:
                     current = other.path
                     other.pick([c], True)
-                return rp.third_octave([o.mapping([c]) for o in series], c, exposures=_hours(args.exposure),
+                return third_octave([o.mapping([c]) for o in series], c, exposures=_hours(args.exposure),
                                        labels=_input_labels(inputs, args.labels), title=title)
             if kind == "psd" and len(series) > 1:
                 chans = series[0].pick(wanted, True)
                 for other in series[1:]:
                     current = other.path
                     other.pick(chans, True)
-                return rp.acceleration_psd([o.mapping(chans) for o in series], chans,
+                return acceleration_psd([o.mapping(chans) for o in series], chans,
                                            labels=_input_labels(inputs, args.labels), band=xlim,
                                            xscale=args.xscale or "log", yscale=args.yscale or "log", title=title)
             signals, rates, sunits = {}, {}, {}
@@ -426,13 +429,13 @@ def _figure(kind: str, args):
                         k += 1
                     signals[label], rates[label], sunits[label] = s.columns[c], s.fs, s.units[c]
             if kind == "psd":
-                return rp.acceleration_psd(signals, fs=rates, units=sunits, band=xlim, xscale=args.xscale or "log",
+                return acceleration_psd(signals, fs=rates, units=sunits, band=xlim, xscale=args.xscale or "log",
                                            yscale=args.yscale or "log", title=title)
             us = set(sunits.values())
             chans = {label.rsplit(": ", 1)[-1] for label in signals}
             name = chans.pop() if len(chans) == 1 else "value"
-            xlabel = f"{name} ({rp.unit_text(us.pop())})" if len(us) == 1 else name
-            return rp.densities(signals, bins=args.bins, range=_range(args.range), xlabel=xlabel, title=title)
+            xlabel = f"{name} ({unit_text(us.pop())})" if len(us) == 1 else name
+            return densities(signals, bins=args.bins, range=_range(args.range), xlabel=xlabel, title=title)
         if kind == "frf":
             data = []
             for p in inputs:
@@ -453,7 +456,7 @@ def _figure(kind: str, args):
                     elif len(wanted) == 1 and args.model:
                         raise Failure(f"{args.model}: no channel {wanted[0]!r}")
                 data.append(d)
-            return rp.frf(data, band=_range(args.xlim, "--xlim"),
+            return frf(data, band=_range(args.xlim, "--xlim"),
                           labels=_input_labels(inputs, args.labels) if len(data) > 1 or args.labels else None,
                           title=title)
         if kind in ("speed", "segments"):
@@ -465,8 +468,8 @@ def _figure(kind: str, args):
                 raise Failure(f"{inputs[0]}: no {key!r}: not `roughride {'sweep' if kind == 'speed' else 'impact'}"
                               f" --json` output")
             if kind == "speed":
-                return rp.rms_vs_speed(d, figures or ("aw_z",), title=title)
-            return rp.impact_segments(d, figures or ("iri", "aw", "dlc", "road_damage_factor", "energy_per_km_J"),
+                return rms_vs_speed(d, figures or ("aw_z",), title=title)
+            return impact_segments(d, figures or ("iri", "aw", "dlc", "road_damage_factor", "energy_per_km_J"),
                                       title=title)
         if kind in ("sweep", "rms-speed") or kind in IMPACT_KINDS:
             if len(inputs) != 1:
@@ -477,44 +480,44 @@ def _figure(kind: str, args):
             if kind == "sweep":
                 if "results" not in d or not d["results"] or "figures" not in d["results"][0]:
                     raise Failure(f"{inputs[0]}: not `roughride sweep --json` output")
-                groups = [g["by"] for g in rp.sweep_groups(d)]
+                groups = [g["by"] for g in sweep_groups(d)]
                 by = args.by or (groups[0] if groups else "speed")
-                return rp.sweep_figures(d, by, figures or None, title=title)
+                return sweep_figures(d, by, figures or None, title=title)
             if kind == "rms-speed":
-                return rp.channel_rms_vs_speed(d, wanted or None, title=title)
+                return channel_rms_vs_speed(d, wanted or None, title=title)
             if "distributions" not in d:
                 raise Failure(f"{inputs[0]}: no distributions: run `roughride impact … --json --distributions`")
             if kind == "seat-octaves":
                 hours = _hours(args.exposure)
-                return rp.seat_third_octaves(d, exposure_h=hours[0] if args.exposure != "1,8" else None, title=title)
+                return seat_third_octaves(d, exposure_h=hours[0] if args.exposure != "1,8" else None, title=title)
             if kind == "seat-psd":
-                return rp.seat_psds(d, title=title)
+                return seat_psds(d, title=title)
             if kind == "tire-loads":
-                return rp.tire_load_distribution(d, title=title)
+                return tire_load_distribution(d, title=title)
             if kind == "worst-segment":
-                return rp.worst_segment(d, title=title)
-            return rp.profile_psd(d["distributions"]["road_psd"], title=title)
+                return worst_segment(d, title=title)
+            return profile_psd(d["distributions"]["road_psd"], title=title)
         if kind == "profile-psd":
             if os.path.exists(inputs[0]) and _header(inputs[0])[:2] == ["n", "gd"]:   # road analyze -o
                 names, rows = read_csv(inputs[0])
-                return rp.profile_psd({"n": rows[:, 0], "gd": rows[:, 1]}, title=title)
+                return profile_psd({"n": rows[:, 0], "gd": rows[:, 1]}, title=title)
             road = _load_profile(inputs[0], args)
-            return rp.profile_psd(road, track=wanted or None, title=title)
+            return profile_psd(road, track=wanted or None, title=title)
         if kind == "coherence":
             p = inputs[0]
             if os.path.exists(p) and not p.lower().endswith(PROFILE_SUFFIXES) and _header(p)[:2] == ["n", "coherence"]:
                 names, rows = read_csv(p)
                 d = {"n": rows[:, 0], "coherence": rows[:, 1],
                      "target": rows[:, names.index("target")] if "target" in names else None}
-                return rp.coherence(d, args.target, title=title)
+                return coherence(d, args.target, title=title)
             road = _load_profile(p, args)
             if len(road.track_names) != 2:
                 raise Failure(f"{p}: coherence needs a two-track profile (x,left,right); it has "
                               f"{', '.join(road.track_names)}")
-            return rp.coherence(road, args.target, title=title)
+            return coherence(road, args.target, title=title)
         if kind == "modes":
             model = roughride.load_model(inputs[0])
-            return rp.mode_shapes(model, count=args.count, views=[v for v in args.views.split(",") if v],
+            return mode_shapes(model, count=args.count, views=[v for v in args.views.split(",") if v],
                                   title=title)
     except Failure:
         raise
@@ -540,7 +543,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except ImportError:
         print("roughride plot: matplotlib is missing: apt-get install python3-matplotlib", file=sys.stderr)
         return 1
-    import roughride.plot as rp
     try:
         suffix = os.path.splitext(args.output)[1].lower()
         if suffix not in (".png", ".svg"):
@@ -553,7 +555,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 raise Failure(f"the inputs imply different figures ({', '.join(sorted(kinds))}): say --kind")
             kind = kinds.pop()
         fig = _figure(kind, args)
-        rp.save(fig, args.output, dpi=args.dpi)
+        save(fig, args.output, dpi=args.dpi)
     except Failure as e:
         print(f"roughride plot: {e}", file=sys.stderr)
         return 2

@@ -174,30 +174,46 @@ Exit status: 0 done (failed sections are rows with status 'failed'), 2 bad input
 
 
 def _parser() -> argparse.ArgumentParser:
+    # The command line's one declaration of `roughride network` (the C++ verb
+    # passes its arguments through).
+    measures = ("cost (the weighted cost, docs/network.md) or a column of `results`: "
+                + ", ".join(MEASURES) + " (default cost)")
     p = argparse.ArgumentParser(prog="roughride network", description="Rank a road network by what it does to "
-                                "a fleet, on Dask (docs/network.md).", epilog=EPILOG,
+                                "a fleet: one `impact` task per section × vehicle\non a Dask cluster (a LocalCluster "
+                                "here by default), results in SQLite as they arrive,\nthen the sections in order "
+                                "(docs/network.md).", epilog=EPILOG,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = p.add_subparsers(dest="verb", required=True)
-    r = sub.add_parser("run", help="run a study")
-    r.add_argument("study", metavar="STUDY.yaml")
+    sub = p.add_subparsers(dest="verb", required=True, metavar="{run,rank,report}")
+    r = sub.add_parser("run", help="run a study", description="Run a study: STUDY.yaml names the sections CSV (id, "
+                       "profile, lane, length_m, geometry, aadt_<vehicle>) and the fleet ({name, model, speed, "
+                       "share}); writes table `results` (one row per section × vehicle, status ok/failed with its "
+                       "error) and `section_totals` (traffic-weighted). A rerun skips finished tasks; a killed "
+                       "worker's tasks are retried. Bad study input: exit status 2, nothing written.")
+    r.add_argument("study", metavar="STUDY.yaml", help="the study file (YAML)")
     r.add_argument("--db", required=True, metavar="OUT.sqlite",
-                   help="the results file (a GeoPackage when it ends in .gpkg)")
-    r.add_argument("--scheduler", metavar="ADDR", help="a Dask scheduler (default: a LocalCluster here)")
-    r.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes (default: cores)")
-    r.add_argument("--threads", type=int, default=1, metavar="N", help="threads per LocalCluster worker")
-    r.add_argument("--quiet", action="store_true")
-    k = sub.add_parser("rank", help="the sections in order")
-    k.add_argument("db", metavar="OUT.sqlite")
-    k.add_argument("--by", default="cost", metavar="MEASURE")
-    k.add_argument("--vehicle", metavar="NAME")
-    k.add_argument("--weights", metavar="M=W,...")
-    k.add_argument("--top", type=int, metavar="N")
-    k.add_argument("--json", action="store_true")
-    h = sub.add_parser("report", help="the HTML network view")
-    h.add_argument("db", metavar="OUT.sqlite")
-    h.add_argument("-o", "--output", required=True, metavar="OUT.html")
-    h.add_argument("--by", default="cost", metavar="MEASURE")
-    h.add_argument("--top", type=int, default=20, metavar="N")
+                   help="the results file, created or continued (a GeoPackage when it ends in .gpkg)")
+    r.add_argument("--scheduler", metavar="ADDR",
+                   help="a running Dask scheduler, tcp://HOST:8786 (default: a LocalCluster on 127.0.0.1)")
+    r.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes (default: the cores)")
+    r.add_argument("--threads", type=int, default=1, metavar="N", help="threads per LocalCluster worker (default 1)")
+    r.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
+    k = sub.add_parser("rank", help="the sections in order",
+                       description="Print the sections of a results file in order, worst first.")
+    k.add_argument("db", metavar="OUT.sqlite", help="the results file of `network run`")
+    k.add_argument("--by", default="cost", metavar="MEASURE", help="what to rank by: " + measures)
+    k.add_argument("--vehicle", metavar="NAME", help="rank by this vehicle's measure instead of the "
+                   "traffic-weighted one")
+    k.add_argument("--weights", metavar="M=W,...", help="the cost's weights (default: the study's cost:)")
+    k.add_argument("--top", type=int, metavar="N", help="print the N worst only")
+    k.add_argument("--json", action="store_true", help="print one JSON object")
+    h = sub.add_parser("report", help="the HTML network view",
+                       description="A self-contained HTML network view: the worst sections' table and chart, a map "
+                       "where the sections have geometry, the failed sections and the fleet.")
+    h.add_argument("db", metavar="OUT.sqlite", help="the results file of `network run`")
+    h.add_argument("-o", "--output", required=True, metavar="OUT.html", help="the report")
+    h.add_argument("--by", default="cost", metavar="MEASURE", help="what to rank by: " + measures)
+    h.add_argument("--top", type=int, default=20, metavar="N",
+                   help="how many of the worst sections to show (default 20)")
     return p
 
 

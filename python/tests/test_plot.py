@@ -18,6 +18,7 @@ from matplotlib.image import imread  # noqa: E402
 
 import roughride  # noqa: E402
 import roughride.plot as rp  # noqa: E402
+import roughride._plot_cli as plot_cli  # noqa: E402
 
 HAS_BANDS = hasattr(roughride, "third_octave") and hasattr(roughride, "iso2631_1978")
 HAS_SWEEP = hasattr(roughride, "sweep")
@@ -464,7 +465,7 @@ def test_cli_psd_of_the_spectral_csv(files, cli, tmp_path, monkeypatch):
         seen["fig"] = fig
         return fig
 
-    monkeypatch.setattr(rp, "acceleration_psd", spy)
+    monkeypatch.setattr(plot_cli, "acceleration_psd", spy)  # the command line draws with it
     assert rp.main(["--kind", "psd", str(files / "spec.csv"), "--channels", "seat.az",
                     "-o", str(tmp_path / "s.png")]) == 0
     names, rows = cli.csv(files / "spec.csv")
@@ -492,7 +493,7 @@ def test_cli_time_panel_uses_the_model_units(files, tmp_path, monkeypatch):
         seen["units"] = result["units"]
         return real(result, *a, **kw)
 
-    monkeypatch.setattr(rp, "time_history", spy)
+    monkeypatch.setattr(plot_cli, "time_history", spy)  # the command line draws with it
     assert rp.main(["--kind", "time", str(files / "run.csv"), "--model", "quarter-car", "-o",
                     str(tmp_path / "t.png")]) == 0
     assert seen["units"]["tire.force"] == "N" and seen["units"]["body.az"] == "m/s^2"
