@@ -169,10 +169,7 @@ void register_spectral(CLI::App& app) {
       const Model& model = models.back();
       if (!first_model) first_model = &model;
 
-      bool two = false, any_left = false, any_right = false;
-      for (const Tire& t : model.tires)
-        (t.track == "right" || (t.track == "surface" && t.position.y() < 0) ? any_right : any_left) = true;
-      two = any_left && any_right;
+      const bool two = model_reads_two_tracks(model);
       double width = a->track_width;
       if (!(width > 0)) width = model_track_width(model);
       if (!(width > 0)) width = kDefaultTrackWidth;

@@ -169,8 +169,8 @@ const RoadProfile& road_for_model(const Model& model, py::handle road, const Roa
   if (!args.add.empty())
     for (const auto& spec : args.add) apply_feature(*storage, parse_feature(spec));
   bool named = false, unnamed = false;
-  for (const auto& t : model.tires) (t.track.empty() ? unnamed : named) = true;
-  const bool surface = std::any_of(model.tires.begin(), model.tires.end(), [](const Tire& t) { return t.track == "surface"; });
+  for (const auto& t : model.tires) (t.track == TireTrack::only ? unnamed : named) = true;
+  const bool surface = model_has_surface_tyres(model);
   if (surface) {
     if (!storage) {
       storage = *given;

@@ -84,7 +84,7 @@ void register_models(py::module_& m) {
                              [](const Model& x) {
                                py::dict d;
                                for (std::size_t i = 0; i < x.tires.size(); ++i)
-                                 d[py::str(x.tire_names[i])] = x.tires[i].track;
+                                 d[py::str(x.tire_names[i])] = tire_track_name(x.tires[i].track);
                                return d;
                              })
       .def_property_readonly("elements", [](const Model& x) { return x.element_names; }, "Force element names")

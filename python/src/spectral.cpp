@@ -39,10 +39,7 @@ void register_spectral(py::module_& m) {
         const auto [f_min, f_max] = parse_band_arg(band, "band");
         RoadInput road;
         road.psd = parse_psd_spec(road_psd);
-        bool any_left = false, any_right = false;
-        for (const Tire& t : model.tires)
-          (t.track == "right" || (t.track == "surface" && t.position.y() < 0) ? any_right : any_left) = true;
-        const bool two = any_left && any_right;
+        const bool two = model_reads_two_tracks(model);
         double width = track_width;
         if (!(width > 0)) width = model_track_width(model);
         if (!(width > 0)) width = kDefaultTrackWidth;

@@ -115,8 +115,8 @@ TEST(BuiltinModels, TatraInputDelaysFollowTheWheelPositions) {
   EXPECT_NEAR(m.tires[std::size_t(m.find_tire("tire_fr"))].offset, 0.0, 1e-12);
   EXPECT_NEAR(m.tires[std::size_t(m.find_tire("tire_rfr"))].offset, 2.9 + 1.5 - 0.725, 1e-12);
   EXPECT_NEAR(m.tires[std::size_t(m.find_tire("tire_rrl"))].offset, 2.9 + 1.5 + 0.725, 1e-12);
-  EXPECT_EQ(m.tires[std::size_t(m.find_tire("tire_fl"))].track, "left");
-  EXPECT_EQ(m.tires[std::size_t(m.find_tire("tire_rrr"))].track, "right");
+  EXPECT_EQ(m.tires[std::size_t(m.find_tire("tire_fl"))].track, TireTrack::left);
+  EXPECT_EQ(m.tires[std::size_t(m.find_tire("tire_rrr"))].track, TireTrack::right);
 }
 
 TEST(BuiltinModels, MiniBajaMassAndFrontShare) {

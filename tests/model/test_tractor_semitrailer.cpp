@@ -61,7 +61,7 @@ TEST(TractorSemitrailer, NamesAreTheSpecsAndEveryTyreReadsItsOwnLine) {
     for (const char* s : {"lo", "li", "ri", "ro"}) expected.push_back("a" + std::to_string(a) + s);
   EXPECT_EQ(m.tire_names, expected);
   for (const char* c : {"seat.az", "floor.az", "front_axle.az", "rear_axle.az"}) EXPECT_GE(m.find_channel(c), 0) << c;
-  for (const Tire& t : m.tires) EXPECT_EQ(t.track, "surface");
+  for (const Tire& t : m.tires) EXPECT_EQ(t.track, TireTrack::surface);
   // A dual's two tyres 0.34 m apart, the steer tyres on their own track.
   EXPECT_NEAR(m.tires[2].position.y() - m.tires[3].position.y(), 0.34, 1e-12);
   EXPECT_NEAR(m.tires[0].position.y(), 1.025, 1e-12);

@@ -44,7 +44,7 @@ RoadProfile generated(const Model& m, const std::string& spec, double length, un
   lo.length = length;
   lo.seed = seed;
   bool named = false, surface = false;
-  for (const Tire& t : m.tires) named |= !t.track.empty(), surface |= t.track == "surface";
+  for (const Tire& t : m.tires) named |= t.track != TireTrack::only, surface |= t.track == TireTrack::surface;
   if (named) lo.tracks = 2, lo.coherence = "parametric:class=C";
   if (surface) lo.track_width = model_track_width(m);
   return load_road(spec, lo);

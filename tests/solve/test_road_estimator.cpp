@@ -131,14 +131,14 @@ Batch build_batch(RoadEstimator& est, const Model& model, const RoadEstimatorOpt
   // surface between them at its lateral place y: the linear interpolation
   // across, (1/2 + y/width) of the left track.
   bool two = false;
-  for (const Tire& t : model.tires) two = two || t.track == "left" || t.track == "right" || t.track == "surface";
+  for (const Tire& t : model.tires) two = two || t.track != TireTrack::only;
   b.tracks = two ? 2 : 1;
   std::vector<std::vector<double>> share(std::size_t(nt), std::vector<double>(std::size_t(b.tracks), 0.0));
   for (int i = 0; i < nt; ++i) {
     const Tire& t = model.tires[std::size_t(i)];
     double left = 1.0;
-    if (t.track == "right") left = 0.0;
-    if (t.track == "surface") {
+    if (t.track == TireTrack::right) left = 0.0;
+    if (t.track == TireTrack::surface) {
       EXPECT_GT(o.track_width, 0) << "give the track width for a surface tyre";
       left = std::clamp(0.5 + t.position.y() / o.track_width, 0.0, 1.0);
     }

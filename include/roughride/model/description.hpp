@@ -118,7 +118,7 @@ struct TireDesc {
   std::string name;
   TireKind kind = TireKind::point;
   std::string point;  // the wheel point (on the wheel/axle body): the wheel centre when radius > 0
-  std::string track;  // "left", "right", "surface" (the road at its own lateral position), or "" for the only/first track
+  TireTrack track = TireTrack::only;
   double stiffness = 0;  // point/enveloping: N/m, radial; footprint: K, N/m per radian of arc
   double damping = 0;    // N·s/m
   double radius = 0;     // m, undeformed; horizontal forces act at the contact point `radius` below the wheel point

@@ -20,6 +20,7 @@
 #include "roughride/assess/weighting.hpp"
 #include "roughride/model/channel_lookup.hpp"  // acceleration_weightings, seat_channel
 #include "roughride/model/model.hpp"
+#include "roughride/model/tracks.hpp"  // model_track_width
 #include "roughride/solve/excitation.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
@@ -192,10 +193,7 @@ struct SpectralCase {
 std::vector<SpectralResult> spectral_sweep(std::span<const SpectralCase> cases, int jobs = 0);
 
 
-// Lateral distance (m) between the model's left and right tyres (mean over
-// tyre pairs, from the compiled tyre positions; for a model of `surface`
-// tyres, those left and right of the centre line), 0 for a one-track model.
-double model_track_width(const Model& model);
+
 
 // ---- Single frequency response function ------------------------------------------
 

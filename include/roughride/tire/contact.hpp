@@ -23,8 +23,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "roughride/tire/tire.hpp"
 #include "roughride/tire/footprint.hpp"
+#include "roughride/tire/kinds.hpp"
 #include "roughride/tire/point.hpp"
 
 namespace roughride {
@@ -51,7 +51,7 @@ inline ContactForce point_contact_force(const Tire& t, double h, double h_rate, 
   if (r.load <= 0) return c;
   c.in_contact = true;
   c.fz = r.load;
-  if (t.kind == TireKind::enveloping) c.fx = -r.load * slope, c.gamma = std::atan(slope);
+  if (tire_kind_traits(t.kind).horizontal_contact) c.fx = -r.load * slope, c.gamma = std::atan(slope);
   return c;
 }
 
@@ -129,7 +129,7 @@ struct StaticContact {
   double damping = 0;  // ∂load/∂h' in contact, N·s/m (≤ 0)
 };
 inline StaticContact static_contact(const Tire& t, double h) {
-  if (t.kind != TireKind::footprint) {
+  if (!tire_kind_traits(t.kind).reads_terrain) {
     const TireResponse r = point_tire_static(t, h);
     return {r.load, r.dload_dh, r.dload_dhdot};
   }
@@ -140,7 +140,7 @@ inline StaticContact static_contact(const Tire& t, double h) {
 
 // The tangent of a loaded tyre (linearisation): at its static deflection h.
 inline StaticContact contact_tangent(const Tire& t, double h_static) {
-  if (t.kind != TireKind::footprint) {
+  if (!tire_kind_traits(t.kind).reads_terrain) {
     const TireResponse r = point_tire_contact_tangent(t);
     return {0.0, r.dload_dh, r.dload_dhdot};
   }
@@ -154,7 +154,7 @@ inline StaticContact contact_tangent(const Tire& t, double h_static) {
 // point_tire_dissipation: the power the wheel puts in less the growth of
 // the stored energy, for a contact force along the deflection.
 inline double contact_dissipation(const Tire& t, const ContactForce& c) {
-  if (t.kind != TireKind::footprint) return point_tire_dissipation(t, c.deflection, c.deflection_rate);
+  if (!tire_kind_traits(t.kind).reads_terrain) return point_tire_dissipation(t, c.deflection, c.deflection_rate);
   // F_s − F_n = C·ṙ in contact (C·ṙ² ≥ 0); F_s·ṙ on a rebound too fast to follow.
   const double normal = c.in_contact ? std::hypot(c.fz, c.fx) : 0.0;
   return c.spring > 0 ? (c.spring - normal) * c.deflection_rate : 0.0;
@@ -178,7 +178,7 @@ struct PatchGain {
   double height = 1, rate = 1;
 };
 inline PatchGain contact_patch_gain(const Tire& t, double h_static, double k) {
-  if (t.kind != TireKind::footprint) return {};
+  if (!tire_kind_traits(t.kind).reads_terrain) return {};
   const double alpha = footprint_flat_half_angle(t.radius, -h_static);
   if (!(alpha > 0) || !(k > 0)) return {};
   const double half = t.radius * std::sin(alpha);

@@ -19,6 +19,21 @@ namespace roughride {
 enum class TireKind { point, footprint, enveloping };
 const char* tire_kind_name(TireKind kind);
 
+// The road track a tyre reads: the only (or first) track of the road, its
+// left or right track, or the surface at the tyre's own lateral position
+// (between the tracks, or across an OpenCRG grid).
+enum class TireTrack { only, left, right, surface };
+// "", "left", "right", "surface": as the model file and the road's track names write it.
+inline const char* tire_track_name(TireTrack track) {
+  switch (track) {
+    case TireTrack::left: return "left";
+    case TireTrack::right: return "right";
+    case TireTrack::surface: return "surface";
+    case TireTrack::only: break;
+  }
+  return "";
+}
+
 // A force in the road plane with first-order relaxation (the forestry-skidder study):
 // τ·F' + F = C·slip, τ = σ/U, slip = −(contact velocity)/U. Written as a
 // spring C/σ in series with a damper C/U, so it stays defined at U = 0.
@@ -56,7 +71,7 @@ struct Tire {
   double damping = 0;    // N·s/m
   double radius = 0;     // m, undeformed (footprint: the wheel circle; all: depth of the contact point)
   double offset = 0;     // m behind the front-most tyre (sets its input delay)
-  std::string track;     // "left", "right", "surface" (the road at position.y()) or "" (the only/first track)
+  TireTrack track = TireTrack::only;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, the wheel point in the vehicle frame (y: lateral)
   SlipForce lateral, longitudinal;
   CamDesc cams;          // enveloping

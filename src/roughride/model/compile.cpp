@@ -13,6 +13,7 @@
 #include "roughride/error.hpp"
 #include "roughride/model/element_law.hpp"
 #include "roughride/model/model.hpp"
+#include "roughride/tire/kinds.hpp"
 #include "roughride/model/statics.hpp"
 
 namespace roughride {
@@ -393,7 +394,7 @@ class Compiler {
         slip->relaxation_length = desc->relaxation_length;
         slip->internal_state = m_.internal_states++;
       }
-      if (t.kind != TireKind::point || tire.lateral.active() || tire.longitudinal.active()) m_.tires_horizontal = true;
+      if (tire_kind_traits(t.kind).horizontal_contact || tire.lateral.active() || tire.longitudinal.active()) m_.tires_horizontal = true;
       m_.tires.push_back(tire);
       m_.tire_names.push_back(t.name);
       xs.push_back(point_position_[std::size_t(p)].x());

@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/tire/kinds.hpp"
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/description.hpp"
 #include "yaml_reader.hpp"
@@ -47,14 +48,7 @@ const char* element_type_name(ElementType type) {
   return "?";
 }
 
-const char* tire_kind_name(TireKind kind) {
-  switch (kind) {
-    case TireKind::point: return "point";
-    case TireKind::footprint: return "footprint";
-    case TireKind::enveloping: return "enveloping";
-  }
-  return "?";
-}
+const char* tire_kind_name(TireKind kind) { return tire_kind_traits(kind).name; }
 
 const char* channel_quantity_name(ChannelQuantity q) {
   switch (q) {

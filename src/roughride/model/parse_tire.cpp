@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "roughride/tire/kinds.hpp"
 #include "yaml_reader.hpp"
 
 namespace roughride::detail {
@@ -90,8 +91,8 @@ TireDesc Parser::parse_tire(const YAML::Node& key, const YAML::Node& n, ModelDes
   const char* kind_key = n["model"] ? "model" : "kind";
   const std::string kind = n[kind_key] ? text_field(n, kind_key, path, false) : "point";
   bool known = false;
-  for (TireKind k : {TireKind::point, TireKind::footprint, TireKind::enveloping})
-    if (kind == tire_kind_name(k)) t.kind = k, known = true;
+  for (const TireKindTraits& k : kTireKinds)
+    if (kind == k.name) t.kind = k.kind, known = true;
   const bool ring = kind == "rigid_ring";
   // A rigid ring is a template: a ring body on sidewall springs, with a
   // point (or, given cams, enveloping) contact under it (expand_rigid_ring).
@@ -101,8 +102,11 @@ TireDesc Parser::parse_tire(const YAML::Node& key, const YAML::Node& n, ModelDes
          fmt::format("unknown tyre kind '{}' (point, footprint, enveloping, rigid_ring)", kind));
   if (n["ring"] && !ring) fail(n["ring"], path + ".ring", "ring applies to kind rigid_ring only");
   t.point = text_field(n, "point", path, true);
-  t.track = text_field(n, "track", path, false);
-  if (!t.track.empty() && t.track != "left" && t.track != "right" && t.track != "surface")
+  const std::string track = text_field(n, "track", path, false);
+  bool track_known = track.empty();
+  for (TireTrack k : {TireTrack::left, TireTrack::right, TireTrack::surface})
+    if (track == tire_track_name(k)) t.track = k, track_known = true;
+  if (!track_known)
     fail(n["track"], path + ".track",
          "must be left, right or surface (the road at the tyre's own lateral position; omit it for the only "
          "track)");

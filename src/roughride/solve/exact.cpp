@@ -1,4 +1,5 @@
 #include "exact.hpp"
+#include "roughride/tire/kinds.hpp"
 
 #include <fmt/format.h>
 
@@ -16,8 +17,9 @@ bool exact_stepping_applies(const Model& model, std::string* why) {
     }
   }
   for (std::size_t i = 0; i < model.tires.size(); ++i)
-    if (model.tires[i].kind != TireKind::point) {
-      if (why) *why = fmt::format("tyre '{}' is not a point tyre", model.tire_names[i]);
+    if (!tire_kind_traits(model.tires[i].kind).exact_stepping) {
+      if (why) *why = fmt::format("tyre '{}' is a {} tyre, not linear in contact", model.tire_names[i],
+                                  tire_kind_name(model.tires[i].kind));
       return false;
     }
   return true;

@@ -9,6 +9,8 @@
 #include "roughride/model/element_law.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/tire/contact.hpp"
+#include "roughride/tire/kinds.hpp"
+#include "roughride/tire/response.hpp"
 #include "roughride/tire/slip.hpp"
 
 namespace roughride {
@@ -77,7 +79,7 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Tire& t = model.tires[i];
     int idx = 0;
-    if (road->tracks.size() >= 2 && !t.track.empty()) idx = road->track_index(t.track);
+    if (road->tracks.size() >= 2 && t.track != TireTrack::only) idx = road->track_index(tire_track_name(t.track));
     if (idx >= 0) {
       c.tire_line[i] = &road->tracks[std::size_t(idx)];
       continue;
@@ -108,7 +110,7 @@ RoadContact make_road_contact(const Model& model, const RoadProfile* road) {
   std::vector<std::pair<std::size_t, std::size_t>> made;  // (tyre that makes it, index)
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Tire& t = model.tires[i];
-    if (t.kind != TireKind::enveloping || c.tire_view[i].z == kFlatSamples) continue;
+    if (!tire_kind_traits(t.kind).effective_road || c.tire_view[i].z == kFlatSamples) continue;
     for (auto [j, k] : made) {
       const Tire& u = model.tires[j];
       if (c.tire_line[j] == c.tire_line[i] && u.cams.half_length == t.cams.half_length &&
@@ -137,7 +139,7 @@ RoadContact make_rig_contact(const Model& model, const RoadProfile& histories) {
   c.rig = true;
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const std::string& name = model.tire_names[i];
-    if (model.tires[i].kind != TireKind::point)
+    if (!tire_kind_traits(model.tires[i].kind).rig)
       throw InputError(histories.source, 0, name,
                        fmt::format("tyre '{}' is not a point tyre: a rig drives point tyres only (the plate under a "
                                    "footprint, enveloping or rigid-ring tyre is not modelled). Instead, drive the "
@@ -289,39 +291,21 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
     const Tire& t = model.tires[i];
     const Eigen::Index k = Eigen::Index(i);
     const double w = ws.tire_deflection[k], w_rate = ws.tire_rate[k];
-    ContactForce c;
-    if (t.kind == TireKind::footprint) {
-      const TrackView& view = contact.tire_view[i];
-      const double s_wheel = distance - t.offset;
-      c = footprint_contact_force(t, view, s_wheel, w, w_rate, speed);
-      if constexpr (Tangent) {
-        // The footprint's geometry has no closed-form tangent: central
-        // differences in the wheel height, its rate and the distance.
-        const double eps = 1e-7 * t.radius, eps_s = 1e-4 * (contact.road ? contact.road->dx : 1.0);
-        const ContactForce up = footprint_contact_force(t, view, s_wheel, w + eps, w_rate, speed);
-        const ContactForce dn = footprint_contact_force(t, view, s_wheel, w - eps, w_rate, speed);
-        const ContactForce fast = footprint_contact_force(t, view, s_wheel, w, w_rate + 1e-4, speed);
-        const ContactForce slow = footprint_contact_force(t, view, s_wheel, w, w_rate - 1e-4, speed);
-        const ContactForce ahead = footprint_contact_force(t, view, s_wheel + eps_s, w, w_rate, speed);
-        const ContactForce behind = footprint_contact_force(t, view, s_wheel - eps_s, w, w_rate, speed);
-        ws.tire_stiffness[k] = (up.fz - dn.fz) / (2 * eps);
-        ws.tire_fx_stiffness[k] = (up.fx - dn.fx) / (2 * eps);
-        ws.tire_damping[k] = (fast.fz - slow.fz) / 2e-4;
-        ws.tire_fx_damping[k] = (fast.fx - slow.fx) / 2e-4;
-        ws.tire_fz_distance[k] = (ahead.fz - behind.fz) / (2 * eps_s);
-        ws.tire_fx_distance[k] = (ahead.fx - behind.fx) / (2 * eps_s);
-      }
-    } else {
-      c = point_contact_force(t, w - ws.road_elevation[k], w_rate - ws.road_rate[k], ws.contact_slope[k]);
-      if constexpr (Tangent) {
-        const TireResponse r = point_tire_response(t, c.deflection, c.deflection_rate);
-        // h = w − r(s): ∂h/∂s = −slope (the slope's jump at a knot is not in it).
-        const double dfx_dfz = t.kind == TireKind::enveloping ? -ws.contact_slope[k] : 0.0;
-        ws.tire_stiffness[k] = r.dload_dh, ws.tire_damping[k] = r.dload_dhdot;
-        ws.tire_fx_stiffness[k] = dfx_dfz * r.dload_dh, ws.tire_fx_damping[k] = dfx_dfz * r.dload_dhdot;
-        ws.tire_fz_distance[k] = -r.dload_dh * ws.road_slope[k];
-        ws.tire_fx_distance[k] = dfx_dfz * ws.tire_fz_distance[k];
-      }
+    TireRoadInput in;
+    in.elevation = ws.road_elevation[k];
+    in.rate = ws.road_rate[k];
+    in.contact_slope = ws.contact_slope[k];
+    in.road_slope = ws.road_slope[k];
+    in.terrain = &contact.tire_view[i];
+    in.distance = distance - t.offset;
+    in.distance_step = contact.road ? contact.road->dx : 1.0;
+    in.speed = speed;
+    const TireContactResponse r = tire_response<Tangent>(t, w, w_rate, in);
+    const ContactForce& c = r.contact;
+    if constexpr (Tangent) {
+      ws.tire_stiffness[k] = r.dfz_dw, ws.tire_damping[k] = r.dfz_dv;
+      ws.tire_fx_stiffness[k] = r.dfx_dw, ws.tire_fx_damping[k] = r.dfx_dv;
+      ws.tire_fz_distance[k] = r.dfz_ds, ws.tire_fx_distance[k] = r.dfx_ds;
     }
     ws.tire_deflection[k] = c.deflection;
     ws.tire_rate[k] = c.deflection_rate;

@@ -10,6 +10,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/signal/timeseries.hpp"
+#include "roughride/tire/kinds.hpp"
 
 namespace roughride::detail {
 
@@ -101,7 +102,7 @@ double ForwardMotion::road_force(const Workspace& ws) const {
     const Eigen::Index k = Eigen::Index(i);
     // A point tyre's normal on the sloped road (its horizontal part is not in
     // tire_longitudinal_force: at constant speed the drive takes it up).
-    if (model_.tires[i].kind == TireKind::point) f -= ws.tire_load[k] * ws.road_slope[k];
+    if (!tire_kind_traits(model_.tires[i].kind).horizontal_contact) f -= ws.tire_load[k] * ws.road_slope[k];
     // The contact law's own horizontal force (footprint, enveloping: the
     // tilted normal). Not the slip force: its law takes the slip velocity
     // as the contact point's relative to the moving frame (the wheel's spin
@@ -118,7 +119,7 @@ double ForwardMotion::road_force(const Workspace& ws) const {
 double ForwardMotion::enveloping_power(const Workspace& ws) const {
   double p = 0;
   for (std::size_t i = 0; i < model_.tires.size(); ++i) {
-    if (model_.tires[i].kind != TireKind::enveloping) continue;
+    if (!tire_kind_traits(model_.tires[i].kind).effective_road) continue;
     const Eigen::Index k = Eigen::Index(i);
     const double n = ws.tire_load[k];
     if (!(n > 0)) continue;

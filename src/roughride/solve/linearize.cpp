@@ -5,6 +5,7 @@
 
 #include "roughride/model/element_law.hpp"
 #include "roughride/tire/contact.hpp"
+#include "roughride/tire/kinds.hpp"
 #include "roughride/tire/slip.hpp"
 
 namespace roughride {
@@ -62,15 +63,9 @@ LinearModel linearize(const Model& model, double speed) {
   lin.tire_stiffness = kt;
   lin.tire_damping = ct;
   if (nt) lin.ignored.push_back("tyre lift-off");
-  for (int i = 0; i < nt; ++i) {
-    const TireKind kind = model.tires[std::size_t(i)].kind;
-    if (kind == TireKind::footprint)
-      lin.ignored.push_back(fmt::format("the footprint of tyre '{}' beyond small motions (its patch filters the road "
-                                        "input linearly)", model.tire_names[std::size_t(i)]));
-    if (kind == TireKind::enveloping)
-      lin.ignored.push_back(fmt::format("the enveloping of tyre '{}' (the road taken as the tyre's input)",
-                                        model.tire_names[std::size_t(i)]));
-  }
+  for (int i = 0; i < nt; ++i)
+    if (const char* ignores = tire_kind_traits(model.tires[std::size_t(i)].kind).linearisation_ignores)
+      lin.ignored.push_back(fmt::format(fmt::runtime(ignores), model.tire_names[std::size_t(i)]));
 
   Eigen::VectorXd kd_memoryless = kd, cd_memoryless = cd;
   for (Eigen::Index i = 0; i < ne; ++i)
@@ -99,7 +94,7 @@ LinearModel linearize(const Model& model, double speed) {
   const auto& TX = model.tire_longitudinal_rows;
   for (int i = 0; i < nt; ++i) {
     const Tire& t = model.tires[std::size_t(i)];
-    if (t.kind != TireKind::point && speed > 0)
+    if (tire_kind_traits(t.kind).horizontal_contact && speed > 0)
       lin.b_rate.block(n, i, n, 1) += minv * TX.row(i).transpose() * (-st.tire_load[i] / speed);
     for (auto [f, rows] : {std::pair{&t.lateral, &model.tire_lateral_rows}, std::pair{&t.longitudinal, &TX}}) {
       if (!f->active()) continue;

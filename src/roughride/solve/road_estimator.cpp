@@ -115,10 +115,10 @@ RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& opt
   bool two = false;
   for (int i = 0; i < nt; ++i) {
     const Tire& t = model.tires[std::size_t(i)];
-    if (t.track == "right") left[std::size_t(i)] = 0.0;
-    else if (t.track == "surface")
+    if (t.track == TireTrack::right) left[std::size_t(i)] = 0.0;
+    else if (t.track == TireTrack::surface)
       left[std::size_t(i)] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
-    if (t.track == "left" || t.track == "right" || t.track == "surface") two = true;
+    if (t.track != TireTrack::only) two = true;
   }
   track_names_ = two ? std::vector<std::string>{"left", "right"} : std::vector<std::string>{"z"};
   shares_ = Eigen::MatrixXd::Zero(nt, tracks());

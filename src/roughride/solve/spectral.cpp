@@ -36,8 +36,8 @@ std::vector<double> left_shares(const Model& model, double width, bool& two_trac
   std::vector<double> share(model.tires.size(), 1.0);
   for (std::size_t i = 0; i < share.size(); ++i) {
     const Tire& t = model.tires[i];
-    if (t.track == "right") share[i] = 0.0;
-    else if (t.track == "surface") share[i] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
+    if (t.track == TireTrack::right) share[i] = 0.0;
+    else if (t.track == TireTrack::surface) share[i] = width > 0 ? std::clamp(0.5 + t.position.y() / width, 0.0, 1.0) : 1.0;
   }
   two_tracks = std::any_of(share.begin(), share.end(), [&](double a) { return a != share.front(); }) ||
                (!share.empty() && share.front() != 0.0 && share.front() != 1.0);
@@ -258,22 +258,6 @@ Eigen::MatrixXcd road_input_spectrum(const Model& model, const RoadInput& road, 
   return s;
 }
 
-double model_track_width(const Model& model) {
-  double yl = 0, yr = 0;
-  int nl = 0, nr = 0;
-  for (const Tire& t : model.tires) {
-    if (t.track == "right") yr += t.position.y(), ++nr;
-    else if (t.track == "left") yl += t.position.y(), ++nl;
-  }
-  if (!nl && !nr)  // surface tyres: their sides by the sign of y
-    for (const Tire& t : model.tires) {
-      if (t.track != "surface") continue;
-      if (t.position.y() > 0) yl += t.position.y(), ++nl;
-      else if (t.position.y() < 0) yr += t.position.y(), ++nr;
-    }
-  if (!nl || !nr) return 0.0;
-  return std::abs(yl / nl - yr / nr);
-}
 
 // ---- Analysis -------------------------------------------------------------------
 

@@ -124,7 +124,7 @@ void worst_segment_excerpt(ImpactDistributions& out, const Model& model, const R
     po.distance = until;  // from the run's start, at the speed the run had
   }
   const Tire& t = model.tires[tire];
-  const int ti = std::max(0, road.track_index(t.track));
+  const int ti = std::max(0, road.track_index(tire_track_name(t.track)));
   const std::vector<double>& z = road.tracks[std::size_t(std::min<int>(ti, int(road.tracks.size()) - 1))];
   std::vector<double> tt, xx, az, load, zr;
   double t_first = -1;

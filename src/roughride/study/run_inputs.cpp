@@ -32,7 +32,7 @@ RoadProfile load_road_for(const Model& model, const RoadRequest& options, std::v
     if (warnings) warnings->push_back(std::move(text));
   };
   bool named = false, unnamed = false;
-  for (const auto& t : model.tires) (t.track.empty() ? unnamed : named) = true;
+  for (const auto& t : model.tires) (t.track == TireTrack::only ? unnamed : named) = true;
   RoadLoadOptions lo = options.load_options();
   if (options.tracks == 0 && named) {
     lo.tracks = 2;
@@ -41,8 +41,7 @@ RoadProfile load_road_for(const Model& model, const RoadRequest& options, std::v
   // Tyres that read the surface at their own lateral position: the road is
   // made for (or, from a file, placed under) the model's own track width,
   // and an OpenCRG grid is sampled at every tyre's position.
-  const bool surface = std::any_of(model.tires.begin(), model.tires.end(),
-                                   [](const Tire& t) { return t.track == "surface"; });
+  const bool surface = model_has_surface_tyres(model);
   if (surface && !(options.track_width > 0) && model_track_width(model) > 0) lo.track_width = model_track_width(model);
   if (surface && lo.lateral_offsets.empty() && options.road.size() > 4 &&
       to_lower(options.road.substr(options.road.size() - 4)) == ".crg") {
