@@ -24,18 +24,15 @@ void add_shock_options(CLI::App* cmd, ShockCliOptions& o) {
                 "Also judge repeated shocks per ISO 2631-5: the 2018 method (vertical spinal dose D_z, S_d, the risk "
                 "factor R and the probability of injury, male and female) and the withdrawn 2004 method (S_ed and R, "
                 "labelled legacy); needs at least 256 samples/s");
-  cmd->add_option("--start-age", o.start_age, "ISO 2631-5: age at the start of the exposure, years")
+  cmd->add_option("--start-age", o.life.start_age_years, "ISO 2631-5: age at the start of the exposure, years")
       ->capture_default_str();
-  cmd->add_option("--exposure-years", o.exposure_years, "ISO 2631-5: years of exposure")->capture_default_str();
-  cmd->add_option("--days-per-year", o.days_per_year, "ISO 2631-5: exposure days per year")->capture_default_str();
+  cmd->add_option("--exposure-years", o.life.exposure_years, "ISO 2631-5: years of exposure")->capture_default_str();
+  cmd->add_option("--days-per-year", o.life.days_per_year, "ISO 2631-5: exposure days per year")->capture_default_str();
 }
 
 ShockExposure shock_exposure(const ShockCliOptions& o, double daily_exposure_s) {
-  ShockExposure e;
+  ShockExposure e = o.life;
   e.daily_exposure_s = daily_exposure_s;
-  e.start_age_years = o.start_age;
-  e.exposure_years = o.exposure_years;
-  e.days_per_year = o.days_per_year;
   validate_shock_exposure(e);
   return e;
 }

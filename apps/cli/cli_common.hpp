@@ -38,9 +38,7 @@ void print_json(const nlohmann::json& j);
 // flags map onto the library's ShockExposure (validated there).
 struct ShockCliOptions {
   bool on = false;
-  double start_age = 20;   // years
-  int exposure_years = 40;
-  int days_per_year = 240;
+  ShockExposure life;  // its defaults are the library's; daily_exposure_s from --exposure
 };
 void add_shock_options(CLI::App* cmd, ShockCliOptions& o);
 ShockExposure shock_exposure(const ShockCliOptions& o, double daily_exposure_s);

@@ -20,13 +20,11 @@ namespace roughride::cli {
 namespace {
 
 struct ImpactArgs {
-  std::string model, speed, solver = "auto", exposure = "8h", seat_z, seat_x, seat_y, seat_roll, seat_pitch, html;
-  ReportLongitudinalOptions forward;
+  std::string model, speed, html;
+  ImpactRequest request;  // the library's options and their defaults
   ShockCliOptions shocks;
   std::vector<std::string> sets;
   RoadCliOptions road;
-  double segment = 100, rate = 1000, damage_exponent = 4, sn_exponent = 3, piece = 5000;
-  int jobs = 0;
   bool json = false, quiet = false, distributions = false;
 };
 
@@ -52,30 +50,30 @@ void register_impact_verb(CLI::App& app) {
   cmd->add_option("--set", a->sets, "Override a model parameter: NAME=VALUE (repeatable)");
   add_road_options(cmd, a->road);
   cmd->add_option("--speed", a->speed, "Forward speed: km/h (80, 80kmh) or m/s (22m/s)")->required();
-  cmd->add_option("--segment", a->segment,
+  cmd->add_option("--segment", a->request.report.segment_length,
                   "Segment length, m (0: the whole road as one segment; at most 10 million segments)")
       ->capture_default_str();
-  cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
-  cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
-  add_report_longitudinal_options(cmd, a->forward);
-  cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
-  cmd->add_option("--sn-exponent", a->sn_exponent,
+  cmd->add_option("--exposure", a->request.exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
+  cmd->add_option("--rate", a->request.rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
+  cmd->add_option("--solver", a->request.solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
+  add_report_longitudinal_options(cmd, a->request.forward);
+  cmd->add_option("--damage-exponent", a->request.report.damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
+  cmd->add_option("--sn-exponent", a->request.report.sn_exponent,
                   "Fatigue of every tyre load and element force (rainflow, Miner): Basquin S-N exponent m "
                   "(3: welded steel details)")
       ->capture_default_str();
-  cmd->add_option("--seat-z", a->seat_z, "Seat vertical acceleration channel (default: the first vertical acceleration named seat…, else the first one)");
-  cmd->add_option("--seat-x", a->seat_x, "Seat fore-aft acceleration channel (default: seat.ax if the model has it)");
-  cmd->add_option("--seat-y", a->seat_y, "Seat lateral acceleration channel (default: seat.ay if the model has it)");
-  cmd->add_option("--seat-roll", a->seat_roll,
+  cmd->add_option("--seat-z", a->request.report.seat_z, "Seat vertical acceleration channel (default: the first vertical acceleration named seat…, else the first one)");
+  cmd->add_option("--seat-x", a->request.report.seat_x, "Seat fore-aft acceleration channel (default: seat.ax if the model has it)");
+  cmd->add_option("--seat-y", a->request.report.seat_y, "Seat lateral acceleration channel (default: seat.ay if the model has it)");
+  cmd->add_option("--seat-roll", a->request.report.seat_roll,
                   "Seat roll angular acceleration channel, rad/s² (default: seat.aroll if the model has it)");
-  cmd->add_option("--seat-pitch", a->seat_pitch,
+  cmd->add_option("--seat-pitch", a->request.report.seat_pitch,
                   "Seat pitch angular acceleration channel, rad/s² (default: seat.apitch if the model has it)");
-  cmd->add_option("--jobs", a->jobs,
+  cmd->add_option("--jobs", a->request.report.jobs,
                   "Threads: 1 runs on one; otherwise (default: the machine's) a long road's pieces run in parallel, "
                   "or the assessments consume the simulation's samples on a second thread. The figures are the same "
                   "for any value");
-  cmd->add_option("--piece", a->piece,
+  cmd->add_option("--piece", a->request.report.piece_length,
                   "Roads of two pieces or more run in pieces of at least this length, m, in parallel, each from a "
                   "lead-in in which the start is forgotten to 1e-12 (docs/impacts.md); 0: one run")
       ->capture_default_str();
@@ -91,34 +89,14 @@ void register_impact_verb(CLI::App& app) {
   cmd->callback([a] {
     const Model model = load_model(a->model, parse_set_options(a->sets));
     const RoadProfile road = load_road_and_warn(model, a->road);
+    ImpactRequest request = a->request;
+    request.report.distributions = a->distributions || !a->html.empty();
+    request.report.features = a->road.add;
+    request.report.shocks = a->shocks.on;
+    request.report.shock_life = a->shocks.life;
     SimulationOptions sim;
-    sim.speed = parse_speed(a->speed);
-    sim.rate = a->rate;
-    sim.solver = parse_solver(a->solver);
-    apply_report_longitudinal_options(a->forward, sim);
-    sim.distance = a->road.length;  // 0: the whole profile
-    check_weighting_rate(a->rate, "--rate");
-    if (!(a->segment >= 0)) throw InputError("", 0, "--segment", "segment length must not be negative");
-    if (a->segment > 0) check_count((a->road.length > 0 ? a->road.length : road.length()) / a->segment, "--segment",
-                                    "segments");
     ImpactOptions opt;
-    opt.segment_length = a->segment;
-    opt.exposure_s = parse_duration(a->exposure, "--exposure");
-    opt.damage_exponent = a->damage_exponent;
-    opt.sn_exponent = a->sn_exponent;
-    opt.seat_z = a->seat_z;
-    opt.seat_x = a->seat_x;
-    opt.seat_y = a->seat_y;
-    opt.seat_roll = a->seat_roll;
-    opt.seat_pitch = a->seat_pitch;
-    if (a->jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
-    opt.jobs = a->jobs;
-    if (!(a->piece >= 0) || !std::isfinite(a->piece)) throw InputError("", 0, "--piece", "the piece length must be >= 0 m");
-    opt.piece_length = a->piece;
-    opt.distributions = a->distributions || !a->html.empty();
-    opt.features = a->road.add;
-    opt.shocks = a->shocks.on;
-    if (opt.shocks) opt.shock_life = shock_exposure(a->shocks, opt.exposure_s);
+    impact_run_options(request, parse_speed(a->speed), a->road.length, road, sim, opt);
     std::optional<ProgressBar> bar;  // long roads only: a short run is over before a bar would help
     if (road.length() > 5000) {
       bar.emplace("roughride impact", a->quiet);
@@ -127,15 +105,15 @@ void register_impact_verb(CLI::App& app) {
     const ImpactReport r = assess_impact(model, road, sim, opt);
     if (bar) bar->finish();
 
-    nlohmann::json report = impact_report_json(r, a->segment, opt.exposure_s, a->sn_exponent);
+    nlohmann::json report = impact_report_json(r, opt.segment_length, opt.exposure_s, opt.sn_exponent);
     if (!a->html.empty())
       write_html_report("impact", report,
                         {{"verb", "impact"}, {"model", a->model}, {"model_source", model.source}, {"set", a->sets},
-                         {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"segment_m", a->segment},
-                         {"exposure", a->exposure}, {"solver", a->solver}, {"rate_hz", a->rate},
-                         {"longitudinal", a->forward.longitudinal}, {"damage_exponent", a->damage_exponent},
-                         {"bsfc_g_per_kwh", a->forward.bsfc},
-                         {"sn_exponent", a->sn_exponent}},
+                         {"road", road_inputs_json(a->road)}, {"speed", a->speed}, {"segment_m", opt.segment_length},
+                         {"exposure", request.exposure}, {"solver", request.solver}, {"rate_hz", request.rate},
+                         {"longitudinal", request.forward.longitudinal}, {"damage_exponent", opt.damage_exponent},
+                         {"bsfc_g_per_kwh", request.forward.bsfc},
+                         {"sn_exponent", opt.sn_exponent}},
                         a->html);
     if (a->json) {
       if (!a->distributions) report.erase("distributions");
@@ -175,7 +153,7 @@ void register_impact_verb(CLI::App& app) {
                                  f.fuel_smooth_l_per_100km, f.fuel_roughness_l_per_100km);
       std::cout << fmt::format("{:>{}} {:>10.2f} {:>10.2f} {:>10.3f}\n", "total", seg_w, r.total.fuel_l_per_100km,
                                r.total.fuel_smooth_l_per_100km, r.total.fuel_roughness_l_per_100km);
-      std::cout << "fuel in L/100 km cruising at " << a->forward.bsfc
+      std::cout << "fuel in L/100 km cruising at " << request.forward.bsfc
                 << " g/kWh; smoothed: the profile averaged over 30 m (grades kept); roughness: the difference.\n";
     }
     // Wear indicators: the dissipated energy by where the heat goes.
@@ -190,7 +168,7 @@ void register_impact_verb(CLI::App& app) {
     std::cout << "\nIRI in m/km; a_w (Wk) in m/s²; VDV in m/s^1.75 over the segment; A(8) in m/s² for the exposure, EU "
                  "2002/44/EC action 0.5 / limit 1.15;\nDLC = σ(tyre load)/static load of the worst tyre; lift % = share "
                  "of time a tyre is off the road; damage = E[(P/P_static)^"
-              << a->damage_exponent << "] of the worst tyre; energy dissipated in dampers and tyres.\n";
+              << opt.damage_exponent << "] of the worst tyre; energy dissipated in dampers and tyres.\n";
     if (r.total.seat_axes.size() > 1) {
       // The per-axis seat figures of the whole run (off-road studies
       // publish these: the forestry-skidder study).
@@ -225,7 +203,7 @@ void register_impact_verb(CLI::App& app) {
     for (const auto& f : r.fatigue) name_w = std::max(name_w, f.name.size());
     std::cout << fmt::format("\nFatigue over the run (rainflow ASTM E1049, Miner, S-N exponent m = {:g}; equivalent "
                              "range at 1 cycle/s):\n",
-                             a->sn_exponent);
+                             opt.sn_exponent);
     std::cout << fmt::format("{:<{}} {:>8} {:>10} {:>14} {:>12}\n", "tyre/element", name_w, "kind", "cycles",
                              "max range N", "eq. range N");
     for (const auto& f : r.fatigue)

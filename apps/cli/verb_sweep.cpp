@@ -21,11 +21,11 @@ namespace roughride::cli {
 namespace {
 
 struct SweepArgs {
-  std::string model, speed, speeds, road_classes, seeds, solver = "auto", exposure = "8h", output, html;
+  std::string model, speed, speeds, road_classes, seeds, output, html;
   std::vector<std::string> sets, vary, cases;
   RoadCliOptions road;
   ReportLongitudinalOptions forward;
-  double rate = 1000, damage_exponent = 4, sn_exponent = 3;
+  ImpactRequest request;  // the report's options and their defaults (the library's)
   int jobs = 0;
   bool json = false, quiet = false;
 };
@@ -165,12 +165,12 @@ void register_sweep_verb(CLI::App& app) {
   cmd->add_option("--road-classes", a->road_classes, "ISO 8608 road classes, one case each on iso8608:CLASS: A,B,C");
   cmd->add_option("--seeds", a->seeds, "Extra seeds of a generated road, one case each: 2,3,4");
   cmd->add_option("--jobs", a->jobs, "Cases run at once (default: the machine's hardware threads)");
-  cmd->add_option("--exposure", a->exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
-  cmd->add_option("--rate", a->rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
-  cmd->add_option("--solver", a->solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
-  add_report_longitudinal_options(cmd, a->forward);
-  cmd->add_option("--damage-exponent", a->damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
-  cmd->add_option("--sn-exponent", a->sn_exponent, "Basquin S-N exponent of the fatigue sums")->capture_default_str();
+  cmd->add_option("--exposure", a->request.exposure, "Daily exposure for A(8): 8h, 4.5h, 90min, 3600s")->capture_default_str();
+  cmd->add_option("--rate", a->request.rate, "Simulation output rate, Hz (≥ 250 for ISO 2631 weighting)")->capture_default_str();
+  cmd->add_option("--solver", a->request.solver, "auto (exact where it applies, else dopri5), dopri5, rk4, implicit or exact; see simulate --help")->capture_default_str();
+  add_report_longitudinal_options(cmd, a->request.forward);
+  cmd->add_option("--damage-exponent", a->request.report.damage_exponent, "Exponent of the road-damage power law")->capture_default_str();
+  cmd->add_option("--sn-exponent", a->request.report.sn_exponent, "Basquin S-N exponent of the fatigue sums")->capture_default_str();
   cmd->add_option("-o,--output", a->output, "Also write the results as CSV (one row per case)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->add_flag("--json", a->json, "Print one JSON object with a `results` array");
@@ -197,18 +197,12 @@ void register_sweep_verb(CLI::App& app) {
     for (const auto& v : a->vary) plan.vary.push_back(parse_vary(v));
     for (const auto& c : a->cases) plan.cases.push_back(parse_named_case(c));
     if (a->jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
-    check_weighting_rate(a->rate, "--rate");
 
     SweepOptions opt;
     opt.model = a->model;
     opt.base = parse_set_options(a->sets);
-    opt.simulation.rate = a->rate;
-    opt.simulation.solver = parse_solver(a->solver);
-    apply_report_longitudinal_options(a->forward, opt.simulation);
+    report_run_options(a->request, opt.simulation, opt.impact);
     opt.simulation.distance = a->road.length;  // 0: the whole profile
-    opt.impact.exposure_s = parse_duration(a->exposure, "--exposure");
-    opt.impact.damage_exponent = a->damage_exponent;
-    opt.impact.sn_exponent = a->sn_exponent;
     opt.jobs = a->jobs;
     const RoadCliOptions road_options = a->road;
     opt.load_road = [road_options](const Model& m, const std::string& road, std::uint64_t seed) {
@@ -230,8 +224,9 @@ void register_sweep_verb(CLI::App& app) {
       write_html_report("sweep", sweep_json(results, opt.impact.exposure_s),
                         {{"verb", "sweep"}, {"model", a->model}, {"set", a->sets}, {"road", road_inputs_json(a->road)},
                          {"speed", a->speed}, {"speeds", a->speeds}, {"vary", a->vary}, {"cases", a->cases},
-                         {"road_classes", a->road_classes}, {"seeds", a->seeds}, {"exposure", a->exposure},
-                         {"solver", a->solver}, {"rate_hz", a->rate}, {"longitudinal", a->forward.longitudinal}},
+                         {"road_classes", a->road_classes}, {"seeds", a->seeds}, {"exposure", a->request.exposure},
+                         {"solver", a->request.solver}, {"rate_hz", a->request.rate},
+                         {"longitudinal", a->request.forward.longitudinal}},
                         a->html);
     if (a->json) {
       print_json(sweep_json(results, opt.impact.exposure_s));

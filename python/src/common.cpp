@@ -83,9 +83,27 @@ std::pair<double, double> parse_band_arg(py::handle band, const std::string& fie
   return parse_range(number_text(seq[0]) + ":" + number_text(seq[1]), field);
 }
 
+std::string duration_text_arg(py::handle value) {
+  return py::isinstance<py::str>(value) ? value.cast<std::string>() : number_text(value);
+}
+
+ImpactRequest impact_request_arg(py::handle exposure, double rate, const std::string& solver,
+                                 const std::string& longitudinal, double bsfc, double damage_exponent,
+                                 double sn_exponent) {
+  ImpactRequest request;
+  request.command_line = false;
+  request.exposure = duration_text_arg(exposure);
+  request.rate = rate;
+  request.solver = solver;
+  request.forward.longitudinal = longitudinal;
+  request.forward.bsfc = bsfc;
+  request.report.damage_exponent = damage_exponent;
+  request.report.sn_exponent = sn_exponent;
+  return request;
+}
+
 double parse_duration_arg(py::handle value, const std::string& field) {
-  if (py::isinstance<py::str>(value)) return parse_duration(value.cast<std::string>(), field);
-  return parse_duration(number_text(value), field);
+  return parse_duration(duration_text_arg(value), field);
 }
 
 std::vector<int> channel_indices(const Model& model, py::handle channels, const std::string& field) {

@@ -58,6 +58,13 @@ std::vector<double> parse_speed_list_arg(py::handle speed, const std::string& fi
 std::pair<double, double> parse_band_arg(py::handle band, const std::string& field);
 // A duration: seconds as a number, or "8h", "30min", "90s".
 double parse_duration_arg(py::handle value, const std::string& field);
+// A duration argument as text (a number: seconds), for an option struct that keeps it as written.
+std::string duration_text_arg(py::handle value);
+// The keyword arguments impact and sweep share, as the library's request
+// (errors name the keywords).
+ImpactRequest impact_request_arg(py::handle exposure, double rate, const std::string& solver,
+                                 const std::string& longitudinal, double bsfc, double damage_exponent,
+                                 double sn_exponent);
 // Channel names (a str "a,b" or a sequence) -> model channel indices.
 std::vector<int> channel_indices(const Model& model, py::handle channels, const std::string& field);
 

@@ -245,6 +245,7 @@ void register_simulate(py::module_& m) {
       py::arg("channels") = py::none(), py::arg("forces") = std::vector<std::string>{},
       "Low-level `roughride simulate --rig`: one run dict (roughride.rig wraps it).");
 
+  const ImpactRequest kImpact;  // the library's defaults, shown by help(roughride.impact)
   m.def(
       "impact",
       [](const Model& model, py::object road, py::object speed, double length, double dx, std::uint64_t seed,
@@ -258,50 +259,42 @@ void register_simulate(py::module_& m) {
         const RoadProfile& profile = road_for_model(
             model, road, road_args(length, dx, seed, tracks, coherence, track_width, units, strict, same_track, add),
             storage);
+        ImpactRequest request =
+            impact_request_arg(exposure, rate, solver, longitudinal, bsfc, damage_exponent, sn_exponent);
+        request.report.segment_length = segment;
+        request.report.seat_z = seat_z;
+        request.report.seat_x = seat_x;
+        request.report.seat_y = seat_y;
+        request.report.seat_roll = seat_roll;
+        request.report.seat_pitch = seat_pitch;
+        request.report.distributions = distributions;
+        request.report.features = add;
+        request.report.shocks = shocks;
+        request.report.shock_life.start_age_years = start_age;
+        request.report.shock_life.exposure_years = exposure_years;
+        request.report.shock_life.days_per_year = days_per_year;
         SimulationOptions sim;
-        sim.speed = parse_speed_arg(speed);
-        sim.rate = rate;
-        sim.solver = parse_solver(solver);
-        ReportLongitudinalOptions forward;
-        forward.longitudinal = longitudinal;
-        forward.bsfc = bsfc;
-        apply_report_longitudinal_options(forward, sim);
-        sim.distance = length;
-        check_weighting_rate(rate, "rate");
-        if (!(segment >= 0)) throw InputError("", 0, "segment", "segment length must not be negative");
-        if (segment > 0) check_count((length > 0 ? length : profile.length()) / segment, "segment", "segments");
         ImpactOptions opt;
-        opt.segment_length = segment;
-        opt.exposure_s = parse_duration_arg(exposure, "exposure");
-        opt.damage_exponent = damage_exponent;
-        opt.sn_exponent = sn_exponent;
-        opt.seat_z = seat_z;
-        opt.seat_x = seat_x;
-        opt.seat_y = seat_y;
-        opt.seat_roll = seat_roll;
-        opt.seat_pitch = seat_pitch;
-        opt.distributions = distributions;
-        opt.features = add;
-        opt.shocks = shocks;
-        opt.shock_life.start_age_years = start_age;
-        opt.shock_life.exposure_years = exposure_years;
-        opt.shock_life.days_per_year = days_per_year;
+        impact_run_options(request, parse_speed_arg(speed), length, profile, sim, opt);
         ImpactReport r;
         {
           py::gil_scoped_release unlocked;
           r = assess_impact(model, profile, sim, opt);
         }
-        return to_python(impact_report_json(r, segment, opt.exposure_s, sn_exponent));
+        return to_python(impact_report_json(r, opt.segment_length, opt.exposure_s, opt.sn_exponent));
       },
       py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
       py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
       py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
-      py::arg("add") = std::vector<std::string>{}, py::arg("segment") = 100.0, py::arg("exposure") = "8h",
-      py::arg("rate") = 1000.0, py::arg("solver") = "auto", py::arg("longitudinal") = "constant",
-      py::arg("bsfc") = 200.0, py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0,
+      py::arg("add") = std::vector<std::string>{}, py::arg("segment") = kImpact.report.segment_length,
+      py::arg("exposure") = kImpact.exposure, py::arg("rate") = kImpact.rate, py::arg("solver") = kImpact.solver,
+      py::arg("longitudinal") = kImpact.forward.longitudinal, py::arg("bsfc") = kImpact.forward.bsfc,
+      py::arg("damage_exponent") = kImpact.report.damage_exponent, py::arg("sn_exponent") = kImpact.report.sn_exponent,
       py::arg("seat_z") = "", py::arg("seat_x") = "", py::arg("seat_y") = "", py::arg("seat_roll") = "",
       py::arg("seat_pitch") = "", py::arg("distributions") = false, py::arg("shocks") = false,
-      py::arg("start_age") = 20.0, py::arg("exposure_years") = 40, py::arg("days_per_year") = 240,
+      py::arg("start_age") = kImpact.report.shock_life.start_age_years,
+      py::arg("exposure_years") = kImpact.report.shock_life.exposure_years,
+      py::arg("days_per_year") = kImpact.report.shock_life.days_per_year,
       "`roughride impact`: the road-impact report as the dict `impact --json` prints (with distributions=True, "
       "as `impact --json --distributions` prints; shocks=True adds ISO 2631-5 per segment and in total, as "
       "`impact --shocks`).");

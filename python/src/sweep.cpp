@@ -28,6 +28,7 @@ std::vector<std::string> strings_of(py::handle v, const std::string& field) {
 }  // namespace
 
 void register_sweep(py::module_& m) {
+  const ImpactRequest kImpact;  // the library's defaults, shown by help(roughride.sweep)
   m.def(
       "sweep",
       [](py::object model, py::object road, py::object speed, py::object speeds, py::object vary, py::object cases,
@@ -56,7 +57,6 @@ void register_sweep(py::module_& m) {
         for (const auto& v : strings_of(vary, "vary")) plan.vary.push_back(parse_vary(v));
         for (const auto& c : strings_of(cases, "cases")) plan.cases.push_back(parse_named_case(c));
         if (jobs < 0) throw InputError("", 0, "jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
-        check_weighting_rate(rate, "rate");
 
         SweepOptions opt;
         // The cases reload the model with their changes, so a sweep takes the
@@ -73,16 +73,10 @@ void register_sweep(py::module_& m) {
           opt.model = fspath(model).cast<std::string>();
         }
         opt.base = overrides_from(set);
-        opt.simulation.rate = rate;
-        opt.simulation.solver = parse_solver(solver);
-        ReportLongitudinalOptions forward;
-        forward.longitudinal = longitudinal;
-        forward.bsfc = bsfc;
-        apply_report_longitudinal_options(forward, opt.simulation);
+        const ImpactRequest request =
+            impact_request_arg(exposure, rate, solver, longitudinal, bsfc, damage_exponent, sn_exponent);
+        report_run_options(request, opt.simulation, opt.impact);
         opt.simulation.distance = length;
-        opt.impact.exposure_s = parse_duration_arg(exposure, "exposure");
-        opt.impact.damage_exponent = damage_exponent;
-        opt.impact.sn_exponent = sn_exponent;
         opt.jobs = jobs;
         RoadRequest road_options;
         road_options.length = length;
@@ -113,9 +107,10 @@ void register_sweep(py::module_& m) {
       py::arg("seeds") = std::vector<std::uint64_t>{}, py::arg("set") = py::none(), py::arg("length") = 0.0,
       py::arg("dx") = 0.05, py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "",
       py::arg("track_width") = 0.0, py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
-      py::arg("add") = std::vector<std::string>{}, py::arg("exposure") = "8h", py::arg("rate") = 1000.0,
-      py::arg("solver") = "auto", py::arg("longitudinal") = "constant", py::arg("bsfc") = 200.0,
-      py::arg("damage_exponent") = 4.0, py::arg("sn_exponent") = 3.0, py::arg("jobs") = 0,
+      py::arg("add") = std::vector<std::string>{}, py::arg("exposure") = kImpact.exposure, py::arg("rate") = kImpact.rate,
+      py::arg("solver") = kImpact.solver, py::arg("longitudinal") = kImpact.forward.longitudinal,
+      py::arg("bsfc") = kImpact.forward.bsfc, py::arg("damage_exponent") = kImpact.report.damage_exponent,
+      py::arg("sn_exponent") = kImpact.report.sn_exponent, py::arg("jobs") = 0,
       "`roughride sweep`: the impact report over cases (extra speeds, vary 'P=L1,L2', cases 'NAME:P=L', road "
       "classes, seeds), each against the nominal; the dict `sweep --json` prints.");
 }

@@ -12,6 +12,7 @@
 #include "roughride/road/load.hpp"
 #include "roughride/road/profile.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/study/impact.hpp"
 
 namespace roughride {
 
@@ -50,5 +51,31 @@ struct ReportLongitudinalOptions {
   double bsfc = 200;  // g/kWh
 };
 void apply_report_longitudinal_options(const ReportLongitudinalOptions& o, SimulationOptions& sim);
+
+// What a front end asks of a road-impact report, with the defaults both
+// front ends show: the report's own options (segments, exponents, seat
+// channels, pieces, jobs, ISO 2631-5 and its working life; their defaults
+// are ImpactOptions'), the daily exposure as written, and the run's rate,
+// solver and forward motion.
+struct ImpactRequest {
+  ImpactOptions report;
+  std::string exposure = "8h";  // daily exposure (8h, 4.5h, 90min, 3600s): report.exposure_s
+  double rate = 1000;           // Hz, the run's output rate (ISO 2631 weighting needs ≥ 250)
+  std::string solver = "auto";
+  ReportLongitudinalOptions forward;
+  // Whether errors name command-line options (--segment) or keyword
+  // arguments (segment).
+  bool command_line = true;
+  std::string field(const std::string& name) const;
+};
+
+// The run's rate, solver and forward motion and the report's options for
+// `request`, every value checked (a sweep, whose cases set the speed and
+// the road).
+void report_run_options(const ImpactRequest& request, SimulationOptions& sim, ImpactOptions& report);
+// report_run_options at `speed` (m/s) over `length` m of `road` (0: the
+// whole profile), the segment length checked against it.
+void impact_run_options(const ImpactRequest& request, double speed, double length, const RoadProfile& road,
+                        SimulationOptions& sim, ImpactOptions& report);
 
 }  // namespace roughride

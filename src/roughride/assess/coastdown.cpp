@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/io/tokenizer.hpp"
 
 namespace roughride {
@@ -205,11 +206,9 @@ CoastdownTable parse_coastdown_table(std::string_view text, const std::string& s
 }
 
 CoastdownTable read_coastdown_table(const std::string& path, double time_resolution) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, 0, "", "cannot open file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_coastdown_table(ss.str(), path, time_resolution);
+  TextFileRule rule;
+  rule.what = "timing table";
+  return parse_coastdown_table(read_text_file(path, rule), path, time_resolution);
 }
 
 namespace {

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <array>
 #include <cstdlib>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/tire/kinds.hpp"
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/description.hpp"
@@ -450,15 +452,17 @@ ModelDescription parse_model(const std::string& yaml_text, const std::string& fi
 ModelDescription load_model_description(const std::string& model, const ParameterOverrides& overrides) {
   if (const BuiltinModelFile* builtin = find_builtin_model(model))
     return parse_model(builtin->text, "builtin:" + builtin->name, overrides);
-  std::ifstream in(model);
-  if (!in) {
+  std::error_code ec;
+  if (!std::filesystem::exists(model, ec)) {
     std::string names;
     for (const auto& f : builtin_model_files()) names += (names.empty() ? "" : ", ") + f.name;
     throw InputError(model, 0, "", fmt::format("no such model file, and no built-in model of that name (built-in: {})", names));
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_model(ss.str(), model, overrides);
+  TextFileRule rule;
+  rule.max_bytes = kMaxYamlFileBytes;
+  rule.text_only = true;
+  rule.what = "model file";
+  return parse_model(read_text_file(model, rule), model, overrides);
 }
 
 }  // namespace roughride

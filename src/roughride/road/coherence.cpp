@@ -9,7 +9,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/road/generate.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 
 namespace roughride {
 namespace {

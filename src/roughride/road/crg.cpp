@@ -16,9 +16,10 @@
 
 #include "roughride/io/text.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/limits.hpp"
 #include "roughride/road/formats.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 
 namespace roughride {
 namespace {
@@ -96,9 +97,9 @@ struct Payload {
 };
 
 std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  TextFileRule rule;
+  rule.what = "OpenCRG file";
+  return read_text_file(path, rule);
 }
 
 constexpr int kMaxIncludeDepth = 8;

@@ -12,7 +12,7 @@
 #include "roughride/error.hpp"
 #include "roughride/limits.hpp"
 #include "roughride/random.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 #include "roughride/signal/spectrum.hpp"
 
 namespace roughride {

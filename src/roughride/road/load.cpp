@@ -13,7 +13,7 @@
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 
 namespace roughride {
 namespace {

@@ -1,4 +1,5 @@
 #include "roughride/io/text.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/road/psd.hpp"
 
 #include <fmt/format.h>
@@ -10,7 +11,7 @@
 #include <fstream>
 
 #include "roughride/error.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 
 namespace roughride {
 namespace {
@@ -30,8 +31,10 @@ void require_positive(double v, const std::string& field, const std::string& spe
 
 RoadPsd read_table(const std::string& path, const std::string& spec) {
   // A table is a regular file: a device or FIFO (/dev/zero) would be read forever.
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
+  TextFileRule rule;
+  rule.field = "psd";
+  rule.what = "PSD table";
+  if (!check_input_file(path, rule))
     throw InputError(path, 0, "psd", "a PSD table must be a regular file of n,gd rows");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open PSD table");

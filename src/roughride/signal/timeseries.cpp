@@ -1,4 +1,5 @@
 #include "roughride/io/text.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/signal/timeseries.hpp"
 
 #include <fmt/format.h>
@@ -146,11 +147,7 @@ CsvTable read_csv_rows(std::istream& in, const std::string& source) {
 }
 
 CsvTable read_csv_table(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, 0, "", "cannot open file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_csv_table(ss.str(), path);
+  return parse_csv_table(read_text_file(path), path);
 }
 
 std::string time_column_name(const CsvTable& table) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/io/tokenizer.hpp"
 #include "roughride/signal/timeseries.hpp"
 
@@ -94,11 +95,10 @@ ForceInput parse_force_input(const std::string& spec, const std::string& option)
     return f;
   }
   if (law.empty()) throw InputError("", 0, option, fmt::format("'{}': no amplitude@frequency and no file", spec));
-  std::ifstream in(law, std::ios::binary);
-  if (!in) throw InputError(law, 0, option, "cannot open the force history");
-  std::ostringstream text;
-  text << in.rdbuf();
-  parse_force_history(text.str(), law, f);
+  TextFileRule rule;
+  rule.field = option;
+  rule.what = "force history";
+  parse_force_history(read_text_file(law, rule), law, f);
   return f;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/signal/timeseries.hpp"
 #include "roughride/tire/kinds.hpp"
 
@@ -249,11 +250,10 @@ DriveHistory parse_drive_history(const std::string& text, const std::string& sou
 }
 
 DriveHistory read_drive_history(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "--drive", "cannot open the drive history");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_drive_history(text.str(), path);
+  TextFileRule rule;
+  rule.field = "--drive";
+  rule.what = "drive history";
+  return parse_drive_history(read_text_file(path, rule), path);
 }
 
 }  // namespace roughride

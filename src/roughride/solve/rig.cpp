@@ -7,9 +7,11 @@
 #include <optional>
 #include <sstream>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "roughride/error.hpp"
+#include "roughride/io/spec.hpp"
 #include "roughride/io/tokenizer.hpp"
 #include "roughride/limits.hpp"
 
@@ -40,25 +42,13 @@ RoadProfile rig_histories(const CsvTable& table) {
 
 namespace {
 
-std::vector<std::string> split(const std::string& text, char sep) {
+// The names of a `tyres=` or `posts=` list, separated by ';'.
+std::vector<std::string> names_in(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream in(text);
-  for (std::string item; std::getline(in, item, sep);)
+  for (std::string item; std::getline(in, item, ';');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-double number(const std::map<std::string, std::string>& kv, const std::string& key, const std::string& spec,
-              std::optional<double> fallback = std::nullopt) {
-  const auto it = kv.find(key);
-  if (it == kv.end()) {
-    if (fallback) return *fallback;
-    throw InputError("", 0, "--rig", fmt::format("'{}': {}= is required", spec, key));
-  }
-  double v = 0;
-  if (!text::parse_double(it->second, v) || !std::isfinite(v))
-    throw InputError("", 0, "--rig", fmt::format("'{}': {}={} is not a number", spec, key, it->second));
-  return v;
 }
 
 }  // namespace
@@ -73,25 +63,21 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
                        fmt::format("'{}': unknown rig input (sine:, sweep:, step:, ramp: or a CSV file)", spec));
     return rig_histories(read_csv_table(spec));
   }
-  std::map<std::string, std::string> kv;
-  for (const std::string& item : split(spec.substr(colon + 1), ',')) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw InputError("", 0, "--rig", fmt::format("'{}': '{}' is not KEY=VALUE", spec, item));
-    kv[item.substr(0, eq)] = item.substr(eq + 1);
-  }
+  const KeyValueSpec kv = parse_key_values(spec);
   static const std::map<std::string, std::vector<std::string>> known = {
       {"sine", {"f", "amplitude", "duration", "phase", "tyres", "posts"}},
       {"sweep", {"f0", "f1", "amplitude", "duration", "tyres", "posts"}},
       {"step", {"height", "at", "duration", "tyres", "posts"}},
       {"ramp", {"height", "time", "duration", "tyres", "posts"}}};
-  for (const auto& [key, value] : kv)
-    if (std::find(known.at(kind).begin(), known.at(kind).end(), key) == known.at(kind).end())
-      throw InputError("", 0, "--rig", fmt::format("'{}': unknown key '{}' for {} ({})", spec, key, kind,
-                                                   fmt::join(known.at(kind), ", ")));
+  try {
+    kv.allow_only(known.at(kind));
+  } catch (const InputError& e) {
+    throw InputError("", 0, "--rig", e.detail());
+  }
   if (!(rate > 0)) throw InputError("", 0, "--rate", "the rig's sampling rate must be positive");
-  std::vector<bool> driven(model.tires.size(), !kv.count("tyres"));
-  if (kv.count("tyres"))
-    for (const std::string& name : split(kv.at("tyres"), ';')) {
+  std::vector<bool> driven(model.tires.size(), !kv.has("tyres"));
+  if (kv.has("tyres"))
+    for (const std::string& name : names_in(kv.text("tyres"))) {
       const auto it = std::find(model.tire_names.begin(), model.tire_names.end(), name);
       if (it == model.tire_names.end())
         throw InputError("", 0, "--rig", fmt::format("'{}': no tyre '{}' (tyres: {})", spec, name,
@@ -99,8 +85,8 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
       driven[std::size_t(it - model.tire_names.begin())] = true;
     }
   std::vector<std::string> posts;
-  if (kv.count("posts"))
-    for (const std::string& name : split(kv.at("posts"), ';')) {
+  if (kv.has("posts"))
+    for (const std::string& name : names_in(kv.text("posts"))) {
       if (std::find(model.ground_points.begin(), model.ground_points.end(), name) == model.ground_points.end())
         throw InputError("", 0, "--rig", fmt::format("'{}': no ground point '{}' (ground points: {})", spec, name,
                                                      model.ground_points.empty()
@@ -108,28 +94,33 @@ RoadProfile load_rig_inputs(const std::string& spec, const Model& model, double 
                                                          : fmt::format("{}", fmt::join(model.ground_points, ", "))));
       if (std::find(posts.begin(), posts.end(), name) == posts.end()) posts.push_back(name);
     }
-  const double duration = number(kv, "duration", spec, kind == "sine" ? 10.0 : kind == "step" ? 5.0 : std::optional<double>{});
+  const auto number = [&](const char* key, std::optional<double> fallback = std::nullopt) {
+    return fallback ? kv.number(key, *fallback) : kv.required(key, "--rig");
+  };
+  const double duration = number("duration", kind == "sine" ? 10.0 : kind == "step" ? 5.0 : std::optional<double>{});
   if (!(duration > 0)) throw InputError("", 0, "--rig", fmt::format("'{}': duration must be positive", spec));
   check_sample_count(duration * rate + 1, fmt::format("rig input of {:g} s at {:g} Hz", duration, rate));
   const std::size_t count = std::size_t(std::floor(duration * rate + 1e-9)) + 1;
-  std::vector<double> z(count);
-  for (std::size_t k = 0; k < count; ++k) {
-    const double t = double(k) / rate;
-    if (kind == "sine") {
-      z[k] = number(kv, "amplitude", spec) * std::sin(2 * M_PI * number(kv, "f", spec) * t +
-                                                     number(kv, "phase", spec, 0.0) * M_PI / 180);
-    } else if (kind == "sweep") {
-      // Linear chirp: instantaneous frequency f0 + (f1 − f0)·t/T.
-      const double f0 = number(kv, "f0", spec), f1 = number(kv, "f1", spec);
-      z[k] = number(kv, "amplitude", spec) * std::sin(2 * M_PI * (f0 * t + 0.5 * (f1 - f0) * t * t / duration));
-    } else if (kind == "step") {
-      z[k] = t >= number(kv, "at", spec, 1.0) ? number(kv, "height", spec) : 0.0;
-    } else {
-      const double rise = number(kv, "time", spec);
-      if (!(rise > 0)) throw InputError("", 0, "--rig", fmt::format("'{}': time must be positive", spec));
-      z[k] = number(kv, "height", spec) * std::min(1.0, t / rise);
-    }
+  // Each input's parameters, read once.
+  std::function<double(double)> input;  // m at t (s)
+  if (kind == "sine") {
+    const double amplitude = number("amplitude"), f = number("f"), phase = number("phase", 0.0) * M_PI / 180;
+    input = [=](double t) { return amplitude * std::sin(2 * M_PI * f * t + phase); };
+  } else if (kind == "sweep") {
+    // Linear chirp: instantaneous frequency f0 + (f1 − f0)·t/T.
+    const double f0 = number("f0"), f1 = number("f1"), amplitude = number("amplitude");
+    input = [=](double t) { return amplitude * std::sin(2 * M_PI * (f0 * t + 0.5 * (f1 - f0) * t * t / duration)); };
+  } else if (kind == "step") {
+    const double at = number("at", 1.0), height = number("height");
+    input = [=](double t) { return t >= at ? height : 0.0; };
+  } else {
+    const double rise = number("time");
+    if (!(rise > 0)) throw InputError("", 0, "--rig", fmt::format("'{}': time must be positive", spec));
+    const double height = number("height");
+    input = [=](double t) { return height * std::min(1.0, t / rise); };
   }
+  std::vector<double> z(count);
+  for (std::size_t k = 0; k < count; ++k) z[k] = input(double(k) / rate);
   RoadProfile p;
   p.source = spec;
   p.dx = 1.0 / rate;

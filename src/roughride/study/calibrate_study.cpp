@@ -16,6 +16,7 @@
 
 #include "roughride/assess/coastdown.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/signal/filter.hpp"
 #include "roughride/signal/position_refine.hpp"
 #include "roughride/signal/resample.hpp"
@@ -452,11 +453,11 @@ CalibrationStudy parse_calibration_study(const std::string& yaml_text, const std
 }
 
 CalibrationStudy read_calibration_study(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot read the study file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_calibration_study(text.str(), path);
+  TextFileRule rule;
+  rule.max_bytes = kMaxYamlFileBytes;
+  rule.text_only = true;
+  rule.what = "study file";
+  return parse_calibration_study(read_text_file(path, rule), path);
 }
 
 }  // namespace roughride

@@ -9,6 +9,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/model/channel_lookup.hpp"
 #include "roughride/model/channel_units.hpp"
 #include "roughride/road/iri.hpp"
@@ -223,7 +224,10 @@ struct DriveRecordReader::State {
 
 DriveRecordReader::DriveRecordReader(const std::string& path, const Model& model, const DriveRecordOptions& options)
     : options_(options) {
-  if (!std::ifstream(path)) throw InputError(path, 0, "", "cannot open file");
+  TextFileRule rule;
+  rule.max_bytes = std::size_t(-1);  // streamed: a record of any length
+  rule.what = "drive record";
+  check_input_file(path, rule);
   state_ = std::make_unique<State>(path, model, options_);
 }
 

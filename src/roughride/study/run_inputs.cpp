@@ -6,7 +6,10 @@
 #include <cmath>
 #include <utility>
 
+#include "roughride/assess/shocks.hpp"
+#include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
+#include "roughride/io/option_values.hpp"
 #include "roughride/io/text.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/solve/spectral.hpp"
@@ -74,6 +77,38 @@ void apply_report_longitudinal_options(const ReportLongitudinalOptions& o, Simul
     throw InputError("", 0, "--longitudinal", "a report runs at constant speed or cruising (use simulate for a coastdown)");
   if (!(o.bsfc > 0) || !std::isfinite(o.bsfc)) throw InputError("", 0, "--bsfc", "must be a positive number of g/kWh");
   sim.bsfc = o.bsfc;
+}
+
+std::string ImpactRequest::field(const std::string& name) const {
+  if (!command_line) return name;
+  std::string option = "--" + name;
+  std::replace(option.begin(), option.end(), '_', '-');
+  return option;
+}
+
+void report_run_options(const ImpactRequest& request, SimulationOptions& sim, ImpactOptions& report) {
+  sim.rate = request.rate;
+  sim.solver = parse_solver(request.solver);
+  apply_report_longitudinal_options(request.forward, sim);
+  check_weighting_rate(request.rate, request.field("rate"));
+  report = request.report;
+  report.exposure_s = parse_duration(request.exposure, request.field("exposure"));
+  if (report.jobs < 0)
+    throw InputError("", 0, request.field("jobs"), "the number of jobs must be at least 1 (0: all hardware threads)");
+  if (!(report.piece_length >= 0) || !std::isfinite(report.piece_length))
+    throw InputError("", 0, request.field("piece"), "the piece length must be >= 0 m");
+  report.shock_life.daily_exposure_s = report.exposure_s;
+  if (report.shocks) validate_shock_exposure(report.shock_life);
+}
+
+void impact_run_options(const ImpactRequest& request, double speed, double length, const RoadProfile& road,
+                        SimulationOptions& sim, ImpactOptions& report) {
+  report_run_options(request, sim, report);
+  sim.speed = speed;
+  sim.distance = length;  // 0: the whole profile
+  const double segment = report.segment_length;
+  if (!(segment >= 0)) throw InputError("", 0, request.field("segment"), "segment length must not be negative");
+  if (segment > 0) check_count((length > 0 ? length : road.length()) / segment, request.field("segment"), "segments");
 }
 
 }  // namespace roughride

@@ -1,5 +1,4 @@
-#include "roughride/io/text.hpp"
-#include "roughride/road/spec.hpp"
+#include "roughride/io/spec.hpp"
 
 #include <fmt/format.h>
 
@@ -9,10 +8,9 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/io/text.hpp"
 
 namespace roughride {
-namespace {
-}  // namespace
 
 double parse_number(const std::string& text, const std::string& field, const std::string& file, int line) {
   std::string t = trim(text);
@@ -70,6 +68,11 @@ double KeyValueSpec::number(const std::string& key, double fallback) const {
       }
     }
   return fallback;
+}
+
+double KeyValueSpec::required(const std::string& key, const std::string& field) const {
+  if (!has(key)) throw InputError("", 0, field, fmt::format("'{}': {}= is required", spec, key));
+  return number(key, 0.0);
 }
 
 void KeyValueSpec::allow_only(const std::vector<std::string>& allowed) const {

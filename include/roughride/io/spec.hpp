@@ -1,5 +1,5 @@
-// Parsing of "kind:key=value,key=value" specs (PSD, coherence, features).
-// Implementation: src/roughride/road/spec.cpp.
+// The one parser of "kind:key=value,key=value" specs: road PSDs,
+// coherence, features, rig inputs, force inputs.
 #pragma once
 
 #include <string>
@@ -16,6 +16,8 @@ struct KeyValueSpec {
   // Number for `key`, or `fallback` when absent. Throws InputError(field=key)
   // when present but not a finite number.
   double number(const std::string& key, double fallback) const;
+  // Number for `key`; InputError(field) naming the key when it is absent.
+  double required(const std::string& key, const std::string& field) const;
   // Whether `key` is present.
   bool has(const std::string& key) const;
   // Text for `key`, or fallback.
