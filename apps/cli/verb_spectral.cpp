@@ -139,8 +139,7 @@ void register_spectral(CLI::App& app) {
     const auto sets = parse_set_options(a->sets);
     const std::vector<double> speeds = parse_speed_list(a->speed);
     const auto [f_min, f_max] = parse_range(a->band, "--band");
-    RoadInput road;
-    road.psd = parse_psd_spec(a->road_psd);
+    parse_psd_spec(a->road_psd);  // checked before the cases
     std::vector<LoadCase> cases;
     for (std::size_t i = 0; i < a->cases.size(); ++i) cases.push_back(parse_case(a->cases[i], int(i) + 1));
     const bool have_cases = !cases.empty();
@@ -170,14 +169,11 @@ void register_spectral(CLI::App& app) {
       if (!first_model) first_model = &model;
 
       const bool two = model_reads_two_tracks(model);
-      double width = a->track_width;
-      if (!(width > 0)) width = model_track_width(model);
-      if (!(width > 0)) width = kDefaultTrackWidth;
-      road.coherence = parse_coherence(a->coherence, width);
-      road.track_width = width;
-      if (!two && a->coherence != "none" && &lc == &cases.front())
-        std::cerr << fmt::format("roughride: warning: model '{}' has one road track; --coherence is ignored\n",
-                                 model.name);
+      std::vector<std::string> warnings;
+      const RoadInput road = spectral_road_for(model, a->road_psd, a->coherence, a->track_width, &warnings);
+      const double width = road.track_width;
+      if (&lc == &cases.front())
+        for (const std::string& w : warnings) std::cerr << "roughride: warning: " << w << "\n";
 
       SpectralOptions opt;
       opt.f_min = f_min;

@@ -186,32 +186,17 @@ const RoadProfile& road_for_model(const Model& model, py::handle road, const Roa
   }
   if (!args.add.empty())
     for (const auto& spec : args.add) apply_feature(*storage, parse_feature(spec));
-  bool named = false, unnamed = false;
-  for (const auto& t : model.tires) (t.track == TireTrack::only ? unnamed : named) = true;
-  const bool surface = model_has_surface_tyres(model);
-  if (surface) {
+  o.command_line = false;
+  if (model_has_surface_tyres(model)) {
     if (!storage) {
       storage = *given;
       given = &*storage;
     }
-    double width = args.track_width > 0 ? args.track_width : kDefaultTrackWidth;
-    if (!(args.track_width > 0) && model_track_width(model) > 0) width = model_track_width(model);
-    assume_track_offsets(*storage, width);
+    place_road_for(model, o, *storage);
   }
-  if (given->track_names.size() >= 2 && unnamed)
-    py::module_::import("warnings").attr("warn")(
-        fmt::format("the model's tyres name no track; on this two-track road they read the '{}' track",
-                    given->track_names.front()));
-  if (given->track_names.size() == 1 && named) {
-    if (args.tracks == 1 || args.same_track)
-      py::module_::import("warnings").attr("warn")("one-track road: the left and right tyres all read the same profile");
-    else
-      throw InputError(given->source, 0, "road",
-                       fmt::format("model '{}' runs on a left and a right track but this road has one; give a "
-                                   "two-track road (a 2-row array, a Road of tracks left, right), or same_track=True "
-                                   "to let both sides read it",
-                                   model.name));
-  }
+  std::vector<std::string> warnings;
+  check_road_for(model, o, *given, &warnings);
+  for (const std::string& w : warnings) py::module_::import("warnings").attr("warn")(w);
   return *given;
 }
 

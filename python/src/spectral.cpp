@@ -37,17 +37,11 @@ void register_spectral(py::module_& m) {
          const std::string& coherence, double track_width, py::object channels, py::object seat, bool keep_psd) {
         const std::vector<double> speeds = parse_speed_list_arg(speed);
         const auto [f_min, f_max] = parse_band_arg(band, "band");
-        RoadInput road;
-        road.psd = parse_psd_spec(road_psd);
         const bool two = model_reads_two_tracks(model);
-        double width = track_width;
-        if (!(width > 0)) width = model_track_width(model);
-        if (!(width > 0)) width = kDefaultTrackWidth;
-        road.coherence = parse_coherence(coherence, width);
-        road.track_width = width;
-        if (!two && coherence != "none")
-          py::module_::import("warnings").attr("warn")(
-              fmt::format("model '{}' has one road track; coherence is ignored", model.name));
+        std::vector<std::string> warnings;
+        const RoadInput road = spectral_road_for(model, road_psd, coherence, track_width, &warnings);
+        const double width = road.track_width;
+        for (const std::string& w : warnings) py::module_::import("warnings").attr("warn")(w);
         SpectralOptions opt;
         opt.f_min = f_min;
         opt.f_max = f_max;

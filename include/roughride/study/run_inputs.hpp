@@ -12,6 +12,7 @@
 #include "roughride/road/load.hpp"
 #include "roughride/road/profile.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/solve/spectral.hpp"
 #include "roughride/study/impact.hpp"
 
 namespace roughride {
@@ -29,8 +30,13 @@ struct RoadRequest {
   std::string units;
   bool strict = false, same_track = false;
   std::vector<std::string> add;
-
+  // Whether errors name command-line options (--road, --same-track) or
+  // keyword arguments (road, same_track).
+  bool command_line = true;
   RoadLoadOptions load_options() const;
+  // m: the track width the model's `surface` tyres find the tracks at
+  // (track_width, else the model's own, else kDefaultTrackWidth).
+  double surface_track_width(const Model& model) const;
 };
 
 // Loads the ROAD for a run of `model`. A model whose tyres use the left and
@@ -41,6 +47,14 @@ struct RoadRequest {
 // track) goes to `warnings`, when given.
 RoadProfile load_road_for(const Model& model, const RoadRequest& options,
                           std::vector<std::string>* warnings = nullptr);
+// The same for a profile already in memory (the Python package's arrays
+// and Roads): place_road_for lays the tracks at the model's track width
+// where its tyres read the surface (model_has_surface_tyres); check_road_for
+// refuses a one-track road under a two-track model (unless tracks = 1 or
+// same_track) and puts what a user should be told in `warnings`.
+void place_road_for(const Model& model, const RoadRequest& options, RoadProfile& road);
+void check_road_for(const Model& model, const RoadRequest& options, const RoadProfile& road,
+                    std::vector<std::string>* warnings = nullptr);
 
 // The forward motion of a report (impact, sweep): constant speed or
 // cruise, and the cruise's BSFC; checked and applied to a run's options (a
@@ -51,6 +65,14 @@ struct ReportLongitudinalOptions {
   double bsfc = 200;  // g/kWh
 };
 void apply_report_longitudinal_options(const ReportLongitudinalOptions& o, SimulationOptions& sim);
+
+// The road of a frequency-domain analysis of `model`: the PSD spec, and for
+// a model whose tyres read two tracks their coherence (spec as --coherence
+// takes it) at the track width: `track_width` (m) when given, else the
+// model's own, else kDefaultTrackWidth. A coherence given to a one-track
+// model is ignored, and `warnings` (when given) says so.
+RoadInput spectral_road_for(const Model& model, const std::string& psd, const std::string& coherence,
+                            double track_width, std::vector<std::string>* warnings = nullptr);
 
 // What a front end asks of a road-impact report, with the defaults both
 // front ends show: the report's own options (segments, exponents, seat
