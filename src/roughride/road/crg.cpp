@@ -207,6 +207,159 @@ void read_header(const std::string& path, Header& h, Payload& payload, int depth
   }
 }
 
+// What each record of the payload becomes: its cross-section's elevations
+// interpolated at the tracks' lateral offsets, on the reference line's
+// height, slope and banking, every value checked; u along the reference
+// line when the file gives it.
+class CrgRecords {
+ public:
+  CrgRecords(const Header& h, const std::string& dpath, const std::vector<std::size_t>& cs,
+             const std::vector<double>& offsets, const std::vector<std::size_t>& lo_index,
+             const std::vector<double>& frac, int ch_u, int ch_slope, int ch_bank, RoadProfile& road)
+      : h_(h), dpath_(dpath), cs_(cs), offsets_(offsets), lo_index_(lo_index), frac_(frac), ch_u_(ch_u),
+        ch_slope_(ch_slope), ch_bank_(ch_bank), road_(road), zref_(h.z_start), rec(h.channels.size()) {}
+
+  // The record in `rec` (one value per channel) onto the road's tracks.
+  void take() {
+    // Elevation cells: NaN is a missing cell; anything else must be finite
+    // and plausible (binary garbage reads as ±1e38).
+    for (std::size_t c : cs_)
+      if (!std::isnan(rec[c]) && !(std::abs(rec[c]) <= kMaxElevation))
+        refuse("z", fmt::format("elevation {:g} m is implausible (|z| must not exceed {:g} m; damaged file?)", rec[c],
+                                kMaxElevation));
+    if (ch_u_ >= 0) {
+      const double u = reference(ch_u_, 0.0, "u", kMaxDistance);
+      if (!u_values_.empty() && !(u > u_values_.back())) refuse("reference line u", "u does not increase");
+      u_values_.push_back(u);
+    }
+    const double slope = reference(ch_slope_, h_.slope_start, "slope", 10.0);
+    const double bank = reference(ch_bank_, h_.bank_start, "banking", 10.0);
+    if (nrec_ > 0) zref_ += slope * h_.u_inc;
+    for (std::size_t t = 0; t < offsets_.size(); ++t) {
+      const double a = value_at(lo_index_[t]), b = value_at(lo_index_[t] + 1);
+      const double z = a + frac_[t] * (b - a) + zref_ + bank * offsets_[t];
+      if (!(std::abs(z) <= kMaxElevation))
+        refuse("z", fmt::format("elevation {:g} m (with the reference line's slope and banking) is implausible", z));
+      road_.tracks[t].push_back(z);
+    }
+    ++nrec_;
+  }
+  std::size_t count() const { return nrec_; }
+  const std::vector<double>& u() const { return u_values_; }
+  const std::string& source() const { return dpath_; }
+
+ private:
+  [[noreturn]] void refuse(const std::string& field, const std::string& what) const {
+    throw InputError(dpath_, where, field, fmt::format("record {}: {}", nrec_ + 1, what));
+  }
+  // NaN cells take the nearest valid value in the same cross-section
+  // (OpenCRG's default "keep last" extrapolation).
+  double value_at(std::size_t k) const {
+    const double z = rec[cs_[k]];
+    if (!std::isnan(z)) return z;
+    for (std::size_t d = 1; d < cs_.size(); ++d) {
+      if (k >= d && !std::isnan(rec[cs_[k - d]])) return rec[cs_[k - d]];
+      if (k + d < cs_.size() && !std::isnan(rec[cs_[k + d]])) return rec[cs_[k + d]];
+    }
+    throw InputError(dpath_, where, "z", fmt::format("cross-section {} has no valid elevation", nrec_ + 1));
+  }
+  // A reference-line value (u, slope, banking) has no neighbour to stand in
+  // for it: missing or non-finite is an error, not a NaN verdict.
+  double reference(int ch, double fallback, const char* name, double bound) const {
+    if (ch < 0) return fallback;
+    const double v = rec[std::size_t(ch)];
+    if (!std::isfinite(v)) refuse(std::string("reference line ") + name, fmt::format("{} is missing or not finite", name));
+    if (!(std::abs(v) <= bound)) refuse(std::string("reference line ") + name, fmt::format("{} {:g} is implausible", name, v));
+    return v;
+  }
+
+  const Header& h_;
+  const std::string& dpath_;
+  const std::vector<std::size_t>& cs_;
+  const std::vector<double>& offsets_;
+  const std::vector<std::size_t>& lo_index_;
+  const std::vector<double>& frac_;
+  int ch_u_, ch_slope_, ch_bank_;
+  RoadProfile& road_;
+  double zref_;
+  std::size_t nrec_ = 0;
+  std::vector<double> u_values_;
+
+ public:
+  std::vector<double> rec;  // the record being read, one value per channel
+  int where = 0;            // its line (text payloads), for messages
+};
+
+// A text payload (#:KRFI, #:LRFD, …): fixed-width fields of 10 (single) or
+// 20 (double) characters; long records start on a new line.
+void read_text_payload(const std::string& data, std::size_t pos, int lineno, bool is_double, bool is_long,
+                       CrgRecords& records) {
+  const std::string& dpath = records.source();
+  const std::size_t nch = records.rec.size();
+  std::vector<double>& rec = records.rec;
+  const std::size_t width = is_double ? 20 : 10;
+  std::size_t k = 0;  // fields of the current record
+  while (pos < data.size()) {
+    std::size_t nl = data.find('\n', pos);
+    if (nl == std::string::npos) nl = data.size();
+    std::string line = data.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++lineno;
+    records.where = lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    for (std::size_t p = 0; p < line.size(); p += width) {
+      const std::string f = line.substr(p, width);
+      if (trim(f).empty() && p + width >= line.size()) break;
+      rec[k] = text_field(f);
+      if (std::isnan(rec[k]) && trim(f).rfind('*', 0) != 0)
+        throw InputError(dpath, lineno, "", fmt::format("'{}' (column {}) is not a number", trim(f), p + 1));
+      if (++k == nch) {
+        records.take();
+        k = 0;
+        if (is_long) break;  // long records start on a new line
+      }
+    }
+  }
+  if (k != 0)
+    throw InputError(dpath, lineno, "",
+                     fmt::format("mismatched track lengths: the last record has {} of {} values", k, nch));
+}
+
+// A binary payload: a sequence of 80-byte card images of big-endian words;
+// long (L) records are padded to whole cards, short (K) ones run on and
+// only the last card is padded.
+void read_binary_payload(const std::string& data, std::size_t pos, int lineno, bool is_double, bool is_long,
+                         int ch_u, const Header& h, CrgRecords& records) {
+  const std::string& dpath = records.source();
+  const std::size_t nch = records.rec.size();
+  const std::size_t word = is_double ? 8 : 4;
+  std::size_t recsize = word * nch;
+  if (is_long && recsize % 80) recsize = (recsize / 80 + 1) * 80;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  const std::size_t size = data.size() - std::min(pos, data.size());
+  if (size % 80 != 0)
+    throw InputError(dpath, lineno, "$$$$",
+                     fmt::format("the binary payload of {} bytes is not a whole number of 80-byte records: the "
+                                 "file is damaged (bytes lost in transfer, e.g. a CR LF to LF conversion)",
+                                 size));
+  std::size_t avail = size / recsize;
+  if (!std::isnan(h.u_end) && ch_u < 0) {
+    // The header says how many records there are: the rest is padding.
+    const double declared = std::floor((h.u_end - h.u_start) / h.u_inc + 0.5) + 1;
+    if (declared >= 1 && declared <= double(avail)) avail = std::size_t(declared);
+  }
+  if (size - avail * recsize >= std::max<std::size_t>(80, recsize))
+    throw InputError(dpath, lineno, "$$$$",
+                     fmt::format("the binary payload holds {} bytes after its {} records of {} bytes: more than "
+                                 "the padding of one record",
+                                 size - avail * recsize, avail, recsize));
+  for (std::size_t r = 0; r < avail; ++r) {
+    for (std::size_t c = 0; c < nch; ++c) records.rec[c] = read_be(bytes + pos + r * recsize + c * word, is_double);
+    records.take();
+  }
+}
+
 }  // namespace
 
 RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& options) {
@@ -302,118 +455,13 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
     for (double v : offsets) road.track_names.push_back(fmt::format("v{:+.3f}", v));
   road.track_offsets = offsets;
   road.tracks.assign(offsets.size(), std::vector<double>());
-  std::vector<double> rec(nch);
-  std::vector<double> u_values;
-  double zref = h.z_start;
-  std::size_t nrec = 0;
-  int where = 0;  // line of the current record (text payloads), for messages
-
-  auto refuse = [&](const std::string& field, const std::string& what) {
-    throw InputError(dpath, where, field, fmt::format("record {}: {}", nrec + 1, what));
-  };
-  auto value_at = [&](std::size_t k) {
-    // NaN cells take the nearest valid value in the same cross-section
-    // (OpenCRG's default "keep last" extrapolation).
-    const double z = rec[cs[k]];
-    if (!std::isnan(z)) return z;
-    for (std::size_t d = 1; d < cs.size(); ++d) {
-      if (k >= d && !std::isnan(rec[cs[k - d]])) return rec[cs[k - d]];
-      if (k + d < cs.size() && !std::isnan(rec[cs[k + d]])) return rec[cs[k + d]];
-    }
-    throw InputError(dpath, where, "z", fmt::format("cross-section {} has no valid elevation", nrec + 1));
-  };
-  // A reference-line value (u, slope, banking) has no neighbour to stand in
-  // for it: missing or non-finite is an error, not a NaN verdict.
-  auto reference = [&](int ch, double fallback, const char* name, double bound) {
-    if (ch < 0) return fallback;
-    const double v = rec[std::size_t(ch)];
-    if (!std::isfinite(v)) refuse(std::string("reference line ") + name, fmt::format("{} is missing or not finite", name));
-    if (!(std::abs(v) <= bound)) refuse(std::string("reference line ") + name, fmt::format("{} {:g} is implausible", name, v));
-    return v;
-  };
-  auto take_record = [&]() {
-    // Elevation cells: NaN is a missing cell; anything else must be finite
-    // and plausible (binary garbage reads as ±1e38).
-    for (std::size_t c : cs)
-      if (!std::isnan(rec[c]) && !(std::abs(rec[c]) <= kMaxElevation))
-        refuse("z", fmt::format("elevation {:g} m is implausible (|z| must not exceed {:g} m; damaged file?)", rec[c],
-                                kMaxElevation));
-    if (ch_u >= 0) {
-      const double u = reference(ch_u, 0.0, "u", kMaxDistance);
-      if (!u_values.empty() && !(u > u_values.back())) refuse("reference line u", "u does not increase");
-      u_values.push_back(u);
-    }
-    const double slope = reference(ch_slope, h.slope_start, "slope", 10.0);
-    const double bank = reference(ch_bank, h.bank_start, "banking", 10.0);
-    if (nrec > 0) zref += slope * h.u_inc;
-    for (std::size_t t = 0; t < offsets.size(); ++t) {
-      const double a = value_at(lo_index[t]), b = value_at(lo_index[t] + 1);
-      const double z = a + frac[t] * (b - a) + zref + bank * offsets[t];
-      if (!(std::abs(z) <= kMaxElevation))
-        refuse("z", fmt::format("elevation {:g} m (with the reference line's slope and banking) is implausible", z));
-      road.tracks[t].push_back(z);
-    }
-    ++nrec;
-  };
-
-  if (is_text) {
-    const std::size_t width = is_double ? 20 : 10;
-    std::size_t k = 0;  // fields of the current record
-    while (pos < data.size()) {
-      std::size_t nl = data.find('\n', pos);
-      if (nl == std::string::npos) nl = data.size();
-      std::string line = data.substr(pos, nl - pos);
-      pos = nl + 1;
-      ++lineno;
-      where = lineno;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (trim(line).empty()) continue;
-      for (std::size_t p = 0; p < line.size(); p += width) {
-        const std::string f = line.substr(p, width);
-        if (trim(f).empty() && p + width >= line.size()) break;
-        rec[k] = text_field(f);
-        if (std::isnan(rec[k]) && trim(f).rfind('*', 0) != 0)
-          throw InputError(dpath, lineno, "", fmt::format("'{}' (column {}) is not a number", trim(f), p + 1));
-        if (++k == nch) {
-          take_record();
-          k = 0;
-          if (is_long) break;  // long records start on a new line
-        }
-      }
-    }
-    if (k != 0)
-      throw InputError(dpath, lineno, "",
-                       fmt::format("mismatched track lengths: the last record has {} of {} values", k, nch));
-  } else {
-    // The binary payload is a sequence of 80-byte card images; long (L)
-    // records are padded to whole cards, short (K) ones run on and only the
-    // last card is padded.
-    const std::size_t word = is_double ? 8 : 4;
-    std::size_t recsize = word * nch;
-    if (is_long && recsize % 80) recsize = (recsize / 80 + 1) * 80;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
-    const std::size_t size = data.size() - std::min(pos, data.size());
-    if (size % 80 != 0)
-      throw InputError(dpath, lineno, "$$$$",
-                       fmt::format("the binary payload of {} bytes is not a whole number of 80-byte records: the "
-                                   "file is damaged (bytes lost in transfer, e.g. a CR LF to LF conversion)",
-                                   size));
-    std::size_t avail = size / recsize;
-    if (!std::isnan(h.u_end) && ch_u < 0) {
-      // The header says how many records there are: the rest is padding.
-      const double declared = std::floor((h.u_end - h.u_start) / h.u_inc + 0.5) + 1;
-      if (declared >= 1 && declared <= double(avail)) avail = std::size_t(declared);
-    }
-    if (size - avail * recsize >= std::max<std::size_t>(80, recsize))
-      throw InputError(dpath, lineno, "$$$$",
-                       fmt::format("the binary payload holds {} bytes after its {} records of {} bytes: more than "
-                                   "the padding of one record",
-                                   size - avail * recsize, avail, recsize));
-    for (std::size_t r = 0; r < avail; ++r) {
-      for (std::size_t c = 0; c < nch; ++c) rec[c] = read_be(bytes + pos + r * recsize + c * word, is_double);
-      take_record();
-    }
-  }
+  CrgRecords records(h, dpath, cs, offsets, lo_index, frac, ch_u, ch_slope, ch_bank, road);
+  if (is_text)
+    read_text_payload(data, pos, lineno, is_double, is_long, records);
+  else
+    read_binary_payload(data, pos, lineno, is_double, is_long, ch_u, h, records);
+  const std::size_t nrec = records.count();
+  const std::vector<double>& u_values = records.u();
   if (nrec < 2) throw InputError(path, 0, "", fmt::format("a profile needs at least 2 records, found {}", nrec));
   if (!u_values.empty()) {
     road.x0 = u_values.front();

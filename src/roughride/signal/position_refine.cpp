@@ -140,10 +140,10 @@ double normalised_correlation(std::span<const double> a, std::span<const double>
   return sab / std::sqrt(saa * sbb);
 }
 
-PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeries& reference,
-                                   const RefineOptions& o) {
-  const double dx = grid_step(run, "run");
-  check_increasing(reference, "reference");
+namespace {
+
+// The options' ranges, checked before any work (dx: the run's grid step, m).
+void check_refine_options(const RefineOptions& o, double dx) {
   if (o.degree < 0 || o.degree > 12) throw InputError("", 0, "degree", "shift polynomial degree must be 0 to 12");
   if (!(o.max_lag >= dx) || !std::isfinite(o.max_lag))
     throw InputError("", 0, "max_lag", fmt::format("max lag {:.6g} m must be at least one sample ({:.6g} m)", o.max_lag, dx));
@@ -153,6 +153,57 @@ PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeri
   if (!(o.min_correlation >= -1 && o.min_correlation <= 1))
     throw InputError("", 0, "min_correlation", "minimum correlation must lie in [-1, 1]");
   if (!(o.outlier_sigma >= 0)) throw InputError("", 0, "outlier_sigma", "outlier gate must be positive (0: none)");
+
+}
+
+// One window's lag: the reference's window `ref` (a.size() samples) against
+// the run `run_values` around it (a.size() + 2K samples), the correlation
+// at each of the 2K + 1 lags, its peak refined by a parabola through its
+// neighbours (dx: m per sample), and the window's status. a, b and rho are
+// the caller's buffers, reused.
+void window_lag(WindowLag& wl, const double* ref, const double* run_values, long K, double dx, double min_correlation,
+                std::vector<double>& a, std::vector<double>& b, std::vector<double>& rho) {
+  const std::size_t wn = a.size();
+  double ma = 0;
+  for (std::size_t i = 0; i < wn; ++i) ma += a[i] = ref[i];
+  ma /= double(wn);
+  double aa = 0;
+  for (double& v : a) {
+    v -= ma;
+    aa += v * v;
+  }
+  // The run around the window, less its mean (keeps the sums small).
+  double mb = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) mb += b[i] = run_values[i];
+  mb /= double(b.size());
+  for (double& v : b) v -= mb;
+  for (long k = -K; k <= K; ++k) rho[std::size_t(k + K)] = window_correlation(a, aa, b.data() + (k + K));
+  const std::size_t kp = std::size_t(std::max_element(rho.begin(), rho.end()) - rho.begin());
+  wl.correlation = rho[kp];
+  double delta = 0;
+  if (kp > 0 && kp + 1 < rho.size()) {
+    const double rm = rho[kp - 1], r0 = rho[kp], rp = rho[kp + 1];
+    const double den = rm - 2 * r0 + rp;
+    if (den < 0) delta = std::clamp(0.5 * (rm - rp) / den, -0.5, 0.5);
+  }
+  wl.lag = (double(long(kp) - K) + delta) * dx;
+  if (!(aa > 0) || rho[kp] == 0.0)
+    wl.status = WindowStatus::flat;
+  else if (wl.correlation < min_correlation)
+    wl.status = WindowStatus::weak;
+  else if (kp == 0 || kp + 1 == rho.size())
+    wl.status = WindowStatus::at_limit;
+  else
+    wl.status = WindowStatus::used;
+}
+
+}  // namespace
+
+PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeries& reference,
+                                   const RefineOptions& o) {
+  const double dx = grid_step(run, "run");
+  check_increasing(reference, "reference");
+  check_refine_options(o, dx);
 
   const std::size_t n = run.x.size();
   const double x0 = run.x.front();
@@ -184,37 +235,7 @@ PositionRefinement refine_position(const DistanceSeries& run, const DistanceSeri
     const long c = first + w * st;
     WindowLag wl;
     wl.centre = x0 + double(c) * dx;
-    double ma = 0;
-    for (std::size_t i = 0; i < wn; ++i) ma += a[i] = ref_on[std::size_t(c - h - ia) + i];
-    ma /= double(wn);
-    double aa = 0;
-    for (double& v : a) {
-      v -= ma;
-      aa += v * v;
-    }
-    // The run around the window, less its mean (keeps the sums small).
-    double mb = 0;
-    for (std::size_t i = 0; i < b.size(); ++i) mb += b[i] = run.value[std::size_t(c - h - K) + i];
-    mb /= double(b.size());
-    for (double& v : b) v -= mb;
-    for (long k = -K; k <= K; ++k) rho[std::size_t(k + K)] = window_correlation(a, aa, b.data() + (k + K));
-    const std::size_t kp = std::size_t(std::max_element(rho.begin(), rho.end()) - rho.begin());
-    wl.correlation = rho[kp];
-    double delta = 0;
-    if (kp > 0 && kp + 1 < rho.size()) {
-      const double rm = rho[kp - 1], r0 = rho[kp], rp = rho[kp + 1];
-      const double den = rm - 2 * r0 + rp;
-      if (den < 0) delta = std::clamp(0.5 * (rm - rp) / den, -0.5, 0.5);
-    }
-    wl.lag = (double(long(kp) - K) + delta) * dx;
-    if (!(aa > 0) || rho[kp] == 0.0)
-      wl.status = WindowStatus::flat;
-    else if (wl.correlation < o.min_correlation)
-      wl.status = WindowStatus::weak;
-    else if (kp == 0 || kp + 1 == rho.size())
-      wl.status = WindowStatus::at_limit;
-    else
-      wl.status = WindowStatus::used;
+    window_lag(wl, ref_on.data() + (c - h - ia), run.value.data() + (c - h - K), K, dx, o.min_correlation, a, b, rho);
     out.windows.push_back(wl);
   }
 

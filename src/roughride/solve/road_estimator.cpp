@@ -63,33 +63,40 @@ Interp interp(double p) {
   return {int(f), 1.0 - (p - f), p - f};
 }
 
+// The options' ranges, checked before any work; the bias σ and drift
+// default to none per channel.
+void check_estimator_options(const Model& model, RoadEstimatorOptions& o) {
+  check_positive(o.speed, "speed", "the speed");
+  check_positive(o.dx, "dx", "the grid interval");
+  check_positive(o.prior_gd, "prior", "the prior's Gd(n0)");
+  check_positive(o.leak_wavelength, "leak_wavelength", "the prior's long-wave corner");
+  if (!(o.lag >= 0) || !std::isfinite(o.lag)) throw InputError("", 0, "lag", "the lag must be zero or positive");
+  if (o.draws < 0 || o.draws > kMaxDraws)
+    throw InputError("", 0, "draws", fmt::format("{} posterior draws: use 0 to {}", o.draws, kMaxDraws));
+  const std::size_t nc = o.channels.size();
+  if (nc == 0) throw InputError("", 0, "channels", "no measured channel");
+  if (o.noise_sd.size() != nc) throw InputError("", 0, "noise", "one noise σ per channel is needed");
+  if (o.bias_sd.empty()) o.bias_sd.assign(nc, 0.0);
+  if (o.bias_drift.empty()) o.bias_drift.assign(nc, 0.0);
+  if (o.bias_sd.size() != nc || o.bias_drift.size() != nc)
+    throw InputError("", 0, "bias", "one bias σ and drift per channel are needed");
+  for (std::size_t c = 0; c < nc; ++c) {
+    const int ch = o.channels[c];
+    if (ch < 0 || std::size_t(ch) >= model.channels.size())
+      throw InputError("", 0, "channels", fmt::format("channel index {} is not in the model", ch));
+    check_positive(o.noise_sd[c], "noise", "a sensor's noise σ");
+    if (!(o.bias_sd[c] >= 0) || !(o.bias_drift[c] >= 0) || !std::isfinite(o.bias_sd[c]) ||
+        !std::isfinite(o.bias_drift[c]))
+      throw InputError("", 0, "bias", "a bias σ and drift must be zero or positive");
+  }
+}
+
 }  // namespace
 
 RoadEstimator::RoadEstimator(const Model& model, const RoadEstimatorOptions& options)
     : model_(model), o_(options), random_(std::make_unique<Random>(options.seed)) {
-  check_positive(o_.speed, "speed", "the speed");
-  check_positive(o_.dx, "dx", "the grid interval");
-  check_positive(o_.prior_gd, "prior", "the prior's Gd(n0)");
-  check_positive(o_.leak_wavelength, "leak_wavelength", "the prior's long-wave corner");
-  if (!(o_.lag >= 0) || !std::isfinite(o_.lag)) throw InputError("", 0, "lag", "the lag must be zero or positive");
-  if (o_.draws < 0 || o_.draws > kMaxDraws)
-    throw InputError("", 0, "draws", fmt::format("{} posterior draws: use 0 to {}", o_.draws, kMaxDraws));
+  check_estimator_options(model, o_);
   const std::size_t nc = o_.channels.size();
-  if (nc == 0) throw InputError("", 0, "channels", "no measured channel");
-  if (o_.noise_sd.size() != nc) throw InputError("", 0, "noise", "one noise σ per channel is needed");
-  if (o_.bias_sd.empty()) o_.bias_sd.assign(nc, 0.0);
-  if (o_.bias_drift.empty()) o_.bias_drift.assign(nc, 0.0);
-  if (o_.bias_sd.size() != nc || o_.bias_drift.size() != nc)
-    throw InputError("", 0, "bias", "one bias σ and drift per channel are needed");
-  for (std::size_t c = 0; c < nc; ++c) {
-    const int ch = o_.channels[c];
-    if (ch < 0 || std::size_t(ch) >= model.channels.size())
-      throw InputError("", 0, "channels", fmt::format("channel index {} is not in the model", ch));
-    check_positive(o_.noise_sd[c], "noise", "a sensor's noise σ");
-    if (!(o_.bias_sd[c] >= 0) || !(o_.bias_drift[c] >= 0) || !std::isfinite(o_.bias_sd[c]) ||
-        !std::isfinite(o_.bias_drift[c]))
-      throw InputError("", 0, "bias", "a bias σ and drift must be zero or positive");
-  }
   if (model.tires.empty()) throw InputError(model.source, 0, "tires", "the model has no tyre: it does not feel a road");
 
   lin_ = linearize(model, o_.speed);

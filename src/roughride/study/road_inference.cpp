@@ -375,6 +375,65 @@ DriveRecord record_prefix(const DriveRecord& record) {
   return p;
 }
 
+// The level's own uncertainty: where the record leaves a share φ of the
+// draws' roughness (IRI² adds as the slope's variance does) to the prior,
+// IRI ∝ Gd^(φ/2) there, and σ(ln Gd) widens the interval by φ/2·σ(ln Gd)
+// (added in quadrature to the draws' spread).
+static IriInterval widened(IriInterval i, double error2, double draw2, double sd_log) {
+  if (!(draw2 > 0) || sd_log == 0) return i;
+  const double share = std::min(1.0, error2 / draw2);
+  const double sd_draws = (i.hi - i.iri) / 1.96;
+  const double sd = std::hypot(sd_draws, 0.5 * share * sd_log * i.iri);
+  i.lo = std::max(0.0, i.iri - 1.96 * sd);
+  i.hi = i.iri + 1.96 * sd;
+  return i;
+}
+
+// The fit's verdicts: the re-simulation's R² and the innovations'
+// statistics per channel, the prior's level and each track's IRI interval,
+// as warnings a user reads before trusting the estimate.
+static void judge_fit(RoadInferenceResult& res, const RoadEstimator& est, int tracks) {
+  const std::size_t nc = res.fit.size();
+  for (std::size_t c = 0; c < nc; ++c) {
+    ChannelFit& f = res.fit[c];
+    const InnovationStatistics s = est.innovations(int(c));
+    f.whiteness = s.whiteness;
+    f.innovation_variance = s.normalised_variance;
+    const bool judged = s.count > 0;  // a record shorter than the start's settling has no statistics
+    // Thresholds above what a right model shows on a record whose road has
+    // content shorter than the grid (variance ≈ 2, autocorrelation ≈ 0.45
+    // in the closed-loop checks): these flag a model that does not fit.
+    if (f.r2 < 0.5)
+      res.warnings.push_back(fmt::format(
+          "channel {}: the model re-simulated on the estimated road explains R² = {:.2f} of the record: the model "
+          "does not describe this vehicle (calibrate it) and the road estimate is not to be trusted",
+          f.name, f.r2));
+    if (judged && (f.innovation_variance > 3.0 || f.innovation_variance < 1.0 / 3.0))
+      res.warnings.push_back(fmt::format(
+          "channel {}: the filter's innovations have {:.2f} times the variance it predicts: the model or the "
+          "noise σ ({:.3g}) does not fit the record",
+          f.name, f.innovation_variance, f.noise_sd));
+    if (judged && f.whiteness > 0.6)
+      res.warnings.push_back(fmt::format(
+          "channel {}: the innovations are not white (autocorrelation up to {:.2f} at lags 1-10): the model "
+          "leaves structure in the record unexplained",
+          f.name, f.whiteness));
+  }
+  if (res.prior_estimated && !std::isfinite(res.prior_sd_log))
+    res.warnings.push_back(
+        "the record is too short (or too quiet) to fix the road's roughness level: the prior's level is the "
+        "spectral estimate, counted as known to a factor of 4 in the IRI intervals; give --prior where it is known");
+  for (int t = 0; t < tracks; ++t) {
+    const IriInterval& i = res.iri[std::size_t(t)];
+    const double half = 0.5 * (i.hi - i.lo) / std::max(i.iri, 1e-12);
+    if (half > 0.1)
+      res.warnings.push_back(fmt::format(
+          "track {}: the record determines its IRI only to ±{:.0f} % ({:.2f} to {:.2f} m/km): the channels see "
+          "little of the IRI's wavelengths (1.3-30 m) at this speed and noise",
+          res.profile.track_names[std::size_t(t)], 100.0 * half, i.lo, i.hi));
+  }
+}
+
 RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, const RoadInferenceOptions& options,
                                   const GridSource& next) {
   const Grid& grid = setup.grid;  // the first stretch's: its x0, dx and source
@@ -467,21 +526,9 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   res.profile.dx = dx;
   res.profile.track_names = est.track_names();
   const std::size_t off = std::size_t(-first);
-  // The level's own uncertainty: where the record leaves a share φ of the
-  // draws' roughness (IRI² adds as the slope's variance does) to the prior,
-  // IRI ∝ Gd^(φ/2) there, and σ(ln Gd) widens the interval by φ/2·σ(ln Gd)
-  // (added in quadrature to the draws' spread). A level the record does not
-  // determine counts as known to a factor of 4 (two ISO 8608 classes).
+  // A level the record does not determine counts as known to a factor of 4
+  // (two ISO 8608 classes).
   const double level_sd = std::isfinite(res.prior_sd_log) ? res.prior_sd_log : std::log(4.0);
-  const auto widened = [](IriInterval i, double error2, double draw2, double sd_log) {
-    if (!(draw2 > 0) || sd_log == 0) return i;
-    const double share = std::min(1.0, error2 / draw2);
-    const double sd_draws = (i.hi - i.iri) / 1.96;
-    const double sd = std::hypot(sd_draws, 0.5 * share * sd_log * i.iri);
-    i.lo = std::max(0.0, i.iri - 1.96 * sd);
-    i.hi = i.iri + 1.96 * sd;
-    return i;
-  };
   std::vector<std::vector<double>> draws_total(static_cast<std::size_t>(tracks));
   std::vector<double> whole_draw2s(std::size_t(tracks), 0.0), whole_error2s(std::size_t(tracks), 0.0);
   for (int t = 0; t < tracks; ++t) {
@@ -539,46 +586,7 @@ RoadInferenceResult run_inference(const Model& model, InferenceSetup setup, cons
   // The fit (the re-simulation's R², run behind the estimator above) and
   // the innovations' statistics.
   resim.finish(res.fit, res.series);
-  {
-    for (std::size_t c = 0; c < nc; ++c) {
-      ChannelFit& f = res.fit[c];
-      const InnovationStatistics s = est.innovations(int(c));
-      f.whiteness = s.whiteness;
-      f.innovation_variance = s.normalised_variance;
-      const bool judged = s.count > 0;  // a record shorter than the start's settling has no statistics
-      // Thresholds above what a right model shows on a record whose road has
-      // content shorter than the grid (variance ≈ 2, autocorrelation ≈ 0.45
-      // in the closed-loop checks): these flag a model that does not fit.
-      if (f.r2 < 0.5)
-        res.warnings.push_back(fmt::format(
-            "channel {}: the model re-simulated on the estimated road explains R² = {:.2f} of the record: the model "
-            "does not describe this vehicle (calibrate it) and the road estimate is not to be trusted",
-            f.name, f.r2));
-      if (judged && (f.innovation_variance > 3.0 || f.innovation_variance < 1.0 / 3.0))
-        res.warnings.push_back(fmt::format(
-            "channel {}: the filter's innovations have {:.2f} times the variance it predicts: the model or the "
-            "noise σ ({:.3g}) does not fit the record",
-            f.name, f.innovation_variance, f.noise_sd));
-      if (judged && f.whiteness > 0.6)
-        res.warnings.push_back(fmt::format(
-            "channel {}: the innovations are not white (autocorrelation up to {:.2f} at lags 1-10): the model "
-            "leaves structure in the record unexplained",
-            f.name, f.whiteness));
-    }
-  }
-  if (res.prior_estimated && !std::isfinite(res.prior_sd_log))
-    res.warnings.push_back(
-        "the record is too short (or too quiet) to fix the road's roughness level: the prior's level is the "
-        "spectral estimate, counted as known to a factor of 4 in the IRI intervals; give --prior where it is known");
-  for (int t = 0; t < tracks; ++t) {
-    const IriInterval& i = res.iri[std::size_t(t)];
-    const double half = 0.5 * (i.hi - i.lo) / std::max(i.iri, 1e-12);
-    if (half > 0.1)
-      res.warnings.push_back(fmt::format(
-          "track {}: the record determines its IRI only to ±{:.0f} % ({:.2f} to {:.2f} m/km): the channels see "
-          "little of the IRI's wavelengths (1.3-30 m) at this speed and noise",
-          res.profile.track_names[std::size_t(t)], 100.0 * half, i.lo, i.hi));
-  }
+  judge_fit(res, est, tracks);
   return res;
 }
 
