@@ -104,6 +104,19 @@ std::string read_whole_file(const std::string& path) {
 
 constexpr int kMaxIncludeDepth = 8;
 
+// The next line of `data` from `pos` (its CR LF or LF taken off), counting
+// lines in `lineno`; false at the end.
+bool next_line(const std::string& data, std::size_t& pos, int& lineno, std::string& line) {
+  if (pos >= data.size()) return false;
+  std::size_t nl = data.find('\n', pos);
+  if (nl == std::string::npos) nl = data.size();
+  line.assign(data, pos, nl - pos);
+  pos = nl + 1;
+  ++lineno;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
 // Reads the header sections of `path` into h; $ROAD_CRG_FILE sections name
 // further files (relative to the including file) whose sections and data are
 // read in their place.
@@ -112,13 +125,8 @@ void read_header(const std::string& path, Header& h, Payload& payload, int depth
   std::string section;
   std::size_t pos = 0;
   int lineno = 0;
-  while (pos < data.size()) {
-    std::size_t nl = data.find('\n', pos);
-    if (nl == std::string::npos) nl = data.size();
-    std::string line = data.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::string line;
+  while (next_line(data, pos, lineno, line)) {
     if (line.rfind("$$", 0) == 0) {
       if (payload.found)
         throw InputError(path, lineno, "$$$$",
@@ -299,14 +307,9 @@ void read_text_payload(const std::string& data, std::size_t pos, int lineno, boo
   std::vector<double>& rec = records.rec;
   const std::size_t width = is_double ? 20 : 10;
   std::size_t k = 0;  // fields of the current record
-  while (pos < data.size()) {
-    std::size_t nl = data.find('\n', pos);
-    if (nl == std::string::npos) nl = data.size();
-    std::string line = data.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++lineno;
+  std::string line;
+  while (next_line(data, pos, lineno, line)) {
     records.where = lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty()) continue;
     for (std::size_t p = 0; p < line.size(); p += width) {
       const std::string f = line.substr(p, width);
