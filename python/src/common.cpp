@@ -152,19 +152,26 @@ RoadProfile load_road_warned(const Model& model, const RoadRequest& request) {
   return road;
 }
 
-const RoadProfile& road_for_model(const Model& model, py::handle road, const RoadArgs& args,
+RoadRequest road_args(double length, double dx, std::uint64_t seed, int tracks, const std::string& coherence,
+                      double track_width, const std::string& units, bool strict, bool same_track,
+                      const std::vector<std::string>& add) {
+  RoadRequest r;
+  r.length = length;
+  r.dx = dx;
+  r.seed = seed;
+  r.tracks = tracks;
+  r.coherence = coherence;
+  r.track_width = track_width;
+  r.units = units;
+  r.strict = strict;
+  r.same_track = same_track;
+  r.add = add;
+  return r;
+}
+
+const RoadProfile& road_for_model(const Model& model, py::handle road, RoadRequest args,
                                   std::optional<RoadProfile>& storage) {
-  RoadRequest o;
-  o.length = args.length;
-  o.dx = args.dx;
-  o.track_width = args.track_width;
-  o.seed = args.seed;
-  o.tracks = args.tracks;
-  o.coherence = args.coherence;
-  o.units = args.units;
-  o.strict = args.strict;
-  o.same_track = args.same_track;
-  o.add = args.add;
+  RoadRequest& o = args;
   const py::object fspath = py::module_::import("os").attr("fspath");
   if (py::isinstance<py::str>(road) || py::hasattr(road, "__fspath__")) {
     o.road = fspath(road).cast<std::string>();

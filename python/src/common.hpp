@@ -80,21 +80,18 @@ ParameterOverrides overrides_from(py::handle set);
 // The ROAD of a run of `model`, as the CLI's --road and its options make it:
 // a generator spec or a profile path (str or os.PathLike), a Road, or an
 // array of elevations (one track, or rows left, right) sampled every `dx` m.
-struct RoadArgs {
-  double length = 0, dx = 0.05, track_width = 0;
-  std::uint64_t seed = 1;
-  int tracks = 0;
-  std::string coherence, units;
-  bool strict = false, same_track = false;
-  std::vector<std::string> add;
-};
+// The road keywords every run takes, as the library's RoadRequest (its road
+// set by road_for_model).
+RoadRequest road_args(double length, double dx, std::uint64_t seed, int tracks, const std::string& coherence,
+                      double track_width, const std::string& units, bool strict, bool same_track,
+                      const std::vector<std::string>& add);
 // Returns the profile to use; `storage` holds it unless a Road object is used
 // as it is.
 // The library's load_road_for, its warnings printed on stderr as the
 // command line prints them.
 RoadProfile load_road_warned(const Model& model, const RoadRequest& request);
 
-const RoadProfile& road_for_model(const Model& model, py::handle road, const RoadArgs& args,
+const RoadProfile& road_for_model(const Model& model, py::handle road, RoadRequest args,
                                   std::optional<RoadProfile>& storage);
 // A profile from an array: 1-D (one track "z") or 2-D (tracks × samples; two
 // tracks are "left", "right").

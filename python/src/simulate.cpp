@@ -154,22 +154,6 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
   return out;
 }
 
-RoadArgs road_args(double length, double dx, std::uint64_t seed, int tracks, const std::string& coherence,
-                   double track_width, const std::string& units, bool strict, bool same_track,
-                   const std::vector<std::string>& add) {
-  RoadArgs r;
-  r.length = length;
-  r.dx = dx;
-  r.seed = seed;
-  r.tracks = tracks;
-  r.coherence = coherence;
-  r.track_width = track_width;
-  r.units = units;
-  r.strict = strict;
-  r.same_track = same_track;
-  r.add = add;
-  return r;
-}
 
 }  // namespace
 

@@ -78,16 +78,8 @@ void register_sweep(py::module_& m) {
         report_run_options(request, opt.simulation, opt.impact);
         opt.simulation.distance = length;
         opt.jobs = jobs;
-        RoadRequest road_options;
-        road_options.length = length;
-        road_options.dx = dx;
-        road_options.track_width = track_width;
-        road_options.tracks = tracks;
-        road_options.coherence = coherence;
-        road_options.units = units;
-        road_options.strict = strict;
-        road_options.same_track = same_track;
-        road_options.add = add;
+        const RoadRequest road_options =
+            road_args(length, dx, seed, tracks, coherence, track_width, units, strict, same_track, add);
         opt.load_road = [road_options](const Model& mm, const std::string& r, std::uint64_t s) {
           RoadRequest o = road_options;
           o.road = r;
