@@ -38,7 +38,9 @@ struct SimulateArgs {
   std::size_t frames = 1500;   // its most frames
   std::vector<std::string> sets, forces, measured;
   RoadCliOptions road;
-  double rate = 1000, rtol = 1e-3, atol = 1e-6, duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = 200;
+  // The library's defaults (SimulationOptions).
+  double rate = SimulationOptions{}.rate, rtol = SimulationOptions{}.rtol, atol = SimulationOptions{}.atol;
+  double duration = 0, distance = 0, step = 0, wind_kmh = 0, bsfc = SimulationOptions{}.bsfc;
   double rig_rate = 1000;
   bool json = false, unevenness = false;
 };

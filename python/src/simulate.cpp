@@ -158,6 +158,9 @@ py::dict run_once(const Model& model, const RoadProfile& road, const SimArgs& a,
 }  // namespace
 
 void register_simulate(py::module_& m) {
+  // The library's defaults, shown by help(): a run's and its road's.
+  const SimulationOptions kSim;
+  const RoadRequest kRoad;
   m.def(
       "simulate",
       [](const Model& model, py::object road, py::object speed, double length, double dx, std::uint64_t seed,
@@ -189,13 +192,14 @@ void register_simulate(py::module_& m) {
         for (double v : speeds) runs.append(run_once(model, profile, a, ids, v, length));
         return runs;
       },
-      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
-      py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
-      py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
-      py::arg("add") = std::vector<std::string>{}, py::arg("rate") = 1000.0, py::arg("solver") = "auto",
-      py::arg("rtol") = 1e-3, py::arg("atol") = 1e-6, py::arg("step") = 0.0, py::arg("duration") = 0.0,
+      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = kRoad.length, py::arg("dx") = kRoad.dx,
+      py::arg("seed") = kRoad.seed, py::arg("tracks") = kRoad.tracks, py::arg("coherence") = kRoad.coherence,
+      py::arg("track_width") = kRoad.track_width, py::arg("units") = kRoad.units, py::arg("strict") = kRoad.strict,
+      py::arg("same_track") = kRoad.same_track,
+      py::arg("add") = std::vector<std::string>{}, py::arg("rate") = kSim.rate, py::arg("solver") = "auto",
+      py::arg("rtol") = kSim.rtol, py::arg("atol") = kSim.atol, py::arg("step") = 0.0, py::arg("duration") = 0.0,
       py::arg("distance") = 0.0, py::arg("channels") = py::none(), py::arg("longitudinal") = "constant",
-      py::arg("wind") = 0.0, py::arg("bsfc") = 200.0, py::arg("forces") = std::vector<std::string>{},
+      py::arg("wind") = 0.0, py::arg("bsfc") = kSim.bsfc, py::arg("forces") = std::vector<std::string>{},
       py::arg("motion_frames") = 0,
       "Low-level `roughride simulate`: a list of run dicts, one per speed (roughride.simulate wraps it).");
 
@@ -229,7 +233,7 @@ void register_simulate(py::module_& m) {
       py::arg("channels") = py::none(), py::arg("forces") = std::vector<std::string>{},
       "Low-level `roughride simulate --rig`: one run dict (roughride.rig wraps it).");
 
-  const ImpactRequest kImpact;  // the library's defaults, shown by help(roughride.impact)
+  const ImpactRequest kImpact;  // and an impact report's
   m.def(
       "impact",
       [](const Model& model, py::object road, py::object speed, double length, double dx, std::uint64_t seed,
@@ -267,9 +271,10 @@ void register_simulate(py::module_& m) {
         }
         return to_python(impact_report_json(r, opt.segment_length, opt.exposure_s, opt.sn_exponent));
       },
-      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = 0.0, py::arg("dx") = 0.05,
-      py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "", py::arg("track_width") = 0.0,
-      py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
+      py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = kRoad.length, py::arg("dx") = kRoad.dx,
+      py::arg("seed") = kRoad.seed, py::arg("tracks") = kRoad.tracks, py::arg("coherence") = kRoad.coherence,
+      py::arg("track_width") = kRoad.track_width, py::arg("units") = kRoad.units, py::arg("strict") = kRoad.strict,
+      py::arg("same_track") = kRoad.same_track,
       py::arg("add") = std::vector<std::string>{}, py::arg("segment") = kImpact.report.segment_length,
       py::arg("exposure") = kImpact.exposure, py::arg("rate") = kImpact.rate, py::arg("solver") = kImpact.solver,
       py::arg("longitudinal") = kImpact.forward.longitudinal, py::arg("bsfc") = kImpact.forward.bsfc,

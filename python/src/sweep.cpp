@@ -29,6 +29,7 @@ std::vector<std::string> strings_of(py::handle v, const std::string& field) {
 
 void register_sweep(py::module_& m) {
   const ImpactRequest kImpact;  // the library's defaults, shown by help(roughride.sweep)
+  const RoadRequest kRoad;
   m.def(
       "sweep",
       [](py::object model, py::object road, py::object speed, py::object speeds, py::object vary, py::object cases,
@@ -96,9 +97,10 @@ void register_sweep(py::module_& m) {
       },
       py::arg("model"), py::arg("road"), py::arg("speed") = py::none(), py::arg("speeds") = py::none(),
       py::arg("vary") = py::none(), py::arg("cases") = py::none(), py::arg("road_classes") = py::none(),
-      py::arg("seeds") = std::vector<std::uint64_t>{}, py::arg("set") = py::none(), py::arg("length") = 0.0,
-      py::arg("dx") = 0.05, py::arg("seed") = 1, py::arg("tracks") = 0, py::arg("coherence") = "",
-      py::arg("track_width") = 0.0, py::arg("units") = "", py::arg("strict") = false, py::arg("same_track") = false,
+      py::arg("seeds") = std::vector<std::uint64_t>{}, py::arg("set") = py::none(), py::arg("length") = kRoad.length,
+      py::arg("dx") = kRoad.dx, py::arg("seed") = kRoad.seed, py::arg("tracks") = kRoad.tracks,
+      py::arg("coherence") = kRoad.coherence, py::arg("track_width") = kRoad.track_width, py::arg("units") = kRoad.units,
+      py::arg("strict") = kRoad.strict, py::arg("same_track") = kRoad.same_track,
       py::arg("add") = std::vector<std::string>{}, py::arg("exposure") = kImpact.exposure, py::arg("rate") = kImpact.rate,
       py::arg("solver") = kImpact.solver, py::arg("longitudinal") = kImpact.forward.longitudinal,
       py::arg("bsfc") = kImpact.forward.bsfc, py::arg("damage_exponent") = kImpact.report.damage_exponent,
