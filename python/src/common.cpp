@@ -169,13 +169,21 @@ RoadRequest road_args(double length, double dx, std::uint64_t seed, int tracks, 
   return r;
 }
 
+void emit_python_warnings(const std::vector<std::string>& warnings) {
+  if (warnings.empty()) return;
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const std::string& w : warnings) warn(w);
+}
+
 const RoadProfile& road_for_model(const Model& model, py::handle road, RoadRequest args,
                                   std::optional<RoadProfile>& storage) {
   RoadRequest& o = args;
   const py::object fspath = py::module_::import("os").attr("fspath");
   if (py::isinstance<py::str>(road) || py::hasattr(road, "__fspath__")) {
     o.road = fspath(road).cast<std::string>();
-    storage = load_road_warned(model, o);
+    std::vector<std::string> warnings;
+    storage = with_python_warnings([&] { return load_road_for(model, o, &warnings); });
+    emit_python_warnings(warnings);
     return *storage;
   }
   // A profile already in memory (a Road, or an array): the checks and

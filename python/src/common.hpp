@@ -14,12 +14,14 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "roughride/model/model.hpp"
-#include "roughride/study/run_inputs.hpp"
 #include "roughride/road/profile.hpp"
 #include "roughride/signal/statistics.hpp"
+#include "roughride/study/run_inputs.hpp"
+#include "roughride/warnings.hpp"
 
 namespace py = pybind11;
 
@@ -90,6 +92,24 @@ RoadRequest road_args(double length, double dx, std::uint64_t seed, int tracks, 
 // The library's load_road_for, its warnings printed on stderr as the
 // command line prints them.
 RoadProfile load_road_warned(const Model& model, const RoadRequest& request);
+
+// Each of the library's warnings as a Python warning (UserWarning); the GIL held.
+void emit_python_warnings(const std::vector<std::string>& warnings);
+// f() with the library's warnings on this thread collected, then given to
+// Python (emit_python_warnings). A call whose work the library spreads over
+// threads has its workers' warnings on stderr, as the command line's.
+template <class F>
+auto with_python_warnings(F&& f) -> decltype(f()) {
+  WarningCollector collector;
+  if constexpr (std::is_void_v<decltype(f())>) {
+    f();
+    emit_python_warnings(collector.take());
+  } else {
+    auto result = f();
+    emit_python_warnings(collector.take());
+    return result;
+  }
+}
 
 const RoadProfile& road_for_model(const Model& model, py::handle road, RoadRequest args,
                                   std::optional<RoadProfile>& storage);

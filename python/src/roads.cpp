@@ -116,7 +116,7 @@ void register_roads(py::module_& m) {
          const std::vector<double>& offsets, int tracks, double track_width) {
         const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
         const RoadLoadOptions o = file_options(units, strict, resample_dx, offsets, tracks, track_width);
-        return std::make_shared<RoadProfile>(read_profile_file(p, o));
+        return with_python_warnings([&] { return std::make_shared<RoadProfile>(read_profile_file(p, o)); });
       },
       py::arg("path"), py::arg("units") = "", py::arg("strict") = false, py::arg("resample_dx") = 0.0,
       py::arg("offsets") = std::vector<double>{}, py::arg("tracks") = 1, py::arg("track_width") = kDefaultTrackWidth,
@@ -144,8 +144,10 @@ void register_roads(py::module_& m) {
             (void)parse_psd_spec(spec);
         }
         if (spec == "flat" && !(length > 0)) throw InputError("", 0, "length", "length must be positive");
-        py::gil_scoped_release unlocked;
-        return std::make_shared<RoadProfile>(load_road(spec, o));
+        return with_python_warnings([&] {
+          py::gil_scoped_release unlocked;
+          return std::make_shared<RoadProfile>(load_road(spec, o));
+        });
       },
       py::arg("psd") = py::none(), py::arg("length") = 1000.0, py::arg("dx") = 0.05, py::arg("seed") = 1,
       py::arg("tracks") = 1, py::arg("coherence") = "none", py::arg("track_width") = kDefaultTrackWidth, py::arg("band") = "",
@@ -163,8 +165,10 @@ void register_roads(py::module_& m) {
         o.seed = seed;
         o.coherence = coherence;
         o.add_features = add;
-        py::gil_scoped_release unlocked;
-        return std::make_shared<RoadProfile>(load_road(spec, o));
+        return with_python_warnings([&] {
+          py::gil_scoped_release unlocked;
+          return std::make_shared<RoadProfile>(load_road(spec, o));
+        });
       },
       py::arg("spec"), py::arg("length") = 0.0, py::arg("dx") = 0.05, py::arg("seed") = 1, py::arg("tracks") = 1,
       py::arg("coherence") = "none", py::arg("track_width") = kDefaultTrackWidth, py::arg("units") = "", py::arg("strict") = false,
@@ -221,6 +225,7 @@ void register_roads(py::module_& m) {
   m.def(
       "analyze",
       [](py::object road, double segment, bool detrend, double dx) {
+        WarningCollector collected;  // the reader's and the IRI's, as Python warnings at the end
         std::optional<RoadProfile> storage;
         const RoadProfile* r = nullptr;
         if (py::isinstance<RoadProfile>(road))
@@ -242,6 +247,7 @@ void register_roads(py::module_& m) {
           py::gil_scoped_release unlocked;
           a = analyze_profile(*r, ao);
         }
+        emit_python_warnings(collected.take());
         return to_python(profile_analysis_json(a, r->source, ao.detrend));
       },
       py::arg("road"), py::arg("segment") = 0.0, py::arg("detrend") = true, py::arg("dx") = 0.0,

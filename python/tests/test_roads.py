@@ -49,3 +49,14 @@ def test_road_from_array_roundtrip(tmp_path):
     np.testing.assert_allclose(back["z"], z, atol=1e-12)
     two = roughride.Road(np.vstack([z, -z]), dx=0.1)
     assert two.track_names == ["left", "right"]
+
+
+def test_a_readers_assumption_is_a_python_warning(tmp_path):
+    # The library's warnings reach Python as warnings, not as prints on stderr.
+    path = tmp_path / "irregular.csv"
+    path.write_text("x,z\n0,0\n0.1,0.01\n0.25,0.02\n0.3,0\n0.4,0.01\n")
+    with pytest.warns(UserWarning, match="irregular spacing"):
+        road = roughride.read_profile(path)
+    assert road.dx == pytest.approx(0.1)
+    with pytest.warns(UserWarning, match="shorter than the IRI initialisation length"):
+        roughride.analyze(road)

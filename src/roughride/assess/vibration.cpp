@@ -123,9 +123,8 @@ EuDirectiveCheck eu_directive_check(double awx, double awy, double awz, double v
     if (std::isinf(v)) throw NumericalError("EU directive check of an infinite vibration level: no verdict");
   const std::array<double, 3> a = {1.4 * nan_to_zero(awx), 1.4 * nan_to_zero(awy), nan_to_zero(awz)};
   const std::array<double, 3> v = {1.4 * nan_to_zero(vdvx), 1.4 * nan_to_zero(vdvy), nan_to_zero(vdvz)};
-  static const std::array<const char*, 3> names = {"x", "y", "z"};
   const std::size_t i = std::size_t(std::max_element(a.begin(), a.end()) - a.begin());
-  c.dominant_axis = names[i];
+  c.dominant_axis = std::string(1, "xyz"[i]);
   c.a8 = daily_exposure_a8(a[i], exposure_s);
   c.vdv = scale_vdv(*std::max_element(v.begin(), v.end()), record_s, exposure_s);
   c.action_exceeded = c.a8 > EuDirectiveCheck::kActionA8;

@@ -16,6 +16,7 @@
 
 #include "roughride/io/text.hpp"
 #include "roughride/error.hpp"
+#include "roughride/warnings.hpp"
 #include "roughride/io/read_file.hpp"
 #include "roughride/limits.hpp"
 #include "roughride/road/formats.hpp"
@@ -448,7 +449,7 @@ RoadProfile read_crg_profile(const std::string& path, const ProfileReadOptions& 
       throw InputError(path, 0, "D:reference line x", "reference lines given by x/y points are not supported");
   }
   if (ch_phi >= 0 || (h.has_phi_end && h.phi_end != h.phi_start))
-    std::cerr << fmt::format("roughride: warning: {}: curved reference line; profiles follow its length u\n", path);
+    warn(fmt::format("{}: curved reference line; profiles follow its length u", path));
 
   RoadProfile road;
   road.source = path;

@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "roughride/error.hpp"
+#include "roughride/warnings.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/io/tokenizer.hpp"
 #include "roughride/limits.hpp"
@@ -403,10 +404,10 @@ RoadProfile read_csv_profile(const std::string& path, const ProfileReadOptions& 
     mx = std::max(mx, x[i] - x[i - 1]);
   }
   const double dx_new = options.resample_dx > 0 ? options.resample_dx : (x.back() - x.front()) / double(x.size() - 1);
-  std::cerr << fmt::format(
-      "roughride: warning: {}: irregular spacing (intervals {:.4g}–{:.4g} m); resampled to a uniform {:.6g} m by "
-      "linear interpolation (--strict refuses such files)\n",
-      path, mn, mx, dx_new);
+  warn(fmt::format(
+      "{}: irregular spacing (intervals {:.4g}–{:.4g} m); resampled to a uniform {:.6g} m by "
+      "linear interpolation (--strict refuses such files)",
+      path, mn, mx, dx_new));
   return resample(x, std::move(road), dx_new);
 }
 
@@ -491,8 +492,8 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     keep = {std::size_t(li), std::size_t(ri)};
     names = {"left", "right"};
     if (nchan > 2)
-      std::cerr << fmt::format("roughride: warning: {}: {} channels; using channel {} as left and {} as right\n", path,
-                               nchan, li + 1, ri + 1);
+      warn(fmt::format("{}: {} channels; using channel {} as left and {} as right", path,
+                               nchan, li + 1, ri + 1));
   }
   std::vector<double> scale(nchan, 1.0);
   for (std::size_t c = 0; c < nchan; ++c) {
@@ -500,7 +501,7 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     if (u.empty()) {
       u = options.units.empty() ? "m" : options.units;
       if (units.empty() && options.units.empty() && c == 0)
-        std::cerr << fmt::format("roughride: warning: {}: no UNITSNAM line; elevations taken as m\n", path);
+        warn(fmt::format("{}: no UNITSNAM line; elevations taken as m", path));
     }
     scale[c] = length_unit_scale(u);
     if (scale[c] == 0) throw InputError(path, units_line, "UNITSNAM", fmt::format("unknown unit '{}'", u));
@@ -553,7 +554,8 @@ void write_csv_profile(const RoadProfile& road, const std::string& path, const s
   check_writable(road);
   const double scale = output_scale(units);
   AtomicOutputFile out(path);
-  const std::string suffix = scale == 1.0 ? "" : "_" + to_lower(units);
+  std::string suffix;  // the unit after each column name, when not m
+  if (scale != 1.0) suffix.append(1, '_').append(to_lower(units));
   out.stream() << "x";
   for (const auto& name : road.track_names) out.stream() << "," << name << suffix;
   out.stream() << "\n";
@@ -566,8 +568,7 @@ void write_text_profile(const RoadProfile& road, const std::string& path, const 
   const double scale = output_scale(units);
   // Plain text has no header to carry the unit: say how to read it back.
   if (scale != 1.0)
-    std::cerr << "roughride: warning: " << path << " holds elevations in " << units
-              << " without a header; read it back with --units " << units << "\n";
+    warn(fmt::format("{} holds elevations in {} without a header; read it back with --units {}", path, units, units));
   AtomicOutputFile out(path);
   write_rows(road, out.stream(), scale, ' ');
   out.commit();

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "roughride/error.hpp"
+#include "roughride/warnings.hpp"
 #include "roughride/limits.hpp"
 #include "roughride/random.hpp"
 #include "roughride/io/spec.hpp"
@@ -245,9 +246,9 @@ RoadProfile generate_filter(const RoadPsd& psd, const GenerateOptions& o) {
     if (!(h.den.c2 > 0))
       throw InputError("", 0, "d2", "method 'filter' needs a second-order denominator (d2 ≠ 0); use method fft");
     if (h.scaled)
-      std::cerr << fmt::format("roughride: warning: the rational coherence reaches {:.4g} > 1; method 'filter' "
-                               "scales H1 by 1/sqrt({:.4g}) so that 1 - |H1|^2 >= 0\n",
-                               h.max_gamma2, h.max_gamma2);
+      warn(fmt::format("the rational coherence reaches {:.4g} > 1; method 'filter' "
+                               "scales H1 by 1/sqrt({:.4g}) so that 1 - |H1|^2 >= 0",
+                               h.max_gamma2, h.max_gamma2));
     sample_system(rational_two_track(f, h), o.dx, n, rng, {&road.tracks[0], &road.tracks[1]});
     return road;
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/warnings.hpp"
 
 namespace roughride {
 namespace {
@@ -152,10 +153,10 @@ double iri(const RoadProfile& road, int track, const IriOptions& options) {
   // Once per profile (track 0): the verdict of a profile shorter than the
   // initialisation length depends on how its first metres are taken.
   if (track == 0 && road.samples() > 1 && road.length() < options.init_length)
-    std::cerr << fmt::format(
-        "roughride: warning: {}: the profile is {:g} m long, shorter than the IRI initialisation length {:g} m; "
-        "its IRI depends on how the golden car is started\n",
-        road.source, road.length(), options.init_length);
+    warn(fmt::format(
+        "{}: the profile is {:g} m long, shorter than the IRI initialisation length {:g} m; "
+        "its IRI depends on how the golden car is started",
+        road.source, road.length(), options.init_length));
   try {
     return iri(road.tracks[std::size_t(track)], road.dx, options);
   } catch (const InputError& e) {
@@ -187,16 +188,16 @@ std::vector<IriSegment> iri_segments(const RoadProfile& road, int track, double 
                                      const IriOptions& options) {
   check_track(road, track);
   if (track == 0 && segment_length > 0 && segment_length < options.init_length)
-    std::cerr << fmt::format(
-        "roughride: warning: {}: IRI segments of {:g} m are shorter than the initialisation length {:g} m\n",
-        road.source, segment_length, options.init_length);
+    warn(fmt::format(
+        "{}: IRI segments of {:g} m are shorter than the initialisation length {:g} m",
+        road.source, segment_length, options.init_length));
   auto segs = iri_segments(road.tracks[std::size_t(track)], road.dx, segment_length, road.x0, options);
   if (track == 0 && segs.size() > 1 && segment_length >= options.init_length &&
       segs.back().end_m - segs.back().start_m < options.init_length)
-    std::cerr << fmt::format(
-        "roughride: warning: {}: the last IRI segment ({:g}..{:g} m) is shorter than the initialisation length "
-        "{:g} m\n",
-        road.source, segs.back().start_m, segs.back().end_m, options.init_length);
+    warn(fmt::format(
+        "{}: the last IRI segment ({:g}..{:g} m) is shorter than the initialisation length "
+        "{:g} m",
+        road.source, segs.back().start_m, segs.back().end_m, options.init_length));
   return segs;
 }
 
