@@ -111,6 +111,7 @@ RoadFeature parse_feature(const std::string& spec) {
     if (kv.has("count")) {
       const double c = need("count");
       if (!(c >= 1) || c != std::floor(c)) throw InputError("", 0, "count", "count must be a positive integer");
+      check_sample_count(c, "markers", "", 0, "count");  // before the conversion: 1e30 is no long
       f.count = long(c);
     }
     f.to = kv.number("to", -1);
