@@ -122,9 +122,13 @@ TEST(VibrationWeighting, IirMethodErrorAsDocumented) {
       const double f = kAnnexFreq[i];
       EXPECT_NEAR(std::abs(h2000[i]) / col.v[i], 1.0, 0.005) << weighting_name(col.w) << " " << f;
       EXPECT_NEAR(std::abs(h1000[i]) / col.v[i], 1.0, 0.01) << weighting_name(col.w) << " " << f;
-      if (f < 9) EXPECT_NEAR(std::abs(h250[i]) / col.v[i], 1.0, 0.005) << weighting_name(col.w) << " " << f;
+      if (f < 9) {
+        EXPECT_NEAR(std::abs(h250[i]) / col.v[i], 1.0, 0.005) << weighting_name(col.w) << " " << f;
+      }
     }
-    if (col.w == Weighting::Wk) EXPECT_LT(std::abs(h250[7]) / col.v[7], 0.9);  // why fft is the default
+    if (col.w == Weighting::Wk) {
+      EXPECT_LT(std::abs(h250[7]) / col.v[7], 0.9);  // why fft is the default
+    }
   }
 }
 
