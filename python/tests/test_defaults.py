@@ -59,8 +59,9 @@ def stub_defaults(name):
             for a, d in zip(args.kwonlyargs, args.kw_defaults):
                 if d is not None:
                     out[a.arg] = d
-            return {k: (ast.literal_eval(v) if not isinstance(v, ast.Constant) or v.value is not ...
-                        else ...) for k, v in out.items()}
+            # `= ...` in a stub gives no value; the others are literals.
+            return {k: ... if isinstance(v, ast.Constant) and v.value is ... else ast.literal_eval(v)
+                    for k, v in out.items()}
     return {}
 
 

@@ -40,10 +40,12 @@ inline constexpr std::array<TireKindTraits, 3> kTireKinds = {{
      "the enveloping of tyre '{}' (the road taken as the tyre's input)"},
 }};
 
-constexpr const TireKindTraits& tire_kind_traits(TireKind kind) {
-  for (const TireKindTraits& t : kTireKinds)
-    if (t.kind == kind) return t;
-  return kTireKinds[0];
-}
+// A row by its kind's value: asked per tyre in every force evaluation, so
+// an index, not a search (the rows stand in the enum's order).
+constexpr const TireKindTraits& tire_kind_traits(TireKind kind) { return kTireKinds[std::size_t(kind)]; }
+static_assert(kTireKinds[std::size_t(TireKind::point)].kind == TireKind::point &&
+                  kTireKinds[std::size_t(TireKind::footprint)].kind == TireKind::footprint &&
+                  kTireKinds[std::size_t(TireKind::enveloping)].kind == TireKind::enveloping,
+              "kTireKinds stands in TireKind's order");
 
 }  // namespace roughride

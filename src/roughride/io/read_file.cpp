@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <sys/stat.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,9 +22,8 @@ std::string size_text(std::size_t bytes) {
                                          : fmt::format("{} bytes", bytes);
 }
 
-}  // namespace
-
-bool check_input_file(const std::string& path, const TextFileRule& rule) {
+// The rule's checks on the file's status, which is returned.
+struct stat checked_status(const std::string& path, const TextFileRule& rule) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, 0, rule.field, fmt::format("cannot open the {}: {}", rule.what, std::strerror(errno)));
@@ -39,19 +37,22 @@ bool check_input_file(const std::string& path, const TextFileRule& rule) {
     throw InputError(path, 0, rule.field,
                      fmt::format("the {} has {}, more than the {} a {} may have", rule.what,
                                  size_text(std::size_t(st.st_size)), size_text(rule.max_bytes), rule.what));
-  return regular;
+  return st;
+}
+
+}  // namespace
+
+bool check_input_file(const std::string& path, const TextFileRule& rule) {
+  return S_ISREG(checked_status(path, rule).st_mode);
 }
 
 std::string read_text_file(const std::string& path, const TextFileRule& rule) {
-  const bool regular = check_input_file(path, rule);
+  const struct stat st = checked_status(path, rule);
+  const bool regular = S_ISREG(st.st_mode);
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw InputError(path, 0, rule.field, fmt::format("cannot open the {}: {}", rule.what, std::strerror(errno)));
   std::string text;
-  if (regular) {
-    std::fseek(f.get(), 0, SEEK_END);
-    text.reserve(std::size_t(std::max(0L, std::ftell(f.get()))));
-    std::rewind(f.get());
-  }
+  if (regular) text.reserve(std::size_t(st.st_size));
   char buffer[1 << 16];
   for (;;) {
     const std::size_t n = std::fread(buffer, 1, sizeof buffer, f.get());
