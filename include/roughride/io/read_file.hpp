@@ -16,8 +16,8 @@ namespace roughride {
 
 // Tables and histories (CSV): 1 GiB.
 constexpr std::size_t kMaxTableFileBytes = std::size_t(1) << 30;
-// Model and study files (YAML): 16 MiB, a thousand times the largest
-// built-in model.
+// Model and study files (YAML): 16 MiB, over 800 times the largest
+// built-in model (the tractor-semitrailer, 19.6 KB).
 constexpr std::size_t kMaxYamlFileBytes = std::size_t(16) << 20;
 
 struct TextFileRule {
