@@ -13,12 +13,15 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "roughride/model/description.hpp"
 
 namespace roughride {
+
+struct ForceKernel;  // model/force_kernel.hpp
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -125,15 +128,10 @@ struct Model {
   RowMatrix tire_lateral_rows;       // y of the contact point = row·z
   bool tires_horizontal = false;     // some tyre has a horizontal force (footprint, enveloping, slip)
 
-  // The force kernel's stacked forms, derived from the above once at compile
-  // time so that a derivative evaluation is two products, not seven
-  // (solve/forces.cpp): the deflection and rate of every element, then of
-  // every tyre's wheel, are motion_rows·[z ż]; the generalized force and the
-  // acceleration are [Q; z̈] = force_offset + force_response·[F_elements; N_tyres]
-  // (vertical tyre loads; horizontal tyre forces are added apart).
-  RowMatrix motion_rows;           // (elements + tyres) × n: [element_rows; tire_rows]
-  Eigen::MatrixXd force_response;  // 2n × (elements + tyres): [−Eᵀ, Tᵀ; M⁻¹·(−Eᵀ, Tᵀ)]
-  Eigen::VectorXd force_offset;    // 2n: [Q_gravity; M⁻¹·Q_gravity]
+  // The force kernel's stacked forms (model/force_kernel.hpp), derived
+  // from the rows above once at compile time; immutable, so copies of a
+  // model share them.
+  std::shared_ptr<const ForceKernel> force_kernel;
 
   // Forward motion (used when the speed is a state).
   RoadLoad road_load;

@@ -48,9 +48,9 @@ struct Workspace {
   // and added by compute_derivative while `external_active`.
   Eigen::VectorXd external_force;
   bool external_active = false;
-  // The force kernel's stacked buffers (Model::motion_rows, force_response).
+  // The force kernel's stacked buffers (model/force_kernel.hpp).
   Eigen::Matrix<double, Eigen::Dynamic, 2> motion;                  // [deflection, rate] per element, then tyre
-  Eigen::VectorXd stacked_force, response;                          // [F; N] and [Q; z̈]
+  Eigen::VectorXd stacked_force;                                    // [F; N] (and [Fx; Fy]: ForceKernel)
   // Which slope a tyre exactly on a road knot reads: +1 the interval after
   // it, −1 the one before (the end stages of a solver step landing on it).
   int knot_side = +1;

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "roughride/error.hpp"
+#include "roughride/model/force_kernel.hpp"
 #include "roughride/model/element_law.hpp"
 #include "roughride/model/model.hpp"
 #include "roughride/tire/kinds.hpp"
@@ -468,14 +469,25 @@ class Compiler {
   // does it says so.
   void build_force_kernel() {
     const Eigen::Index n = m_.dof(), ne = m_.element_rows.rows(), nt = m_.tire_rows.rows();
-    m_.motion_rows.resize(ne + nt, n);
-    m_.motion_rows << m_.element_rows, m_.tire_rows;
-    Eigen::MatrixXd to_force(n, ne + nt);
-    to_force << -m_.element_rows.transpose(), m_.tire_rows.transpose();
-    m_.force_response.resize(2 * n, ne + nt);
-    m_.force_response << to_force, m_.mass_inverse * to_force;
-    m_.force_offset.resize(2 * n);
-    m_.force_offset << m_.gravity_force, m_.mass_inverse * m_.gravity_force;
+    auto kernel = std::make_shared<ForceKernel>();
+    kernel->horizontal = m_.tires_horizontal;
+    const Eigen::Index rows = ne + (kernel->horizontal ? 3 : 1) * nt;
+    RowMatrix motion(rows, n);
+    if (kernel->horizontal)
+      motion << m_.element_rows, m_.tire_rows, m_.tire_longitudinal_rows, m_.tire_lateral_rows;
+    else
+      motion << m_.element_rows, m_.tire_rows;
+    Eigen::MatrixXd to_force = motion.transpose();
+    to_force.leftCols(ne) *= -1.0;  // an element's force pushes its ends apart: −Eᵀ·F
+    // Exact zeros only are left out (sparseView's reference 0): the products
+    // are the dense ones' terms, summed in another order.
+    kernel->motion_rows = motion.sparseView();
+    kernel->force_rows = to_force.sparseView();
+    kernel->mass_inverse = m_.mass_inverse.sparseView();
+    kernel->motion_rows.makeCompressed();
+    kernel->force_rows.makeCompressed();
+    kernel->mass_inverse.makeCompressed();
+    m_.force_kernel = std::move(kernel);
   }
 
   void check_support() {

@@ -7,6 +7,7 @@
 #include "roughride/error.hpp"
 #include "roughride/parallel.hpp"
 #include "roughride/model/element_law.hpp"
+#include "roughride/model/force_kernel.hpp"
 #include "roughride/road/two_track.hpp"
 #include "roughride/tire/contact.hpp"
 #include "roughride/tire/kinds.hpp"
@@ -47,9 +48,9 @@ Workspace::Workspace(const Model& model) {
   state.setZero(model.state_size());
   generalized_force.setZero(n);
   external_force.setZero(n);
-  motion.setZero(ne + nt, 2);
-  stacked_force.setZero(ne + nt);
-  response.setZero(2 * n);
+  const Eigen::Index stacked = model.force_kernel ? model.force_kernel->motion_rows.rows() : ne + nt;
+  motion.setZero(stacked, 2);
+  stacked_force.setZero(stacked);
   acceleration.setZero(n);
   element_stiffness.setZero(ne);
   element_damping.setZero(ne);
@@ -252,14 +253,15 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
                      double* state_rates) {
   const int n = model.dof();
   const int ni = model.internal_states;
-  Eigen::Map<const Eigen::VectorXd> z(y, n), zd(y + n, n), s(y + 2 * n, ni);
+  Eigen::Map<const Eigen::VectorXd> s(y + 2 * n, ni);
   const double distance = y[2 * n + ni];
 
   const Eigen::Index ne = Eigen::Index(model.elements.size()), nt = Eigen::Index(model.tires.size());
-  // Every element's and wheel's displacement and rate in one product
-  // (coefficient-wise: the matrices are small, a blocked product's set-up
-  // would cost more than the arithmetic).
-  ws.motion.noalias() = model.motion_rows.lazyProduct(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2>>(y, n, 2));
+  // Every element's and wheel's displacement and rate in one sparse product
+  // (and the contact points' horizontal velocities where a tyre has a
+  // horizontal force).
+  const ForceKernel& kernel = *model.force_kernel;
+  ws.motion.noalias() = kernel.motion_rows * Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2>>(y, n, 2);
   sample_road(model, contact, speed, distance, ws);
   ws.element_deflection = ws.motion.col(0).head(ne);
   ws.element_rate = ws.motion.col(1).head(ne);
@@ -281,11 +283,11 @@ void evaluate_forces(const Model& model, const RoadContact& contact, double spee
   ws.speed = speed;
   // Vertical wheel displacement w and rate (tire_deflection/rate hold them
   // until each law turns them into its deflection).
-  ws.tire_deflection = ws.motion.col(0).tail(nt);
-  ws.tire_rate = ws.motion.col(1).tail(nt);
+  ws.tire_deflection = ws.motion.col(0).segment(ne, nt);
+  ws.tire_rate = ws.motion.col(1).segment(ne, nt);
   if (model.tires_horizontal) {
-    ws.tire_longitudinal_velocity.noalias() = model.tire_longitudinal_rows * zd;
-    ws.tire_lateral_velocity.noalias() = model.tire_lateral_rows * zd;
+    ws.tire_longitudinal_velocity = ws.motion.col(1).segment(ne + nt, nt);
+    ws.tire_lateral_velocity = ws.motion.col(1).segment(ne + 2 * nt, nt);
   }
   for (std::size_t i = 0; i < model.tires.size(); ++i) {
     const Tire& t = model.tires[i];
@@ -336,21 +338,18 @@ void compute_derivative(const Model& model, const RoadContact& contact, double s
   const int ni = model.internal_states;
   evaluate_forces<false>(model, contact, speed, y, ws, dydt + 2 * n);
 
-  const Eigen::Index ne = ws.element_force.size();
+  const Eigen::Index ne = ws.element_force.size(), nt = ws.tire_load.size();
   ws.stacked_force.head(ne) = ws.element_force;
-  ws.stacked_force.tail(ws.tire_load.size()) = ws.tire_load;
-  ws.response = model.force_offset;
-  ws.response.noalias() += model.force_response * ws.stacked_force;
-  ws.generalized_force = ws.response.head(n);
-  if (ws.external_active) ws.generalized_force += ws.external_force;
+  ws.stacked_force.segment(ne, nt) = ws.tire_load;
   if (model.tires_horizontal) {
-    ws.generalized_force.noalias() += model.tire_longitudinal_rows.transpose() * ws.tire_longitudinal_force;
-    ws.generalized_force.noalias() += model.tire_lateral_rows.transpose() * ws.tire_lateral_force;
-    ws.acceleration.noalias() = model.mass_inverse * ws.generalized_force;
-  } else {
-    ws.acceleration = ws.response.tail(n);
-    if (ws.external_active) ws.acceleration.noalias() += model.mass_inverse * ws.external_force;
+    ws.stacked_force.segment(ne + nt, nt) = ws.tire_longitudinal_force;
+    ws.stacked_force.segment(ne + 2 * nt, nt) = ws.tire_lateral_force;
   }
+  const ForceKernel& kernel = *model.force_kernel;
+  ws.generalized_force = model.gravity_force;
+  ws.generalized_force.noalias() += kernel.force_rows * ws.stacked_force;
+  if (ws.external_active) ws.generalized_force += ws.external_force;
+  ws.acceleration.noalias() = kernel.mass_inverse * ws.generalized_force;
 
   std::copy(y + n, y + 2 * n, dydt);
   std::copy(ws.acceleration.data(), ws.acceleration.data() + n, dydt + n);
