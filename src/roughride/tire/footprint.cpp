@@ -205,6 +205,9 @@ RadialSpringForce footprint_radial_springs(const TrackView& track, double s_c, d
   const long long lo = (long long)std::floor((s_c - radius) / track.dx) - 1;
   const long long hi = (long long)std::ceil((s_c + radius) / track.dx) + 1;
   double fs = 0, fz = 0, e2 = 0;
+  // Lengths here are a wheel's (metres, never near overflow or underflow):
+  // sqrt(x² + y²) instead of hypot, and atan instead of atan2, at a third
+  // of the cost, for the inner loop of every footprint evaluation.
   for (long long i = lo; i < hi; ++i) {
     const Point p = sample(track, i), q = sample(track, i + 1);
     // The piece of the segment inside the circle: |p + τ·(q − p) − c| < R.
@@ -221,7 +224,7 @@ RadialSpringForce footprint_radial_springs(const TrackView& track, double s_c, d
     // distance d and angle φ (angles from straight down, forward positive).
     const double tau_f = -((p.s - c.s) * ds + (p.z - c.z) * dz) / a;
     const double foot_s = p.s + tau_f * ds, foot_z = p.z + tau_f * dz;
-    const double d = std::hypot(foot_s - c.s, foot_z - c.z);
+    const double d = std::sqrt((foot_s - c.s) * (foot_s - c.s) + (foot_z - c.z) * (foot_z - c.z));
     if (!(d > 1e-12 * radius)) continue;  // the line through the centre: a buried wheel
     // At a point of the line at signed distance t along it from the foot and
     // ρ from the centre, ψ (its angle from the foot direction) has
@@ -234,13 +237,13 @@ RadialSpringForce footprint_radial_springs(const TrackView& track, double s_c, d
     // ∫ (R − d/cos ψ)·(−sin θ, cos θ) dθ and ½∫ (R − d/cos ψ)² dθ, as antiderivatives at an end.
     auto antiderivative = [&](double tau, double& s_part, double& z_part, double& e_part) {
       const double ps = p.s + tau * ds - c.s, pz = p.z + tau * dz - c.z;
-      const double rho = std::hypot(ps, pz);
+      const double rho = std::sqrt(ps * ps + pz * pz);
       // The along-line coordinate, with the sign that makes ψ turn as θ does
       // (counter-clockwise from straight down).
       const double t = (ps - (foot_s - c.s)) * ts + (pz - (foot_z - c.z)) * tz;
       const double orient = us * tz - uz * ts;  // +1 when +t turns counter-clockwise
       const double tt = orient >= 0 ? t : -t;
-      const double psi = std::atan2(tt, d);
+      const double psi = std::atan(tt / d);  // d > 0: atan2(tt, d) without its quadrant logic
       const double lc = std::log(d / rho);                // ln cos ψ
       const double lsec = std::log((rho + tt) / d);       // ln(sec ψ + tan ψ)
       s_part = radius * (-pz / rho) + d * (-cp * lc + sp * psi);
