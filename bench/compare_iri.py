@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""A 10 M-sample road profile read, IRI'd and classified: `roughride road
-analyze` against the vectorised Python way.
+"""A 5 M-sample road profile's IRI: `roughride road iri` (the IRI alone, the
+file streamed through a parallel parse) and `roughride road analyze` (IRI,
+ISO 8608 class, statistics) against the vectorised Python way.
 
 The reference reads the CSV with pandas.read_csv (numpy.loadtxt where pandas
 is not installed, as on Debian without python3-pandas: the script says which
@@ -22,7 +23,7 @@ import time
 V = 80 / 3.6  # m/s, the golden car's speed
 
 
-def reference(path):
+def reference(path, classify=True):
     import numpy as np
     from scipy import signal
 
@@ -51,6 +52,10 @@ def reference(path):
     numd, dend, _ = signal.cont2discrete((num, den), dx / V, method="foh")
     rate = signal.lfilter(np.ravel(numd), dend, zs - zs[0])
     iri = 1000 * np.mean(np.abs(rate)) / V  # m/km: (1/L)∫|z_s' - z_u'| dt
+    if not classify:
+        print(json.dumps({"reader": reader, "read_s": read_s, "total_s": time.perf_counter() - started,
+                          "iri": float(iri)}))
+        return
     # ISO 8608: Welch displacement PSD of the detrended profile, Gd(n0) for w = 2.
     trend = np.polyfit(x, z, 1)
     n, gd = signal.welch(z - np.polyval(trend, x), fs=1 / dx, nperseg=int(2 ** np.ceil(np.log2(100 / dx))))
@@ -71,11 +76,11 @@ def timed(cmd):
 
 
 def main():
-    if len(sys.argv) > 2 and sys.argv[1] == "--reference":
-        reference(sys.argv[2])
+    if len(sys.argv) > 2 and sys.argv[1] in ("--reference", "--reference-iri"):
+        reference(sys.argv[2], classify=sys.argv[1] == "--reference")
         return
     exe = sys.argv[1] if len(sys.argv) > 1 else "build/roughride"
-    length = float(sys.argv[2]) if len(sys.argv) > 2 else 500_000.0
+    length = float(sys.argv[2]) if len(sys.argv) > 2 else 250_000.0
     tmp = tempfile.mkdtemp(prefix="rr-iri-")
     path = os.path.join(tmp, "road.csv")
     subprocess.run([exe, "road", "generate", "--psd", "iso8608:C", "--length", str(length), "--dx", "0.05",
@@ -85,16 +90,25 @@ def main():
     out, rr_s, rr_mb = timed([exe, "road", "analyze", path, "--json"])
     rr = json.loads(out)
     track = rr["tracks"]["z"]
+    out, iri_s, iri_mb = timed([exe, "road", "iri", path, "--json"])
+    iri_only = json.loads(out)["tracks"]["z"]["iri"]
     ref_out, ref_s, ref_mb = timed([sys.executable, os.path.abspath(__file__), "--reference", path])
     ref = json.loads(ref_out)
+    iri_ref_out, iri_ref_s, iri_ref_mb = timed([sys.executable, os.path.abspath(__file__), "--reference-iri", path])
+    iri_ref = json.loads(iri_ref_out)
     print(f"{samples / 1e6:.0f} M samples, {size:.0f} MB CSV")
     print(f"{'':<40}{'wall s':>9}{'peak MB':>9}{'IRI m/km':>10}{'class':>7}")
+    print(f"{'roughride road iri':<40}{iri_s:>9.2f}{iri_mb:>9.0f}{iri_only:>10.4f}{'':>7}")
     print(f"{'roughride road analyze':<40}{rr_s:>9.2f}{rr_mb:>9.0f}{track['iri']:>10.4f}"
           f"{track['iso8608']['class']:>7}")
-    print(f"{ref['reader'] + ' + scipy lfilter (process)':<40}{ref_s:>9.2f}{ref_mb:>9.0f}{ref['iri']:>10.4f}{ref['class']:>7}")
-    print(f"speed-up {ref_s / rr_s:.1f}x (target >= 5x against pandas + lfilter); reading alone took the reference "
-          f"{ref['read_s']:.2f} s" + ("" if ref["reader"].startswith("pandas") else " (pandas is not installed: "
-          "numpy.loadtxt read the file)") + f"; IRI difference {100 * (ref['iri'] - track['iri']) / track['iri']:+.3f} %")
+    print(f"{iri_ref['reader'] + ' + scipy lfilter, IRI only':<40}{iri_ref_s:>9.2f}{iri_ref_mb:>9.0f}"
+          f"{iri_ref['iri']:>10.4f}{'':>7}")
+    print(f"{ref['reader'] + ' + lfilter + Welch class':<40}{ref_s:>9.2f}{ref_mb:>9.0f}{ref['iri']:>10.4f}{ref['class']:>7}")
+    print(f"IRI alone: speed-up {iri_ref_s / iri_s:.1f}x (target >= 5x against pandas + lfilter); the full "
+          f"analysis against IRI + class: {ref_s / rr_s:.1f}x; reading alone took the reference {ref['read_s']:.2f} s"
+          + ("" if ref["reader"].startswith("pandas") else " (pandas is not installed: numpy.loadtxt read the file)")
+          + f"; IRI difference {100 * (ref['iri'] - track['iri']) / track['iri']:+.3f} %, road iri against road "
+          f"analyze {abs(iri_only - track['iri']) / track['iri']:.1e} (relative)")
     os.unlink(path)
     os.rmdir(tmp)
 

@@ -22,6 +22,7 @@ namespace roughride::cli {
 void register_road_two_track_verbs(CLI::App* road);  // road coherence | roll (verb_road_two_track.cpp)
 void register_road_infer_verb(CLI::App* road);       // road infer (verb_road_infer.cpp)
 void register_road_merge_verb(CLI::App* road);       // road merge (verb_road_merge.cpp)
+void register_road_iri_verb(CLI::App* road);         // road iri (verb_road_iri.cpp)
 
 namespace {
 
@@ -339,6 +340,7 @@ void register_road_verbs(CLI::App& app) {
   register_road_two_track_verbs(road);
   register_road_infer_verb(road);
   register_road_merge_verb(road);
+  register_road_iri_verb(road);
 }
 
 }  // namespace roughride::cli

@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "roughride/error.hpp"
+#include "roughride/road/delimited.hpp"
 #include "roughride/warnings.hpp"
 #include "roughride/io/atomic_file.hpp"
 #include "roughride/io/tokenizer.hpp"
@@ -25,170 +26,19 @@
 namespace roughride {
 namespace {
 
-
-std::string_view trim(std::string_view s) { return text::trim_view(s); }
-
-// Read buffer: 1 MB, or less for a smaller file (a short file needs no
-// megabyte to be allocated and cleared).
-std::size_t buffer_size(const std::string& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  return ec ? std::size_t(1 << 20) : std::clamp<std::size_t>(std::size_t(size) + 1, 4096, 1 << 20);
-}
-
-// Buffered line reader over a FILE*: hands out string_views into its buffer
-// (valid until the next call), so parsing allocates nothing per line.
-class LineReader {
- public:
-  explicit LineReader(const std::string& path) : path_(path) {
-    file_ = std::fopen(path.c_str(), "rb");
-    if (!file_) throw InputError(path, 0, "", "cannot open file");
-    buf_.resize(buffer_size(path));
-  }
-  ~LineReader() {
-    if (file_) std::fclose(file_);
-  }
-  LineReader(const LineReader&) = delete;
-  LineReader& operator=(const LineReader&) = delete;
-
-  bool next(std::string_view& line) {
-    for (;;) {
-      const char* start = buf_.data() + pos_;
-      const void* nl = std::memchr(start, '\n', end_ - pos_);
-      if (nl) {
-        const std::size_t len = std::size_t(static_cast<const char*>(nl) - start);
-        line = std::string_view(start, len);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        pos_ += len + 1;
-        ++line_;
-        return true;
-      }
-      if (eof_) {
-        if (pos_ == end_) return false;
-        line = std::string_view(start, end_ - pos_);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        pos_ = end_;
-        ++line_;
-        return true;
-      }
-      // Move the partial line to the front and refill (grow for huge lines).
-      const std::size_t rest = end_ - pos_;
-      std::memmove(buf_.data(), start, rest);
-      pos_ = 0;
-      end_ = rest;
-      if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);
-      const std::size_t got = std::fread(buf_.data() + end_, 1, buf_.size() - end_, file_);
-      end_ += got;
-      if (got == 0) eof_ = true;
-    }
-  }
-  int line_number() const { return line_; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-  std::vector<char> buf_;
-  std::size_t pos_ = 0, end_ = 0;
-  bool eof_ = false;
-  int line_ = 0;
-};
-
-// Upper bound of the number of data rows: lines in the file. A fast first
-// pass so the track vectors can be reserved exactly once (growth by doubling
-// would transiently hold up to three times the samples).
-std::size_t count_lines(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path, 0, "", "cannot open file");
-  std::vector<char> buf(buffer_size(path));
-  std::size_t lines = 0, got = 0;
-  char last = '\n';
-  while ((got = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
-    lines += std::size_t(std::count(buf.data(), buf.data() + got, '\n'));
-    last = buf[got - 1];
-  }
-  std::fclose(f);
-  return lines + (last != '\n' ? 1 : 0);
-}
-
+using detail::count_lines;
+using detail::DelimitedLayout;
+using detail::delimited_layout;
+using detail::GridCheck;
+using detail::is_comment_or_blank;
+using detail::LineReader;
+using detail::number_or_throw;
+using detail::plausible_or_throw;
 using text::parse_double;
 using text::split_fields;
 
-double number_or_throw(std::string_view field, const LineReader& in, const std::string& name) {
-  double v = 0;
-  if (trim(field).empty()) throw InputError(in.path(), in.line_number(), name, "empty value");
-  if (!parse_double(field, v))
-    throw InputError(in.path(), in.line_number(), name, fmt::format("'{}' is not a number", std::string(trim(field))));
-  if (!std::isfinite(v))
-    throw InputError(in.path(), in.line_number(), name,
-                     fmt::format("'{}' is not a finite number (NaN/inf are not allowed)", std::string(trim(field))));
-  return v;
-}
+std::string_view trim(std::string_view s) { return text::trim_view(s); }
 
-// Refuses values beyond the plausibility bounds of limits.hpp (an elevation
-// after unit conversion, or a distance): a damaged file or a wrong unit.
-double plausible_or_throw(double v, double bound, const LineReader& in, const std::string& name, const char* what) {
-  if (!(std::abs(v) <= bound))
-    throw InputError(in.path(), in.line_number(), name,
-                     fmt::format("{} {:g} m is implausible (|{}| must not exceed {:g} m; see docs/robustness.md)",
-                                 what, v, what, bound));
-  return v;
-}
-
-bool is_comment_or_blank(std::string_view line) {
-  const std::string_view t = trim(line);
-  return t.empty() || t.front() == '#';
-}
-
-// "z_mm", "z [mm]", "z (mm)", "z mm" -> ("z", "mm"); unit empty when none.
-std::pair<std::string, std::string> split_unit(std::string name) {
-  name = std::string(trim(name));
-  for (const char* open : {"[", "("}) {
-    const auto p = name.find(open);
-    if (p != std::string::npos) {
-      const auto close = name.find_first_of("])", p);
-      const std::string unit = name.substr(p + 1, close == std::string::npos ? std::string::npos : close - p - 1);
-      return {std::string(trim(name.substr(0, p))), std::string(trim(unit))};
-    }
-  }
-  const auto us = name.find_last_of("_ ");
-  if (us != std::string::npos && length_unit_scale(name.substr(us + 1)) > 0)
-    return {name.substr(0, us), name.substr(us + 1)};
-  return {name, ""};
-}
-
-// Feasible-interval test for a uniform grid: x_i lies within tol of
-// x0 + i·d for some d iff the intersection of the intervals
-// [(x_i − x0 − tol)/i, (x_i − x0 + tol)/i] is non-empty. O(1) memory, so
-// regular files are checked without keeping their x column.
-struct GridCheck {
-  double x0 = 0, d_lo = -std::numeric_limits<double>::infinity(), d_hi = std::numeric_limits<double>::infinity();
-  double tol = 0, last = 0, min_inc = std::numeric_limits<double>::infinity(), max_inc = 0;
-  std::size_t n = 0;
-  bool regular = true;
-  void add(double x) {
-    if (n == 0) {
-      x0 = last = x;
-    } else {
-      const double inc = x - last;
-      min_inc = std::min(min_inc, inc);
-      max_inc = std::max(max_inc, inc);
-      // Tolerance: 2 % of the first interval, enough for values printed with
-      // few decimals, far below anything that would move the IRI.
-      if (n == 1) tol = 0.02 * inc;
-      const double i = double(n);
-      d_lo = std::max(d_lo, (x - x0 - tol) / i);
-      d_hi = std::min(d_hi, (x - x0 + tol) / i);
-      if (d_lo > d_hi) regular = false;
-      last = x;
-    }
-    ++n;
-  }
-  double interval() const {
-    const double mean = (last - x0) / double(n - 1);
-    return (mean >= d_lo && mean <= d_hi) ? mean : 0.5 * (d_lo + d_hi);
-  }
-};
 
 // Linear resampling of an irregular profile onto a uniform grid.
 RoadProfile resample(const std::vector<double>& x, RoadProfile road, double dx_new) {
@@ -224,7 +74,6 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
   bool have_layout = false;
   std::size_t ncol = 0;
   double scale = 0;
-  std::string header_unit;
   RoadProfile road;
   road.source = path;
   int swap_lr = 0;
@@ -233,43 +82,14 @@ RoadProfile parse_delimited(const std::string& path, const ProfileReadOptions& o
   while (in.next(line)) {
     if (is_comment_or_blank(line)) continue;
     if (!have_layout) {
-      delim = text::detect_delimiter(line, ",;");
-      split_fields(line, delim, fields);
-      double probe = 0;
-      const bool header = !parse_double(fields[0], probe);
-      ncol = fields.size();
-      if (header) {
-        for (auto f : fields) names.emplace_back(trim(f));
-      }
-      if (ncol < 2 || ncol > 3)
-        throw InputError(path, in.line_number(), "",
-                         fmt::format("expected 2 or 3 columns (x and one or two tracks), found {}", ncol));
-      if (header) {
-        std::vector<std::string> base;
-        for (std::size_t c = 1; c < ncol; ++c) {
-          auto [name, unit] = split_unit(names[c]);
-          base.push_back(name);
-          if (!unit.empty()) {
-            if (length_unit_scale(unit) == 0)
-              throw InputError(path, in.line_number(), names[c], fmt::format("unknown unit '{}'", unit));
-            if (!header_unit.empty() && header_unit != to_lower(unit))
-              throw InputError(path, in.line_number(), names[c], "columns in different units");
-            header_unit = to_lower(unit);
-          }
-        }
-        if (ncol == 2) {
-          road.track_names = {base[0].empty() ? std::string("z") : base[0]};
-        } else {
-          road.track_names = {"left", "right"};
-          if (to_lower(base[0]) == "right" && to_lower(base[1]) == "left") swap_lr = 1;
-        }
-      } else {
-        names = ncol == 2 ? std::vector<std::string>{"x", "z"} : std::vector<std::string>{"x", "left", "right"};
-        road.track_names = ncol == 2 ? std::vector<std::string>{"z"} : std::vector<std::string>{"left", "right"};
-      }
-      const std::string unit = !options.units.empty() ? to_lower(options.units) : (header_unit.empty() ? "m" : header_unit);
-      scale = length_unit_scale(unit);
-      if (scale == 0) throw InputError(path, 0, "units", fmt::format("unknown unit '{}' (m, mm, cm, in, ft)", unit));
+      const DelimitedLayout layout = delimited_layout(line, path, in.line_number(), options);
+      delim = layout.delimiter;
+      ncol = layout.columns;
+      names = layout.names;
+      road.track_names = layout.track_names;
+      scale = layout.scale;
+      swap_lr = layout.swap_left_right;
+      const bool header = layout.header;
       road.tracks.assign(ncol - 1, std::vector<double>());
       for (auto& t : road.tracks) t.reserve(reserve);
       if (keep_x && x_out) x_out->reserve(reserve);
