@@ -101,4 +101,57 @@ void BM_TractorSemitrailer(benchmark::State& state) {
 }
 BENCHMARK(BM_TractorSemitrailer)->Unit(benchmark::kMillisecond)->Iterations(2);
 
+// The same tractor-semitrailer coasting down from 80 km/h over 300 m of
+// class B (the speed a state, the road load and the tyres' horizontal forces
+// coupled to it): the coastdown calibration's unit of work.
+void BM_TractorSemitrailerCoastdown(benchmark::State& state) {
+  using namespace roughride;
+  const Model model = load_model("tractor-semitrailer");
+  RoadLoadOptions road_options;
+  road_options.length = 300;
+  road_options.tracks = 2;
+  road_options.coherence = "parametric:class=B";
+  road_options.track_width = 1.85;
+  static const RoadProfile road = load_road("iso8608:B", road_options);
+  SimulationOptions opt;
+  opt.speed = 80 / 3.6;
+  opt.longitudinal = LongitudinalMode::coastdown;
+  opt.rate = 100;
+  opt.channels = {model.find_channel("seat.az")};
+  double simulated = 0;
+  for (auto _ : state) {
+    const SimulationSummary s = simulate(model, &road, opt);
+    simulated = s.duration;
+    benchmark::DoNotOptimize(s.channel_stats[0].rms);
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(simulated * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["simulated_s"] = simulated;
+}
+BENCHMARK(BM_TractorSemitrailerCoastdown)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The skidder (four footprint tyres of radius 0.8 m on the radial-spring
+// contact, two tracks) over 200 m of class D at 5 km/h (144 s simulated).
+void BM_SkidderFootprint(benchmark::State& state) {
+  using namespace roughride;
+  const Model model = load_model("skidder");
+  RoadLoadOptions road_options;
+  road_options.length = 200;
+  road_options.tracks = 2;
+  road_options.coherence = "parametric:class=D";
+  static const RoadProfile road = load_road("iso8608:D", road_options);
+  SimulationOptions opt;
+  opt.speed = 5 / 3.6;
+  opt.rate = 100;
+  double simulated = 0;
+  for (auto _ : state) {
+    const SimulationSummary s = simulate(model, &road, opt);
+    simulated = s.duration;
+    benchmark::DoNotOptimize(s.steps);
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(simulated * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SkidderFootprint)->Unit(benchmark::kMillisecond)->Iterations(2);
+
 }  // namespace
