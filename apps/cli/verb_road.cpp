@@ -223,7 +223,7 @@ void run_filter(const FilterArgs& a) {
 }  // namespace
 
 void register_road_verbs(CLI::App& app) {
-  auto* road = app.add_subcommand("road", "Road profiles: generate synthetic roads, analyse (IRI, ISO 8608, statistics), filter, two-track coherence and roll, infer the road from a vehicle's measured response");
+  auto* road = app.add_subcommand("road", "Road profiles: generate synthetic roads, analyse (IRI, ISO 8608, statistics), the IRI alone of a file of any length, filter, two-track coherence and roll, infer the road from a vehicle's measured response");
   road->require_subcommand(1);
 
   // ---- generate ----
