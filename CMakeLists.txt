@@ -86,6 +86,9 @@ target_compile_definitions(roughride_tests PRIVATE
   ROUGHRIDE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ROUGHRIDE_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 add_dependencies(roughride_tests roughride)
+# Every test file parses GoogleTest and most parse Eigen: parsed once, not
+# 104 times (the suite's build is most of `make test`'s time).
+target_precompile_headers(roughride_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <string> <vector>)
 gtest_discover_tests(roughride_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(ROUGHRIDE_FUZZ)
