@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "roughride/error.hpp"
 #include "roughride/road/iri_file.hpp"
+#include "roughride/road/iri_file_json.hpp"
 
 namespace roughride::cli {
 namespace {
@@ -18,27 +19,6 @@ struct IriArgs {
   int jobs = 0;
   bool json = false;
 };
-
-nlohmann::json iri_report_json(const IriReport& r) {
-  nlohmann::json j{{"source", r.source}, {"samples", r.samples}, {"x0_m", r.x0_m}, {"dx_m", r.dx_m},
-                   {"length_m", r.length_m}};
-  nlohmann::json tracks = nlohmann::json::object();
-  for (std::size_t t = 0; t < r.iri.size(); ++t) tracks[r.track_names[t]] = {{"iri", r.iri[t]}};
-  j["tracks"] = tracks;
-  if (r.has_pair) j["mri"] = r.mri, j["hri"] = r.hri;
-  if (!r.segments.empty()) {
-    nlohmann::json segments = nlohmann::json::array();
-    for (const auto& s : r.segments) {
-      nlohmann::json iri = nlohmann::json::object();
-      for (std::size_t t = 0; t < s.iri.size(); ++t) iri[r.track_names[t]] = s.iri[t];
-      nlohmann::json row{{"start_m", s.start_m}, {"end_m", s.end_m}, {"iri", iri}};
-      if (r.has_pair) row["hri"] = s.hri;
-      segments.push_back(row);
-    }
-    j["segments"] = segments;
-  }
-  return j;
-}
 
 void run_iri(const IriArgs& a) {
   if (a.jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");

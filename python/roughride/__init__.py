@@ -36,6 +36,7 @@ from ._core import (  # noqa: F401  (re-exported)
     densities,
     generate,
     iri,
+    iri_file,
     iso2631,
     iso2631_5_risk,
     iso2631_1978,
@@ -62,7 +63,7 @@ __version__ = _core.__version__
 __all__ = [
     "InputError", "NumericalError", "Model", "Mode", "Road", "SimulationResult",
     "load_model", "models", "model_text", "modes", "simulate", "rig", "spectral", "frf", "impact",
-    "read_profile", "load_road", "generate", "iri", "analyze",
+    "read_profile", "load_road", "generate", "iri", "iri_file", "analyze",
     "weighting", "weighting_response", "iso2631", "iso2631_5_risk", "psd", "stats", "compare",
     "cross_spectra", "densities", "resample_onto", "record_lag",
     "sweep", "third_octave", "iso2631_1978", "iso2631_1978_durations", "track_coherence",

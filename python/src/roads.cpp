@@ -15,6 +15,8 @@
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/iri.hpp"
+#include "roughride/road/iri_file.hpp"
+#include "roughride/road/iri_file_json.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
 
@@ -221,6 +223,28 @@ void register_roads(py::module_& m) {
       py::arg("road"), py::arg("track") = py::none(), py::arg("dx") = 0.0, py::arg("segment") = 0.0,
       "IRI (ASTM E1926), m/km, of a Road's track or of an array sampled every dx m; with segment > 0 per "
       "segment: {start_m, end_m, iri} arrays.");
+
+  m.def(
+      "iri_file",
+      [](py::object path, double segment, const std::string& units, int jobs) {
+        if (jobs < 0) throw InputError("", 0, "jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
+        IriFileOptions o;
+        o.segment_length = segment;
+        o.read.units = units;
+        o.jobs = jobs;
+        const std::string file = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+        const IriReport report = with_python_warnings([&] {
+          py::gil_scoped_release release;
+          return iri_of_file(file, o);
+        });
+        return to_python(iri_report_json(report));
+      },
+      py::arg("path"), py::arg("segment") = IriFileOptions{}.segment_length,
+      py::arg("units") = IriFileOptions{}.read.units, py::arg("jobs") = IriFileOptions{}.jobs,
+      "The IRI alone (ASTM E1926, m/km) of a profile file read in one pass, as `roughride road iri --json`: "
+      "{source, samples, x0_m, dx_m, length_m, tracks: {name: {iri}}, mri and hri for two tracks, segments: "
+      "[{start_m, end_m, iri: {name}, hri}] with segment > 0 (m)}. A CSV or plain-text file streams through a "
+      "parallel parse in bounded memory and must be uniformly spaced; ERD and OpenCRG files are read whole.");
 
   m.def(
       "analyze",

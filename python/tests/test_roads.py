@@ -1,4 +1,4 @@
-"""Roads: generate, read_profile, iri, analyze against `roughride road`."""
+"""Roads: generate, read_profile, iri, iri_file, analyze against `roughride road`."""
 
 import numpy as np
 import pytest
@@ -37,6 +37,28 @@ def test_analyze_and_iri_equal_the_cli(cli, tmp_path):
     np.testing.assert_array_equal(segs["iri"], [s["iri"]["z"] for s in j["segments"]])
     # A path or a generator spec is read as the CLI reads FILE.
     same_json(roughride.analyze(out, segment=100), j)
+
+
+def test_iri_file_equals_the_cli_and_the_in_memory_iri(cli, tmp_path):
+    out = tmp_path / "two.csv"
+    cli.run("road", "generate", "--psd", "iso8608:C", "--length", "600", "--tracks", "2", "--coherence",
+            "parametric:class=C", "--seed", "4", "-o", out)
+    j = cli.json("road", "iri", out, "--segment", "200")
+    r = roughride.iri_file(out, segment=200)
+    same_json(r, j)
+    # The streamed IRI is the in-memory one of the profile as read.
+    road = roughride.read_profile(out)
+    for t in ("left", "right"):
+        assert r["tracks"][t]["iri"] == pytest.approx(roughride.iri(road, t), rel=1e-12)
+    assert [s["iri"]["left"] for s in r["segments"]] == pytest.approx(
+        list(roughride.iri(road, "left", segment=200)["iri"]), rel=1e-12)
+    # A damaged line is named by its number, as the CLI names it.
+    bad = tmp_path / "bad.csv"
+    lines = out.read_text().splitlines()
+    lines[300] = lines[300].split(",")[0] + ",0.1,oops"
+    bad.write_text("\n".join(lines) + "\n")
+    with pytest.raises(roughride.InputError, match=r"bad\.csv:301.*'oops' is not a number"):
+        roughride.iri_file(bad)
 
 
 def test_road_from_array_roundtrip(tmp_path):
