@@ -77,9 +77,7 @@ def main() -> int:
               f"({', '.join(m for _, m, _, _ in FLEET)}); generated and written in {time.perf_counter() - t0:.1f} s")
 
         db = os.path.join(folder, "out.sqlite")
-        with distributed.LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                      dashboard_address=None, silence_logs=40) as cluster, \
-                distributed.Client(cluster) as client:
+        with rn.local_cluster(a.workers) as cluster, distributed.Client(cluster) as client:
             t0 = time.perf_counter()
             counts = rn.run(os.path.join(folder, "study.yaml"), db, client=client)
             wall = time.perf_counter() - t0

@@ -31,15 +31,40 @@ from ._network_db import rank as _rank
 from ._network_study import DEFAULT_WEIGHTS, MEASURES, Study, StudyError, load_study
 from ._network_task import impact_task, totals_row  # noqa: F401  (public; its own module: see there)
 
-__all__ = ["load_study", "run", "rank", "network_result", "impact_task", "Study", "StudyError", "MEASURES",
+__all__ = ["load_study", "run", "local_cluster", "rank", "network_result", "impact_task", "Study", "StudyError", "MEASURES",
            "DEFAULT_WEIGHTS", "main"]
 
 
 # ----------------------------------------------------------------------------- running a study
 
+def local_cluster(workers: Optional[int] = None, threads: int = 1):
+    """A Dask LocalCluster on this machine for a study: `workers` processes
+    (default: the cores) of `threads` threads, its workers' allocator set for
+    the tasks' buffers (below)."""
+    try:
+        import dask
+        from distributed import LocalCluster
+    except ImportError:
+        raise ImportError("roughride network needs Dask: apt-get install python3-dask python3-distributed") from None
+    import logging
+
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    # A task allocates and frees a few MB of buffers (the seat record, its
+    # weighting's FFT, the accumulators). Dask's workers start with glibc's
+    # trim threshold at 64 kB, so every task maps those buffers afresh and the
+    # kernel zeroes them page by page: a third of a car's task time on a
+    # 1 km section (17 ms a task with the thresholds below, 29.5 ms with
+    # Dask's). Freed memory up to 128 MB stays in the worker for the next
+    # task; glibc reads these before the worker process starts.
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 64 << 20,
+                          "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 << 20}):
+        return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=threads, processes=True,
+                            host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+
+
 def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
     try:
-        from distributed import Client, LocalCluster
+        from distributed import Client
     except ImportError:
         raise ImportError("roughride network needs Dask: apt-get install python3-dask python3-distributed") from None
     if scheduler:
@@ -47,10 +72,7 @@ def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
             return Client(scheduler, timeout="30s"), None
         except (OSError, TimeoutError) as e:
             raise RuntimeError(f"cannot reach the Dask scheduler {scheduler}: {e}") from None
-    import logging
-    logging.getLogger("distributed").setLevel(logging.ERROR)
-    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=threads, processes=True,
-                           host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = local_cluster(workers, threads)
     return Client(cluster), cluster
 
 
