@@ -4,8 +4,8 @@
 # directions. The measured profiles are not published: generated two-track
 # class-A roads stand in, with the left track 5 cm higher and the grade that
 # the going/returning difference gives (`roughride coastdown`). Each
-# evaluation runs four coastdowns of the 91-DOF model (about 2 s on two cores;
-# the fit converges in 22 evaluations, 41 s).
+# evaluation runs four coastdowns of the 91-DOF model (about 1.6 s on two
+# cores; the fit converges in 22 evaluations, 34 s).
 #   roughride calibrate docs/studies/tractor-coastdown.yaml -o tractor-road-load.yaml
 model: tractor-semitrailer
 algorithm: bobyqa

@@ -129,6 +129,11 @@ TEST(IriFile, RefusesIrregularSpacingAtItsLineAndReadsCommentsUnitsAndPlainText)
   EXPECT_NEAR(r.iri[0], iri(road, 0), 1e-12 * iri(road, 0));
   EXPECT_GT(r.iri[0], 1.0);
 
+  // A file without line ends is not a profile: refused before a block grows.
+  const std::string endless = temp_path("endless.csv");
+  std::ofstream(endless) << "x,z\n0,0\n1," << std::string(1200000, '1');
+  EXPECT_NE(caught([&] { iri_of_file(endless); }).detail().find("longer than"), std::string::npos);
+
   const std::string one = temp_path("one.csv");
   std::ofstream(one) << "x,z\n0,0\n";
   EXPECT_NE(caught([&] { iri_of_file(one); }).detail().find("at least 2 samples"), std::string::npos);

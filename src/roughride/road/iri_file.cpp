@@ -137,8 +137,10 @@ class BlockReader {
         const std::size_t keep = std::size_t(last - text.data()) + 1;  // through the line end
         carry_.assign(text.begin() + std::ptrdiff_t(keep), text.begin() + std::ptrdiff_t(size));
         size = keep;
+        if (carry_.size() > kMaxLineBytes) too_long();
         return true;
       }
+      if (size > kMaxLineBytes) too_long();  // no line end: all of it is one line
     }
     return size > 0;
   }
