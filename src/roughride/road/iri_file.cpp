@@ -39,7 +39,7 @@ struct ParsedBlock {
   std::vector<char> text;  // the block's bytes are text[0, size)
   std::size_t size = 0;
   std::size_t first_line = 0;  // the line number before the block's first line
-  std::size_t lines = 0;       // line ends in the block
+  std::size_t lines = 0;       // lines in the block (set by the parse)
   std::vector<double> values;
   std::vector<std::uint32_t> row_line;  // 1-based within the block
   bool failed = false;
@@ -64,7 +64,6 @@ void parse_block(ParsedBlock& b, const DelimitedLayout& layout) {
   const char* p = b.text.data();
   const char* end = p + b.size;
   std::size_t line = 0;
-  b.lines = std::size_t(std::count(p, end, '\n'));
   double row[3];
   while (p < end) {
     const char* nl = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
@@ -98,6 +97,9 @@ void parse_block(ParsedBlock& b, const DelimitedLayout& layout) {
     }
     b.row_line.push_back(std::uint32_t(line));
   }
+  // Every block but the file's last ends with a line end, so the lines
+  // parsed are its line ends (after a malformed line nothing later is read).
+  b.lines = line;
 }
 
 int reported_line(std::size_t line) { return line > std::size_t(INT32_MAX) ? 0 : int(line); }
