@@ -264,11 +264,12 @@ void register_simulate(py::module_& m) {
         SimulationOptions sim;
         ImpactOptions opt;
         impact_run_options(request, parse_speed_arg(speed), length, profile, sim, opt);
-        ImpactReport r;
-        {
+        // The library's warnings (a short last IRI segment, …) as Python
+        // warnings, as every other binding gives them.
+        const ImpactReport r = with_python_warnings([&] {
           py::gil_scoped_release unlocked;
-          r = assess_impact(model, profile, sim, opt);
-        }
+          return assess_impact(model, profile, sim, opt);
+        });
         return to_python(impact_report_json(r, opt.segment_length, opt.exposure_s, opt.sn_exponent));
       },
       py::arg("model"), py::arg("road"), py::arg("speed"), py::arg("length") = kRoad.length, py::arg("dx") = kRoad.dx,

@@ -38,3 +38,14 @@ def test_impact_shocks_equal_the_cli(cli):
     assert total["2018"]["dz"] ** 6 == pytest.approx(sum(s["iso2631_5"]["2018"]["dz"] ** 6 for s in r["segments"]),
                                                      rel=1e-9)
     assert "z" in total["2004"] and "x" not in total["2004"]  # the model has no seat.ax, seat.ay
+
+
+def test_impact_gives_the_librarys_warnings_as_python_warnings(tmp_path, capfd):
+    # A 705 m road in 100 m segments: the last IRI segment (5 m) is shorter
+    # than the golden car's 11 m start, which the library warns about. A
+    # network task records it in its row; nothing goes to stderr.
+    path = tmp_path / "short.csv"
+    roughride.generate("iso8608:C", length=705, seed=3).write(path)
+    with pytest.warns(UserWarning, match=r"last IRI segment \(700\.\.705 m\) is shorter"):
+        roughride.impact(roughride.load_model("golden-car"), path, 90, segment=100)
+    assert "IRI segment" not in capfd.readouterr().err
