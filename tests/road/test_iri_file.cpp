@@ -134,6 +134,21 @@ TEST(IriFile, RefusesIrregularSpacingAtItsLineAndReadsCommentsUnitsAndPlainText)
   std::ofstream(endless) << "x,z\n0,0\n1," << std::string(1200000, '1');
   EXPECT_NE(caught([&] { iri_of_file(endless); }).detail().find("longer than"), std::string::npos);
 
+  // x printed to 1 mm at 1/30 m: the first interval is 1 % off the grid the
+  // reader fits; the stream fits the same grid (one block, one fit).
+  const std::string rounded = temp_path("rounded.csv");
+  {
+    std::ofstream f(rounded);
+    f << std::fixed;
+    f.precision(3);
+    for (int i = 0; i < 3000; ++i) f << i / 30.0 << "," << 0.004 * std::sin(0.21 * i) << "\n";
+  }
+  const RoadProfile read = read_csv_profile(rounded);
+  const IriReport streamed = iri_of_file(rounded);
+  EXPECT_DOUBLE_EQ(streamed.dx_m, read.dx);
+  EXPECT_NEAR(streamed.iri[0], iri(read, 0), 1e-12 * iri(read, 0));
+  EXPECT_NEAR(streamed.length_m, read.length(), 1e-9);
+
   const std::string one = temp_path("one.csv");
   std::ofstream(one) << "x,z\n0,0\n";
   EXPECT_NE(caught([&] { iri_of_file(one); }).detail().find("at least 2 samples"), std::string::npos);

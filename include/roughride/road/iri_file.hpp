@@ -43,7 +43,9 @@ struct IriReport {
 // The IRI (ASTM E1926, as iri() and iri_segments()) of every track of a
 // profile file, with MRI and HRI for two tracks. A CSV or plain-text file is
 // parsed by the rules of read_csv_profile, in one pass: its interval is the
-// first one, and a file whose spacing is irregular is refused (naming the
+// grid fitted to its first 65 536 rows (within 3e-7 of an interval of the
+// reader's fit to all rows; the same for a shorter file), and a file whose
+// spacing is irregular is refused (naming the
 // line) rather than resampled, which would need the whole file; read such a
 // file with read_profile_file. Throws InputError (file, line, field).
 IriReport iri_of_file(const std::string& path, const IriFileOptions& options = {});

@@ -158,9 +158,43 @@ class BlockReader {
   bool eof_ = false;
 };
 
+// The report from each track's IRI and segments (per: one list per track,
+// then the HRI's for two tracks).
+IriReport make_report(const std::string& source, double x0, double dx, std::size_t samples,
+                      const std::vector<std::string>& names, std::vector<double> iri, double hri,
+                      const std::vector<std::vector<IriSegment>>& per) {
+  IriReport report;
+  report.source = source;
+  report.x0_m = x0;
+  report.dx_m = dx;
+  report.samples = samples;
+  report.length_m = dx * double(samples - 1);
+  report.track_names = names;
+  report.iri = std::move(iri);
+  report.has_pair = report.iri.size() == 2;
+  if (report.has_pair) {
+    report.mri = 0.5 * (report.iri[0] + report.iri[1]);
+    report.hri = hri;
+  }
+  for (std::size_t k = 0; !per.empty() && k < per[0].size(); ++k) {
+    IriReport::Segment seg{per[0][k].start_m, per[0][k].end_m, {}, 0};
+    for (std::size_t t = 0; t < report.iri.size(); ++t) seg.iri.push_back(per[t][k].iri);
+    if (report.has_pair) seg.hri = per[2][k].iri;
+    report.segments.push_back(seg);
+  }
+  return report;
+}
+
 // The golden cars over the rows in file order: one per track and, for two
-// tracks, one over their mean (the HRI). Started at the second row, when the
-// interval is known.
+// tracks, one over their mean (the HRI). They start once the interval is
+// known to the reader's precision: the rows of the first kStartRows (or of
+// the whole file, if shorter) are held back, and the interval is the grid
+// fitted to them, as the whole-file reader fits it to all rows. A first
+// interval alone would not do: x printed to 1 mm at 1/30 m puts it 1 % off.
+// Every x of a regular file lies within the grid's tolerance (2 % of an
+// interval) of one line, so the fit to 65 536 rows is within 3e-7 of an
+// interval of the fit to all of them; a file of fewer rows gets the reader's
+// interval exactly.
 class IriRun {
  public:
   IriRun(const std::string& path, const DelimitedLayout& layout, const IriFileOptions& options)
@@ -171,19 +205,19 @@ class IriRun {
     for (std::size_t r = 0; r < b.row_line.size(); ++r) {
       const double* row = b.values.data() + r * ncol;
       const double x = row[0];
-      if (grid_.n > 0 && !(x > prev_x_)) error(b, r, fmt::format("distance {} is not greater than the previous {} (x must increase)", x, prev_x_));
+      if (grid_.n > 0 && !(x > grid_.last))
+        error(b, r, fmt::format("distance {} is not greater than the previous {} (x must increase)", x, grid_.last));
       grid_.add(x);
       if (!grid_.regular)
         error(b, r, fmt::format("irregular spacing at x = {} (intervals {}–{:.6g} m): the IRI of one pass needs a "
                                 "uniform interval; `road analyze` resamples such a file", x, grid_.min_inc,
                                 grid_.max_inc));
-      prev_x_ = x;
-      if (grid_.n == 1) {
-        std::copy(row + 1, row + ncol, first_);
-        continue;
+      if (streams_.empty()) {
+        held_.insert(held_.end(), row + 1, row + ncol);
+        if (grid_.n == kStartRows) start();
+      } else {
+        push(row + 1);
       }
-      if (streams_.empty()) start(x - grid_.x0);
-      push(row + 1);
     }
     if (b.failed)
       throw InputError(path_, reported_line(b.first_line + b.error_line), b.error_field, b.error_message);
@@ -191,41 +225,27 @@ class IriRun {
 
   IriReport finish() {
     if (grid_.n < 2) throw InputError(path_, 0, "", fmt::format("a profile needs at least 2 samples, found {}", grid_.n));
-    IriReport report;
-    report.source = path_;
-    report.x0_m = grid_.x0;
-    report.dx_m = dx_;
-    report.samples = grid_.n;
-    report.length_m = dx_ * double(grid_.n - 1);
-    report.track_names = layout_.track_names;
-    std::vector<std::vector<IriSegment>> segments;
-    for (IriStream& s : streams_) segments.push_back(s.finish());
-    for (std::size_t t = 0; t < tracks_; ++t) report.iri.push_back(streams_[t].total());
-    report.has_pair = tracks_ == 2;
-    if (report.has_pair) {
-      report.mri = 0.5 * (report.iri[0] + report.iri[1]);
-      report.hri = streams_[2].total();
-    }
-    for (std::size_t k = 0; k < segments[0].size(); ++k) {
-      IriReport::Segment seg;
-      seg.start_m = segments[0][k].start_m;
-      seg.end_m = segments[0][k].end_m;
-      for (std::size_t t = 0; t < tracks_; ++t) seg.iri.push_back(segments[t][k].iri);
-      if (report.has_pair) seg.hri = segments[2][k].iri;
-      report.segments.push_back(seg);
-    }
-    return report;
+    if (streams_.empty()) start();
+    std::vector<std::vector<IriSegment>> per;
+    for (IriStream& s : streams_) per.push_back(s.finish());
+    std::vector<double> iri;
+    for (std::size_t t = 0; t < tracks_; ++t) iri.push_back(streams_[t].total());
+    return make_report(path_, grid_.x0, dx_, grid_.n, layout_.track_names, std::move(iri),
+                       tracks_ == 2 ? streams_[2].total() : 0.0, per);
   }
 
  private:
+  static constexpr std::size_t kStartRows = 1 << 16;
+
   [[noreturn]] void error(const ParsedBlock& b, std::size_t row, const std::string& message) const {
     throw InputError(path_, reported_line(b.first_line + b.row_line[row]), layout_.names[0], message);
   }
-  void start(double dx) {
-    dx_ = dx;
+  void start() {
+    dx_ = grid_.interval();
     for (std::size_t t = 0; t < tracks_ + (tracks_ == 2 ? 1 : 0); ++t)
-      streams_.emplace_back(dx, options_.segment_length, grid_.x0, options_.iri);
-    push(first_);
+      streams_.emplace_back(dx_, options_.segment_length, grid_.x0, options_.iri);
+    for (std::size_t i = 0; i < held_.size(); i += tracks_) push(held_.data() + i);
+    held_ = {};
   }
   void push(const double* z) {
     for (std::size_t t = 0; t < tracks_; ++t) streams_[t].push(z[t]);
@@ -237,8 +257,8 @@ class IriRun {
   IriFileOptions options_;
   std::size_t tracks_;
   detail::GridCheck grid_;
-  double prev_x_ = 0, dx_ = 0;
-  double first_[2] = {0, 0};
+  double dx_ = 0;
+  std::vector<double> held_;  // the elevations of the rows before the start, row by row
   std::vector<IriStream> streams_;
 };
 
@@ -251,31 +271,16 @@ bool whole_file_format(const std::string& path) {
 }  // namespace
 
 IriReport iri_of_profile(const RoadProfile& road, double segment_length, const IriOptions& options) {
-  IriReport report;
-  report.source = road.source;
-  report.x0_m = road.x0;
-  report.dx_m = road.dx;
-  report.samples = road.samples();
-  report.length_m = road.length();
-  report.track_names = road.track_names;
-  for (std::size_t t = 0; t < road.tracks.size(); ++t) report.iri.push_back(iri(road, int(t), options));
-  report.has_pair = road.tracks.size() == 2;
-  if (report.has_pair) {
-    report.mri = 0.5 * (report.iri[0] + report.iri[1]);
-    report.hri = hri(road, options);
-  }
+  std::vector<double> iri;
+  for (std::size_t t = 0; t < road.tracks.size(); ++t) iri.push_back(roughride::iri(road, int(t), options));
+  const bool pair = road.tracks.size() == 2;
+  std::vector<std::vector<IriSegment>> per;
   if (segment_length > 0) {
-    std::vector<std::vector<IriSegment>> per;
     for (std::size_t t = 0; t < road.tracks.size(); ++t) per.push_back(iri_segments(road, int(t), segment_length, options));
-    if (report.has_pair) per.push_back(hri_segments(road, segment_length, options));
-    for (std::size_t k = 0; k < per[0].size(); ++k) {
-      IriReport::Segment seg{per[0][k].start_m, per[0][k].end_m, {}, 0};
-      for (std::size_t t = 0; t < road.tracks.size(); ++t) seg.iri.push_back(per[t][k].iri);
-      if (report.has_pair) seg.hri = per[2][k].iri;
-      report.segments.push_back(seg);
-    }
+    if (pair) per.push_back(hri_segments(road, segment_length, options));
   }
-  return report;
+  return make_report(road.source, road.x0, road.dx, road.samples(), road.track_names, std::move(iri),
+                     pair ? hri(road, options) : 0.0, per);
 }
 
 IriReport iri_of_file(const std::string& path, const IriFileOptions& options) {
