@@ -1,12 +1,14 @@
 // The force kernel's stacked forms, derived from a Model's rows once at
 // compile time (model/compile.cpp) so that a derivative evaluation
-// (solve/forces.cpp) is three sparse products, not seven dense ones.
+// (solve/forces.cpp) is three sparse products. Whether the horizontal rows
+// are there is the model's tires_horizontal.
 //
 // The rows are sparse: an element or a tyre touches the few coordinates of
 // the bodies it joins, and M⁻¹ is block-diagonal but for the constraints
 // (the tractor-semitrailer: 2.1 % of the motion rows, 2.1 % of the
-// force rows and 1.3 % of M⁻¹ are nonzero). Kept apart from model.hpp so that only the
-// two files that build and use them parse Eigen's sparse module.
+// force rows and 1.3 % of M⁻¹ are nonzero). Kept apart from model.hpp so
+// that only the two files that build and use them parse Eigen's sparse
+// module.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,7 +31,6 @@ struct ForceKernel {
   // Two products (Q, then z̈) cost fewer terms than one with M⁻¹ folded into
   // the force rows (the tractor-semitrailer: 409 against 622).
   Rows mass_inverse;
-  bool horizontal = false;       // the motion rows and forces include the horizontal ones
 };
 
 }  // namespace roughride

@@ -470,10 +470,9 @@ class Compiler {
   void build_force_kernel() {
     const Eigen::Index n = m_.dof(), ne = m_.element_rows.rows(), nt = m_.tire_rows.rows();
     auto kernel = std::make_shared<ForceKernel>();
-    kernel->horizontal = m_.tires_horizontal;
-    const Eigen::Index rows = ne + (kernel->horizontal ? 3 : 1) * nt;
+    const Eigen::Index rows = ne + (m_.tires_horizontal ? 3 : 1) * nt;
     RowMatrix motion(rows, n);
-    if (kernel->horizontal)
+    if (m_.tires_horizontal)
       motion << m_.element_rows, m_.tire_rows, m_.tire_longitudinal_rows, m_.tire_lateral_rows;
     else
       motion << m_.element_rows, m_.tire_rows;
