@@ -149,6 +149,14 @@ TEST(IriFile, RefusesIrregularSpacingAtItsLineAndReadsCommentsUnitsAndPlainText)
   EXPECT_NEAR(streamed.iri[0], iri(read, 0), 1e-12 * iri(read, 0));
   EXPECT_NEAR(streamed.length_m, read.length(), 1e-9);
 
+  // An interval of 1e-300 m would need 1.1e301 samples for the 11 m start:
+  // refused with the file named, before anything is allocated.
+  const std::string tiny = temp_path("tiny.csv");
+  std::ofstream(tiny) << "x,z\n0,0\n1e-300,0.1\n2e-300,0\n";
+  const InputError t = caught([&] { iri_of_file(tiny); });
+  EXPECT_EQ(t.file(), tiny);
+  EXPECT_EQ(t.field(), "dx");
+
   const std::string one = temp_path("one.csv");
   std::ofstream(one) << "x,z\n0,0\n";
   EXPECT_NE(caught([&] { iri_of_file(one); }).detail().find("at least 2 samples"), std::string::npos);

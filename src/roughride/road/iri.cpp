@@ -6,9 +6,11 @@
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <algorithm>
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/warnings.hpp"
 
 namespace roughride {
@@ -213,6 +215,13 @@ IriStream::IriStream(double dx, double segment_length, double x0, const IriOptio
     : dx_(dx), x0_(x0), o_(options) {
   if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
   if (!(o_.speed > 0)) throw InputError("", 0, "speed", "IRI speed must be positive");
+  // The ring holds the samples of the 11 m start (or of the moving-average
+  // base): sized by the interval, so bounded before it is made.
+  check_sample_count(std::max(o_.init_length, o_.base_length) / dx,
+                     fmt::format("the IRI's {:g} m start at an interval of {:g} m", o_.init_length, dx), "", 0, "dx");
+  if (segment_length > 0)
+    check_sample_count(segment_length / dx, fmt::format("IRI segments of {:g} m at {:g} m", segment_length, dx), "", 0,
+                       "segment");
   m_ = golden_car_discrete(dx, o_);
   k_ = base_samples(dx, o_);
   per_ = segment_length > 0 ? std::max<std::size_t>(1, std::size_t(std::llround(segment_length / dx))) : 0;

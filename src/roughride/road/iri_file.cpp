@@ -242,8 +242,12 @@ class IriRun {
   }
   void start() {
     dx_ = grid_.interval();
-    for (std::size_t t = 0; t < tracks_ + (tracks_ == 2 ? 1 : 0); ++t)
-      streams_.emplace_back(dx_, options_.segment_length, grid_.x0, options_.iri);
+    try {
+      for (std::size_t t = 0; t < tracks_ + (tracks_ == 2 ? 1 : 0); ++t)
+        streams_.emplace_back(dx_, options_.segment_length, grid_.x0, options_.iri);
+    } catch (const InputError& e) {  // an interval too short for the golden car's start: the file's
+      throw InputError(path_, 0, e.field(), e.detail());
+    }
     for (std::size_t i = 0; i < held_.size(); i += tracks_) push(held_.data() + i);
     held_ = {};
   }
