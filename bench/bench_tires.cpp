@@ -76,15 +76,24 @@ BENCHMARK_CAPTURE(BM_TireKind, rigid_ring_cams,
 
 // The whole tractor-semitrailer (91 DOF, 22 rigid rings on the tandem-cam
 // road, surface tyres): 300 m of class B at 80 km/h (13.5 s simulated).
+// 300 m of two-track class B at the tractor-semitrailer's track width.
+const roughride::RoadProfile& tractor_road() {
+  using namespace roughride;
+  static const RoadProfile road = [] {
+    RoadLoadOptions o;
+    o.length = 300;
+    o.tracks = 2;
+    o.coherence = "parametric:class=B";
+    o.track_width = 1.85;
+    return load_road("iso8608:B", o);
+  }();
+  return road;
+}
+
 void BM_TractorSemitrailer(benchmark::State& state) {
   using namespace roughride;
   const Model model = load_model("tractor-semitrailer");
-  RoadLoadOptions road_options;
-  road_options.length = 300;
-  road_options.tracks = 2;
-  road_options.coherence = "parametric:class=B";
-  road_options.track_width = 1.85;
-  static const RoadProfile road = load_road("iso8608:B", road_options);
+  const RoadProfile& road = tractor_road();
   SimulationOptions opt;
   opt.speed = 80 / 3.6;
   opt.rate = 500;
@@ -107,12 +116,7 @@ BENCHMARK(BM_TractorSemitrailer)->Unit(benchmark::kMillisecond)->Iterations(2);
 void BM_TractorSemitrailerCoastdown(benchmark::State& state) {
   using namespace roughride;
   const Model model = load_model("tractor-semitrailer");
-  RoadLoadOptions road_options;
-  road_options.length = 300;
-  road_options.tracks = 2;
-  road_options.coherence = "parametric:class=B";
-  road_options.track_width = 1.85;
-  static const RoadProfile road = load_road("iso8608:B", road_options);
+  const RoadProfile& road = tractor_road();
   SimulationOptions opt;
   opt.speed = 80 / 3.6;
   opt.longitudinal = LongitudinalMode::coastdown;
