@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <typeinfo>
@@ -29,6 +30,8 @@
 #include "roughride/model/model.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
+#include "roughride/road/iri.hpp"
+#include "roughride/road/iri_file.hpp"
 #include "roughride/road/load.hpp"
 #include "roughride/road/psd.hpp"
 #include "roughride/signal/timeseries.hpp"
@@ -110,6 +113,48 @@ inline void model(const std::uint8_t* data, std::size_t size) {
   expect_input_errors_only([&] { (void)roughride::compile_model(roughride::parse_model(text, "fuzz.yaml")); });
 }
 
+// The IRI of a file in one pass (road iri) against the whole-file reader
+// (strict: the stream refuses what it would resample) and the in-memory
+// IRI: both refuse the file or both read it; both give an IRI or both
+// refuse it (too short); and where they read the same interval, the same
+// IRI. A disagreement aborts: a finding.
+inline void iri_file_agrees(const std::string& path, const std::string& units, int jobs) {
+  roughride::ProfileReadOptions strict;
+  strict.units = units;
+  strict.strict = true;
+  std::optional<std::vector<double>> whole;
+  double whole_dx = 0;
+  try {
+    const roughride::RoadProfile road = roughride::read_csv_profile(path, strict);
+    whole_dx = road.dx;
+    std::vector<double> v;
+    for (std::size_t t = 0; t < road.tracks.size(); ++t) v.push_back(roughride::iri(road, int(t)));
+    whole = v;
+  } catch (const roughride::InputError&) {
+  } catch (const roughride::NumericalError&) {
+  }
+  roughride::IriFileOptions o;
+  o.read.units = units;
+  o.jobs = jobs;
+  std::optional<roughride::IriReport> streamed;
+  try {
+    streamed = roughride::iri_of_file(path, o);
+  } catch (const roughride::InputError&) {
+  } catch (const roughride::NumericalError&) {
+  }
+  const auto fail = [](const char* what) {
+    std::fprintf(stderr, "road iri and the whole-file reader disagree: %s\n", what);
+    std::abort();
+  };
+  if (whole.has_value() != streamed.has_value()) fail(whole ? "only the stream refused" : "only the reader refused");
+  if (!whole || streamed->dx_m != whole_dx) return;  // jitter within the grid's tolerance: another interval
+  if (streamed->iri.size() != whole->size()) fail("track counts");
+  for (std::size_t t = 0; t < whole->size(); ++t) {
+    const double a = (*whole)[t], b = streamed->iri[t];
+    if (!(std::abs(a - b) <= 1e-9 * (1 + std::abs(a)))) fail("IRI values");
+  }
+}
+
 // CSV and plain-text profiles (one reader). The input's length picks the
 // options (units, --strict, resampling), so seed files are used as they are.
 inline void profile_csv(const std::uint8_t* data, std::size_t size) {
@@ -121,6 +166,7 @@ inline void profile_csv(const std::uint8_t* data, std::size_t size) {
   if (flags & 8) o.resample_dx = 0.01;
   const std::string path = write_input(data, size, ".csv");
   expect_input_errors_only([&] { (void)roughride::read_csv_profile(path, o); });
+  iri_file_agrees(path, o.units, flags & 1 ? 1 : 3);
 }
 
 inline void profile_erd(const std::uint8_t* data, std::size_t size) {
