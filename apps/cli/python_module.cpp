@@ -1,6 +1,7 @@
 #include "python_module.hpp"
 
 #include <fmt/format.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <stdexcept>
 
@@ -30,6 +32,36 @@ extern char** environ;
 namespace roughride::cli {
 
 namespace {
+
+// The child that stopping signals go to while this process waits for it.
+volatile sig_atomic_t g_child = 0;
+constexpr int kForwarded[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+void forward_signal(int sig) {
+  if (g_child > 0) ::kill(pid_t(g_child), sig);
+}
+
+// pid > 0: forward to it (a signal this process ignores, as under nohup,
+// stays ignored); 0: the dispositions from before.
+void forward_stop_signals_to(pid_t pid) {
+  static struct sigaction before[std::size(kForwarded)];
+  static bool installed = false;
+  if (pid > 0 && !installed) {
+    for (std::size_t i = 0; i < std::size(kForwarded); ++i) {
+      ::sigaction(kForwarded[i], nullptr, &before[i]);
+      if (before[i].sa_handler == SIG_IGN) continue;
+      struct sigaction sa {};
+      sa.sa_handler = forward_signal;
+      sigemptyset(&sa.sa_mask);
+      ::sigaction(kForwarded[i], &sa, nullptr);
+    }
+    installed = true;
+  } else if (pid == 0 && installed) {
+    for (std::size_t i = 0; i < std::size(kForwarded); ++i) ::sigaction(kForwarded[i], &before[i], nullptr);
+    installed = false;
+  }
+  g_child = pid;
+}
 
 std::vector<std::string> g_command_line;
 
@@ -140,8 +172,26 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
   for (auto& s : argv_strings) argv.push_back(s.data());
   argv.push_back(nullptr);
 
+  // The child runs in its own process group, and the stopping signals that
+  // reach this process (from `timeout`, a scheduler, the terminal's Ctrl-C)
+  // are forwarded to it once: it stops cleanly (the network study keeps the
+  // rows written so far) and its exit status becomes this process's.
+  // The signals stay blocked from before the spawn until the handlers are
+  // in place, so none falls between (the child starts with the old mask).
+  sigset_t stops, old_mask;
+  sigemptyset(&stops);
+  for (int sig : kForwarded) sigaddset(&stops, sig);
+  ::sigprocmask(SIG_BLOCK, &stops, &old_mask);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setsigmask(&attr, &old_mask);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, exe.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  const int rc = posix_spawnp(&pid, exe.c_str(), nullptr, &attr, argv.data(), envp.data());
+  posix_spawnattr_destroy(&attr);
+  if (rc == 0) forward_stop_signals_to(pid);
+  ::sigprocmask(SIG_SETMASK, &old_mask, nullptr);
   if (rc != 0)
     throw std::runtime_error(fmt::format("cannot run the Python interpreter '{}' ({}): this verb needs Python 3 "
                                          "with the roughride package (apt-get install python3, then make build), "
@@ -149,8 +199,14 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
                                          exe, std::strerror(rc)));
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for Python: {}", std::strerror(errno)));
+    if (errno != EINTR) {
+      const int e = errno;
+      forward_stop_signals_to(0);
+      throw std::runtime_error(fmt::format("waiting for Python: {}", std::strerror(e)));
+    }
+  forward_stop_signals_to(0);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 1;
 }
 

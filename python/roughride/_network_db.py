@@ -10,10 +10,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sqlite3
+import stat
 from typing import Any, Iterable, Optional, Sequence
+from urllib.request import pathname2url
 
 from . import _network_gpkg as gpkg
+from ._network_io import file_problem, kind_of
 from ._network_study import DEFAULT_WEIGHTS, MEASURES, Study
 
 # results columns besides the measures: (name, SQL type)
@@ -95,15 +99,73 @@ def _add_new_columns(con: sqlite3.Connection) -> None:
                     con.execute(f"ALTER TABLE {table} ADD COLUMN {name} {kind.replace(' NOT NULL', '')}")
 
 
-def open_existing(path: str) -> sqlite3.Connection:
-    """An existing results file, read-only; ValueError when it is not one."""
+def _read_only(path: str, st: os.stat_result) -> Optional[str]:
+    """Why this process may not write `path` (a file or a folder), or None.
+    Root may write a file of mode 0444 or into a folder of mode 0555, but a
+    results file or folder made read-only is refused for root too: the
+    mode bits say what its owner wants."""
     try:
-        con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        if os.statvfs(path).f_flag & os.ST_RDONLY:
+            return "on a read-only file system"
+    except (OSError, AttributeError):
+        pass
+    if not os.access(path, os.W_OK):
+        return f"read-only (mode {stat.S_IMODE(st.st_mode):04o})"
+    if not st.st_mode & 0o222:
+        return f"read-only (mode {stat.S_IMODE(st.st_mode):04o}, respected even for root)"
+    return None
+
+
+def check_writable(path: str) -> bool:
+    """Checks, before anything is opened, that `path` can be the results
+    file of a run: an existing regular file that may be written in a
+    folder that may be written (SQLite's journal goes beside it), or a new
+    name in such a folder. Returns whether the file exists (with content);
+    ValueError naming the file and the cause otherwise. A FIFO or a device
+    is refused by os.stat, never opened."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        if os.path.islink(path):
+            raise ValueError(f"{path}: a symbolic link to nothing: name the results file itself") from None
+        st = None
+    except (OSError, ValueError) as e:
+        raise ValueError(f"{path}: cannot use it as the results file: {getattr(e, 'strerror', None) or e}") from None
+    if st is not None:
+        kind = kind_of(st.st_mode)
+        if kind is not None:
+            raise ValueError(f"{path}: {kind}, not a regular file: the results file is an SQLite or GeoPackage file")
+        why = _read_only(path, st)
+        if why is not None:
+            raise ValueError(f"{path}: the results file is {why}: make it writable or name another --db")
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        fst = os.stat(folder)
+    except OSError:
+        raise ValueError(f"{path}: no such folder {folder}") from None
+    if not stat.S_ISDIR(fst.st_mode):
+        raise ValueError(f"{path}: {folder} is not a folder")
+    why = _read_only(folder, fst)
+    if why is not None:
+        raise ValueError(f"{path}: its folder {folder} is {why}, so the results file and SQLite's journal beside it "
+                         "cannot be written")
+    return st is not None and st.st_size > 0
+
+
+def open_existing(path: str) -> sqlite3.Connection:
+    """An existing results file, read-only; ValueError when it is not one
+    (a FIFO or a device is refused before it is opened)."""
+    problem = file_problem(path)
+    if problem is not None:
+        raise ValueError(f"{path}: {problem}: not a network results database")
+    try:
+        con = sqlite3.connect(f"file:{pathname2url(os.path.abspath(path))}?mode=ro", uri=True)
         con.row_factory = sqlite3.Row
         names = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
     except sqlite3.DatabaseError as e:
         raise ValueError(f"{path}: not a network results database ({e})") from None
     if not {"results", "section_totals", "sections"} <= names:
+        con.close()
         raise ValueError(f"{path}: not a network results database (no results/section_totals tables)")
     return con
 

@@ -21,6 +21,8 @@ import sqlite3
 import struct
 from typing import Optional
 
+from ._network_io import excerpt
+
 APPLICATION_ID = 0x47504B47          # 'GPKG'
 USER_VERSION = 10200                 # GeoPackage 1.2.0
 
@@ -72,13 +74,13 @@ def _wkt_points(text: str, minimum: int) -> list:
     for pair in text.split(","):
         xs = pair.split()
         if len(xs) not in (2, 3):
-            raise GeometryError(f"bad point {pair.strip()!r}")
+            raise GeometryError(f"bad point {excerpt(pair.strip())}")
         try:
             pts.append(tuple(float(v) for v in xs))
         except ValueError:
-            raise GeometryError(f"bad point {pair.strip()!r}") from None
+            raise GeometryError(f"bad point {excerpt(pair.strip())}") from None
         if not all(math.isfinite(v) for v in pts[-1]):
-            raise GeometryError(f"bad point {pair.strip()!r}")
+            raise GeometryError(f"bad point {excerpt(pair.strip())}")
     if len(pts) < minimum:
         raise GeometryError("a line needs two points at least")
     return pts

@@ -16,6 +16,8 @@ from typing import Any
 
 import roughride
 
+from ._network_io import printable
+
 
 @functools.lru_cache(maxsize=32)
 def _model(spec: str) -> roughride.Model:
@@ -113,9 +115,10 @@ def impact_task(spec: dict) -> dict[str, Any]:
             # A(8) grows as √T: the contribution of one pass, T = the time on the section.
             row["a8"] *= math.sqrt(row["duration_s"] / 28800.0)
         row["status"], row["error"] = "ok", None
-        row["warning"] = "; ".join(dict.fromkeys(str(w.message) for w in caught)) or None
+        row["warning"] = printable("; ".join(dict.fromkeys(str(w.message) for w in caught)), 2000) or None
     except (roughride.InputError, roughride.NumericalError, ValueError, ArithmeticError, OSError,
             RuntimeError, KeyError) as e:
-        row["status"], row["error"] = "failed", f"{type(e).__name__}: {e}"
+        # What the message quotes of a file is kept printable and short.
+        row["status"], row["error"] = "failed", f"{type(e).__name__}: {printable(e, 500)}"
     row["elapsed_s"] = time.perf_counter() - start
     return row

@@ -19,20 +19,161 @@ as it arrives (one transaction per batch, one row per (section, vehicle)); :func
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import shutil
+import signal
+import sqlite3
 import sys
+import tempfile
+import threading
 import time
+import weakref
 from typing import Any, Callable, Optional, Sequence
 
-from ._network_db import (compute_totals, connect, finished_keys, open_existing, parse_weights, write_inputs,
-                          write_rows, write_totals)
+from . import _network_gpkg
+from ._network_db import (check_writable, compute_totals, connect, finished_keys, open_existing, parse_weights,
+                          write_inputs, write_rows, write_totals)
 from ._network_db import rank as _rank
+from ._network_io import printable
 from ._network_study import DEFAULT_WEIGHTS, MEASURES, Study, StudyError, load_study
 from ._network_task import impact_task, totals_row  # noqa: F401  (public; its own module: see there)
 
 __all__ = ["load_study", "run", "local_cluster", "rank", "network_result", "impact_task", "Study", "StudyError", "MEASURES",
-           "DEFAULT_WEIGHTS", "main"]
+           "DEFAULT_WEIGHTS", "Stopped", "stop_on_signals", "main"]
+
+
+# ----------------------------------------------------------------------------- stopping on a signal
+
+STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP", "SIGINT") if hasattr(signal, n))
+
+
+class Stopped(BaseException):
+    """A run stopped by a signal under :func:`stop_on_signals`: ``signum``,
+    ``name`` ('SIGTERM') and ``counts`` (what :func:`run` had written, or
+    None when it stopped before the tasks). A BaseException, as
+    KeyboardInterrupt is, so that no ``except Exception`` on the way swallows it."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum, self.name, self.counts = signum, signal.Signals(signum).name, None
+
+
+class _Stopper:
+    def __init__(self):
+        self.received: Optional[int] = None
+        self.raised = False         # Stopped raised once; the stop then runs to its end
+        self.held = 0
+
+    def stop(self):
+        self.raised = True
+        raise Stopped(self.received)
+
+    def handle(self, signum, frame):
+        if self.received is not None:
+            # A second signal while stopping: now, the worker processes
+            # killed; committed rows stay (SQLite rolls a cut transaction back).
+            with contextlib.suppress(Exception):
+                sys.stderr.write(f"roughride network: stopped at once by a second {signal.Signals(signum).name}\n")
+                sys.stderr.flush()
+            _reap(set())
+            for space in list(_SPACES):
+                shutil.rmtree(space, ignore_errors=True)
+            os._exit(128 + signum)
+        self.received = signum
+        if not self.held:
+            self.stop()
+
+
+_STOPPER: Optional[_Stopper] = None
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """While in this block, SIGTERM, SIGHUP and SIGINT stop :func:`run`
+    cleanly: nothing more is submitted, the pending tasks are cancelled, the
+    LocalCluster is closed (its workers gone), the rows committed so far stay
+    and the totals are written; then :class:`Stopped` is raised. A signal
+    that this process inherited as ignored (nohup) stays ignored. A batch of
+    rows being committed when the signal comes is committed first. A second
+    signal while stopping ends the process at once (os._exit(128 + signum)),
+    its child processes killed. Only in the main thread (elsewhere the block
+    changes nothing); ``roughride network`` runs in it and exits with 128 + signum."""
+    global _STOPPER
+    if threading.current_thread() is not threading.main_thread():
+        yield None
+        return
+    stopper = _Stopper()
+    # A signal the parent set to be ignored stays ignored (nohup's SIGHUP,
+    # SIGINT of a shell's background job), as Python does for SIGINT.
+    old = {s: signal.signal(s, stopper.handle) for s in STOP_SIGNALS if signal.getsignal(s) is not signal.SIG_IGN}
+    previous, _STOPPER = _STOPPER, stopper
+    try:
+        yield stopper
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        _STOPPER = previous
+
+
+@contextlib.contextmanager
+def _held():
+    """A stop signal that comes inside is raised when the block is done (a batch's commit is not cut short)."""
+    stopper = _STOPPER
+    if stopper is None:
+        yield
+        return
+    stopper.held += 1
+    try:
+        yield
+    finally:
+        stopper.held -= 1
+    if not stopper.held and stopper.received is not None and not stopper.raised:
+        stopper.stop()
+
+
+def _children() -> Optional[set]:
+    """The pids of this process's child processes now (None without psutil, which distributed requires)."""
+    try:
+        import psutil
+    except ImportError:
+        return None
+    try:
+        return {p.pid for p in psutil.Process().children(recursive=True)}
+    except psutil.Error:
+        return set()
+
+
+def _reap(before: Optional[set], wait: float = 3.0) -> None:
+    """Ends the worker processes (multiprocessing's spawned children, as
+    Dask's nannies start them) started since `before` that are still there:
+    SIGTERM, then SIGKILL after `wait` s. Other child processes and
+    multiprocessing's resource tracker (it ends with this process) are left."""
+    if before is None:
+        return
+    try:
+        import psutil
+    except ImportError:
+        return
+
+    def worker(p) -> bool:
+        try:
+            return p.pid not in before and any("spawn_main" in part or "forkserver" in part for part in p.cmdline())
+        except psutil.Error:
+            return False
+    try:
+        left = [p for p in psutil.Process().children(recursive=True) if worker(p)]
+    except psutil.Error:
+        return
+    for p in left:
+        with contextlib.suppress(psutil.Error):
+            p.terminate()
+    _, alive = psutil.wait_procs(left, timeout=wait)
+    for p in alive:
+        with contextlib.suppress(psutil.Error):
+            p.kill()
+    psutil.wait_procs(alive, timeout=wait)
 
 
 # ----------------------------------------------------------------------------- running a study
@@ -56,10 +197,31 @@ def local_cluster(workers: Optional[int] = None, threads: int = 1):
     # 1 km section (17 ms a task with the thresholds below, 29.5 ms with
     # Dask's). Freed memory up to 128 MB stays in the worker for the next
     # task; glibc reads these before the worker process starts.
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 64 << 20,
-                          "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 << 20}):
-        return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=threads, processes=True,
-                            host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+    #
+    # The workers' scratch space is a folder of this cluster's own, removed
+    # with it: workers that were killed leave lock files there that the next
+    # cluster's workers would otherwise find and report on stderr.
+    space = tempfile.mkdtemp(prefix="roughride-dask-")
+    try:
+        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 64 << 20,
+                              "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 128 << 20}):
+            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=threads,
+                                   processes=True, host="127.0.0.1", dashboard_address=None,
+                                   silence_logs=logging.ERROR, local_directory=space)
+    except BaseException:
+        shutil.rmtree(space, ignore_errors=True)
+        raise
+    _SPACES.add(space)
+    weakref.finalize(cluster, _remove_space, space)
+    return cluster
+
+
+_SPACES: set = set()        # the scratch folders of the LocalClusters started here and not yet closed
+
+
+def _remove_space(space: str) -> None:
+    _SPACES.discard(space)
+    shutil.rmtree(space, ignore_errors=True)
 
 
 def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
@@ -78,7 +240,7 @@ def _client(scheduler: Optional[str], workers: Optional[int], threads: int):
 
 def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[int] = None, threads: int = 1,
         client=None, on_result: Optional[Callable[[dict, Any], None]] = None,
-        progress: Optional[Callable[[str], None]] = None) -> dict[str, Any]:
+        progress: Optional[Callable[[str], None]] = None, allow_outside_paths: bool = False) -> dict[str, Any]:
     """Runs a study (a path or a :class:`Study`) and writes `db` (SQLite; a GeoPackage when it ends in .gpkg).
 
     scheduler: a Dask scheduler's address (tcp://HOST:8786); without one a
@@ -86,15 +248,24 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
     `threads` threads on 127.0.0.1 is started and closed. client: an open
     distributed.Client to use instead. on_result(row, client) is called in
     this process after each row is committed. Tasks whose ok row is in `db`
-    with the same inputs are skipped. Returns counts: tasks, skipped, ok,
+    with the same inputs are skipped. allow_outside_paths: the study may
+    name files outside its folder (docs/network.md). The database is
+    checked before anything runs: ValueError when it is not a regular file
+    (or a new name) that may be written. Under :func:`stop_on_signals` a
+    signal stops the run cleanly (:class:`Stopped`); so does Ctrl-C
+    (KeyboardInterrupt) without it. Returns counts: tasks, skipped, ok,
     failed, seconds."""
-    study = study if isinstance(study, Study) else load_study(study)
+    study = study if isinstance(study, Study) else load_study(study, allow_outside_paths=allow_outside_paths)
+    db = os.fspath(db)
     say = progress or (lambda text: None)
     start = time.perf_counter()
     done = set()
-    if os.path.exists(db):
+    if check_writable(db):          # before any work: a FIFO, a device, a read-only file or folder is refused
         con = open_existing(db)
         try:
+            if db.lower().endswith(".gpkg") and not _network_gpkg.is_geopackage(con):
+                raise ValueError(f"{db}: exists and is not a GeoPackage (application_id): remove it, or name a "
+                                 ".sqlite")
             done = finished_keys(con)
         finally:
             con.close()
@@ -104,44 +275,114 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
     say(f"{len(tasks)} tasks ({len(study.sections)} sections × {len(study.fleet)} vehicles), "
         f"{counts['skipped']} already done")
     own, cluster = client is None and bool(pending), None
-    if own:           # before the database is made: an unreachable scheduler writes nothing
-        client, cluster = _client(scheduler, workers, threads)
+    before = _children() if own else None
     try:
+        if own:           # before the database is made: an unreachable scheduler writes nothing
+            with _held():     # a half-started cluster would not close: a signal waits for the start
+                client, cluster = _client(scheduler, workers, threads)
+        stopped = None
         con = connect(db)
         try:
             write_inputs(con, study)
-            if pending:
-                _gather(client, pending, con, counts, on_result, say)
+            try:
+                if pending:
+                    _gather(client, pending, con, counts, on_result, say)
+            except (Stopped, KeyboardInterrupt) as e:       # stopped: the totals of the rows so far, then raised
+                stopped = e
+            finally:
+                if own:       # the workers gone before anything else
+                    own = False
+                    _close(client, cluster, before)
             write_totals(con, compute_totals(con))
         finally:
             con.close()
+        if stopped is not None:
+            if isinstance(stopped, Stopped):
+                stopped.counts = counts
+            raise stopped
+    except Stopped as e:
+        if e.counts is None:
+            e.counts = counts
+        raise
     finally:
         if own:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            _close(client, cluster, before)
     counts["seconds"] = time.perf_counter() - start
     return counts
+
+
+def _close(client, cluster, before: Optional[set]) -> None:
+    """Closes a client and the LocalCluster this run started, then ends any
+    of its worker processes still there (within seconds, whatever state the
+    cluster is in)."""
+    with _held():           # a signal now is raised when this is done
+        try:
+            with contextlib.suppress(Exception):
+                if client is not None:
+                    client.close(timeout=10)
+            with contextlib.suppress(Exception):
+                if cluster is not None:
+                    cluster.close(timeout=20)
+        finally:
+            _reap(before)
+
+
+def _failed_row(spec: dict, exc) -> dict:
+    """The row of a task that Dask gave up (its worker died each time it ran
+    it) or whose function raised outside the errors impact_task records."""
+    row = {k: spec[k] for k in ("section", "lane", "vehicle", "model", "speed_kmh")}
+    row["task_key"], row["status"] = spec["key"], "failed"
+    if type(exc).__name__ == "KilledWorker":
+        try:
+            times = f"{int(exc.allowed_failures) + 1} times"
+        except (AttributeError, IndexError, TypeError, ValueError):
+            times = "each time it ran"
+        row["error"] = (f"KilledWorker: the worker process running this task died {times} (killed, out of memory "
+                        "or crashed), so Dask gave it up")
+    else:
+        row["error"] = f"{type(exc).__name__}: {printable(exc, 500)}"
+    return row
 
 
 def _gather(client, pending: list, con, counts: dict, on_result, say) -> None:
     from distributed import as_completed
 
-    futures = client.map(impact_task, pending, key=[t["key"] for t in pending], pure=False)
-    written, last = 0, time.monotonic()
-    results = as_completed(futures, with_results=True)
-    for batch in results.batches():
-        rows = [row for _, row in batch]
-        write_rows(con, rows)
-        for fut, row in batch:
-            counts[row["status"]] += 1
-            fut.release()
+    specs = {t["key"]: t for t in pending}
+    with _held():
+        futures = client.map(impact_task, pending, key=list(specs), pure=False)
+    try:
+        written, last = 0, time.monotonic()
+        # raise_errors=False: a task Dask gave up (KilledWorker) or that raised
+        # is a failed row of its own, and the study goes on.
+        for batch in as_completed(futures, with_results=True, raise_errors=False).batches():
+            rows = []
+            for fut, result in batch:
+                if fut.status == "finished":
+                    rows.append(result)
+                elif fut.status == "error":
+                    exc = result[1] if isinstance(result, tuple) and len(result) == 3 else result
+                    rows.append(_failed_row(specs[fut.key], exc))
+                else:
+                    raise RuntimeError(f"the Dask cluster dropped task {fut.key} ({fut.status}): the rows so far are "
+                                       "written; run again to finish")
+            with _held():
+                write_rows(con, rows)
+                for row in rows:
+                    counts[row["status"]] += 1
+            for fut, _ in batch:
+                fut.release()
             if on_result is not None:
-                on_result(row, client)
-        written += len(rows)
-        if time.monotonic() - last > 5:
-            say(f"{written} of {len(pending)} written")
-            last = time.monotonic()
+                for row in rows:
+                    on_result(row, client)
+            written += len(rows)
+            if time.monotonic() - last > 5:
+                say(f"{written} of {len(pending)} written")
+                last = time.monotonic()
+    except BaseException:
+        # Stopped, KeyboardInterrupt or an error: nothing more runs for this study.
+        with contextlib.suppress(Exception):
+            client.cancel(futures)
+        raise
 
 
 # ----------------------------------------------------------------------------- ranking and the report
@@ -183,15 +424,17 @@ def network_result(db: str, by: str = "cost", *, top: int = 20, weights: Optiona
 
 EPILOG = """\
 subcommands:
-  run STUDY.yaml --db OUT.sqlite|OUT.gpkg [--scheduler tcp://HOST:8786] [--workers N]
-      one task per section × vehicle on Dask; results written as they arrive; a rerun skips finished tasks
+  run STUDY.yaml --db OUT.sqlite|OUT.gpkg [--scheduler tcp://HOST:8786] [--workers N] [--allow-outside-paths]
+      one task per section × vehicle on Dask; results written as they arrive; a rerun skips finished tasks;
+      SIGTERM, SIGHUP or Ctrl-C stops it cleanly (the rows so far kept, the workers closed)
   rank OUT.sqlite [--by MEASURE|cost] [--vehicle NAME] [--weights M=W,...] [--top N] [--json]
       the sections worst first
   report OUT.sqlite -o OUT.html [--by MEASURE|cost] [--top N]
       the HTML network view: table, chart of the worst sections, a map where geometry is given
 measures: """ + ", ".join(MEASURES) + """
-Exit status: 0 done (failed sections are rows with status 'failed'), 2 bad input (nothing written),
-1 Dask missing or the cluster failed.
+Exit status: 0 done (failed sections are rows with status 'failed'), 2 bad input (nothing written)
+or a results file that cannot be read or written, 1 Dask missing or the cluster failed,
+128 + the signal's number when stopped by SIGTERM (143), SIGINT (130) or SIGHUP (129).
 """
 
 
@@ -218,6 +461,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="a running Dask scheduler, tcp://HOST:8786 (default: a LocalCluster on 127.0.0.1)")
     r.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes (default: the cores)")
     r.add_argument("--threads", type=int, default=1, metavar="N", help="threads per LocalCluster worker (default 1)")
+    r.add_argument("--allow-outside-paths", action="store_true",
+                   help="let the study name files by absolute paths or outside its folder (refused by default: "
+                   "a study received from someone else reads only the files beside it)")
     r.add_argument("--quiet", action="store_true", help="no progress messages on stderr")
     k = sub.add_parser("rank", help="the sections in order",
                        description="Print the sections of a results file in order, worst first.")
@@ -260,11 +506,25 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except SystemExit as e:
         return int(e.code or 0)
     try:
+        with stop_on_signals():
+            return _main(a)
+    except Stopped as e:
+        c = e.counts
+        if c is None or c["ok"] + c["failed"] == 0:
+            what = "before any task's row was written"
+        else:
+            what = (f"after {c['ok'] + c['failed']} of {c['tasks'] - c['skipped']} tasks: their rows are in {a.db}, "
+                    "and a rerun does the rest")
+        print(f"roughride network: stopped by {e.name} {what}", file=sys.stderr)
+        return 128 + e.signum
+
+
+def _main(a) -> int:
+    try:
         if a.verb == "run":
             if a.workers is not None and a.workers < 1 or a.threads < 1:
                 raise ValueError("--workers and --threads must be at least 1")
-            study = load_study(a.study)
-            _check_folder(a.db)
+            study = load_study(a.study, allow_outside_paths=a.allow_outside_paths)
             say = (lambda text: None) if a.quiet else (lambda text: print(f"roughride network: {text}",
                                                                           file=sys.stderr))
             c = run(study, a.db, scheduler=a.scheduler, workers=a.workers, threads=a.threads, progress=say)
@@ -287,6 +547,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (ImportError, RuntimeError) as e:
         print(f"roughride network: {e}", file=sys.stderr)
         return 1
+    except sqlite3.Error as e:      # the results file: locked, corrupt, its disk full
+        print(f"roughride network: {a.db}: {printable(e, 300)}", file=sys.stderr)
+        return 2
     except BrokenPipeError:          # `rank | head`
         sys.stderr.close()
         return 0

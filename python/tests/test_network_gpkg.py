@@ -284,7 +284,7 @@ def test_plain_sqlite_with_wkt_and_the_srs_rule(folder, runs, client, tmp_path, 
     con.commit()
     con.close()
     study = study_yaml(tmp_path, "net.sqlite", "s.yaml", "srs: 4326\n")
-    s = rn.load_study(study)
+    s = rn.load_study(study, allow_outside_paths=True)      # the profiles by absolute path: the same task keys
     assert s.srs_id == 4326 and s.sections[0].geometry == "POINT (9.5 47.25)"
     assert s.sections[1].traffic == rn.load_study(folder / "study.yaml").sections[1].traffic
     # Into a copy of the GeoPackage study's results: the same tasks (skipped), other geometry and SRS.
@@ -301,10 +301,10 @@ def test_plain_sqlite_with_wkt_and_the_srs_rule(folder, runs, client, tmp_path, 
     assert "section:s0" in (tmp_path / "p.html").read_text()
     # An existing results file named .gpkg that is plain SQLite is refused, not mixed.
     shutil.copy(runs[0], tmp_path / "plain.gpkg")
-    assert rn.main(["run", str(study), "--db", str(tmp_path / "plain.gpkg")]) == 2
+    assert rn.main(["run", str(study), "--db", str(tmp_path / "plain.gpkg"), "--allow-outside-paths"]) == 2
     assert "plain.gpkg: exists and is not a GeoPackage" in capsys.readouterr().err
     # Without srs: the undefined Cartesian SRS.
-    assert rn.load_study(study_yaml(tmp_path, "net.sqlite", "t.yaml")).srs_id == -1
+    assert rn.load_study(study_yaml(tmp_path, "net.sqlite", "t.yaml"), allow_outside_paths=True).srs_id == -1
 
 
 # ----------------------------------------------------------------------------- bad GeoPackage inputs
@@ -331,8 +331,7 @@ BAD = [
 
 @pytest.mark.parametrize("how,more,messages", BAD)
 def test_a_bad_geopackage_exits_2_naming_file_table_row_column(folder, tmp_path, capsys, how, more, messages):
-    for f in ("sections.csv", "profiles"):
-        (tmp_path / f).symlink_to(folder / f)
+    shutil.copytree(folder / "profiles", tmp_path / "profiles")   # a link out of the folder would be refused
     make_gpkg(tmp_path / "sections.gpkg", folder / "sections.csv", **how)
     study = study_yaml(tmp_path, "sections.gpkg", "gpkg.yaml", more)
     assert rn.main(["run", str(study), "--db", str(tmp_path / "out.gpkg")]) == 2
@@ -342,7 +341,7 @@ def test_a_bad_geopackage_exits_2_naming_file_table_row_column(folder, tmp_path,
 
 
 def test_bad_values_no_table_and_not_a_database(folder, tmp_path, cli, capsys):
-    (tmp_path / "profiles").symlink_to(folder / "profiles")
+    shutil.copytree(folder / "profiles", tmp_path / "profiles")
     study, db = study_yaml(tmp_path, "net.sqlite", "s.yaml"), tmp_path / "out.gpkg"
 
     def fails(message):
