@@ -38,6 +38,7 @@
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
 #include "roughride/solve/simulate.hpp"
+#include "roughride/study/calibrate.hpp"
 #include "roughride/study/road_calibration.hpp"
 #include "roughride/study/road_inference.hpp"
 #include "roughride/study/road_merge.hpp"
@@ -304,10 +305,33 @@ inline void road_record(const std::uint8_t* data, std::size_t size) {
   expect_input_errors_only([&] { (void)roughride::parse_calibration_ranges(text, model); });
 }
 
+// Calibration studies: parse_calibration_study on arbitrary YAML, in a
+// folder that holds a road and a measured file for the studies that name
+// them (the study may name only files in its own folder). Nested aliases
+// (a "billion laughs") must end in an InputError, not an hour of work.
+inline void calibrate_study(const std::uint8_t* data, std::size_t size) {
+  static const std::string dir = [] {
+    const std::string study = write_input(nullptr, 0, ".yaml");
+    const std::string d = std::filesystem::path(study).parent_path().string();
+    for (const char* name : {"/road.csv", "/measured.csv"}) {
+      std::FILE* f = std::fopen((d + name).c_str(), "wb");
+      if (!f) std::abort();
+      std::fputs(name[1] == 'r' ? "x,z\n0,0\n0.05,0.001\n0.1,0\n0.15,-0.001\n0.2,0\n"
+                                : "t,body.az\n0,0\n0.005,0.1\n0.01,0\n0.015,-0.1\n0.02,0\n",
+                 f);
+      std::fclose(f);
+    }
+    return d;
+  }();
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  expect_input_errors_only([&] { (void)roughride::parse_calibration_study(text, dir + "/study.yaml"); });
+}
+
 inline const Target kTargets[] = {
     {"fuzz_model", model},           {"fuzz_profile_csv", profile_csv}, {"fuzz_profile_erd", profile_erd},
     {"fuzz_profile_crg", profile_crg}, {"fuzz_timeseries", timeseries}, {"fuzz_specs", specs},
-    {"fuzz_coastdown", coastdown},   {"fuzz_road_record", road_record},
+    {"fuzz_coastdown", coastdown},   {"fuzz_road_record", road_record}, {"fuzz_drive", drive},
+    {"fuzz_calibrate_study", calibrate_study},
 };
 
 }  // namespace fuzz

@@ -17,7 +17,8 @@ void add_report_longitudinal_options(CLI::App* cmd, ReportLongitudinalOptions& o
   cmd->add_option("--bsfc", o.bsfc, "Cruise: the engine's brake-specific fuel consumption, g/kWh")->capture_default_str();
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void print_json(const nlohmann::json& j) { print_json(j, std::cout); }
+void print_json(const nlohmann::json& j, std::ostream& out) { out << j.dump(2) << std::endl; }
 
 void add_shock_options(CLI::App* cmd, ShockCliOptions& o) {
   cmd->add_flag("--shocks", o.on,

@@ -10,6 +10,7 @@
 #include "roughride/io/option_values.hpp"
 #include "roughride/study/run_inputs.hpp"
 #include "roughride/solve/simulate.hpp"
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,7 @@ void add_report_longitudinal_options(CLI::App* cmd, ReportLongitudinalOptions& o
 
 // Prints exactly one JSON object on stdout.
 void print_json(const nlohmann::json& j);
+void print_json(const nlohmann::json& j, std::ostream& out);
 
 // --shocks and the working life of ISO 2631-5 (vibration, impact): the
 // flags map onto the library's ShockExposure (validated there).

@@ -21,7 +21,7 @@ namespace {
 struct CalibrateArgs {
   std::string study, output, algorithm;
   int max_evaluations = 0, jobs = 0;
-  bool json = false, quiet = false, evaluate_only = false;
+  bool json = false, quiet = false, evaluate_only = false, allow_outside_paths = false;
 };
 
 std::string default_output(const std::string& study) {
@@ -66,7 +66,7 @@ std::string term_detail_text(const CalibrationTerm& t, const CalibrationTermValu
 }
 
 void run_calibrate(const CalibrateArgs& a) {
-  CalibrationStudy study = read_calibration_study(a.study);
+  CalibrationStudy study = read_calibration_study(a.study, a.allow_outside_paths);
   if (!a.algorithm.empty()) study.algorithm = parse_calibration_algorithm(a.algorithm);
   if (a.max_evaluations > 0) study.max_evaluations = a.max_evaluations;
   if (a.jobs < 0) throw InputError("", 0, "--jobs", "the number of jobs must be at least 1 (0: all hardware threads)");
@@ -190,6 +190,9 @@ void register_calibrate_verb(CLI::App& app) {
   cmd->add_flag("--evaluate-only", a->evaluate_only,
                 "Only evaluate the objective at the initial values (check a study; writes nothing)");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  cmd->add_flag("--allow-outside-paths", a->allow_outside_paths,
+                "Let the study name files outside its own folder (absolute paths, ../, links leading out); by "
+                "default they are refused, as a study may come from someone else");
   cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
   cmd->callback([a] { run_calibrate(*a); });
 }

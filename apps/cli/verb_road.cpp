@@ -64,13 +64,7 @@ void run_generate(const GenerateArgs& a) {
   o.add_features = a.add;
   o.band = a.band;
   o.method = a.method;
-  std::string spec = a.psd.empty() ? "flat" : a.psd;
-  if (!is_psd_spec(spec) && spec != "flat") {
-    if (std::filesystem::is_regular_file(spec))
-      spec = "table:" + spec;  // a CSV file of n,gd
-    else
-      (void)parse_psd_spec(spec);  // throws the informative message
-  }
+  const std::string spec = generator_spec(a.psd);
   if (spec == "flat" && !(a.length > 0)) throw InputError("", 0, "--length", "length must be positive");
   const RoadProfile road = load_road(spec, o);
   write_profile(road, a.output, a.units);

@@ -34,32 +34,6 @@ void print_stats_table(const Statistics& s) {
   row("range", s.range, "");
 }
 
-SegmentSpec parse_segment_spec(const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  const std::string unit(end);
-  if (end == text.c_str() || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s"))
-    throw InputError("", 0, "--segment", fmt::format("'{}' is not a segment length (samples, or seconds as 4s)", text));
-  SegmentSpec s;
-  if (unit == "s")
-    s.seconds = v;
-  else
-    s.samples = std::size_t(std::lround(v));
-  return s;
-}
-
-std::size_t parse_segment(const std::string& text, double fs, std::size_t n) {
-  if (text.empty()) {
-    std::size_t seg = 16;
-    while (seg * 2 <= n / 8) seg *= 2;
-    return std::min(seg, n);
-  }
-  const SegmentSpec s = parse_segment_spec(text);
-  const std::size_t seg = s.seconds > 0 ? std::size_t(std::lround(s.seconds * fs)) : s.samples;
-  if (seg < 4) throw InputError("", 0, "--segment", "segment must hold at least 4 samples");
-  return std::min(seg, n);
-}
-
 std::vector<double> SignalChannel::axis() const {
   if (abscissa == "x") return table.column("x");
   std::vector<double> t(values.size());

@@ -23,15 +23,6 @@ void register_compare_verb(CLI::App& app);    // verb_compare.cpp
 nlohmann::json stats_json(const Statistics& s);
 void print_stats_table(const Statistics& s);
 
-// Welch segment as "1024" (samples) or "4s" (seconds).
-struct SegmentSpec {
-  std::size_t samples = 0;
-  double seconds = 0;
-};
-SegmentSpec parse_segment_spec(const std::string& text);
-// Segment in samples at rate fs for a record of n samples; empty text gives
-// about 8 segments (≈ 15 averages with 50 % overlap), a power of two.
-std::size_t parse_segment(const std::string& text, double fs, std::size_t n);
 
 // One column of a CSV file on its abscissa: time, or distance for a file
 // with an 'x' column and no time (see table_abscissa).

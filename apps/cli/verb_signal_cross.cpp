@@ -37,7 +37,7 @@ void signal_cross(SignalRun& r) {
   // The input gets the same pre-processing as the output, so a filter cancels in H.
   std::vector<std::string> steps;
   const std::vector<double> x = preprocess_signal(o, ch.table.column(o.input), fs, ch.abscissa, steps);
-  const std::size_t seg = parse_segment(o.segment, fs, n);
+  const std::size_t seg = segment_samples(o.segment, fs, n);
   const CrossSpectra s = welch_cross_spectra(x, y, fs, seg);
   const std::string unit_f = ch.abscissa == "x" ? "cycles/m" : "Hz";
   j["input"] = o.input;

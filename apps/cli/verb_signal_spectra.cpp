@@ -63,7 +63,7 @@ void signal_spectrum(SignalRun& r) {
   Spectrum s;
   std::string what;
   if (op == "psd") {
-    const std::size_t seg = parse_segment(o.segment, fs, n);
+    const std::size_t seg = segment_samples(o.segment, fs, n);
     s = welch_psd(x, fs, seg);
     j["segment"] = seg;
     j["window"] = "hann";
@@ -105,7 +105,7 @@ void signal_spectrum(SignalRun& r) {
 void signal_bands(SignalRun& run) {
   auto& [o, ch, x, t, fs, n, human, any_filter, j] = run;
   const auto [lo, hi] = parse_range(o.band, "--band");
-  const std::size_t seg = parse_segment(o.segment, fs, n);
+  const std::size_t seg = segment_samples(o.segment, fs, n);
   const Spectrum s = welch_psd(x, fs, seg);
   const auto bands = third_octave_bands(lo, std::min(hi, fs / 2));
   const auto rms = third_octave_rms(s.frequency, s.value, bands);

@@ -464,22 +464,25 @@ void register_simulate_verb(CLI::App& app) {
                         a->html);
       results.front().erase("animation");
     }
+    // With -o - the time histories hold standard output: the summary goes to
+    // standard error, so `-o - | roughride signal /dev/stdin …` reads a clean CSV.
+    std::ostream& report = a->output == "-" ? std::cerr : std::cout;
     if (a->json) {
       if (results.size() == 1)
-        print_json(results.front());
+        print_json(results.front(), report);
       else
-        print_json({{"results", results}});
+        print_json({{"results", results}}, report);
       return;
     }
     if (speeds.size() > 1)
-      std::cout << fmt::format("{:>7} {:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "km/h", "channel", "mean", "rms",
+      report << fmt::format("{:>7} {:<20} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "km/h", "channel", "mean", "rms",
                                "std", "min", "max");
-    for (const auto& r : rows) std::cout << r;
+    for (const auto& r : rows) report << r;
     if (!comparison.empty())
-      std::cout << fmt::format("\nr.m.s. against measured runs (difference: simulated from measured, %):\n"
+      report << fmt::format("\nr.m.s. against measured runs (difference: simulated from measured, %):\n"
                                "{:>7} {:<20} {:>12} {:>12} {:>9}  {}\n{}",
                                "km/h", "channel", "simulated", "measured", "diff %", "file", comparison);
-    if (!a->output.empty()) std::cout << "wrote " << a->output << "\n";
+    if (!a->output.empty() && a->output != "-") report << "wrote " << a->output << "\n";
   });
 }
 

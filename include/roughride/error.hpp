@@ -10,13 +10,25 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace roughride {
+
+// A piece of an input file for a message: between single quotes, control
+// bytes and invalid UTF-8 written as \xNN, cut to `max_chars` characters
+// with "…". A message quotes at most that much of a file that failed to
+// parse (a file that is not the user's, /etc/shadow named as a table, must
+// not be printed), and never raw bytes.
+std::string excerpt(std::string_view text, std::size_t max_chars = 40);
+// The same without the quotes and without the cut: every byte printable.
+std::string printable(std::string_view text);
 
 class InputError : public std::runtime_error {
  public:
   // line: 1-based; 0 when unknown. field: dotted path such as
-  // "elements.susp1.stiffness"; empty when not applicable.
+  // "elements.susp1.stiffness"; empty when not applicable. The field is made
+  // printable and cut to 64 characters (it may come from a file's header or
+  // keys); the message is made printable (quote a file's text with excerpt()).
   InputError(std::string file, int line, std::string field, const std::string& message);
   explicit InputError(const std::string& message) : InputError("", 0, "", message) {}
 

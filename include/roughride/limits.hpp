@@ -26,6 +26,10 @@ namespace roughride {
 
 constexpr double kMaxElevation = 1e4;  // m
 constexpr double kMaxDistance = 1e9;   // m
+// kMaxSampleInterval: a profile's sample interval (ERD header, CSV x step,
+// --dx) is at most 1 km; profilers sample every 25 mm to 0.3 m, and a
+// larger step describes no road surface.
+constexpr double kMaxSampleInterval = 1e3;  // m
 
 // Default of max_samples() when ROUGHRIDE_MAX_SAMPLES is unset.
 constexpr std::size_t kDefaultMaxSamples = 400'000'000;

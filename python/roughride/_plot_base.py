@@ -4,8 +4,8 @@ from the bound library."""
 
 from __future__ import annotations
 
+import errno
 import os
-import tempfile
 from collections.abc import Mapping
 from typing import Optional, Union
 
@@ -19,9 +19,6 @@ TICK = 8               # pt: tick labels
 TITLE = 10             # pt
 
 MATPLOTLIB_MISSING = "roughride.plot needs matplotlib: apt-get install python3-matplotlib"
-
-_UMASK = os.umask(0o022)   # read once at import: files are written with the usual permissions
-os.umask(_UMASK)
 
 # ISO 8608 road classes: the class bounds of Gd(n0) in m³ at n0 = 0.1 cycles/m,
 # waviness w = 2: the table of ISO 8608
@@ -225,21 +222,23 @@ def save(fig, path: Union[str, "os.PathLike[str]"], dpi: int = 100) -> str:
 
 
 def _atomic_write(path: str, mode: str, write) -> None:
-    """Calls write(file) on a temporary file in `path`'s folder, then renames
-    it over `path` (with the usual permissions); nothing is left on failure."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
+    """Calls write(file) on an in-memory file, then writes its bytes to
+    `path` by the command line's own output rule (roughride._core.write_file,
+    the C++ writer): a regular file or a new name through a temporary renamed
+    over it, its permission bits kept; a symbolic link followed, the link
+    kept; a FIFO or a device written straight through, never replaced;
+    nothing left behind on an error or a terminating signal. OSError when
+    the place cannot be written (a folder, a missing folder, no space)."""
+    import io
+    buffer = io.BytesIO() if "b" in mode else io.StringIO()
+    write(buffer)
+    data = buffer.getvalue()
     try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
-            write(f)
-        os.chmod(tmp, 0o666 & ~_UMASK)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+        roughride._core.write_file(path, data if isinstance(data, bytes) else data.encode("utf-8"))
+    except roughride.InputError as e:
+        # A place that cannot be written is an OSError to Python's callers,
+        # as open() would raise; the message is the writer's.
+        raise OSError(errno.EIO, e.detail, path) from e
 
 
 def atomic_write_text(path: Union[str, "os.PathLike[str]"], text: str) -> None:

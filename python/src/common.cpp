@@ -21,7 +21,15 @@ namespace roughride::python {
 std::span<const double> span_of(const ArrayIn& a, const std::string& field) {
   if (a.ndim() != 1)
     throw InputError("", 0, field, fmt::format("expected a one-dimensional array, got {} dimensions", a.ndim()));
-  return {a.data(), static_cast<std::size_t>(a.shape(0))};
+  const std::span<const double> values{a.data(), static_cast<std::size_t>(a.shape(0))};
+  // The command line's readers refuse NaN and inf in every file; an array
+  // from Python meets the same rule here, once for every binding.
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw InputError("", 0, field,
+                       fmt::format("element {} is {}: every value must be finite (NaN and inf are not data)", i,
+                                   values[i]));
+  return values;
 }
 
 std::span<const double> optional_span(const std::optional<ArrayIn>& a, const std::string& field) {

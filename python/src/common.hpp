@@ -125,5 +125,6 @@ void register_roads(py::module_& m);
 void register_signals(py::module_& m);
 void register_sweep(py::module_& m);
 void register_infer(py::module_& m);
+void register_files(py::module_& m);
 
 }  // namespace roughride::python

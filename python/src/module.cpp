@@ -13,5 +13,6 @@ PYBIND11_MODULE(_core, m) {
   rp::register_signals(m);
   rp::register_sweep(m);
   rp::register_infer(m);
+  rp::register_files(m);
   m.attr("__version__") = roughride::kVersion;
 }

@@ -138,13 +138,8 @@ void register_roads(py::module_& m) {
         o.add_features = add;
         o.band = band;
         o.method = method;
-        std::string spec = psd.is_none() ? "flat" : py::module_::import("os").attr("fspath")(psd).cast<std::string>();
-        if (!is_psd_spec(spec) && spec != "flat") {
-          if (std::filesystem::is_regular_file(spec))
-            spec = "table:" + spec;
-          else
-            (void)parse_psd_spec(spec);
-        }
+        const std::string spec =
+            generator_spec(psd.is_none() ? "" : py::module_::import("os").attr("fspath")(psd).cast<std::string>());
         if (spec == "flat" && !(length > 0)) throw InputError("", 0, "length", "length must be positive");
         return with_python_warnings([&] {
           py::gil_scoped_release unlocked;

@@ -43,21 +43,10 @@ WeightingMethod parse_method(const std::string& method) {
 // `signal … psd`'s segment: the CLI's default (about 8 segments, a power of
 // two) or samples as a number or "1024", or seconds as "4s".
 std::size_t segment_arg(py::handle segment, double fs, std::size_t n) {
-  if (segment.is_none()) {
-    std::size_t seg = 16;
-    while (seg * 2 <= n / 8) seg *= 2;
-    return std::min(seg, n);
-  }
+  if (segment.is_none()) return segment_samples("", fs, n, "segment");
   const std::string text = py::isinstance<py::str>(segment) ? segment.cast<std::string>()
                                                             : fmt::format("{}", segment.cast<double>());
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  const std::string unit(end);
-  if (end == text.c_str() || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s"))
-    throw InputError("", 0, "segment", fmt::format("'{}' is not a segment length (samples, or seconds as '4s')", text));
-  const std::size_t seg = unit == "s" ? std::size_t(std::lround(v * fs)) : std::size_t(std::lround(v));
-  if (seg < 4) throw InputError("", 0, "segment", "segment must hold at least 4 samples");
-  return std::min(seg, n);
+  return segment_samples(text, fs, n, "segment");
 }
 
 }  // namespace
@@ -344,15 +333,9 @@ void register_signals(py::module_& m) {
         if (!segment.is_none()) {
           const std::string text = py::isinstance<py::str>(segment) ? segment.cast<std::string>()
                                                                     : fmt::format("{}", segment.cast<double>());
-          char* end = nullptr;
-          const double v = std::strtod(text.c_str(), &end);
-          const std::string unit(end);
-          if (end == text.c_str() || !(v > 0) || !(unit.empty() || unit == "s"))
-            throw InputError("", 0, "segment", fmt::format("'{}' is not a segment length (samples, or seconds as 8s)", text));
-          if (unit == "s")
-            copt.segment_s = v;
-          else
-            copt.segment = std::size_t(std::lround(v));
+          const SegmentSpec seg = parse_segment_spec(text, "segment");
+          copt.segment_s = seg.seconds;
+          copt.segment = seg.samples;
         }
         SignalComparison r;
         {

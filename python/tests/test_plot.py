@@ -45,7 +45,7 @@ def rendered(fig, tmp_path, name):
     root = ET.parse(svg).getroot()
     paths = root.findall(".//{http://www.w3.org/2000/svg}path")
     assert len(paths) > 10, f"{name}: only {len(paths)} paths in the SVG"
-    assert not [p for p in os.listdir(tmp_path) if p.endswith(".tmp")], "a temporary file was left behind"
+    assert not [p for p in os.listdir(tmp_path) if ".tmp" in p], "a temporary file was left behind"
     return img
 
 

@@ -268,6 +268,7 @@ TEST(Coastdown, RefusesBadTablesNamingLineAndColumn) {
       {ok + "East,going,2,0,0.476821,0.4,38.664723,10,714\n", "t3", 3, "do not increase"},
       {ok + "East,going,2,0,0.476821,38.076523,38.0,10,714\n", "t4", 3, "not positive"},
       {ok + "East,going,2,0,0.476821,38.076523,38.664723,0,714\n", "pair_length_m", 3, "positive"},
+      {ok + "East,going,2,0,0.476821,38.076523,38.664723,1e308,714\n", "pair_length_m", 3, "at most 1000 m"},
       {ok + "East,going,2,0,0.476821,38.076523,38.664723,10,-714\n", "section_length_m", 3, "positive"},
       {ok + "East,going,2,0,0.476821,38.076523,38.664723,10.5,714\n", "pair_length_m", 3, "on line 2"},
       {ok + "East,going,2,0,0.476821,38.076523,38.664723,10,700\n", "section_length_m", 3, "on line 2"},

@@ -6,6 +6,7 @@
 
 #include "roughride/assess/energy.hpp"
 #include "roughride/error.hpp"
+#include "roughride/solve/forces.hpp"
 #include "roughride/solve/simulate.hpp"
 #include "test_util.hpp"
 
@@ -56,12 +57,13 @@ TEST(Energy, TrapezoidMatchesAnalyticIntegralAndConvergesSecondOrder) {
   }
 }
 
-TEST(Energy, FrictionElementInSimulationDissipatesF0TimesMeanSpeed) {
-  // A friction element (the engine's law, not a hand-made sign(v)) between
-  // ground and a 20 kg body that a stiff tyre drives sinusoidally over a sine
-  // road, v ≈ V·sin: the assessment of its force and rate signals gives the
-  // mean power F0·mean|v| = F0·2V/π of Coulomb friction.
-  const Model m = test::model_from_yaml(R"(
+namespace {
+// A friction element (the engine's law, not a hand-made sign(v)) between
+// ground and a 20 kg body that a stiff tyre drives sinusoidally over a sine
+// road of amplitude `amp` (m) and wavelength 10 m, at `speed` (m/s): 1 Hz.
+constexpr double F0 = 50, amp = 0.01, speed = 10;  // N, m, m/s
+Model driven_friction() {
+  return test::model_from_yaml(R"(
 name: driven-friction
 bodies:
   body: {mass: 20, position: [0, 0, 0.5], dofs: [z]}
@@ -74,9 +76,21 @@ tires:
 channels:
   F: {quantity: force, element: friction}
   v: {quantity: deflection_rate, element: friction}
+  z: {quantity: displacement, body: body, dof: z}
 )");
-  const double F0 = 50, amp = 0.01, wavelength = 10, speed = 10;  // 1 Hz, V = 2π·0.01 m/s
-  const RoadProfile road = test::make_road(60, 0.01, [&](double s) { return amp * std::sin(2 * M_PI * s / wavelength); });
+}
+RoadProfile driven_friction_road() {
+  return test::make_road(60, 0.01, [](double s) { return amp * std::sin(2 * M_PI * s / 10.0); });
+}
+}  // namespace
+
+TEST(Energy, FrictionElementInSimulationDissipatesF0TimesMeanSpeed) {
+  // A friction element (the engine's law, not a hand-made sign(v)) between
+  // ground and a 20 kg body that a stiff tyre drives sinusoidally over a sine
+  // road, v ≈ V·sin: the assessment of its force and rate signals gives the
+  // mean power F0·mean|v| = F0·2V/π of Coulomb friction.
+  const Model m = driven_friction();
+  const RoadProfile road = driven_friction_road();
   SimulationOptions opt;
   opt.speed = speed, opt.rate = 2000, opt.rtol = 1e-7, opt.atol = 1e-10, opt.duration = 5.0;
   std::vector<double> F, v;
@@ -128,4 +142,31 @@ TEST(Energy, MergedPiecesGiveTheWholeTrapezoid) {
   EXPECT_NEAR(merged.result().energy_J, whole.result().energy_J, 1e-15);
   EXPECT_NEAR(merged.result().energy_J, 1.0 / 3 + dt * dt / 6, 1e-12);
   EXPECT_THROW(merged.merge(DissipationAccumulator(2 * dt)), std::invalid_argument);
+}
+
+TEST(Energy, FrictionHeatIsBookedToFrictionAndNotToTheDampers) {
+  // The driven-friction body of the test above: the friction element slides
+  // the whole time (|v| far above its velocity band), so each cycle of
+  // amplitude X turns 4·F0·X into heat, booked to friction; there is no
+  // damper, so the dampers' share is exactly 0; the tyre's damping takes the
+  // rest, and the three sum to the total.
+  const Model m = driven_friction();
+  const RoadProfile road = driven_friction_road();
+  SimulationOptions opt;
+  opt.speed = speed, opt.rate = 2000, opt.rtol = 1e-7, opt.atol = 1e-10, opt.duration = 5.0;
+  const double dt = 1.0 / opt.rate;
+  double friction = 0, dampers = 0, tires = 0, total = 0, z_min = 1e9, z_max = -1e9;
+  simulate_detailed(m, &road, opt, [&](double t, double, std::span<const double> y, const Workspace& ws) {
+    if (t < 1.0 || t >= 5.0) return;  // four whole cycles after the start
+    const DissipationSplit s = dissipated_power_split(m, ws);
+    friction += s.friction * dt, dampers += s.dampers * dt, tires += s.tires * dt;
+    total += dissipated_power(m, ws) * dt;
+    z_min = std::min(z_min, y[2]), z_max = std::max(z_max, y[2]);
+  });
+  const double x = 0.5 * (z_max - z_min);  // the body's amplitude (≈ the road's, on a stiff tyre)
+  EXPECT_NEAR(x, amp, 0.02 * amp);
+  EXPECT_NEAR(friction, 4 * 4 * F0 * x, 0.01 * 4 * 4 * F0 * x);
+  EXPECT_EQ(dampers, 0.0);
+  EXPECT_GT(tires, 0.0);
+  EXPECT_NEAR(friction + dampers + tires, total, 1e-9 * total);
 }

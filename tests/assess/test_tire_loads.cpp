@@ -147,3 +147,16 @@ TEST(TireLoads, MergedPiecesEqualTheWholeRecord) {
   EXPECT_GT(a.liftoff_events, 100u);
   EXPECT_THROW(merged.merge(TireLoadAccumulator(fs + 1, dt)), std::invalid_argument);
 }
+
+TEST(TireLoads, DlcIsNormalisedByTheStaticLoadNotTheMean) {
+  // A load whose mean (1.5 kN) is not the static load (1 kN), as on a
+  // braking axle or a measured record with an offset: DLC = σ/F_static
+  // = 0.15, where σ/mean would give 0.10.
+  const double static_load = 1000, mean = 1500, sigma = 150;
+  std::vector<double> f;
+  for (int k = 0; k < 1000; ++k) f.push_back(mean + sigma * std::sqrt(2.0) * std::sin(2 * M_PI * k / 100.0));
+  const TireLoadResult r = assess_tire_load(f, static_load, 0.01);
+  EXPECT_NEAR(r.mean_load_N, mean, 1e-9);
+  EXPECT_NEAR(r.std_load_N, sigma, 1e-9);
+  EXPECT_NEAR(r.dlc, sigma / static_load, 1e-12);
+}

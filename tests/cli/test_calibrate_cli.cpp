@@ -165,5 +165,5 @@ TEST(CalibrateCli, ParametersAndRunsListedTwiceAreRefused) {
   text.replace(text.find("  cs: {min: 300"), 0, "  ks: {min: 9000, max: 30000}\n");
   const auto r = run_cli("calibrate " + write_file("twice.yaml", text) + " --quiet");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("twice.yaml:4: field 'parameters.ks': is listed twice"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("twice.yaml:4: field 'parameters.ks': duplicate key: 'ks' is used twice in this mapping (first on line 3)"), std::string::npos) << r.out;
 }

@@ -36,7 +36,8 @@ std::vector<fs::path> files_in(const fs::path& dir) {
 
 // Seed folders of a harness (as scripts/fuzz.sh gives them).
 std::vector<fs::path> seed_dirs(const fs::path& src, const std::string& harness) {
-  if (harness == "fuzz_model") return {src / "models"};
+  if (harness == "fuzz_model") return {src / "models", src / "fuzz" / "corpus" / "model"};
+  if (harness == "fuzz_calibrate_study") return {src / "fuzz" / "corpus" / "calibrate_study"};
   std::string name = harness.substr(std::string("fuzz_").size());  // fuzz_profile_crg -> crg
   if (name.rfind("profile_", 0) == 0) name = name.substr(std::string("profile_").size());
   std::vector<fs::path> dirs{src / "fuzz" / "corpus" / name};

@@ -2,6 +2,7 @@
 // nothing left behind on failure or SIGTERM), symbolic links followed,
 // FIFOs and "-" written straight through, directories refused.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <fcntl.h>
@@ -239,6 +240,51 @@ TEST(AtomicOutputFile, SigtermRemovesTheTemporary) {
   ASSERT_TRUE(WIFSIGNALED(status)) << status;
   EXPECT_EQ(WTERMSIG(status), SIGTERM);  // re-raised: the parent sees the signal
   EXPECT_TRUE(others(d, {}).empty());
+}
+
+// Every signal whose default action ends the process removes the
+// temporary, and the process still ends by that signal (SIGPIPE quietly, as
+// a writer whose reader went away).
+class AtomicOutputFileSignals : public testing::TestWithParam<int> {};
+
+TEST_P(AtomicOutputFileSignals, EveryTerminatingSignalRemovesTheTemporary) {
+  const int sig = GetParam();
+  const fs::path d = fresh_dir("signal_" + std::to_string(sig));
+  const fs::path p = d / "big.csv";
+  const pid_t pid = in_child([&] {
+    // A core file (SIGQUIT, SIGXFSZ) would land in the working folder.
+    struct rlimit no_core {0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    AtomicOutputFile f(p.string());
+    f.stream() << std::string(100000, 'z');
+    f.stream().flush();
+    ::raise(sig);
+    ::_exit(5);  // not reached
+  });
+  ASSERT_GE(pid, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << status;
+  EXPECT_EQ(WTERMSIG(status), sig);
+  EXPECT_TRUE(others(d, {}).empty()) << "signal " << sig << " left a temporary";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, AtomicOutputFileSignals,
+                         testing::Values(SIGINT, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGUSR1, SIGUSR2, SIGALRM,
+                                         SIGVTALRM, SIGPROF));
+
+TEST(AtomicOutputFile, OnlyThePermissionBitsCarryOver) {
+  const fs::path d = fresh_dir("setuid");
+  const fs::path p = d / "was-setuid";
+  { std::ofstream(p) << "old"; }
+  ASSERT_EQ(::chmod(p.c_str(), 04755 | 01000), 0);
+  AtomicOutputFile f(p.string());
+  f.stream() << "new";
+  f.commit();
+  struct stat st {};
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0755u);
+  EXPECT_EQ(slurp(p), "new");
 }
 
 #ifdef ROUGHRIDE_BIN

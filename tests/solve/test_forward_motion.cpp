@@ -82,6 +82,29 @@ TEST(ForwardMotion, CoastdownOnAFlatRoadFollowsTheClosedForm) {
   EXPECT_FALSE(l.stopped);
 }
 
+TEST(ForwardMotion, SpeedDependentRollingResistanceFollowsItsClosedForm) {
+  // c_rr(v) = c_rr·(1 + k·v) alone (no drag, no driveline): M·v·dv/ds =
+  // −c_rr·M·g·(1 + k·v), so s(v) = [(v0 − v)/k − ln((1 + k·v0)/(1 + k·v))/k²]/(c_rr·g);
+  // v at 500 m is its root, found here by bisection. Without the speed term
+  // the speed would be √(v0² − 2·c_rr·g·s): 17.4 against 14.7 m/s.
+  const double crr = 0.01, k = 0.05, v0 = 20.0, s_end = 500;
+  const Model m = test::model_from_yaml(two_axle("crr: 0.01, crr_speed: 0.05"));
+  const RoadProfile road = test::make_road(s_end, 0.1, [](double) { return 0.0; });
+  const auto distance_to = [&](double v) {
+    return ((v0 - v) / k - std::log((1 + k * v0) / (1 + k * v)) / (k * k)) / (crr * kG);
+  };
+  double lo = 0, hi = v0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (distance_to(mid) > s_end ? lo : hi) = mid;
+  }
+  const double v_end = 0.5 * (lo + hi);
+  const LongitudinalSummary l = coast(m, road, v0).longitudinal;
+  EXPECT_NEAR(l.v_final, v_end, 1e-4 * v_end);
+  EXPECT_GT(std::abs(v_end - std::sqrt(v0 * v0 - 2 * crr * kG * s_end)), 1.0);  // the term matters here
+  EXPECT_NEAR(cause(l, "rolling"), l.e_kg, 1e-4 * l.e_kg);
+}
+
 TEST(ForwardMotion, AGradeCostsExactlyTheWeightTimesTheRise) {
   // Only a constant driveline drag: on the flat e_kg = f0·s/M; a 3 % climb of
   // 6 m adds g·Δh (the potential energy of the whole vehicle, which the

@@ -131,6 +131,13 @@ struct WholeBodyVibration {
   std::vector<std::string> warnings;
 };
 
+// The least data a verdict is given from (InputError below either): a rate
+// past the weightings' 4–8 Hz peak, and one period of their lowest band
+// edge (0.5 Hz). Records under 60 s and rates under 250 Hz are evaluated
+// with a warning.
+inline constexpr double kMinVerdictRate = 20.0;    // Hz
+inline constexpr double kMinVerdictSeconds = 2.0;  // s
+
 // Every reported number is checked finite: accelerations so large that the
 // sums overflow throw NumericalError instead of giving a verdict.
 WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const VibrationOptions& opt = {});

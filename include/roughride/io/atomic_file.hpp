@@ -10,8 +10,15 @@
 //
 // If the object is destroyed without commit() (an error was thrown), the
 // temporary is removed, so a failed run never leaves a partial file behind;
-// SIGINT and SIGTERM remove live temporaries too (an async-signal-safe
-// registry, then the signal is re-raised with its default action).
+// every signal whose default action ends the process (SIGINT, SIGTERM,
+// SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGUSR1/2, the timers) removes
+// live temporaries too (an async-signal-safe registry, then the signal is
+// re-raised with its default action; a signal the program ignores or
+// handles itself is left alone).
+//
+// The rename makes a new file (a new inode): another hard link to the old
+// target keeps the old contents, and only the permission bits (0777) are
+// carried over, never setuid, setgid or sticky: an output is data.
 #pragma once
 
 #include <ostream>

@@ -4,11 +4,31 @@
 // Python package's keywords, study files); errors name the option.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace roughride {
+
+// A decimal number at the start of `text` (strtod's syntax less
+// hexadecimal, which model files refuse too: "0x10" is not 16), finite;
+// `rest` is what follows, leading spaces dropped. False when there is none.
+bool parse_number_prefix(const std::string& text, double& value, std::string& rest);
+// The whole of `text` as a finite decimal number (no spaces, nothing after).
+bool parse_number(const std::string& text, double& value);
+
+// A Welch segment as "1024" (samples) or "4s" (seconds).
+struct SegmentSpec {
+  std::size_t samples = 0;
+  double seconds = 0;
+};
+SegmentSpec parse_segment_spec(const std::string& text, const std::string& option = "--segment");
+// The segment in samples at rate fs (Hz) for a record of n samples: empty
+// text gives about 8 segments (≈ 15 averages with 50 % overlap), a power of
+// two; at least 4 samples, at most n.
+std::size_t segment_samples(const std::string& text, double fs, std::size_t n,
+                            const std::string& option = "--segment");
 
 // "90" (km/h), "90kmh", "25m/s" -> m/s, between 0.01 and 1000 km/h. Throws
 // InputError naming `option`; a list ("15,30") is refused with a pointer to

@@ -33,4 +33,10 @@ std::string read_text_file(const std::string& path, const TextFileRule& rule = {
 // larger than rule.max_bytes. Returns whether it is a regular file.
 bool check_input_file(const std::string& path, const TextFileRule& rule = {});
 
+// Why `path` is not a regular file, as a phrase for a message ("no such
+// file", "a FIFO, not a regular file", "a device, not a regular file", "a
+// folder, not a file", "cannot be looked up: File name too long"); empty
+// when it is one. Never throws.
+std::string not_a_regular_file(const std::string& path);
+
 }  // namespace roughride

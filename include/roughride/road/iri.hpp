@@ -21,6 +21,9 @@ struct GoldenCar {
   double mu = 0.15;   // unsprung / sprung mass ratio, -
 };
 
+// The coarsest sample interval an IRI is computed from, m.
+constexpr double kMaxIriInterval = 1.0;
+
 struct IriOptions {
   double speed = 80.0 / 3.6;     // m/s, the reference speed
   double base_length = 0.25;     // m, moving-average base (ASTM: 250 mm)
@@ -32,7 +35,9 @@ struct IriOptions {
 // Works on the samples in place. The moving average spans
 // k = max(1, round(base_length/dx)) samples, so it only acts when dx is
 // shorter than the base (ASTM E1926's integer rule). Throws InputError when
-// the series is shorter than k + 1 samples.
+// the series is shorter than k + 1 samples, or dx exceeds kMaxIriInterval:
+// the golden car responds to wavelengths of about 1.3 to 30 m, which a
+// coarser profile cannot show (ASTM E1926 asks for 300 mm or less).
 double iri(std::span<const double> z, double dx, const IriOptions& options = {});
 
 // IRI of track `track` (index into road.tracks), m/km.

@@ -34,6 +34,15 @@ struct RoadLoadOptions {
 // Warnings (e.g. resampling) go to std::cerr prefixed "roughride: warning: ".
 RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options);
 
+// What `road generate --psd` (and Python's generate) takes, as load_road's
+// spec: "" is "flat", a CSV table of (n, Gd) becomes "table:FILE", a
+// generator spec is checked (InputError with its reason); a name that is
+// neither is refused without asking the file system for more than whether
+// it is a regular file (a 300-character spec is not a file name error).
+std::string generator_spec(const std::string& psd);
+// Whether `path` names a regular file; never throws (ENAMETOOLONG: no).
+bool is_regular_file_name(const std::string& path);
+
 // Reads a profile file, choosing the reader by extension (.erd, .crg, else
 // CSV/plain text by content). Same options as load_road (files only).
 RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& options);

@@ -47,4 +47,13 @@ LinearModel linearize(const Model& model, double speed = 0.0);
 // road input at each tyre: H(channel, tyre), complex. Uses an LU of (jωI − A).
 Eigen::MatrixXcd frequency_response(const LinearModel& lin, double omega);
 
+// Throws InputError (the model's file, field "model") when the state
+// matrix has an eigenvalue with a positive real part (beyond rounding): the
+// linearised motion grows, so no steady-state response, spectrum or FRF
+// exists, and the cause is the model's data (a negative slope, stiffness or
+// damping). The message names the growing motion's frequency, damping ratio
+// and dominant coordinate (from `model`, which may be null) and `what` was
+// asked for ("a frequency response").
+void check_linear_stability(const LinearModel& lin, const Model* model, const std::string& what);
+
 }  // namespace roughride

@@ -45,10 +45,13 @@ double integrate_log_trapezoid(std::span<const double> f, std::span<const double
 // Hessenberg reduction, once), then (jωI − H) is Hessenberg and solved by
 // Gaussian elimination with partial pivoting in O(n²). Unlike an eigenvector
 // basis this stays accurate for defective or nearly defective A.
+// Both constructors refuse an unstable linearisation (InputError from
+// check_linear_stability): its response has no steady state.
 class FrequencyResponseEngine {
  public:
-  // Outputs: the LinearModel's channels, in order.
-  explicit FrequencyResponseEngine(const LinearModel& lin);
+  // Outputs: the LinearModel's channels, in order. `model` (optional) names
+  // the file and the coordinates in the message about an unstable mode.
+  explicit FrequencyResponseEngine(const LinearModel& lin, const Model* model = nullptr);
   // Outputs: the channels, then the dynamic force k·h + c·h' of every tyre
   // (h = wheel minus road), whether or not the model has such channels.
   FrequencyResponseEngine(const LinearModel& lin, const Model& model);

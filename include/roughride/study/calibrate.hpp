@@ -122,8 +122,13 @@ struct CalibrationStudy {
 
 // Reads a study file; measured files are read and put on position here.
 // Throws InputError naming the study (or measured) file, line and field.
-CalibrationStudy read_calibration_study(const std::string& path);
-CalibrationStudy parse_calibration_study(const std::string& yaml_text, const std::string& file);
+// The files a study names (model, roads, measurements, timing tables, the
+// fitted model it writes) lie in the study's folder: an absolute path or
+// one leading out of it is refused unless allow_outside_paths (a study is
+// often received from someone else, and run where it can reach much).
+CalibrationStudy read_calibration_study(const std::string& path, bool allow_outside_paths = false);
+CalibrationStudy parse_calibration_study(const std::string& yaml_text, const std::string& file,
+                                         bool allow_outside_paths = false);
 
 // Builds a run's road for a model (the CLI passes its model-aware loader).
 using CalibrationRoadLoader = std::function<RoadProfile(const Model& model, const CalibrationRun& run)>;

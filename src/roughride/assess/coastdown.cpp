@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/io/read_file.hpp"
 #include "roughride/io/tokenizer.hpp"
 
@@ -40,11 +41,16 @@ CoastdownRunResult coastdown_run(const CoastdownTiming& c, double time_resolutio
   require_finite(c.t2, "t2");
   require_finite(c.t3, "t3");
   require_finite(c.t4, "t4");
-  if (!(c.pair_length > 0) || !std::isfinite(c.pair_length))
-    throw InputError("", 0, "pair_length_m", fmt::format("the cone-pair length must be positive (got {})", c.pair_length));
-  if (c.section_length && (!(*c.section_length > 0) || !std::isfinite(*c.section_length)))
+  // Cone pairs are metres apart (10 m by default): beyond 1 km the number
+  // is a typing error, and 1e308 would overflow the speeds.
+  if (!(c.pair_length > 0) || !(c.pair_length <= 1000))
+    throw InputError("", 0, "pair_length_m",
+                     fmt::format("the cone-pair length must be positive and at most 1000 m (got {:g})",
+                                 c.pair_length));
+  if (c.section_length && (!(*c.section_length > 0) || !(*c.section_length <= kMaxDistance)))
     throw InputError("", 0, "section_length_m",
-                     fmt::format("the section length must be positive (got {})", *c.section_length));
+                     fmt::format("the section length must be positive and at most {:g} m (got {:g})", kMaxDistance,
+                                 *c.section_length));
   if (!(c.t2 > c.t1))
     throw InputError("", 0, "t2",
                      fmt::format("the first pair's interval t2 - t1 = {:.6g} s is not positive", c.t2 - c.t1));
@@ -99,7 +105,7 @@ double number_field(std::string_view f, const std::string& source, int line, con
   double v;
   const std::string_view t = text::trim_view(f);
   if (!text::parse_double(t, v))
-    throw InputError(source, line, name, fmt::format("'{}' is not a number", std::string(t)));
+    throw InputError(source, line, name, fmt::format("{} is not a number", excerpt(t)));
   if (!std::isfinite(v)) throw InputError(source, line, name, fmt::format("'{}' is not a finite number", std::string(t)));
   return v;
 }

@@ -215,6 +215,21 @@ WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const Vibration
   }
   if (n == 0) throw InputError("", 0, "z", "no acceleration channel given");
 
+  // Below this much data there is no verdict, not a verdict with a warning:
+  // the record must span one period of the lowest band edge of the
+  // weightings (0.5 Hz: 2 s), and the rate must reach past the band where
+  // the seated body is most sensitive (4 to 8 Hz in Wk: 20 Hz, Nyquist 10 Hz).
+  if (in.fs < kMinVerdictRate)
+    throw InputError("", 0, "rate",
+                     fmt::format("a sampling rate of {:.6g} Hz is too low for an ISO 2631-1 evaluation: the "
+                                 "weightings reach their peak at 4 to 8 Hz, which needs at least {:g} Hz",
+                                 in.fs, kMinVerdictRate));
+  if (double(n) / in.fs < kMinVerdictSeconds)
+    throw InputError("", 0, "z",
+                     fmt::format("{} samples at {:.6g} Hz ({:.3g} s) are too few for an ISO 2631-1 evaluation: it "
+                                 "needs at least {:g} s (one period of the weightings' lowest band edge, 0.5 Hz)",
+                                 n, in.fs, double(n) / in.fs, kMinVerdictSeconds));
+
   WholeBodyVibration r;
   r.duration_s = double(n) / in.fs;
   r.exposure_s = opt.exposure_s;

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <cstdio>
 #include <stdexcept>
 
 #include "roughride/error.hpp"
@@ -28,6 +29,12 @@ enum : int { kFree = 0, kBusy = 1, kLive = 2 };
 std::atomic<int> g_state[kSlots];
 char g_path[kSlots][kSlotPath];
 
+// Every signal whose default action ends the process: a temporary must not
+// outlive any of them (SIGPIPE from a closed reader, SIGXFSZ from a file
+// size limit, SIGQUIT, the user signals and the timers included).
+constexpr int kCleanupSignals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT,   SIGPIPE, SIGXFSZ,
+                                   SIGXCPU, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF};
+
 void on_signal(int sig) {
   for (int i = 0; i < kSlots; ++i)
     if (g_state[i].load() == kLive) ::unlink(g_path[i]);
@@ -42,7 +49,7 @@ void on_signal(int sig) {
 void install_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    for (int sig : kCleanupSignals) {
       struct sigaction old {};
       if (::sigaction(sig, nullptr, &old) != 0) continue;
       // Respect a program that ignores the signal or handles it itself.
@@ -93,8 +100,18 @@ std::string follow_links(const std::string& path) {
 }
 
 mode_t current_umask() {
-  // umask() can only be read by setting it; done once, before any thread of
-  // ours writes files.
+  // Linux shows the mask in /proc/self/status (since 4.7) without changing
+  // it, so a program that changes its umask later (Python's os.umask) is
+  // followed. Elsewhere umask() can only be read by setting it: done once,
+  // before any thread of ours writes files.
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    unsigned mask = 0;
+    bool found = false;
+    while (!found && std::fgets(line, sizeof line, f)) found = std::sscanf(line, "Umask: %o", &mask) == 1;
+    std::fclose(f);
+    if (found) return mode_t(mask);
+  }
   static const mode_t mask = [] {
     const mode_t m = ::umask(022);
     ::umask(m);
@@ -189,7 +206,7 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)), o
   install_handlers();
   sigset_t block, old_mask;
   sigemptyset(&block);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+  for (int sig : kCleanupSignals) sigaddset(&block, sig);
   ::pthread_sigmask(SIG_BLOCK, &block, &old_mask);
   fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
   if (fd_ < 0 && errno == ENAMETOOLONG) {
@@ -208,7 +225,9 @@ AtomicOutputFile::AtomicOutputFile(std::string path) : path_(std::move(path)), o
   slot_ = register_temp(temp_path_);
   ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
   // The permission bits the target has (or a new file would get).
-  const mode_t mode = exists ? (st.st_mode & 07777) : (0666 & ~current_umask());
+  // Permission bits only: a data file written by roughride is never made
+  // setuid, setgid or sticky, whatever the file it replaces was.
+  const mode_t mode = exists ? (st.st_mode & 0777) : (0666 & ~current_umask());
   if (::fchmod(fd_, mode) != 0) {
     const int e = errno;
     discard();

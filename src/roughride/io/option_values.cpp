@@ -2,17 +2,24 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 
 namespace roughride {
 namespace {
 constexpr double kMinSpeedKmh = 0.01, kMaxSpeedKmh = 1000;
 double parse_speed_value(const std::string& text, const std::string& option);
 
+}  // namespace
+
 bool parse_number_prefix(const std::string& text, double& value, std::string& rest) {
+  std::size_t i = 0;
+  while (i < text.size() && (text[i] == ' ' || text[i] == '+' || text[i] == '-')) ++i;
+  if (i + 1 < text.size() && text[i] == '0' && (text[i + 1] == 'x' || text[i + 1] == 'X')) return false;
   const char* begin = text.c_str();
   char* end = nullptr;
   value = std::strtod(begin, &end);
@@ -21,7 +28,44 @@ bool parse_number_prefix(const std::string& text, double& value, std::string& re
   while (!rest.empty() && rest.front() == ' ') rest.erase(rest.begin());
   return true;
 }
-}  // namespace
+
+bool parse_number(const std::string& text, double& value) {
+  std::string rest;
+  return !text.empty() && text.front() != ' ' && text.back() != ' ' && parse_number_prefix(text, value, rest) &&
+         rest.empty();
+}
+
+SegmentSpec parse_segment_spec(const std::string& text, const std::string& option) {
+  double v = 0;
+  std::string unit;
+  if (!parse_number_prefix(text, v, unit) || !(v > 0) || !(unit.empty() || unit == "s"))
+    throw InputError("", 0, option, fmt::format("'{}' is not a segment length (samples, or seconds as 4s)", text));
+  SegmentSpec s;
+  if (unit == "s") {
+    s.seconds = v;
+  } else {
+    check_sample_count(v, "a Welch segment", "", 0, option);
+    s.samples = std::size_t(std::llround(v));
+  }
+  return s;
+}
+
+std::size_t segment_samples(const std::string& text, double fs, std::size_t n, const std::string& option) {
+  if (text.empty()) {
+    std::size_t seg = 16;
+    while (seg * 2 <= n / 8) seg *= 2;
+    return std::min(seg, n);
+  }
+  const SegmentSpec s = parse_segment_spec(text, option);
+  std::size_t seg = s.samples;
+  if (s.seconds > 0) {
+    check_sample_count(s.seconds * fs, fmt::format("a Welch segment of {:g} s at {:g} Hz", s.seconds, fs), "", 0,
+                       option);
+    seg = std::size_t(std::llround(s.seconds * fs));
+  }
+  if (seg < 4) throw InputError("", 0, option, "segment must hold at least 4 samples");
+  return std::min(seg, n);
+}
 
 double parse_speed(const std::string& text, const std::string& option) {
   if (text.find(',') != std::string::npos)

@@ -42,6 +42,18 @@ struct stat checked_status(const std::string& path, const TextFileRule& rule) {
 
 }  // namespace
 
+std::string not_a_regular_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return errno == ENOENT ? std::string("no such file")
+                           : fmt::format("cannot be looked up: {}", std::strerror(errno));
+  if (S_ISREG(st.st_mode)) return "";
+  if (S_ISDIR(st.st_mode)) return "a folder, not a file";
+  if (S_ISFIFO(st.st_mode)) return "a FIFO, not a regular file (it is read more than once: save the stream first)";
+  if (S_ISSOCK(st.st_mode)) return "a socket, not a regular file";
+  return "a device, not a regular file: nothing is read from it";
+}
+
 bool check_input_file(const std::string& path, const TextFileRule& rule) {
   return S_ISREG(checked_status(path, rule).st_mode);
 }

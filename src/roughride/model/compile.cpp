@@ -7,6 +7,7 @@
 #include "roughride/model/slip_springs.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <map>
 
@@ -507,6 +508,30 @@ class Compiler {
       const std::string dof = dominant_full_dof(m_.coordinate_map * z);
       const std::string body = dof.substr(0, dof.rfind('.'));
       const SourceRef& where = d_.bodies[std::size_t(body_index_.at(body))].where;
+      if (eig.eigenvalues()[i] < -1e-10 * largest)
+        fail(where, "", fmt::format("body '{}' is unstable along '{}': the stiffness there is negative (a "
+                                    "force–deflection curve falling at the static deflection, or a negative "
+                                    "stiffness), so a displacement grows instead of being pushed back",
+                                    body, dof.substr(dof.rfind('.') + 1)));
+      // A stiffness many orders above the rest (ks = 1e308) hides every
+      // other one in rounding: say that, not "no support".
+      double stiffest = 0, softest = std::numeric_limits<double>::infinity();
+      std::string stiffest_name;
+      for (std::size_t j = 0; j < m_.elements.size(); ++j) {
+        const double kj = m_.elements[j].stiffness;
+        if (kj > stiffest) stiffest = kj, stiffest_name = "element '" + m_.element_names[j] + "'";
+        if (kj > 0) softest = std::min(softest, kj);
+      }
+      for (std::size_t j = 0; j < m_.tires.size(); ++j) {
+        const double kj = m_.tires[j].stiffness;
+        if (kj > stiffest) stiffest = kj, stiffest_name = "tyre '" + m_.tire_names[j] + "'";
+        if (kj > 0) softest = std::min(softest, kj);
+      }
+      if (stiffest > 1e10 * softest)
+        fail(where, "", fmt::format("the stiffnesses span more than ten orders of magnitude ({} has {:g}, the softest "
+                                    "{:g}): in double precision the motion of body '{}' along '{}' cannot be told "
+                                    "from an unsupported one; is {:g} a typing error?",
+                                    stiffest_name, stiffest, softest, body, dof.substr(dof.rfind('.') + 1), stiffest));
       fail(where, "", fmt::format("body '{}' has no support along '{}' (a rigid-body mode: no spring, tyre or joint "
                                   "resists this motion)", body, dof.substr(dof.rfind('.') + 1)));
     }

@@ -27,6 +27,7 @@
 #include "roughride/tire/kinds.hpp"
 #include "roughride/model/builtin.hpp"
 #include "roughride/model/description.hpp"
+#include "../io/yaml_load.hpp"
 #include "yaml_reader.hpp"
 
 namespace roughride {
@@ -108,7 +109,7 @@ RoadLoad Parser::parse_road_load(const YAML::Node& n) {
 }
 
 ModelDescription Parser::parse_text(const std::string& text) {
-  const YAML::Node root = YAML::Load(text);
+  const YAML::Node root = load_yaml(text, file_, "model file");
   check_tree(root, "");
   if (!root.IsMap()) throw InputError(file_, 1, "", "a model file must be a YAML mapping");
   check_keys(root, "", {"name", "description", "gravity", "parameters", "bodies", "points", "elements",

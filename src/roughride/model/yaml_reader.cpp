@@ -3,6 +3,7 @@
 // overrides, and the field readers.
 #include "yaml_reader.hpp"
 
+#include <deque>
 #include <muParser.h>
 
 #include <fmt/format.h>
@@ -134,7 +135,7 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
     if (!ok) {
       std::string list;
       for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      fail(it->first, path.empty() ? key : path + "." + key, fmt::format("unknown key '{}' (allowed: {})", key, list));
+      fail(it->first, path.empty() ? key : path + "." + key, fmt::format("unknown key {} (allowed: {})", excerpt(key), list));
     }
   }
 }
@@ -165,10 +166,46 @@ std::string YamlReader::text_field(const YAML::Node& parent, const char* key, co
 
 // Evaluates an expression with the resolved parameters. Throws mu::Parser::exception_type.
 // The names the expression uses are added to *used.
+namespace {
+// muparser asks for each name an expression uses (its variable factory), so
+// an evaluation costs what the expression names, not what the file defines:
+// defining every parameter for every expression made a file of n
+// expressions over n parameters take n² steps.
+struct ParameterLookup {
+  const std::map<std::string, double>* params;
+  std::deque<double> values;  // stable addresses for muparser
+};
+double* lookup_parameter(const char* name, void* data) {
+  auto* lookup = static_cast<ParameterLookup*>(data);
+  const auto it = lookup->params->find(name);
+  if (it == lookup->params->end())
+    throw mu::Parser::exception_type(fmt::format("unknown name \"{}\"", name));
+  lookup->values.push_back(it->second);
+  return &lookup->values.back();
+}
+
+double* any_name(const char*, void* data) { return static_cast<double*>(data); }
+
+// The names an expression uses (muparser parses it without evaluating);
+// empty when it does not parse, which evaluate() then reports.
+std::vector<std::string> names_in(const std::string& expr) {
+  std::vector<std::string> names;
+  double dummy = 0;
+  try {
+    mu::Parser p;
+    p.SetVarFactory(any_name, &dummy);
+    p.SetExpr(expr);
+    for (const auto& [name, ptr] : p.GetUsedVar()) names.push_back(name);
+  } catch (const mu::Parser::exception_type&) {
+  }
+  return names;
+}
+}  // namespace
+
 double YamlReader::evaluate(const std::string& expr, std::set<std::string>* used) const {
   mu::Parser p;
-  std::map<std::string, double> vars = params_;
-  for (auto& [name, value] : vars) p.DefineVar(name, &value);
+  ParameterLookup lookup{&params_, {}};
+  p.SetVarFactory(lookup_parameter, &lookup);
   p.SetExpr(expr);
   const double v = p.Eval();
   if (used)
@@ -268,46 +305,61 @@ void YamlReader::resolve_parameters(YAML::Node params, ModelDescription& m) {
   }
   if (!params) return;
   if (!params.IsMap()) fail(params, "parameters", "must be a mapping of names to numbers or expressions");
-  // Evaluate in dependency order: sweep until nothing new resolves.
-  std::vector<std::pair<std::string, YAML::Node>> pending;
+  if (params.size() > kMaxModelParameters)
+    fail(params, "parameters",
+         fmt::format("{} parameters: a model file may define at most {}", params.size(), kMaxModelParameters));
+  // Evaluate in dependency order (Kahn's): each expression is parsed once for
+  // the names it uses, so a chain of n parameters written in any order costs
+  // n evaluations, not n² sweeps.
+  std::map<std::string, YAML::Node> pending;
   for (auto it = params.begin(); it != params.end(); ++it) {
     const std::string name = it->first.as<std::string>();
     if (!valid_parameter_name(name))
       fail(it->first, "parameters." + name,
            "a parameter name is a letter followed by letters, digits or underscores (and not _pi or _e)");
-    if (!overridden.count(name)) pending.emplace_back(name, it->second);
-  }
-  while (!pending.empty()) {
-    std::vector<std::pair<std::string, YAML::Node>> still;
-    for (auto& [name, node] : pending) {
-      if (!node.IsScalar()) fail(node, "parameters." + name, "must be a number or an expression");
-      if (hexadecimal(node.Scalar()))
-        fail(node, "parameters." + name,
-             fmt::format("'{}': hexadecimal numbers are not accepted (write it in decimal)", node.Scalar()));
-      double v = 0;
-      if (parse_plain_number(node.Scalar(), v)) {
-        params_[name] = v;
-        continue;
-      }
-      try {
-        params_[name] = evaluate(node.Scalar(), &parameter_uses_[name]);
-      } catch (const mu::Parser::exception_type&) {
-        still.emplace_back(name, node);
-      }
-    }
-    if (still.size() == pending.size()) {
-      auto& [name, node] = still.front();
-      std::string why;
-      try {
-        evaluate(node.Scalar());
-      } catch (const mu::Parser::exception_type& e) {
-        why = e.GetMsg();
-      }
+    if (overridden.count(name)) continue;
+    const YAML::Node node = it->second;
+    if (!node.IsScalar()) fail(node, "parameters." + name, "must be a number or an expression");
+    if (hexadecimal(node.Scalar()))
       fail(node, "parameters." + name,
-           fmt::format("cannot evaluate '{}' ({}; an undefined name or a cycle)", node.Scalar(), why));
-    }
-    pending = std::move(still);
+           fmt::format("'{}': hexadecimal numbers are not accepted (write it in decimal)", node.Scalar()));
+    double v = 0;
+    if (parse_plain_number(node.Scalar(), v))
+      params_[name] = v;
+    else
+      pending.emplace(name, node);
   }
+  std::map<std::string, std::vector<std::string>> dependents;  // a pending parameter -> the pending ones using it
+  std::map<std::string, std::size_t> waiting;                   // a pending parameter -> how many it still needs
+  std::vector<std::string> ready;
+  for (const auto& [name, node] : pending) {
+    std::size_t needs = 0;
+    for (const std::string& used : names_in(node.Scalar()))
+      if (pending.count(used) && used != name) {
+        dependents[used].push_back(name);
+        ++needs;
+      } else if (used == name) {
+        fail(node, "parameters." + name, fmt::format("'{}' uses itself", node.Scalar()));
+      }
+    waiting[name] = needs;
+    if (needs == 0) ready.push_back(name);
+  }
+  while (!ready.empty()) {
+    const std::string name = ready.back();
+    ready.pop_back();
+    const YAML::Node& node = pending.at(name);
+    try {
+      params_[name] = evaluate(node.Scalar(), &parameter_uses_[name]);
+    } catch (const mu::Parser::exception_type& e) {
+      fail(node, "parameters." + name, fmt::format("cannot evaluate '{}' ({})", node.Scalar(), e.GetMsg()));
+    }
+    for (const std::string& d : dependents[name])
+      if (--waiting[d] == 0) ready.push_back(d);
+  }
+  for (const auto& [name, node] : pending)
+    if (!params_.count(name))
+      fail(node, "parameters." + name,
+           fmt::format("cannot evaluate '{}': its parameters depend on one another in a cycle", node.Scalar()));
   for (auto it = params.begin(); it != params.end(); ++it) {
     const std::string name = it->first.as<std::string>();
     const double v = params_.at(name);

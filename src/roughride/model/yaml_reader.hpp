@@ -23,6 +23,9 @@
 
 namespace roughride::detail {
 
+// About a hundred times the parameters of the largest built-in model.
+constexpr std::size_t kMaxModelParameters = 10'000;
+
 class YamlReader {
  public:
   YamlReader(std::string file, const ParameterOverrides& overrides) : file_(std::move(file)), overrides_(overrides) {}

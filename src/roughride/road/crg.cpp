@@ -45,6 +45,8 @@ struct Header {
   double v_inc = 0.01;
   double phi_start = 0, phi_end = std::numeric_limits<double>::quiet_NaN();
   double slope_start = 0, bank_start = 0, z_start = 0;
+  // The include tree read so far (a budget over every file, not only the depth).
+  std::size_t files_read = 0, bytes_read = 0;
   bool has_phi_end = false;
   std::string format;  // e.g. LRFI
   std::vector<Channel> channels;
@@ -104,6 +106,7 @@ std::string read_whole_file(const std::string& path) {
 }
 
 constexpr int kMaxIncludeDepth = 8;
+constexpr std::size_t kMaxIncludedFiles = 64;
 
 // The next line of `data` from `pos` (its CR LF or LF taken off), counting
 // lines in `lineno`; false at the end.
@@ -123,6 +126,10 @@ bool next_line(const std::string& data, std::size_t& pos, int& lineno, std::stri
 // read in their place.
 void read_header(const std::string& path, Header& h, Payload& payload, int depth) {
   std::string data = read_whole_file(path);
+  h.bytes_read += data.size();
+  if (h.bytes_read > kMaxTableFileBytes)
+    throw InputError(path, 0, "$ROAD_CRG_FILE",
+                     fmt::format("the file and its includes hold more than {} MiB in all", kMaxTableFileBytes >> 20));
   std::string section;
   std::size_t pos = 0;
   int lineno = 0;
@@ -153,13 +160,18 @@ void read_header(const std::string& path, Header& h, Payload& payload, int depth
       if (name.empty()) continue;
       std::filesystem::path inc(name);
       if (inc.is_relative()) inc = std::filesystem::path(path).parent_path() / inc;
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(inc, ec))
+      if (const std::string why = not_a_regular_file(inc.string()); !why.empty())
         throw InputError(path, lineno, "$ROAD_CRG_FILE",
-                         fmt::format("included file '{}' not found (looked for {})", name, inc.string()));
+                         fmt::format("included file {} is {} (looked for {})", excerpt(name), why, inc.string()));
       if (depth >= kMaxIncludeDepth)
         throw InputError(path, lineno, "$ROAD_CRG_FILE",
                          fmt::format("includes nested deeper than {} files (a file including itself?)", kMaxIncludeDepth));
+      // A budget over the whole tree, not only its depth: nine levels of ten
+      // includes each would otherwise read 10⁸ files.
+      if (++h.files_read > kMaxIncludedFiles)
+        throw InputError(path, lineno, "$ROAD_CRG_FILE",
+                         fmt::format("more than {} included files in all: an include tree this large is damaged or "
+                                     "hostile", kMaxIncludedFiles));
       read_header(inc.string(), h, payload, depth + 1);
       continue;
     }
@@ -317,7 +329,7 @@ void read_text_payload(const std::string& data, std::size_t pos, int lineno, boo
       if (trim(f).empty() && p + width >= line.size()) break;
       rec[k] = text_field(f);
       if (std::isnan(rec[k]) && trim(f).rfind('*', 0) != 0)
-        throw InputError(dpath, lineno, "", fmt::format("'{}' (column {}) is not a number", trim(f), p + 1));
+        throw InputError(dpath, lineno, "", fmt::format("{} (column {}) is not a number", excerpt(trim(f)), p + 1));
       if (++k == nch) {
         records.take();
         k = 0;

@@ -1,5 +1,7 @@
 #include "roughride/road/delimited.hpp"
 
+#include <algorithm>
+
 #include "roughride/io/text.hpp"
 
 namespace roughride::detail {
@@ -18,7 +20,13 @@ DelimitedLayout delimited_layout(std::string_view line, const std::string& path,
                      fmt::format("expected 2 or 3 columns (x and one or two tracks), found {}", ncol));
   std::string header_unit;
   if (layout.header) {
-    for (auto f : fields) layout.names.emplace_back(trim(f));
+    for (auto f : fields) {
+      const std::string name(trim(f));
+      if (std::find(layout.names.begin(), layout.names.end(), name) != layout.names.end())
+        throw InputError(path, line_number, name,
+                         fmt::format("the header names column {} twice", excerpt(name)));
+      layout.names.push_back(name);
+    }
     std::vector<std::string> base;
     for (std::size_t c = 1; c < ncol; ++c) {
       auto [name, unit] = split_unit(layout.names[c]);

@@ -121,7 +121,7 @@ inline const char* number_problem(std::string_view field, double& v) {
 
 inline std::string number_message(std::string_view field, const char* problem) {
   if (std::string_view(problem) == "empty value") return problem;
-  return fmt::format("'{}' {}", std::string(trim(field)), problem);
+  return fmt::format("{} {}", excerpt(trim(field)), problem);
 }
 
 inline double number_or_throw(std::string_view field, const LineReader& in, const std::string& name) {

@@ -252,10 +252,13 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     throw InputError(path, 2, "channels", fmt::format("'{}' is not a channel count", nchan_d));
   if (!(dx > 0)) throw InputError(path, 2, "interval", "sample interval (field 6) must be positive");
   const std::size_t nchan = std::size_t(nchan_d);
-  // A negative or fractional count means "unknown"; a huge one is refused
-  // before it is converted to an integer or reserved.
+  // 0 means "not stated"; a negative or fractional count is a damaged
+  // header, and a huge one is refused before it is converted or reserved.
+  if (!(nsamp_d >= 0) || nsamp_d != std::floor(nsamp_d))
+    throw InputError(path, 2, "samples",
+                     fmt::format("'{}' is not a sample count (a whole number; 0 when not stated)", trim(f[1])));
   if (nsamp_d > 0) check_sample_count(nsamp_d * double(nchan), "the declared sample count", path, 2, "samples");
-  const long nsamp = nsamp_d > 0 && nsamp_d == std::floor(nsamp_d) ? long(nsamp_d) : -1;
+  const long nsamp = nsamp_d > 0 ? long(nsamp_d) : -1;
 
   std::vector<std::string> units, labels;
   int units_line = 0;
@@ -287,10 +290,14 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
   if (!end_seen) throw InputError(path, in.line_number(), "END", "ERD header has no END line");
   dx *= xscale;
   x0 *= xscale;
-  if (!(dx > 0) || !std::isfinite(dx) || !(std::abs(x0) <= kMaxDistance))
+  if (!(dx > 0) || !(dx <= kMaxSampleInterval) || !(std::abs(x0) <= kMaxDistance))
     throw InputError(path, 2, "interval",
-                     fmt::format("interval {:g} m from {:g} m is implausible (|x| must not exceed {:g} m)", dx, x0,
-                                 kMaxDistance));
+                     fmt::format("interval {:g} m from {:g} m is implausible (an interval is at most {:g} m, and "
+                                 "|x| must not exceed {:g} m)", dx, x0, kMaxSampleInterval, kMaxDistance));
+  // The road the header declares must fit the same bound as its start.
+  if (nsamp > 0 && !(std::abs(x0 + dx * double(nsamp - 1)) <= kMaxDistance))
+    throw InputError(path, 2, "samples",
+                     fmt::format("{} samples at {:g} m from {:g} m end beyond {:g} m", nsamp, dx, x0, kMaxDistance));
 
   // Which channels become tracks.
   std::vector<std::size_t> keep;
@@ -367,6 +374,9 @@ RoadProfile read_erd_profile(const std::string& path, const ProfileReadOptions& 
     throw InputError(path, 2, "samples",
                      fmt::format("header declares {} samples per channel, the data holds {}", nsamp, samples));
   if (samples < 2) throw InputError(path, 0, "", fmt::format("a profile needs at least 2 samples, found {}", samples));
+  if (!(std::abs(x0 + dx * double(samples - 1)) <= kMaxDistance))
+    throw InputError(path, 2, "interval",
+                     fmt::format("{} samples at {:g} m from {:g} m end beyond {:g} m", samples, dx, x0, kMaxDistance));
   return road;
 }
 

@@ -21,9 +21,26 @@ std::size_t base_samples(double dx, const IriOptions& o) {
   return std::max<std::size_t>(1, std::size_t(std::llround(o.base_length / dx)));
 }
 
-void check_inputs(std::size_t n, double dx, const IriOptions& o) {
+// The interval and options any IRI needs, before a count is formed from
+// them: the golden car responds to wavelengths of about 1.3 to 30 m, which
+// a profile sampled more coarsely than kMaxIriInterval cannot show (ASTM
+// E1926 asks for 300 mm or less; 1 m is the bound past which no verdict is
+// given), and an interval so fine that the start spans more samples than an
+// array may hold would overflow the counts below.
+void check_interval(double dx, const IriOptions& o) {
   if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
   if (!(o.speed > 0)) throw InputError("", 0, "speed", "IRI speed must be positive");
+  if (!(dx <= kMaxIriInterval))
+    throw InputError("", 0, "dx",
+                     fmt::format("a sample interval of {:g} m is too coarse for the IRI: the golden car responds to "
+                                 "wavelengths of 1.3 to 30 m, which need an interval of at most {:g} m (ASTM E1926 "
+                                 "asks for 0.3 m or less)", dx, kMaxIriInterval));
+  check_sample_count(std::max(o.init_length, o.base_length) / dx,
+                     fmt::format("the IRI's {:g} m start at an interval of {:g} m", o.init_length, dx), "", 0, "dx");
+}
+
+void check_inputs(std::size_t n, double dx, const IriOptions& o) {
+  check_interval(dx, o);
   const std::size_t k = base_samples(dx, o);
   if (n < k + 1)
     throw InputError("", 0, "profile",
@@ -213,12 +230,9 @@ std::vector<IriSegment> hri_segments(const RoadProfile& road, double segment_len
 
 IriStream::IriStream(double dx, double segment_length, double x0, const IriOptions& options)
     : dx_(dx), x0_(x0), o_(options) {
-  if (!(dx > 0)) throw InputError("", 0, "dx", "sample interval must be positive");
-  if (!(o_.speed > 0)) throw InputError("", 0, "speed", "IRI speed must be positive");
   // The ring holds the samples of the 11 m start (or of the moving-average
   // base): sized by the interval, so bounded before it is made.
-  check_sample_count(std::max(o_.init_length, o_.base_length) / dx,
-                     fmt::format("the IRI's {:g} m start at an interval of {:g} m", o_.init_length, dx), "", 0, "dx");
+  check_interval(dx, o_);
   if (segment_length > 0)
     check_sample_count(segment_length / dx, fmt::format("IRI segments of {:g} m at {:g} m", segment_length, dx), "", 0,
                        "segment");

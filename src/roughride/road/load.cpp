@@ -10,6 +10,7 @@
 
 #include "roughride/error.hpp"
 #include "roughride/limits.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/road/formats.hpp"
 #include "roughride/road/generate.hpp"
 #include "roughride/road/psd.hpp"
@@ -78,7 +79,7 @@ void check_plausible(const RoadProfile& road, const std::string& spec) {
 }  // namespace
 
 RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& options) {
-  if (!is_file(path)) throw InputError(path, 0, "", "no such file");
+  if (const std::string why = not_a_regular_file(path); !why.empty()) throw InputError(path, 0, "", why);
   const std::string ext = extension(path);
   const ProfileReadOptions ro = read_options(options);
   if (ext == ".erd") return read_erd_profile(path, ro);
@@ -86,7 +87,27 @@ RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& op
   return read_csv_profile(path, ro);
 }
 
+bool is_regular_file_name(const std::string& path) { return is_file(path); }
+
+std::string generator_spec(const std::string& psd) {
+  const std::string spec = psd.empty() ? "flat" : psd;
+  if (is_psd_spec(spec) || to_lower(spec) == "flat") return spec;
+  if (is_file(spec)) return "table:" + spec;  // a CSV file of n, Gd
+  (void)parse_psd_spec(spec);                 // throws the informative message
+  return spec;
+}
+
 RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
+  // 0 takes the default; anything else must be a length (a negative or NaN
+  // length silently taking the default would hide a typing error).
+  if (options.length != 0 && !(options.length > 0 && std::isfinite(options.length)))
+    throw InputError("", 0, "--length",
+                     fmt::format("{:g} is not a length: a positive number of metres (0 or none takes the default)",
+                                 options.length));
+  if (!(options.dx > 0 && options.dx <= kMaxSampleInterval))
+    throw InputError("", 0, "--dx",
+                     fmt::format("{:g} is not a sample interval: more than 0 and at most {:g} m", options.dx,
+                                 kMaxSampleInterval));
   std::vector<RoadFeature> features;
   for (const auto& f : options.add_features) features.push_back(parse_feature(f));
 
@@ -116,7 +137,8 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options) {
     road.source = spec;
   } else {
     const bool looks_like_file = spec.find('.') != std::string::npos || spec.find('/') != std::string::npos;
-    if (looks_like_file) throw InputError(spec, 0, "", "no such file");
+    if (const std::string why = not_a_regular_file(spec); why != "no such file" || looks_like_file)
+      throw InputError(spec, 0, "", why.empty() ? "no such file" : why);
     throw InputError("", 0, "road",
                      fmt::format("'{}' is neither a profile file nor a generator spec (iso8608:C, iso8608:Gd=…, "
                                  "powerlaw:G0=…, hac:…, flat)",

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/signal/position_refine.hpp"
 #include "roughride/signal/resample.hpp"
 
@@ -49,6 +50,8 @@ AlignedSignals by_distance(const AlignSource& m, const AlignSource& s, double dx
   if (!(hi > lo)) throw InputError("", 0, "--align", "the two files cover no common distance");
   const double step = dx > 0 ? dx : (xm.back() - xm.front()) / double(xm.size() - 1);
   AlignedSignals r;
+  check_sample_count(std::floor((hi - lo) / step + 1e-9) + 1,
+                     fmt::format("{:g} m of overlap at a step of {:g} m", hi - lo, step), "", 0, "--dx");
   const std::size_t n = std::size_t(std::floor((hi - lo) / step + 1e-9)) + 1;
   r.base.resize(n);
   for (std::size_t i = 0; i < n; ++i) r.base[i] = lo + double(i) * step;
@@ -150,6 +153,9 @@ RecordLag record_lag(std::span<const double> a, std::span<const double> b, long 
   if (max_lag < 1) throw InputError("", 0, "max_lag", "the largest lag searched must be at least one sample");
   // The overlap a[i]·b[i + k] has min(na, nb − k) − max(0, −k) samples.
   const long na = long(a.size()), nb = long(b.size());
+  // No lag beyond the records' lengths overlaps them at all: the search
+  // (and the loops below) is bounded by the data, not by the argument.
+  max_lag = std::min(max_lag, na + nb);
   const auto overlap = [&](long k) { return std::min(na, nb - k) - std::max(0L, -k); };
   long lo = -max_lag, hi = max_lag;
   while (lo < 0 && overlap(lo) < shorter / 2) ++lo;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/signal/filter.hpp"
 
 namespace roughride {
@@ -53,6 +54,8 @@ std::vector<double> resample(std::span<const double> x, double fs, double fs_new
     src = sos_filtfilt(lp, src);
   }
   const double T = double(x.size() - 1) / fs;
+  check_sample_count(std::floor(T * fs_new + 1e-9) + 1, fmt::format("{:g} s resampled at {:g} Hz", T, fs_new), "",
+                     0, "--to-rate");
   const std::size_t n_new = std::size_t(std::floor(T * fs_new + 1e-9)) + 1;
   std::vector<double> out(n_new);
   for (std::size_t i = 0; i < n_new; ++i) {
@@ -126,6 +129,8 @@ DistanceSeries time_to_distance(std::span<const double> t, std::span<const doubl
   }
   DistanceSeries out;
   out.dx = dx > 0 ? dx : (s.back() - s.front()) / double(s.size() - 1);
+  check_sample_count(std::floor((s.back() - s.front()) / out.dx + 1e-9) + 1,
+                     fmt::format("{:g} m at a step of {:g} m", s.back() - s.front(), out.dx), "", 0, "--dx");
   const std::size_t n = std::size_t(std::floor((s.back() - s.front()) / out.dx + 1e-9)) + 1;
   out.x.resize(n);
   for (std::size_t i = 0; i < n; ++i) out.x[i] = s.front() + double(i) * out.dx;
@@ -147,6 +152,8 @@ RunAverage average_runs(const std::vector<std::vector<double>>& axes, const std:
   if (!(hi > lo)) throw InputError("", 0, "", "the runs do not overlap");
   RunAverage out;
   out.runs = axes.size();
+  check_sample_count(std::floor((hi - lo) / step + 1e-9) + 1,
+                     fmt::format("a common abscissa of {:g} at a step of {:g}", hi - lo, step), "", 0, "--step");
   const std::size_t n = std::size_t(std::floor((hi - lo) / step + 1e-9)) + 1;
   out.axis.resize(n);
   for (std::size_t i = 0; i < n; ++i) out.axis[i] = lo + double(i) * step;

@@ -72,6 +72,13 @@ CsvRowReader::CsvRowReader(std::istream& in, std::string source) : in_(in), sour
     if (!numeric) {
       for (auto& f : fields) {
         if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+        // A column is found by its name: two of the same name would let the
+        // first one win silently.
+        if (std::find(names_.begin(), names_.end(), f) != names_.end())
+          throw InputError(source_, line_, f,
+                           fmt::format("the header names column {} twice (columns {} and {})", excerpt(f),
+                                       std::find(names_.begin(), names_.end(), f) - names_.begin() + 1,
+                                       names_.size() + 1));
         names_.push_back(f);
       }
       return;
@@ -116,7 +123,7 @@ bool CsvRowReader::next(std::vector<double>& values) {
     const std::string_view f = text::trim_view(fields_[i]);
     double v;
     if (!text::parse_double(f, v))
-      throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a number", f));
+      throw InputError(source_, row_line_, names_[i], fmt::format("{} is not a number", excerpt(f)));
     if (!std::isfinite(v))
       throw InputError(source_, row_line_, names_[i], fmt::format("'{}' is not a finite number", f));
     values[i] = v;

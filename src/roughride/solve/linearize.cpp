@@ -3,6 +3,11 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <cmath>
+#include <complex>
+
+#include "roughride/error.hpp"
+
 #include "roughride/model/element_law.hpp"
 #include "roughride/tire/contact.hpp"
 #include "roughride/tire/kinds.hpp"
@@ -169,6 +174,47 @@ Eigen::MatrixXcd frequency_response(const LinearModel& lin, double omega) {
     h.row(Eigen::Index(c)) = on_x * x + r.road.cast<C>() + jw * r.road_rate.cast<C>();
   }
   return h;
+}
+
+void check_linear_stability(const LinearModel& lin, const Model* model, const std::string& what) {
+  static const std::vector<std::string> none;
+  const std::vector<std::string>& coordinates = model ? model->dof_names : none;
+  const Eigen::Index ns = lin.a.rows();
+  if (ns == 0) return;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(lin.a, true);
+  if (solver.info() != Eigen::Success) throw NumericalError("the state-matrix eigenproblem did not converge");
+  const Eigen::VectorXcd lambda = solver.eigenvalues();
+  double radius = 0;
+  for (const auto& l : lambda) radius = std::max(radius, std::abs(l));
+  // Rigid-body and integrator modes sit at λ = 0 up to rounding: only a
+  // growth rate clearly above it is an instability.
+  const double tolerance = 1e-8 * (1.0 + radius);
+  Eigen::Index worst = -1;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i)
+    if (lambda[i].real() > tolerance && (worst < 0 || lambda[i].real() > lambda[worst].real())) worst = i;
+  if (worst < 0) return;
+  // The coordinate holding most of the growing motion's kinetic energy.
+  const Eigen::VectorXcd v = solver.eigenvectors().col(worst);
+  std::string dominant = "an internal state";
+  double best = -1;
+  for (Eigen::Index q = 0; q < lin.dof; ++q) {
+    const double energy = std::norm(v[q]) * (q < lin.mass.rows() ? std::abs(lin.mass(q, q)) : 1.0);
+    if (energy > best) {
+      best = energy;
+      dominant = std::size_t(q) < coordinates.size() ? coordinates[std::size_t(q)] : fmt::format("coordinate {}", q + 1);
+    }
+  }
+  const std::complex<double> l = lambda[worst];
+  const double hz = std::abs(l.imag()) / (2 * M_PI);
+  const std::string motion =
+      hz > 0 ? fmt::format("an oscillation at {:.3g} Hz with damping ratio {:.2f}", hz, -l.real() / std::abs(l))
+             : std::string("a motion without oscillation");
+  throw InputError(model ? model->source : "", 0, "model", fmt::format(
+      "the linearisation about static equilibrium is unstable: {} dominated by {} grows at {:.3g} 1/s (an "
+      "eigenvalue of the state matrix with a positive real part); a negative slope of a force–velocity or "
+      "force–deflection curve, or a negative damping or stiffness, feeds energy in, so there is no steady "
+      "state for {} to describe (`modes` lists the modes; `simulate` shows the motion in time)",
+      motion, dominant, l.real(), what));
 }
 
 }  // namespace roughride

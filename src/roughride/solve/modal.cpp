@@ -147,15 +147,26 @@ ModalResult modal_analysis(const Model& model) {
 }
 
 std::vector<std::string> modal_notes(const ModalResult& result) {
+  std::vector<std::string> notes;
+  std::vector<std::string> growing;
+  for (const Mode& m : result.modes)
+    if (m.damping_ratio < 0) growing.push_back(fmt::format("{} (damping ratio {:.2f})", m.index, m.damping_ratio));
+  if (!growing.empty())
+    notes.push_back(fmt::format("mode{} {} grow{} instead of decaying: the linearisation is unstable (a negative "
+                                "slope, damping or stiffness feeds energy in), so the frequency-domain verbs refuse "
+                                "this model",
+                                growing.size() > 1 ? "s" : "", fmt::join(growing, ", "), growing.size() > 1 ? "" : "s"));
   std::vector<std::string> above;
   for (const Mode& m : result.modes)
     if (m.damped_hz > m.undamped_hz * (1 + 1e-6))
       above.push_back(fmt::format("{} ({:.4f} against {:.4f} Hz)", m.index, m.damped_hz, m.undamped_hz));
-  if (above.empty()) return {};
-  return {fmt::format("the damped frequency exceeds the undamped one in mode{} {}: the dampers are not proportional "
-                      "to the masses and springs, so they couple the modes, and the coupled, damped motion can be "
-                      "faster than the mode alone; the undamped frequency is the mode's without dampers",
-                      above.size() > 1 ? "s" : "", fmt::join(above, ", "))};
+  if (!above.empty())
+    notes.push_back(fmt::format("the damped frequency exceeds the undamped one in mode{} {}: the dampers are not "
+                                "proportional to the masses and springs, so they couple the modes, and the coupled, "
+                                "damped motion can be faster than the mode alone; the undamped frequency is the "
+                                "mode's without dampers",
+                                above.size() > 1 ? "s" : "", fmt::join(above, ", ")));
+  return notes;
 }
 
 double slowest_decay_rate(const Model& model, double speed) {

@@ -7,6 +7,7 @@
 
 #include "exact.hpp"
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/model/statics.hpp"
 #include "roughride/solve/forces.hpp"
 #include "roughride/solve/rig.hpp"
@@ -183,6 +184,10 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   const double travel = opt.distance > 0 ? opt.distance : (road ? road->length() : 0.0);
   const double duration = opt.duration > 0 ? opt.duration : (travel - start) / clock_rate;
   if (!(duration > 0)) throw InputError("", 0, "--duration", "nothing to simulate: give a road or a duration");
+  // The output the run would write, bounded before anything runs.
+  check_sample_count(std::floor(duration * opt.rate) + 1,
+                     fmt::format("{:g} s of output at {:g} Hz", duration, opt.rate), "", 0,
+                     opt.duration > 0 ? "--duration" : "--rate");
   summary.duration = duration;
 
   const int n = model.dof();

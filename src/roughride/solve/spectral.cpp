@@ -91,9 +91,13 @@ double integrate_log_trapezoid(std::span<const double> f, std::span<const double
 
 // ---- Engine -------------------------------------------------------------------
 
-FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin) { build(lin, lin.channels); }
+FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin, const Model* model) {
+  check_linear_stability(lin, model, "a frequency response");
+  build(lin, lin.channels);
+}
 
 FrequencyResponseEngine::FrequencyResponseEngine(const LinearModel& lin, const Model& model) {
+  check_linear_stability(lin, &model, "a frequency response");
   std::vector<ChannelRow> rows = lin.channels;
   const Eigen::Index ns = lin.a.rows(), nt = lin.b_road.cols(), n = lin.dof;
   for (Eigen::Index t = 0; t < nt; ++t) {
@@ -433,7 +437,7 @@ FrfCurve channel_frf(const Model& model, int channel, int tyre, double speed, st
   LinearModel lin = linearize(model, speed);
   const ChannelRow row = lin.channels[std::size_t(channel)];
   lin.channels.assign(1, row);
-  const FrequencyResponseEngine engine(lin);
+  const FrequencyResponseEngine engine(lin, &model);
   FrfCurve out;
   out.frequency.assign(frequencies.begin(), frequencies.end());
   Eigen::MatrixXcd weights = Eigen::MatrixXcd::Zero(nt, 1), h;
@@ -461,6 +465,7 @@ FrfCurve force_frf(const Model& model, int channel, const ForceInput& input, dou
     throw InputError("", 0, "--channel", fmt::format("channel index {} out of range", channel));
   const Excitation excitation(model, {input});
   const LinearModel lin = linearize(model, speed);
+  check_linear_stability(lin, &model, "a force FRF");
   const Eigen::Index n = model.dof(), ns = lin.a.rows();
   Eigen::VectorXcd b = Eigen::VectorXcd::Zero(ns);
   b.segment(n, n) = (model.mass_inverse * excitation.rows().col(0)).cast<cpx>();

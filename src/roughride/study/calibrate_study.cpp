@@ -73,13 +73,11 @@ CalibrationStudy StudyReader::read(const std::string& text_in) {
               "f_tolerance", "seed", "output", "solver", "rtol", "atol"});
   CalibrationStudy s;
   s.file = file_;
-  s.model = resolve(text(root["model"], "model"));
+  s.model = resolve(text(root["model"], "model"), root["model"], "model");
   if (const YAML::Node set = root["set"]; set.IsDefined()) {
     if (!set.IsMap()) fail(set, "set", "expected a mapping NAME: VALUE");
     for (const auto& kv : set) {
       const std::string name = kv.first.as<std::string>();
-      if (std::any_of(s.fixed.begin(), s.fixed.end(), [&](const auto& f) { return f.first == name; }))
-        fail(kv.first, "set." + name, "is listed twice");
       s.fixed.emplace_back(name, number(kv.second, "set." + name));
     }
   }
@@ -107,8 +105,7 @@ CalibrationStudy StudyReader::read(const std::string& text_in) {
   if (!(seed >= 0 && seed < 4e9) || seed != std::floor(seed)) fail(root["seed"], "seed", "expected a whole number ≥ 0");
   s.seed = std::uint64_t(seed);
   if (const YAML::Node o = root["output"]; o.IsDefined()) {
-    const std::filesystem::path out(text(o, "output"));
-    s.output = out.is_relative() ? (dir_ / out).string() : out.string();
+    s.output = resolve_output(text(o, "output"), o, "output");
   }
   if (const YAML::Node sv = root["solver"]; sv.IsDefined()) {
     try {
@@ -162,8 +159,6 @@ void StudyReader::read_parameters(const YAML::Node& n, CalibrationStudy& s, cons
            fmt::format("the initial value {:g} lies outside [{:g}, {:g}]", p.initial, p.lower, p.upper));
     if (std::any_of(s.fixed.begin(), s.fixed.end(), [&](const auto& f) { return f.first == p.name; }))
       fail(kv.first, field, "is both fitted and fixed under `set`");
-    if (std::any_of(s.parameters.begin(), s.parameters.end(), [&](const auto& q) { return q.name == p.name; }))
-      fail(kv.first, field, "is listed twice");
     s.parameters.push_back(p);
   }
 }
@@ -175,11 +170,9 @@ void StudyReader::read_runs(const YAML::Node& n, CalibrationStudy& s) const {
     r.name = kv.first.as<std::string>();
     const std::string field = "runs." + r.name;
     r.where = where(kv.first);
-    if (std::any_of(s.runs.begin(), s.runs.end(), [&](const CalibrationRun& q) { return q.name == r.name; }))
-      fail(kv.first, field, "is listed twice");
     const YAML::Node m = kv.second;
     check_keys(m, field, {"road", "length", "dx", "seed", "add", "speed_kmh", "longitudinal", "wind_kmh", "distance", "rate"});
-    r.road = resolve(text(m["road"], field + ".road"));
+    r.road = resolve(text(m["road"], field + ".road"), m["road"], field + ".road");
     r.length = number_or(m, "length", field, 0);
     r.dx = number_or(m, "dx", field, r.dx);
     const double seed = number_or(m, "seed", field, 1);
@@ -223,7 +216,7 @@ MeasuredSignal StudyReader::read_measured(const YAML::Node& n, const std::string
   MeasuredSignal out;
   std::vector<std::vector<double>> axes, values;
   for (std::size_t k = 0; k < paths.size(); ++k) {
-    const CsvTable table = read_csv_table(resolve(paths[k]));
+    const CsvTable table = read_csv_table(resolve(paths[k], files, field + ".measured"));
     const std::vector<double>& v = table.column(column);
     const std::string tname = time_column_name(table);
     if (!tname.empty()) {
@@ -233,7 +226,7 @@ MeasuredSignal StudyReader::read_measured(const YAML::Node& n, const std::string
     }
     if (!marks.empty()) {
       if (tname.empty()) throw InputError(table.source, 0, "t", "timing marks convert a time series: no t column");
-      const CsvTable mk = read_csv_table(resolve(marks[k]));
+      const CsvTable mk = read_csv_table(resolve(marks[k], n["marks"], field + ".marks"));
       const DistanceFit fit =
           fit_distance_polynomial(mk.column("t"), mk.column(mk.find("x") >= 0 ? "x" : "distance"), int(degree));
       DistanceSeries ds = time_to_distance(table.column(tname), v, fit, dx);
@@ -381,7 +374,7 @@ CalibrationTerm StudyReader::read_term(const YAML::Node& n, const std::string& f
     if (n["measured"].IsDefined()) {
       t.measured_value = number(n["measured"], field + ".measured");
     } else {
-      const CoastdownAnalysis a = analyze_coastdown(read_coastdown_table(resolve(text(n["timing"], field + ".timing"))));
+      const CoastdownAnalysis a = analyze_coastdown(read_coastdown_table(resolve(text(n["timing"], field + ".timing"), n["timing"], field + ".timing")));
       const std::string section = text(n["section"], field + ".section");
       const auto it = std::find_if(a.sections.begin(), a.sections.end(),
                                    [&](const CoastdownSectionSummary& c) { return c.section == section; });
@@ -448,16 +441,17 @@ bool is_global(CalibrationAlgorithm algorithm) {
   return false;
 }
 
-CalibrationStudy parse_calibration_study(const std::string& yaml_text, const std::string& file) {
-  return StudyReader(file).read(yaml_text);
+CalibrationStudy parse_calibration_study(const std::string& yaml_text, const std::string& file,
+                                         bool allow_outside_paths) {
+  return StudyReader(file, allow_outside_paths).read(yaml_text);
 }
 
-CalibrationStudy read_calibration_study(const std::string& path) {
+CalibrationStudy read_calibration_study(const std::string& path, bool allow_outside_paths) {
   TextFileRule rule;
   rule.max_bytes = kMaxYamlFileBytes;
   rule.text_only = true;
   rule.what = "study file";
-  return parse_calibration_study(read_text_file(path, rule), path);
+  return parse_calibration_study(read_text_file(path, rule), path, allow_outside_paths);
 }
 
 }  // namespace roughride

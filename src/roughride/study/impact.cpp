@@ -22,6 +22,7 @@
 #include "impact_shocks.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
+#include "roughride/warnings.hpp"
 #include "roughride/parallel.hpp"
 #include "roughride/road/iri.hpp"
 #include "roughride/road/smoothing.hpp"
@@ -488,7 +489,18 @@ ImpactReport ImpactRun::report() {
   // Fuel (cruise), per 100 km of the stretch, and the same over the smoothed profile.
   std::vector<double> smooth_energy(nseg_, 0.0);
   double smooth_total = 0;
-  if (opt_.longitudinal == LongitudinalMode::cruise) smooth_cruise(smooth_energy, smooth_total);
+  if (opt_.longitudinal == LongitudinalMode::cruise) {
+    smooth_cruise(smooth_energy, smooth_total);
+    const RoadLoad& load = model_.road_load;
+    bool rolls = false;
+    for (const Tire& t : model_.tires) rolls = rolls || t.rolling_resistance > 0;
+    if (!rolls && !(load.drag_area > 0) && !(load.driveline_drag > 0) && !(load.driveline_viscous > 0))
+      warn(fmt::format("{}: the model has no road load (no aerodynamic drag, no rolling resistance, no driveline "
+                       "losses: its road_load section is empty), so the fuel figures are the roughness's share "
+                       "only, the work the drive does against the suspension and the tyres, not the vehicle's "
+                       "consumption",
+                       model_.source));
+  }
   add_segments(acc, smooth_energy);
   add_total(whole, smooth_total);
   add_fatigue(joined.tire_fatigue, joined.element_fatigue);

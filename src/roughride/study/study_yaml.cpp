@@ -1,5 +1,8 @@
 #include "study_yaml.hpp"
 
+#include "../io/yaml_load.hpp"
+#include "roughride/io/option_values.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,27 +10,54 @@
 
 namespace roughride::detail {
 
-StudyYamlReader::StudyYamlReader(std::string file) : file_(std::move(file)) {
+StudyYamlReader::StudyYamlReader(std::string file, bool allow_outside)
+    : file_(std::move(file)), allow_outside_(allow_outside) {
   const std::filesystem::path p(file_);
   dir_ = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
 }
 
-YAML::Node StudyYamlReader::load(const std::string& text) const {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
-  }
-}
+YAML::Node StudyYamlReader::load(const std::string& text) const { return load_yaml(text, file_, "study"); }
 
 std::string StudyYamlReader::where(const YAML::Node& n) const {
   return fmt::format("{}:{}", file_, int(n.Mark().line) + 1);
 }
 
-std::string StudyYamlReader::resolve(const std::string& path) const {
+std::filesystem::path StudyYamlReader::inside(const std::string& path, const YAML::Node& node,
+                                              const std::string& field) const {
+  namespace fs = std::filesystem;
+  const fs::path given(path);
+  const fs::path candidate = given.is_relative() ? dir_ / given : given;
+  if (allow_outside_) return candidate;
+  const auto refuse = [&](const std::string& why) {
+    fail(node, field,
+         fmt::format("{} {}: a study names only files in its own folder ({}), since it may come from someone else; "
+                     "pass --allow-outside-paths to allow it", excerpt(path), why, dir_.string()));
+  };
+  if (given.is_absolute()) refuse("is an absolute path");
+  const fs::path relative = given.lexically_normal();
+  if (!relative.empty() && *relative.begin() == "..") refuse("leads out of the study's folder");
+  // A link inside the folder may still lead out of it.
   std::error_code ec;
-  const std::filesystem::path p = dir_ / path;
-  return std::filesystem::path(path).is_relative() && std::filesystem::is_regular_file(p, ec) ? p.string() : path;
+  const fs::path real_dir = fs::weakly_canonical(fs::absolute(dir_, ec), ec);
+  const fs::path real = fs::weakly_canonical(fs::absolute(candidate, ec), ec);
+  if (!ec) {
+    const fs::path rel = real.lexically_relative(real_dir);
+    if (rel.empty() || *rel.begin() == "..") refuse("leads out of the study's folder through a link");
+  }
+  return candidate;
+}
+
+std::string StudyYamlReader::resolve(const std::string& path, const YAML::Node& node, const std::string& field) const {
+  std::error_code ec;
+  const std::filesystem::path given(path);
+  // A built-in model or a generator spec: no folder part, and no such file here.
+  if (given.is_relative() && !given.has_parent_path() && !std::filesystem::exists(dir_ / given, ec)) return path;
+  return inside(path, node, field).string();
+}
+
+std::string StudyYamlReader::resolve_output(const std::string& path, const YAML::Node& node,
+                                            const std::string& field) const {
+  return inside(path, node, field).string();
 }
 
 void StudyYamlReader::check_keys(const YAML::Node& map, const std::string& field,
@@ -38,7 +68,7 @@ void StudyYamlReader::check_keys(const YAML::Node& map, const std::string& field
     if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
       std::string list;
       for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      fail(kv.first, field.empty() ? key : field + "." + key, fmt::format("unknown key '{}' (expected: {})", key, list));
+      fail(kv.first, field.empty() ? key : field + "." + key, fmt::format("unknown key {} (expected: {})", excerpt(key), list));
     }
   }
 }
@@ -46,14 +76,8 @@ void StudyYamlReader::check_keys(const YAML::Node& map, const std::string& field
 double StudyYamlReader::number(const YAML::Node& n, const std::string& field) const {
   if (!n.IsScalar()) fail(n, field, "expected a number");
   const std::string& s = n.Scalar();
-  std::size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v)) fail(n, field, fmt::format("'{}' is not a finite number", s));
+  if (!parse_number(s, v)) fail(n, field, fmt::format("'{}' is not a finite decimal number", s));
   return v;
 }
 

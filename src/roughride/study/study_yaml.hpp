@@ -17,7 +17,9 @@ namespace roughride::detail {
 
 class StudyYamlReader {
  public:
-  explicit StudyYamlReader(std::string file);
+  // allow_outside: whether the study may name files outside its folder
+  // (absolute paths, "../", links leading out).
+  explicit StudyYamlReader(std::string file, bool allow_outside = false);
 
  protected:
   // The document; InputError (file, line) when it is not YAML.
@@ -32,11 +34,21 @@ class StudyYamlReader {
   double number_or(const YAML::Node& map, const char* key, const std::string& field, double fallback) const;
   std::string text(const YAML::Node& n, const std::string& field) const;  // a non-empty scalar
   std::vector<std::string> texts(const YAML::Node& n, const std::string& field) const;  // one, or a list
-  // A path in the study, relative to the study's folder when it names a file there.
-  std::string resolve(const std::string& path) const;
+  // A path in the study, taken inside the study's folder: a study is often
+  // received from someone else and run elsewhere, so a name that is
+  // absolute or leads out of the folder ("../", a link) is refused (field,
+  // node) unless allow_outside. A name that is no file there and has no
+  // folder part (a built-in model, a generator spec) is returned as it is.
+  std::string resolve(const std::string& path, const YAML::Node& node, const std::string& field) const;
+  // The same for a file the study writes: always inside the folder.
+  std::string resolve_output(const std::string& path, const YAML::Node& node, const std::string& field) const;
 
   std::string file_;
   std::filesystem::path dir_;
+  bool allow_outside_ = false;
+
+ private:
+  std::filesystem::path inside(const std::string& path, const YAML::Node& node, const std::string& field) const;
 };
 
 }  // namespace roughride::detail

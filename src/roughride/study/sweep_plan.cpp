@@ -7,18 +7,14 @@
 #include <cstdlib>
 
 #include "roughride/error.hpp"
+#include "roughride/io/option_values.hpp"
 #include "roughride/study/sweep.hpp"
 
 namespace roughride {
 namespace {
 
-// The whole of `text` as a finite number (no trailing characters).
-bool parse_full_number(const std::string& text, double& value) {
-  if (text.empty() || std::isspace((unsigned char)text.front())) return false;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(value);
-}
+// The whole of `text` as a finite decimal number (no trailing characters).
+bool parse_full_number(const std::string& text, double& value) { return parse_number(text, value); }
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;

@@ -1,0 +1,9 @@
+model: quarter-car
+parameters:
+  ks: {min: 8000, max: 40000}
+  cs: {min: 300, max: 4000}
+runs:
+  rough: {road: road.csv, speed_kmh: 50, rate: 200}
+terms:
+  - {kind: acceleration_r2, run: rough, channel: body.az, measured: measured.csv, skip: 1}
+  - {kind: natural_frequency, run: rough, channel: body.az, measured: measured.csv, band: [0.5, 4], weight: 0.2}
