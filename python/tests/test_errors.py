@@ -75,3 +75,46 @@ def test_numerical_error_is_an_arithmetic_error():
     m = roughride.load_model("quarter-car", set={"kt": 1e12})
     with pytest.raises(roughride.NumericalError):
         roughride.simulate(m, road="iso8608:E", length=20, speed=60, solver="rk4", step=0.01)
+
+
+# ---- The command line's input checks, applied to Python's arguments ------
+
+def test_non_finite_samples_are_refused_by_every_array_input():
+    bad = np.sin(np.linspace(0, 20, 2000))
+    bad[700] = np.nan
+    for call in (lambda: roughride.iri(bad, dx=0.05), lambda: roughride.psd(bad, 100.0),
+                 lambda: roughride.stats(bad), lambda: roughride.weighting(bad, 100.0),
+                 lambda: roughride.compare(bad, np.zeros(2000), 100.0), lambda: roughride.iso2631(bad, 100.0)):
+        with pytest.raises(roughride.InputError, match="element 700 is nan"):
+            call()
+    inf = np.zeros(100)
+    inf[3] = np.inf
+    with pytest.raises(roughride.InputError, match="element 3 is inf"):
+        roughride.stats(inf)
+
+
+def test_too_little_data_gives_no_verdict():
+    with pytest.raises(roughride.InputError, match="too few for an ISO 2631-1 evaluation"):
+        roughride.iso2631(np.array([0.1]), 1000.0)
+    with pytest.raises(roughride.InputError, match="too low for an ISO 2631-1 evaluation"):
+        roughride.iso2631(np.zeros(1000), 1e-10)
+    with pytest.raises(roughride.InputError, match="too coarse for the IRI"):
+        roughride.iri(np.array([0.0, 0.001, 0.0]), dx=1e8)
+
+
+def test_a_length_that_is_not_one_is_refused_not_defaulted():
+    model = roughride.load_model("quarter-car")
+    for length in (float("nan"), -1.0):
+        with pytest.raises(roughride.InputError) as e:
+            roughride.simulate(model, "iso8608:C", 60, length=length)
+        assert e.value.field == "length", e.value
+        with pytest.raises(roughride.InputError):
+            roughride.generate("iso8608:C", length=length)
+
+
+def test_a_huge_lag_search_is_bounded_by_the_records():
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal(4000)
+    b = np.roll(a, 25)
+    r = roughride.record_lag(a, b, max_lag=10**15)
+    assert abs(r["lag"] - 25) < 0.5 and r["correlation"] > 0.9

@@ -105,6 +105,16 @@ TEST(ForwardMotion, SpeedDependentRollingResistanceFollowsItsClosedForm) {
   EXPECT_NEAR(cause(l, "rolling"), l.e_kg, 1e-4 * l.e_kg);
 }
 
+TEST(ForwardMotion, ViscousDrivelineLossSlowsLinearlyWithDistance) {
+  // driveline_viscous c alone: M·v·dv/ds = −c·v, so v(s) = v0 − c·s/M: from
+  // 20 m/s, 100 N·s/m on 10 t over 500 m leave 15 m/s, all of it "driveline".
+  const Model m = test::model_from_yaml(two_axle("driveline_viscous: 100"));
+  const RoadProfile road = test::make_road(500, 0.1, [](double) { return 0.0; });
+  const LongitudinalSummary l = coast(m, road, 20.0).longitudinal;
+  EXPECT_NEAR(l.v_final, 20.0 - 100 * 500 / 10000.0, 1e-4);
+  EXPECT_NEAR(cause(l, "driveline"), l.e_kg, 1e-4 * l.e_kg);
+}
+
 TEST(ForwardMotion, AGradeCostsExactlyTheWeightTimesTheRise) {
   // Only a constant driveline drag: on the flat e_kg = f0·s/M; a 3 % climb of
   // 6 m adds g·Δh (the potential energy of the whole vehicle, which the

@@ -173,3 +173,16 @@ TEST(Impact, ThreadCountDoesNotChangeTheFigures) {
     EXPECT_EQ(a.fatigue[i].result.cycles, b.fatigue[i].result.cycles);
   }
 }
+
+TEST(Impact, TheDamageExponentIsTheOneUsed) {
+  // With n = 2 the damage factor is E[(P/P_s)²] = (mean² + σ²)/P_s², which
+  // is 1 + DLC² where the mean load is the static one (no lift-off on class
+  // C at 80 km/h): an exponent other than the default 4 is not ignored.
+  TruckRun r;
+  ImpactOptions opt;
+  opt.damage_exponent = 2;
+  const ImpactReport rep = assess_impact(r.model, r.road, r.sim, opt);
+  ASSERT_FALSE(rep.tire_dlc.empty());
+  for (std::size_t i = 0; i < rep.tire_dlc.size(); ++i)
+    EXPECT_NEAR(rep.tire_damage_factor[i], 1 + rep.tire_dlc[i] * rep.tire_dlc[i], 2e-3) << "tyre " << i;
+}

@@ -187,7 +187,7 @@ SimulationSummary run_simulation(const Model& model, const RoadProfile* road, co
   // The output the run would write, bounded before anything runs.
   check_sample_count(std::floor(duration * opt.rate) + 1,
                      fmt::format("{:g} s of output at {:g} Hz", duration, opt.rate), "", 0,
-                     opt.duration > 0 ? "--duration" : "--rate");
+                     opt.duration > 0 ? "--duration" : opt.rig ? "--rig" : "--rate");
   summary.duration = duration;
 
   const int n = model.dof();

@@ -16,6 +16,7 @@
 
 #include "roughride/assess/coastdown.hpp"
 #include "roughride/error.hpp"
+#include "roughride/limits.hpp"
 #include "roughride/io/read_file.hpp"
 #include "roughride/signal/filter.hpp"
 #include "roughride/signal/position_refine.hpp"
@@ -194,6 +195,22 @@ void StudyReader::read_runs(const YAML::Node& n, CalibrationStudy& s) const {
     r.rate = number_or(m, "rate", field, r.rate);
     if (!(r.length >= 0 && r.dx > 0 && r.distance >= 0 && r.rate > 0 && r.rate <= 1e5 && std::abs(r.wind) < 100))
       fail(m, field, "length and distance ≥ 0, dx > 0, 0 < rate ≤ 1e5 Hz, |wind| < 360 km/h");
+    // The work a run implies, bounded before the search starts (a coastdown
+    // slows, so its duration at the initial speed is a lower bound: the
+    // output check of each run still applies).
+    const double reach = std::max(r.length, r.distance);
+    const char* key = r.distance >= r.length ? "distance" : "length";
+    if (!(reach <= kMaxDistance))
+      fail(m[key], field + "." + key, fmt::format("{:g} m is beyond the {:g} m a road may have", reach, kMaxDistance));
+    if (!(r.dx <= kMaxSampleInterval))
+      fail(m["dx"], field + ".dx", fmt::format("{:g} m is more than the {:g} m a sample interval may be", r.dx,
+                                              kMaxSampleInterval));
+    try {
+      check_sample_count(reach / r.dx, fmt::format("a road of {:g} m at {:g} m", reach, r.dx));
+      check_sample_count(reach / r.speed * r.rate, fmt::format("{:g} m at {:g} km/h and {:g} Hz", reach, kmh, r.rate));
+    } catch (const InputError& e) {
+      fail(m[key], field + "." + key, e.detail());
+    }
     s.runs.push_back(r);
   }
 }
