@@ -31,6 +31,8 @@ TEST(HardeningCli, WorkSizedByAnArgumentIsRefusedBeforeItStarts) {
   for (const Case& c : std::vector<Case>{
            {"simulate quarter-car --road " + road + " --speed 20 --rate 1e9 -o /dev/null", "--rate"},
            {"simulate quarter-car --road " + road + " --speed 20 --duration 1e12 -o /dev/null", "--duration"},
+           {"simulate quarter-car --road " + road + " --speed 20 --distance 1e12 --longitudinal coastdown -o /dev/null",
+            "--distance"},
            {"road generate --psd iso8608:C --length 1e12 -o /dev/null", "length"},
            {"road generate --psd iso8608:C --length -100 -o /dev/null", "--length"},
            {"signal " + series + " resample --column a --to-rate 1e12 -o /dev/null", "--to-rate"},

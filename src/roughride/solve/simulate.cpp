@@ -143,6 +143,12 @@ void check_run_options(const RoadProfile* road, const SimulationOptions& opt) {
   if (opt.longitudinal != LongitudinalMode::constant && opt.solver == SolverKind::exact)
     throw InputError("", 0, "--solver", "exact stepping runs at constant speed: use dopri5 for a coastdown or cruise");
   if (!(opt.rate > 0)) throw InputError("", 0, "--rate", "output rate must be positive");
+  if (!(opt.distance >= 0 && opt.distance <= kMaxDistance))
+    throw InputError("", 0, "--distance",
+                     fmt::format("{:g} m is not a distance to travel: at least 0 and at most {:g} m", opt.distance,
+                                 kMaxDistance));
+  if (!(opt.duration >= 0 && std::isfinite(opt.duration)))
+    throw InputError("", 0, "--duration", fmt::format("{:g} s is not a duration", opt.duration));
   const double start = opt.start_distance;  // m along the profile at t = 0
   if (!(start >= 0) || !std::isfinite(start))
     throw InputError("", 0, "start_distance", "the start must be a distance >= 0 along the profile");
