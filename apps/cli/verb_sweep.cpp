@@ -11,7 +11,7 @@
 #include "cli_common.hpp"
 #include "progress.hpp"
 #include "python_module.hpp"
-#include "roughride/road/load.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/assess/weighting.hpp"
 #include "roughride/error.hpp"
 #include "roughride/io/atomic_file.hpp"
@@ -192,7 +192,7 @@ void register_sweep_verb(CLI::App& app) {
     if (!a->road_classes.empty()) plan.road_classes = split_list(a->road_classes);
     if (!a->seeds.empty()) {
       plan.seeds = parse_seed_list(a->seeds);
-      if (is_regular_file_name(a->road.road))
+      if (not_a_regular_file(a->road.road).empty())
         throw InputError("", 0, "--seeds", fmt::format("the road '{}' is a file: seeds vary generated roads only", a->road.road));
     }
     for (const auto& v : a->vary) plan.vary.push_back(parse_vary(v));

@@ -1,7 +1,7 @@
 // sweep: `roughride sweep` from Python, the dict `sweep --json` prints.
 #include <filesystem>
 
-#include "roughride/road/load.hpp"
+#include "roughride/io/read_file.hpp"
 #include "roughride/io/option_values.hpp"
 #include "roughride/study/run_inputs.hpp"
 #include "common.hpp"
@@ -54,7 +54,7 @@ void register_sweep(py::module_& m) {
         plan.seed = seed;
         plan.road_classes = strings_of(road_classes, "road_classes");
         plan.seeds = seeds;
-        if (!plan.seeds.empty() && is_regular_file_name(plan.road))
+        if (!plan.seeds.empty() && not_a_regular_file(plan.road).empty())
           throw InputError("", 0, "seeds", "the road '" + plan.road + "' is a file: seeds vary generated roads only");
         for (const auto& v : strings_of(vary, "vary")) plan.vary.push_back(parse_vary(v));
         for (const auto& c : strings_of(cases, "cases")) plan.cases.push_back(parse_named_case(c));

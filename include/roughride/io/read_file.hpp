@@ -33,6 +33,12 @@ std::string read_text_file(const std::string& path, const TextFileRule& rule = {
 // larger than rule.max_bytes. Returns whether it is a regular file.
 bool check_input_file(const std::string& path, const TextFileRule& rule = {});
 
+// The text-only part of the rule, for a text that did not come through
+// read_text_file (a model given in memory): InputError(path, line, field)
+// at the first control character but tab, CR and LF.
+void check_text_only(const std::string& text, const std::string& path, const std::string& what,
+                     const std::string& field = "");
+
 // Why `path` is not a regular file, as a phrase for a message ("no such
 // file", "a FIFO, not a regular file", "a device, not a regular file", "a
 // folder, not a file", "cannot be looked up: File name too long"); empty

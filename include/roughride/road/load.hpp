@@ -40,8 +40,6 @@ RoadProfile load_road(const std::string& spec, const RoadLoadOptions& options);
 // neither is refused without asking the file system for more than whether
 // it is a regular file (a 300-character spec is not a file name error).
 std::string generator_spec(const std::string& psd);
-// Whether `path` names a regular file; never throws (ENAMETOOLONG: no).
-bool is_regular_file_name(const std::string& path);
 
 // Reads a profile file, choosing the reader by extension (.erd, .crg, else
 // CSV/plain text by content). Same options as load_road (files only).

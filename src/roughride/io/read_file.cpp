@@ -77,19 +77,22 @@ std::string read_text_file(const std::string& path, const TextFileRule& rule) {
   }
   if (std::ferror(f.get()))
     throw InputError(path, 0, rule.field, fmt::format("cannot read the {}: {}", rule.what, std::strerror(errno)));
-  if (rule.text_only) {
-    int line = 1;
-    for (const char c : text) {
-      const auto u = static_cast<unsigned char>(c);
-      if (c == '\n') ++line;
-      else if (u < 0x20 && c != '\t' && c != '\r')
-        throw InputError(path, line, rule.field,
-                         fmt::format("control character 0x{:02x} in the {}: not a text file, or damaged", u, rule.what));
-      else if (u == 0x7f)
-        throw InputError(path, line, rule.field, fmt::format("control character 0x7f in the {}", rule.what));
-    }
-  }
+  if (rule.text_only) check_text_only(text, path, rule.what, rule.field);
   return text;
+}
+
+void check_text_only(const std::string& text, const std::string& path, const std::string& what,
+                     const std::string& field) {
+  int line = 1;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') ++line;
+    else if (u < 0x20 && c != '\t' && c != '\r')
+      throw InputError(path, line, field,
+                       fmt::format("control character 0x{:02x} in the {}: not a text file, or damaged", u, what));
+    else if (u == 0x7f)
+      throw InputError(path, line, field, fmt::format("control character 0x7f in the {}", what));
+  }
 }
 
 }  // namespace roughride

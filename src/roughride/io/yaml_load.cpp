@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "roughride/error.hpp"
+#include "roughride/io/read_file.hpp"
 
 namespace roughride::detail {
 namespace {
@@ -131,14 +132,7 @@ class Bounds final : public YAML::EventHandler {
 YAML::Node load_yaml(const std::string& text, const std::string& file, const std::string& what) {
   // A text given in memory (not through read_text_file) meets the same rule:
   // a NUL would end a scalar inside yaml-cpp and cut a number short.
-  int line = 1;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u == '\n') ++line;
-    if ((u < 0x20 && u != '\t' && u != '\n' && u != '\r') || u == 0x7f)
-      throw InputError(file, line, "",
-                       fmt::format("control character 0x{:02X} in the {}: not a text file, or damaged", u, what));
-  }
+  check_text_only(text, file, what);
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);

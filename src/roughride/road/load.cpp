@@ -87,8 +87,6 @@ RoadProfile read_profile_file(const std::string& path, const RoadLoadOptions& op
   return read_csv_profile(path, ro);
 }
 
-bool is_regular_file_name(const std::string& path) { return is_file(path); }
-
 std::string generator_spec(const std::string& psd) {
   const std::string spec = psd.empty() ? "flat" : psd;
   if (is_psd_spec(spec) || to_lower(spec) == "flat") return spec;

@@ -181,17 +181,25 @@ void check_linear_stability(const LinearModel& lin, const Model* model, const st
   const std::vector<std::string>& coordinates = model ? model->dof_names : none;
   const Eigen::Index ns = lin.a.rows();
   if (ns == 0) return;
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(lin.a, true);
+  // The fastest-growing eigenvalue beyond rounding (rigid-body and
+  // integrator modes sit at λ = 0), or −1.
+  const auto fastest_growing = [](const Eigen::VectorXcd& lambda) {
+    double radius = 0;
+    for (const auto& l : lambda) radius = std::max(radius, std::abs(l));
+    const double tolerance = 1e-8 * (1.0 + radius);
+    Eigen::Index worst = -1;
+    for (Eigen::Index i = 0; i < lambda.size(); ++i)
+      if (lambda[i].real() > tolerance && (worst < 0 || lambda[i].real() > lambda[worst].real())) worst = i;
+    return worst;
+  };
+  // Eigenvalues only; the eigenvectors, which name the growing mode, only
+  // when there is one.
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(lin.a, false);
   if (solver.info() != Eigen::Success) throw NumericalError("the state-matrix eigenproblem did not converge");
+  if (fastest_growing(solver.eigenvalues()) < 0) return;
+  solver.compute(lin.a, true);
   const Eigen::VectorXcd lambda = solver.eigenvalues();
-  double radius = 0;
-  for (const auto& l : lambda) radius = std::max(radius, std::abs(l));
-  // Rigid-body and integrator modes sit at λ = 0 up to rounding: only a
-  // growth rate clearly above it is an instability.
-  const double tolerance = 1e-8 * (1.0 + radius);
-  Eigen::Index worst = -1;
-  for (Eigen::Index i = 0; i < lambda.size(); ++i)
-    if (lambda[i].real() > tolerance && (worst < 0 || lambda[i].real() > lambda[worst].real())) worst = i;
+  const Eigen::Index worst = fastest_growing(lambda);
   if (worst < 0) return;
   // The coordinate holding most of the growing motion's kinetic energy.
   const Eigen::VectorXcd v = solver.eigenvectors().col(worst);
