@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import logging
 import os
 import shutil
 import signal
@@ -187,8 +188,6 @@ def local_cluster(workers: Optional[int] = None, threads: int = 1):
         from distributed import LocalCluster
     except ImportError:
         raise ImportError("roughride network needs Dask: apt-get install python3-dask python3-distributed") from None
-    import logging
-
     logging.getLogger("distributed").setLevel(logging.ERROR)
     # A task allocates and frees a few MB of buffers (the seat record, its
     # weighting's FFT, the accumulators). Dask's workers start with glibc's
@@ -276,6 +275,7 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
         f"{counts['skipped']} already done")
     own, cluster = client is None and bool(pending), None
     before = _children() if own else None
+    dask_log_levels = {n: logging.getLogger(n).level for n in _DASK_LOGGERS}    # quieted for the teardown
     try:
         if own:           # before the database is made: an unreachable scheduler writes nothing
             with _held():     # a half-started cluster would not close: a signal waits for the start
@@ -307,14 +307,29 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
     finally:
         if own:
             _close(client, cluster, before)
+        for name, level in dask_log_levels.items():       # restored when the run is over
+            logging.getLogger(name).setLevel(level)
     counts["seconds"] = time.perf_counter() - start
     return counts
+
+
+def _quiet_distributed_logs() -> None:
+    """Only CRITICAL records of Dask's loggers in this process from now on:
+    for the teardown of a run, whose errors (keys being gathered as the
+    workers go) are the stop's own doing, not news."""
+    for name in _DASK_LOGGERS:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+# Dask's loggers that have a level of their own (the others inherit "distributed"'s).
+_DASK_LOGGERS = ("distributed", "distributed.client")
 
 
 def _close(client, cluster, before: Optional[set]) -> None:
     """Closes a client and the LocalCluster this run started, then ends any
     of its worker processes still there (within seconds, whatever state the
     cluster is in)."""
+    _quiet_distributed_logs()
     with _held():           # a signal now is raised when this is done
         try:
             with contextlib.suppress(Exception):
@@ -380,6 +395,10 @@ def _gather(client, pending: list, con, counts: dict, on_result, say) -> None:
                 last = time.monotonic()
     except BaseException:
         # Stopped, KeyboardInterrupt or an error: nothing more runs for this study.
+        # Results being fetched when the futures are cancelled make the
+        # scheduler log "Couldn't gather keys" at ERROR level: noise of the
+        # stop itself, kept off stderr until the run has closed (run() restores the level).
+        _quiet_distributed_logs()
         with contextlib.suppress(Exception):
             client.cancel(futures)
         raise
