@@ -32,6 +32,24 @@ endforeach()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Unity builds: the library's, the command line's and the bindings' sources
+# are compiled in batches of 8, so that the templates they share (Eigen, fmt,
+# CLI11, pybind11) are instantiated and optimised once a batch, not once a
+# file, and the build (most of `make test`'s time) is shorter. A helper in an
+# anonymous namespace must therefore have a name no other file of its target
+# uses: the same signature twice is a compile error, but an overload from
+# another file could be chosen without one. The tests are compiled one file
+# at a time: their helpers share names (kG, run, temp_dir) file by file.
+option(ROUGHRIDE_UNITY_BUILD "Compile the library, CLI and bindings in unity batches" ON)
+function(roughride_unity target)
+  if(ROUGHRIDE_UNITY_BUILD)
+    # -Wno-subobject-linkage: a class of one .cpp holding a type of its anonymous
+    # namespace is fine; GCC warns only because the batch includes the .cpp.
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANG_AND_ID:CXX,GNU>:-Wno-subobject-linkage>)
+  endif()
+endfunction()
+
 # Sanitizers (`make test-sanitize`, docs/robustness.md): AddressSanitizer and
 # UndefinedBehaviorSanitizer on everything built here; any UB aborts.
 option(ROUGHRIDE_SANITIZE "Build with ASan + UBSan (-fno-sanitize-recover)" OFF)
@@ -69,10 +87,21 @@ target_link_libraries(roughride_lib
   PRIVATE yaml-cpp muparser::muparser NLopt::nlopt ${SUNDIALS_LIBRARIES})
 # Position-independent so that the Python extension module (python/) can link it.
 set_target_properties(roughride_lib PROPERTIES OUTPUT_NAME roughride POSITION_INDEPENDENT_CODE ON)
+roughride_unity(roughride_lib)
+# The embedded models are one large file of text: compiled on its own, beside the batches.
+set_source_files_properties(${BUILTIN_MODELS_CPP} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The hot paths of a run (forces, stepping, the per-sample accumulators) are
+# compiled on their own as well: in a batch, GCC's inlining budget is shared
+# with the batch's other code, and a 100 km impact ran 3 % slower.
+set(ROUGHRIDE_HOT_SOURCES solve/forces.cpp solve/motion.cpp solve/step_exact.cpp solve/simulate.cpp
+    assess/fatigue.cpp assess/tire_loads.cpp study/impact.cpp study/impact_parts.cpp)
+list(TRANSFORM ROUGHRIDE_HOT_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/roughride/)
+set_source_files_properties(${ROUGHRIDE_HOT_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
 add_executable(roughride ${CLI_SOURCES})
 target_link_libraries(roughride PRIVATE roughride_lib CLI11::CLI11)
+roughride_unity(roughride)
 set_target_properties(roughride PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 enable_testing()
@@ -89,6 +118,9 @@ add_dependencies(roughride_tests roughride)
 # Every test file parses GoogleTest and most parse Eigen: parsed once, not
 # 104 times (the suite's build is most of `make test`'s time).
 target_precompile_headers(roughride_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <string> <vector>)
+# The tests' own code is checks and set-up (the work is the library's, built with -O3): -O1 compiles it
+# in a fifth less time and the suite runs as fast.
+target_compile_options(roughride_tests PRIVATE $<$<CONFIG:Release>:-O1>)
 gtest_discover_tests(roughride_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(ROUGHRIDE_FUZZ)
@@ -148,6 +180,7 @@ else()
   # The bindings are glue (argument conversion, then a call into the library, which keeps -O3): -O1
   # compiles pybind11's templates in about half the time.
   target_compile_options(roughride_python PRIVATE $<$<CONFIG:Release>:-O1>)
+  roughride_unity(roughride_python)
   set_target_properties(roughride_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${ROUGHRIDE_PY_DIR})
   file(GLOB PY_PACKAGE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/roughride/*.py
        ${CMAKE_SOURCE_DIR}/python/roughride/*.pyi ${CMAKE_SOURCE_DIR}/python/roughride/py.typed)

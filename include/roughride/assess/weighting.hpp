@@ -38,6 +38,8 @@ namespace roughride {
 // `field` below it.
 inline constexpr double kMinWeightingRate = 250;
 void check_weighting_rate(double rate_hz, const std::string& field);
+// Throws InputError (field "rate") unless fs_hz is a positive, finite sampling rate, Hz.
+void check_sampling_rate(double fs_hz);
 
 enum class Weighting { Wk, Wd, Wf, Wc, We, Wj, Wb };
 

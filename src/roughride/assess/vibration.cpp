@@ -13,11 +13,6 @@ namespace {
 
 constexpr double kEightHours = 8 * 3600.0;
 
-void check_rate(double fs) {
-  if (!(fs > 0) || !std::isfinite(fs))
-    throw InputError("", 0, "rate", fmt::format("sampling rate must be positive (got {})", fs));
-}
-
 double nan_to_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 }  // namespace
@@ -25,7 +20,7 @@ double nan_to_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 double WeightedSums::rms() const { return n ? double(std::sqrt(a2 / (long double)n)) : 0.0; }
 
 double WeightedSums::vdv(double fs) const {
-  check_rate(fs);
+  check_sampling_rate(fs);
   return double(std::pow(a4 / fs, 0.25L));
 }
 
@@ -42,14 +37,14 @@ double vibration_dose_value(std::span<const double> aw, double fs) {
 }
 
 double motion_sickness_dose(std::span<const double> awf, double fs) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   long double s = 0;
   for (double v : awf) s += (long double)v * v;
   return double(std::sqrt(s / fs));
 }
 
 std::vector<double> running_rms_linear(std::span<const double> aw, double fs, double tau_s) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   if (!(tau_s > 0)) throw InputError("", 0, "tau", "integration time must be positive");
   const std::size_t m = std::max<std::size_t>(1, std::size_t(std::lround(tau_s * fs)));
   const double norm = 1.0 / double(m);  // (1/τ)·Σ a² dt with τ = m·dt
@@ -66,7 +61,7 @@ std::vector<double> running_rms_linear(std::span<const double> aw, double fs, do
 }
 
 std::vector<double> running_rms_exponential(std::span<const double> aw, double fs, double tau_s) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   if (!(tau_s > 0)) throw InputError("", 0, "tau", "integration time must be positive");
   // Exact discretisation of dy/dt = (a² − y)/τ with a² held over each sample
   // interval: unit DC gain, stable at any τ·fs.
@@ -81,7 +76,7 @@ std::vector<double> running_rms_exponential(std::span<const double> aw, double f
 }
 
 AxisVibration evaluate_weighted(std::span<const double> aw, double fs, double tau_s) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   AxisVibration r;
   if (aw.empty()) return r;
   const double T = double(aw.size()) / fs;
@@ -190,7 +185,7 @@ void check_finite(const WholeBodyVibration& r) {
 }  // namespace
 
 WholeBodyVibration evaluate_whole_body(const WholeBodyInput& in, const VibrationOptions& opt) {
-  check_rate(in.fs);
+  check_sampling_rate(in.fs);
   if (!(opt.exposure_s > 0)) throw InputError("", 0, "exposure", "exposure time must be positive");
   struct Channel {
     const char* name;

@@ -109,11 +109,6 @@ double mean_of(std::span<const double> x) {
   return double(s / (long double)x.size());
 }
 
-void check_rate(double fs) {
-  if (!(fs > 0) || !std::isfinite(fs))
-    throw InputError("", 0, "rate", fmt::format("sampling rate must be positive (got {})", fs));
-}
-
 }  // namespace
 
 const WeightingDefinition& weighting_definition(Weighting w) {
@@ -150,7 +145,7 @@ double weighting_settling_time(Weighting w) {
 void apply_weighting_pair(std::span<const double> a, Weighting wa, std::span<const double> b,
                           Weighting wb, double fs, std::vector<double>& out_a,
                           std::vector<double>& out_b, bool remove_mean) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   if (!a.empty() && !b.empty() && a.size() != b.size())
     throw InputError("", 0, "", "signals weighted together must have the same length");
   const std::size_t n = std::max(a.size(), b.size());
@@ -212,7 +207,7 @@ void apply_weighting_pair(std::span<const double> a, Weighting wa, std::span<con
 
 std::vector<double> apply_weighting(std::span<const double> a, double fs, Weighting w,
                                     WeightingMethod method, bool remove_mean) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   if (method == WeightingMethod::fft) {
     std::vector<double> out, unused;
     apply_weighting_pair(a, w, {}, w, fs, out, unused, remove_mean);
@@ -225,13 +220,18 @@ std::vector<double> apply_weighting(std::span<const double> a, double fs, Weight
   return out;
 }
 
+void check_sampling_rate(double fs_hz) {
+  if (!(fs_hz > 0) || !std::isfinite(fs_hz))
+    throw InputError("", 0, "rate", fmt::format("sampling rate must be positive (got {})", fs_hz));
+}
+
 void check_weighting_rate(double rate_hz, const std::string& field) {
   if (!(rate_hz >= kMinWeightingRate))
     throw InputError("", 0, field, fmt::format("ISO 2631-1 weighting needs a rate of at least {:g} Hz", kMinWeightingRate));
 }
 
 SosFilter weighting_sos(Weighting w, double fs) {
-  check_rate(fs);
+  check_sampling_rate(fs);
   const auto& d = weighting_definition(w);
   SosFilter sos;
   bool first = true;
