@@ -313,16 +313,16 @@ def run(study, db: str, *, scheduler: Optional[str] = None, workers: Optional[in
     return counts
 
 
+# Dask's loggers that have a level of their own (the others inherit "distributed"'s).
+_DASK_LOGGERS = ("distributed", "distributed.client")
+
+
 def _quiet_distributed_logs() -> None:
     """Only CRITICAL records of Dask's loggers in this process from now on:
     for the teardown of a run, whose errors (keys being gathered as the
     workers go) are the stop's own doing, not news."""
     for name in _DASK_LOGGERS:
         logging.getLogger(name).setLevel(logging.CRITICAL)
-
-
-# Dask's loggers that have a level of their own (the others inherit "distributed"'s).
-_DASK_LOGGERS = ("distributed", "distributed.client")
 
 
 def _close(client, cluster, before: Optional[set]) -> None:

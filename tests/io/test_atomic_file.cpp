@@ -224,27 +224,9 @@ TEST(AtomicOutputFile, TemporaryIsExclusiveAndUnpredictable) {
   for (const auto& n : others(d, {})) EXPECT_EQ(n.find(std::to_string(::getpid())), std::string::npos) << n;
 }
 
-TEST(AtomicOutputFile, SigtermRemovesTheTemporary) {
-  const fs::path d = fresh_dir("sigterm");
-  const fs::path p = d / "big.csv";
-  const pid_t pid = in_child([&] {
-    AtomicOutputFile f(p.string());
-    f.stream() << std::string(100000, 'z');
-    f.stream().flush();
-    ::raise(SIGTERM);
-    ::_exit(5);  // not reached
-  });
-  ASSERT_GE(pid, 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << status;
-  EXPECT_EQ(WTERMSIG(status), SIGTERM);  // re-raised: the parent sees the signal
-  EXPECT_TRUE(others(d, {}).empty());
-}
-
 // Every signal whose default action ends the process removes the
-// temporary, and the process still ends by that signal (SIGPIPE quietly, as
-// a writer whose reader went away).
+// temporary, and the process still ends by that signal, re-raised so that
+// the parent sees it (SIGPIPE quietly, as a writer whose reader went away).
 class AtomicOutputFileSignals : public testing::TestWithParam<int> {};
 
 TEST_P(AtomicOutputFileSignals, EveryTerminatingSignalRemovesTheTemporary) {
@@ -270,8 +252,8 @@ TEST_P(AtomicOutputFileSignals, EveryTerminatingSignalRemovesTheTemporary) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, AtomicOutputFileSignals,
-                         testing::Values(SIGINT, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGUSR1, SIGUSR2, SIGALRM,
-                                         SIGVTALRM, SIGPROF));
+                         testing::Values(SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGUSR1, SIGUSR2,
+                                         SIGALRM, SIGVTALRM, SIGPROF));
 
 TEST(AtomicOutputFile, OnlyThePermissionBitsCarryOver) {
   const fs::path d = fresh_dir("setuid");
