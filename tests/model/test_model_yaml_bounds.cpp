@@ -49,6 +49,21 @@ TEST(ModelYamlBounds, NestedAliasesAreRefusedByTheirExpandedSize) {
   EXPECT_NE(s.detail().find("the study expands to more than"), std::string::npos) << s.what();
 }
 
+TEST(ModelYamlBounds, AnAliasInsideItsOwnAnchorIsRefused) {
+  // `&a [*a]` is a node that contains itself: without the check, walking it
+  // never ends (a fuzzer's stack overflow).
+  const InputError e = expect_input_error([&] { parse_model("loop: &a [1, *a]\n" + quarter_car(), "loop.yaml"); });
+  EXPECT_EQ(e.file(), "loop.yaml");
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_EQ(e.field(), "loop[1]");
+  EXPECT_NE(e.detail().find("contain itself"), std::string::npos) << e.what();
+  const InputError m = expect_input_error([&] { parse_model("loop: &m {self: *m}\n" + quarter_car(), "loop.yaml"); });
+  EXPECT_EQ(m.field(), "loop.self");
+  const InputError s =
+      expect_input_error([&] { parse_calibration_study("x: &s [*s]\nmodel: quarter-car\n", "s.yaml"); });
+  EXPECT_NE(s.detail().find("contain itself"), std::string::npos) << s.what();
+}
+
 TEST(ModelYamlBounds, AFewAliasesThatExpandLittleAreRead) {
   // An anchor reused once is legitimate YAML: the model reads and compiles.
   std::string text = quarter_car();

@@ -26,6 +26,13 @@ class Bounds final : public YAML::EventHandler {
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     const auto it = anchors_.find(anchor);
+    // An alias inside the collection its anchor names (`a: &a [*a]`) makes a
+    // node that contains itself: a tree without end for every reader that walks it.
+    if (it == anchors_.end())
+      for (const Frame& f : stack_)
+        if (f.anchor == anchor)
+          throw InputError(file_, line(mark), enter(mark, nullptr, false),
+                           "an alias inside the node its anchor names makes that node contain itself: refused");
     // yaml-cpp refuses an unknown alias itself; count it as one node here.
     const Anchored a = it == anchors_.end() ? Anchored{1, false, {}} : it->second;
     const std::string field = enter(mark, a.scalar ? &a.scalar_value : nullptr, a.scalar);
